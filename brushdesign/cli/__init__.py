@@ -1,0 +1,80 @@
+"""The ``brushdesign`` command line: a thin layer over the Python API.
+
+Each sub-command lives in its own module with ``add_parser(subparsers)`` and
+``run(args) -> int``.  :func:`main` maps the tool's errors to exit codes:
+0 done, 2 bad input, 3 valid spec but targets out of reach, 1 anything else.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+from brushdesign import __version__
+from brushdesign.errors import BrushDesignError, InfeasibleError, InputError
+
+COMMANDS = ("analyze", "optimize", "sweep", "track", "cad", "report", "swarm")
+
+EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT, EXIT_INFEASIBLE = 0, 1, 2, 3
+
+
+class _UsageError(Exception):
+    def __init__(self, message: str) -> None:
+        super().__init__(message)
+
+
+class _Parser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line and no exit."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        raise _UsageError(f"{self.prog}: {message}")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The full argument parser with every available sub-command."""
+    parser = _Parser(prog="brushdesign", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"brushdesign {__version__}")
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    subparsers.required = True
+    for name in COMMANDS:
+        try:
+            module = importlib.import_module(f"brushdesign.cli.{name}")
+        except ModuleNotFoundError as exc:
+            if exc.name == f"brushdesign.cli.{name}":
+                continue
+            raise
+        module.add_parser(subparsers)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit status (never raises for user errors)."""
+    args_list = list(sys.argv[1:] if argv is None else argv)
+    parser = build_parser()
+    try:
+        args = parser.parse_args(args_list)
+    except _UsageError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except SystemExit as exc:  # --help and --version
+        return int(exc.code or 0)
+    try:
+        return int(args.run(args))
+    except InfeasibleError as exc:
+        print(f"infeasible: {exc}", file=sys.stderr)
+        return EXIT_INFEASIBLE
+    except InputError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except BrushDesignError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_FAILURE
+    except KeyboardInterrupt:
+        print("interrupted; outputs written so far are complete files", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

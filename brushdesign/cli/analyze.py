@@ -1,0 +1,74 @@
+"""``brushdesign analyze SPEC [--set KEY=VALUE ...] [--json]``."""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+from rich.console import Console
+from rich.table import Table
+
+from brushdesign.cli.common import load_input, parse_sets, print_json
+from brushdesign.physics.evaluate import Performance, evaluate
+from brushdesign.spec import Design
+
+
+def add_parser(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "analyze", help="evaluate a design whose variables are all fixed",
+        description="Evaluate a fixed design (a spec or a design.json): both regime I "
+        "models, regime II hopping, margins and the regime.",
+    )
+    parser.add_argument("spec", help="spec YAML or design.json")
+    parser.add_argument("--set", action="append", metavar="KEY=VALUE", dest="sets",
+                        help="fix a field, e.g. --set brush.length=12mm (repeatable)")
+    parser.add_argument("--json", action="store_true", help="print one JSON object in SI")
+    parser.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    spec = load_input(args.spec, overrides=parse_sets(args.sets))
+    performance = evaluate(Design.from_spec(spec))
+    if args.json:
+        print_json(performance.to_json())
+    else:
+        print_table(performance)
+    return 0
+
+
+def print_table(p: Performance, console: Console | None = None) -> None:
+    """A readable summary of a :class:`Performance`."""
+    console = console or Console()
+    table = Table(title=f"{p.name}  (model: {p.model})", show_header=True)
+    table.add_column("quantity")
+    table.add_column("value", justify="right")
+    d = p.design
+    rows = [
+        ("brush length", f"{d['brush_length_m'] * 1e3:.3g} mm"),
+        ("inclination", f"{math.degrees(d['inclination_rad']):.3g} deg"),
+        ("motor speed", f"{d['motor_speed_rad_s'] * 60 / (2 * math.pi):.5g} rpm"),
+        ("bristles per set", f"{d['bristle_count']}"),
+        ("velocity (" + p.model + ")", f"{p.velocity_m_s * 100:.4g} cm/s"),
+        ("  quasi-static", f"{p.regime1['velocity_quasi_static_m_s'] * 100:.4g} cm/s"),
+        ("  resonant", f"{p.regime1['velocity_resonant_m_s'] * 100:.4g} cm/s"),
+        ("natural frequency", f"{p.natural_frequency_rad_s * 60 / (2 * math.pi):.5g} rpm"),
+        ("motor / natural frequency", f"{p.resonance_ratio:.3g}"),
+        ("static bend angle", f"{math.degrees(p.regime1['bend_angle_rad']):.3g} deg"),
+        ("dynamic bend amplitude", f"{math.degrees(p.regime1['bend_amplitude_rad']):.3g} deg"),
+        ("lift-off ratio m r w^2 / M g", f"{p.liftoff_ratio:.3g}"),
+        ("stress safety factor", f"{p.stress_safety_factor:.3g}"),
+    ]
+    if p.regime2 is not None:
+        rows += [
+            ("regime II peak angle", f"{math.degrees(p.regime2['peak_angle_rad']):.3g} deg"),
+            ("regime II steps / s", f"{p.regime2['steps_per_second']:.4g}"),
+            ("regime II velocity", f"{p.regime2['velocity_m_s'] * 100:.4g} cm/s"),
+        ]
+    rows.append(("regime", f"{p.regime}: {p.regime_detail['reason']}"))
+    for name, value in rows:
+        table.add_row(name, value)
+    console.print(table)
+    failing = [k for k, v in p.margins.items() if v < 1.0]
+    if failing:
+        console.print("[yellow]margins not met:[/yellow] " + ", ".join(
+            f"{k} ({v:.3g})" for k, v in p.margins.items() if v < 1.0))

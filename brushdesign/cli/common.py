@@ -1,0 +1,52 @@
+"""Helpers shared by the sub-commands: loading inputs, parsing --set, printing."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+from brushdesign.errors import SpecError
+from brushdesign.spec import Spec, load_spec
+
+
+def parse_sets(items: list[str] | None) -> dict[str, str]:
+    """``["brush.length=12mm"]`` -> ``{"brush.length": "12mm"}``."""
+    out: dict[str, str] = {}
+    for item in items or []:
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip() or not value.strip():
+            raise SpecError(f"--set expects KEY=VALUE, got {item!r}", file="--set")
+        out[key.strip()] = _yaml_value(value.strip())
+    return out
+
+
+def _yaml_value(text: str) -> object:
+    if text.lower() in ("true", "false"):
+        return text.lower() == "true"
+    try:
+        number = float(text)
+    except ValueError:
+        return text
+    return int(number) if number.is_integer() and "." not in text and "e" not in text.lower() else text
+
+
+def load_input(path: str, overrides: dict[str, str] | None = None) -> Spec:
+    """Load a spec (YAML) or a ``design.json`` written by ``optimize``."""
+    if Path(path).suffix.lower() == ".json":
+        from brushdesign.optimize.designfile import load_design_file
+
+        return load_design_file(path, overrides=overrides)
+    return load_spec(path, overrides=overrides)
+
+
+def print_json(obj: object) -> None:
+    """One JSON object on stdout (no NaN)."""
+    from brushdesign.io import dumps_json
+
+    sys.stdout.write(dumps_json(obj))
+
+
+def dumps(obj: object) -> str:
+    """Compact JSON for messages."""
+    return json.dumps(obj, allow_nan=False)

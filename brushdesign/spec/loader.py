@@ -1,0 +1,371 @@
+"""Reading a YAML spec into a validated :class:`~brushdesign.spec.model.Spec`.
+
+YAML is read with the safe loader only; aliases are refused (no alias bombs),
+files are size-limited, and every error is a :class:`SpecError` naming the
+file, the line and the field path.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import os
+from functools import lru_cache
+from importlib import resources
+from pathlib import Path
+
+import yaml
+
+from brushdesign.errors import SpecError
+from brushdesign.spec.model import (
+    Body,
+    Brush,
+    Cad,
+    Control,
+    Limits,
+    Material,
+    Motor,
+    Range,
+    Robot,
+    Section,
+    Spec,
+    Stewart,
+    Target,
+)
+from brushdesign.spec.schema import MATERIAL_FIELDS, SCHEMA, SECTION_FIELDS, Field
+from brushdesign.spec.units import UnitParseError, parse_quantity
+
+#: Largest spec file read [bytes].
+MAX_SPEC_BYTES = 256 * 1024
+
+
+def read_text(path: str | os.PathLike[str], limit: int = MAX_SPEC_BYTES) -> str:
+    """Read a small UTF-8 text file, with input errors as :class:`SpecError`."""
+    p = Path(path)
+    if not p.exists():
+        raise SpecError("no such file", file=str(path))
+    if p.is_dir():
+        raise SpecError("is a directory, expected a file", file=str(path))
+    try:
+        size = p.stat().st_size
+        if size > limit:
+            raise SpecError(f"file is too large ({size} bytes, limit {limit})", file=str(path))
+        data = p.read_bytes()
+    except OSError as exc:
+        raise SpecError(f"cannot read file: {exc.strerror}", file=str(path)) from exc
+    if b"\x00" in data:
+        raise SpecError("is a binary file, expected YAML text", file=str(path))
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise SpecError(f"is not valid UTF-8 (byte {exc.start})", file=str(path)) from exc
+
+
+def parse_yaml(text: str, source: str = "<spec>") -> tuple[object, dict[str, int]]:
+    """Parse YAML safely; return the data and a map from field path to line.
+
+    Raises
+    ------
+    SpecError
+        For malformed YAML, aliases/anchors, or tags that would build objects.
+    """
+    try:
+        for event in yaml.parse(text, Loader=yaml.SafeLoader):
+            if isinstance(event, yaml.AliasEvent) or getattr(event, "anchor", None):
+                line = event.start_mark.line + 1
+                raise SpecError("YAML anchors and aliases are not allowed", file=source, line=line)
+        node = yaml.compose(text, Loader=yaml.SafeLoader)
+        data = yaml.load(text, Loader=yaml.SafeLoader)  # noqa: S506 - SafeLoader
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        line = mark.line + 1 if mark else None
+        problem = (exc.problem or exc.context or "malformed YAML").strip()
+        if "could not determine a constructor" in str(exc):
+            problem = "YAML tags that build objects are not allowed"
+        raise SpecError(f"malformed YAML: {problem}", file=source, line=line) from exc
+    except yaml.YAMLError as exc:
+        raise SpecError(f"malformed YAML: {exc}", file=source) from exc
+    lines: dict[str, int] = {}
+    if node is not None:
+        _collect_lines(node, "", lines)
+    return data, lines
+
+
+def _collect_lines(node: yaml.Node, prefix: str, lines: dict[str, int]) -> None:
+    if isinstance(node, yaml.MappingNode):
+        for key, value in node.value:
+            name = f"{prefix}.{key.value}" if prefix else str(key.value)
+            lines[name] = key.start_mark.line + 1
+            _collect_lines(value, name, lines)
+
+
+@lru_cache(maxsize=1)
+def material_library() -> dict[str, dict[str, object]]:
+    """The bundled materials, raw (as written in ``materials.yaml``)."""
+    text = resources.files("brushdesign.spec").joinpath("materials.yaml").read_text("utf-8")
+    return yaml.safe_load(text)
+
+
+def load_spec(path: str | os.PathLike[str], overrides: dict[str, str] | None = None) -> Spec:
+    """Read and validate a spec file.
+
+    Parameters
+    ----------
+    path : path-like
+        The YAML file.
+    overrides : dict, optional
+        ``{"brush.length": "12 mm"}``: values that replace the file's (``--set``).
+
+    Returns
+    -------
+    Spec
+    """
+    text = read_text(path)
+    return parse_spec(text, source=str(path), overrides=overrides)
+
+
+def parse_spec(text: str, source: str = "<spec>", overrides: dict[str, str] | None = None) -> Spec:
+    """Validate spec text (see :func:`load_spec`)."""
+    data, lines = parse_yaml(text, source)
+    if data is None:
+        raise SpecError("the spec is empty", file=source)
+    if not isinstance(data, dict):
+        raise SpecError("the spec must be a mapping of fields", file=source, line=1)
+    for key, value in (overrides or {}).items():
+        _set_path(data, key, value, source)
+    reader = _Reader(source, lines)
+    try:
+        values = reader.group(data, SCHEMA, "")
+        return _build(values, source, text)
+    except SpecError as exc:
+        raise exc.located(source, lines.get(exc.path or "")) from None
+
+
+def _set_path(data: dict, path: str, value: object, source: str) -> None:
+    parts = path.split(".")
+    node = data
+    for i, part in enumerate(parts[:-1]):
+        child = node.get(part)
+        if child is None:
+            child = node[part] = {}
+        if not isinstance(child, dict):
+            raise SpecError("cannot set a field below a value", path=".".join(parts[: i + 1]),
+                            file="--set")
+        node = child
+    node[parts[-1]] = value
+
+
+class _Reader:
+    """Walks raw YAML data against the schema table."""
+
+    def __init__(self, source: str, lines: dict[str, int]) -> None:
+        self.source = source
+        self.lines = lines
+
+    def error(self, path: str, message: str) -> SpecError:
+        return SpecError(message, path=path, file=self.source, line=self.lines.get(path))
+
+    def group(self, data: object, fields: dict[str, Field], prefix: str) -> dict[str, object]:
+        if not isinstance(data, dict):
+            raise self.error(prefix, f"expected a mapping of fields, got {_kind(data)}")
+        out: dict[str, object] = {}
+        for key in data:
+            if not isinstance(key, str) or key not in fields:
+                hint = difflib.get_close_matches(str(key), list(fields), n=1)
+                path = f"{prefix}.{key}" if prefix else str(key)
+                extra = f"; did you mean {hint[0]!r}?" if hint else f"; known: {', '.join(fields)}"
+                raise self.error(path, f"unknown field{extra}")
+        for name, spec_field in fields.items():
+            path = f"{prefix}.{name}" if prefix else name
+            if name in data and data[name] is not None:
+                out[name] = self.value(data[name], spec_field, path)
+            elif spec_field.required:
+                raise self.error(path if name in data else prefix or path, f"missing field {path!r}"
+                                 if name not in data else "is empty")
+            elif spec_field.default is not None:
+                out[name] = self.value(spec_field.default, spec_field, path)
+            elif spec_field.kind == "group" and name not in ("body", "stewart"):
+                out[name] = self.group({}, spec_field.children, path)
+            else:
+                out[name] = None
+        return out
+
+    def value(self, raw: object, spec_field: Field, path: str) -> object:
+        kind = spec_field.kind
+        if kind == "group":
+            return self.group(raw, spec_field.children, path)
+        if kind == "material":
+            return self.material(raw, path)
+        if kind == "section":
+            return self.section(raw, path)
+        if isinstance(raw, dict) and set(raw) & {"min", "max"}:
+            if not spec_field.variable:
+                raise self.error(path, "cannot be a range {min, max}: give one value")
+            unknown = set(raw) - {"min", "max"}
+            if unknown:
+                raise self.error(path, f"a range takes only 'min' and 'max', not {sorted(unknown)}")
+            if "min" not in raw or "max" not in raw:
+                raise self.error(path, "a range needs both 'min' and 'max'")
+            low = self.scalar(raw["min"], spec_field, f"{path}.min")
+            high = self.scalar(raw["max"], spec_field, f"{path}.max")
+            if low > high:
+                raise self.error(path, f"min ({raw['min']}) is greater than max ({raw['max']})")
+            return Range(low, high)
+        return self.scalar(raw, spec_field, path)
+
+    def scalar(self, raw: object, spec_field: Field, path: str) -> object:
+        kind = spec_field.kind
+        if kind == "string":
+            if not isinstance(raw, (str, int, float)) or isinstance(raw, bool):
+                raise self.error(path, f"expected text, got {_kind(raw)}")
+            return str(raw)
+        if kind == "bool":
+            if not isinstance(raw, bool):
+                raise self.error(path, f"expected true or false, got {raw!r}")
+            return raw
+        if kind == "choice":
+            if raw not in spec_field.choices:
+                hint = difflib.get_close_matches(str(raw), spec_field.choices, n=1)
+                extra = f"; did you mean {hint[0]!r}?" if hint else ""
+                raise self.error(
+                    path, f"{raw!r} is not one of {', '.join(spec_field.choices)}{extra}"
+                )
+            return raw
+        if isinstance(raw, dict) or isinstance(raw, list):
+            raise self.error(path, f"expected a single value, got {_kind(raw)}")
+        try:
+            value = parse_quantity(raw, spec_field.dimension if kind == "quantity" else "dimensionless")
+        except UnitParseError as exc:
+            raise self.error(path, str(exc)) from None
+        if kind == "integer":
+            if isinstance(raw, float) and not float(raw).is_integer() or not float(value).is_integer():
+                raise self.error(path, f"expected a whole number, got {raw!r}")
+        self.check_bounds(value, raw, spec_field, path)
+        return int(value) if kind == "integer" else value
+
+    def check_bounds(self, value: float, raw: object, spec_field: Field, path: str) -> None:
+        low, high = spec_field.lower, spec_field.upper
+        too_low = low is not None and (value <= low if spec_field.lower_open else value < low)
+        too_high = high is not None and (value >= high if spec_field.upper_open else value > high)
+        if too_low or too_high:
+            raise self.error(path, f"{raw!r} is out of range: {_describe_bounds(spec_field)}")
+
+    def material(self, raw: object, path: str) -> dict[str, object]:
+        library = material_library()
+        if isinstance(raw, str):
+            if raw not in library:
+                hint = difflib.get_close_matches(raw, list(library), n=1)
+                extra = f"; did you mean {hint[0]!r}?" if hint else ""
+                raise self.error(
+                    path, f"unknown material {raw!r}{extra} (bundled: {', '.join(library)})"
+                )
+            values = _Reader("materials.yaml", {}).group(library[raw], MATERIAL_FIELDS, path)
+            return {"name": raw, **values}
+        if isinstance(raw, dict):
+            return {"name": "custom", **self.group(raw, MATERIAL_FIELDS, path)}
+        raise self.error(path, f"expected a material name or a mapping, got {_kind(raw)}")
+
+    def section(self, raw: object, path: str) -> dict[str, object]:
+        if not isinstance(raw, dict):
+            raise self.error(path, f"expected a mapping with 'shape', got {_kind(raw)}")
+        shape = raw.get("shape")
+        if shape not in SECTION_FIELDS:
+            raise self.error(f"{path}.shape", f"{shape!r} is not one of circle, rectangle")
+        rest = {k: v for k, v in raw.items() if k != "shape"}
+        return {"shape": shape, **self.group(rest, SECTION_FIELDS[shape], path)}
+
+
+def _kind(value: object) -> str:
+    return {dict: "a mapping", list: "a list", type(None): "nothing"}.get(
+        type(value), f"{type(value).__name__} {value!r}"
+    )
+
+
+def _describe_bounds(spec_field: Field) -> str:
+    angle = spec_field.dimension == "angle"
+
+    def show(x: float) -> str:
+        return f"{math.degrees(x):g} deg" if angle else f"{x:g}"
+
+    parts = []
+    if spec_field.lower is not None:
+        parts.append(f"{'>' if spec_field.lower_open else '>='} {show(spec_field.lower)}")
+    if spec_field.upper is not None:
+        parts.append(f"{'<' if spec_field.upper_open else '<='} {show(spec_field.upper)}")
+    unit = " (SI)" if spec_field.kind == "quantity" and not angle else ""
+    return "must be " + " and ".join(parts) + unit
+
+
+def _build(v: dict, source: str, text: str) -> Spec:
+    robot_raw, motor_raw, brush_raw = v["robot"], v["motor"], v["brush"]
+    layout = robot_raw["layout"]
+    if layout == "differential" and robot_raw["track_width"] is None:
+        raise SpecError("is required for layout 'differential'", path="robot.track_width")
+    motor_defaults = {"cylinder": (0.007, 0.020), "coin": (0.010, 0.0034)}[motor_raw["shape"]]
+    motor = Motor(
+        unbalance=motor_raw["unbalance"],
+        speed=motor_raw["speed"],
+        time_constant=motor_raw["time_constant"],
+        shape=motor_raw["shape"],
+        diameter=motor_raw["diameter"] or motor_defaults[0],
+        length=motor_raw["length"] or motor_defaults[1],
+    )
+    body = _body(robot_raw, motor, layout)
+    stewart = None
+    if layout == "holonomic":
+        stewart = Stewart(**(robot_raw["stewart"] or _Reader(source, {}).group({}, SCHEMA[
+            "robot"].children["stewart"].children, "robot.stewart")))
+    elif robot_raw["stewart"] is not None:
+        raise SpecError("is only used by layout 'holonomic'", path="robot.stewart")
+    body_radius = robot_raw["body_radius"] or 0.5 * math.hypot(body.length, body.width)
+    robot = Robot(
+        layout=layout,
+        mass=robot_raw["mass"],
+        body=body,
+        body_radius=body_radius,
+        track_width=robot_raw["track_width"],
+        pivot_height=robot_raw["pivot_height"],
+        motor_arm=robot_raw["motor_arm"],
+        gravity_arm=robot_raw["gravity_arm"],
+        inertia_about_pivot=robot_raw["inertia_about_pivot"],
+        stewart=stewart,
+    )
+    section_raw = brush_raw["section"]
+    section = Section(
+        shape=section_raw["shape"],
+        diameter=section_raw.get("diameter"),
+        width=section_raw.get("width"),
+        thickness=section_raw.get("thickness"),
+    )
+    brush = Brush(
+        material=Material(**brush_raw["material"]),
+        section=section,
+        bristles=brush_raw["bristles"],
+        length=brush_raw["length"],
+        inclination=brush_raw["inclination"],
+    )
+    target = Target(**v["target"])
+    return Spec(
+        name=v["name"],
+        model=v["model"],
+        robot=robot,
+        motor=motor,
+        brush=brush,
+        target=target,
+        limits=Limits(**v["limits"]),
+        control=Control(**v["control"]),
+        cad=Cad(**v["cad"]),
+        source=source,
+        text=text,
+    )
+
+
+def _body(robot_raw: dict, motor: Motor, layout: str) -> Body:
+    if robot_raw["body"] is not None:
+        return Body(**robot_raw["body"])
+    track = robot_raw["track_width"]
+    width = (track.max if isinstance(track, Range) else track) if track else 0.03
+    if layout == "holonomic":
+        radius = 0.03
+        return Body(length=2 * radius, width=2 * radius, height=0.03)
+    return Body(length=max(0.03, motor.length + 0.01), width=width + 0.01, height=0.015)

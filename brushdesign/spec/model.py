@@ -1,0 +1,388 @@
+"""The spec as frozen dataclasses, in SI units.
+
+A quantity is either a ``float`` (fixed) or a :class:`Range` (a design
+variable the optimizer chooses).  A :class:`Spec` with no ranges left is a
+design; :class:`Design` gives its values by name.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from typing import Literal, Union
+
+from brushdesign.errors import SpecError
+
+
+@dataclass(frozen=True)
+class Range:
+    """A closed interval ``[min, max]`` for a design variable, in SI."""
+
+    min: float
+    max: float
+
+    def __post_init__(self) -> None:
+        if not self.min <= self.max:
+            raise SpecError(f"min ({self.min:g}) is greater than max ({self.max:g})")
+
+    @property
+    def mid(self) -> float:
+        """Midpoint of the interval."""
+        return 0.5 * (self.min + self.max)
+
+    def contains(self, value: float, rtol: float = 1e-9) -> bool:
+        """Whether ``value`` lies in the interval (with a relative tolerance)."""
+        slack = rtol * max(abs(self.min), abs(self.max), 1e-300)
+        return self.min - slack <= value <= self.max + slack
+
+
+Quantity = Union[float, Range]
+
+
+@dataclass(frozen=True)
+class Material:
+    """Brush material.
+
+    Attributes
+    ----------
+    name : str
+        Library name or ``"custom"``.
+    youngs_modulus : float  [Pa]
+    density : float  [kg/m^3]
+    yield_strength : float  [Pa]
+    damping_ratio : float  [-]
+        Viscous damping ratio of the brush's first mode.
+    """
+
+    name: str
+    youngs_modulus: float
+    density: float
+    yield_strength: float
+    damping_ratio: float
+
+
+@dataclass(frozen=True)
+class Section:
+    """Cross-section of one bristle (or rod).
+
+    ``circle`` uses ``diameter``; ``rectangle`` uses ``width`` and
+    ``thickness`` and bends about its thin direction (``thickness``).
+    """
+
+    shape: Literal["circle", "rectangle"]
+    diameter: Quantity | None = None
+    width: float | None = None
+    thickness: float | None = None
+
+
+@dataclass(frozen=True)
+class Stewart:
+    """The 3-DOF Stewart platform of the fully-actuated robot.
+
+    Attributes
+    ----------
+    crank_length : float  [m]   ``d`` of ``eq:servomotorinputs``
+    link_length : float  [m]    crank tip to platform joint
+    joint_radius : float  [m]   radius of the platform joints (and servo axes)
+    servo_range : float  [rad]  crank travel either side of horizontal
+    servo_rate : float  [rad/s] largest crank speed
+    height : float  [m]         nominal platform height ``C`` above the servo axes
+    """
+
+    crank_length: float = 0.008
+    link_length: float = 0.020
+    joint_radius: float = 0.020
+    servo_range: float = math.radians(60.0)
+    servo_rate: float = math.radians(60.0) / 0.1
+    height: float = 0.018
+
+
+@dataclass(frozen=True)
+class Body:
+    """Outer size of the robot body [m]."""
+
+    length: float
+    width: float
+    height: float
+
+
+@dataclass(frozen=True)
+class Robot:
+    """Robot body and layout.
+
+    Attributes
+    ----------
+    layout : {"single", "differential", "holonomic"}
+    mass : float  [kg]                 ``M``
+    track_width : Quantity or None [m] ``W`` between the brush sets (differential)
+    pivot_height : float or None [m]   ``h`` (regime II)
+    motor_arm : float or None [m]      ``w`` (regime II)
+    gravity_arm : float or None [m]    ``w_G`` (regime II)
+    inertia_about_pivot : float or None [kg m^2]  ``I_P``; estimated from the body when absent
+    body : Body
+    body_radius : float [m]            radius used for collisions in swarms
+    stewart : Stewart or None          holonomic layout only
+    """
+
+    layout: Literal["single", "differential", "holonomic"]
+    mass: float
+    body: Body
+    body_radius: float
+    track_width: Quantity | None = None
+    pivot_height: float | None = None
+    motor_arm: float | None = None
+    gravity_arm: float | None = None
+    inertia_about_pivot: float | None = None
+    stewart: Stewart | None = None
+
+    @property
+    def brush_sets(self) -> int:
+        """Number of brush sets (one motor each)."""
+        return {"single": 1, "differential": 2, "holonomic": 3}[self.layout]
+
+    @property
+    def has_regime2_geometry(self) -> bool:
+        """Whether the spec gives the pivot geometry regime II needs."""
+        return None not in (self.pivot_height, self.motor_arm, self.gravity_arm)
+
+    @property
+    def pivot_inertia(self) -> float:
+        """``I_P`` [kg m^2]: given, or a uniform box rotating about the pivot."""
+        if self.inertia_about_pivot is not None:
+            return self.inertia_about_pivot
+        b = self.body
+        offset2 = (self.gravity_arm or 0.0) ** 2 + (self.pivot_height or 0.0) ** 2
+        return self.mass * ((b.length**2 + b.height**2) / 12.0 + offset2)
+
+
+@dataclass(frozen=True)
+class Motor:
+    """Eccentric rotating mass motor, one per brush set.
+
+    Attributes
+    ----------
+    unbalance : float  [kg m]    ``m r``
+    speed : Quantity  [rad/s]    ``omega``
+    time_constant : float [s]    first-order spin-up lag
+    shape : {"cylinder", "coin"}
+    diameter, length : float [m] motor can size (length is the thickness of a coin motor)
+    """
+
+    unbalance: float
+    speed: Quantity
+    time_constant: float = 0.03
+    shape: Literal["cylinder", "coin"] = "cylinder"
+    diameter: float = 0.007
+    length: float = 0.020
+
+
+@dataclass(frozen=True)
+class Brush:
+    """One brush set: ``bristles`` equal bristles in parallel."""
+
+    material: Material
+    section: Section
+    bristles: int | Range
+    length: Quantity
+    inclination: Quantity
+
+
+@dataclass(frozen=True)
+class Target:
+    """What the design aims for."""
+
+    velocity: float
+    resonance: bool = False
+    resonance_tolerance: float = 0.05
+
+
+@dataclass(frozen=True)
+class Limits:
+    """Validity and buildability limits."""
+
+    liftoff_margin: float = 1.5
+    max_bend_angle: float = math.radians(8.0)
+    stress_safety_factor: float = 2.0
+    max_length_to_body: float = 1.0
+
+
+@dataclass(frozen=True)
+class Control:
+    """Controller settings (defaults when the spec is silent)."""
+
+    horizon: int = 20
+    step: float = 0.05
+    position_noise: float = 0.0
+
+
+@dataclass(frozen=True)
+class Cad:
+    """Printing settings for the parts."""
+
+    nozzle: float = 0.0004
+    min_wall: float = 0.0008
+    clearance: float = 0.0002
+    density: float = 1240.0
+
+
+#: The paths of the quantities a spec may leave open, and their dimension.
+VARIABLE_PATHS: dict[str, str] = {
+    "brush.length": "length",
+    "brush.inclination": "angle",
+    "motor.speed": "angular_velocity",
+    "brush.section.diameter": "length",
+    "brush.bristles": "count",
+    "robot.track_width": "length",
+}
+
+
+@dataclass(frozen=True)
+class Spec:
+    """A validated spec, in SI.
+
+    Attributes
+    ----------
+    name : str
+    model : {"quasi-static", "resonant"}
+        Which regime I speed model ``velocity_m_s`` reports (default quasi-static,
+        the paper's validated model).
+    robot, motor, brush, target, limits, control, cad
+        The sections of the spec.
+    source : str
+        The file the spec came from ('' when built in code).
+    text : str
+        The YAML text as written.
+    """
+
+    name: str
+    robot: Robot
+    motor: Motor
+    brush: Brush
+    target: Target
+    limits: Limits = field(default_factory=Limits)
+    control: Control = field(default_factory=Control)
+    cad: Cad = field(default_factory=Cad)
+    model: Literal["quasi-static", "resonant"] = "quasi-static"
+    source: str = ""
+    text: str = ""
+
+    def get(self, path: str) -> object:
+        """The value at a dotted path such as ``brush.length``."""
+        obj: object = self
+        for part in path.split("."):
+            obj = getattr(obj, part)
+        return obj
+
+    def free_variables(self) -> dict[str, Range]:
+        """The design variables still given as ranges, by path."""
+        out: dict[str, Range] = {}
+        for path in VARIABLE_PATHS:
+            try:
+                value = self.get(path)
+            except AttributeError:
+                continue
+            if isinstance(value, Range):
+                out[path] = value
+        return out
+
+    def with_values(self, values: dict[str, float | Range]) -> Spec:
+        """A copy with the given dotted paths replaced (ranges or fixed values)."""
+        spec: Spec = self
+        for path, value in values.items():
+            spec = _replace_path(spec, path.split("."), value)
+        return spec
+
+    @property
+    def is_fixed(self) -> bool:
+        """Whether every design variable has a value."""
+        return not self.free_variables()
+
+
+def _replace_path(obj: object, parts: list[str], value: object) -> object:
+    head = parts[0]
+    if not hasattr(obj, head):
+        raise SpecError("is not a field that can be set", path=".".join(parts))
+    if len(parts) == 1:
+        if head == "bristles" and not isinstance(value, Range):
+            value = int(round(float(value)))  # type: ignore[arg-type]
+        return dataclasses.replace(obj, **{head: value})  # type: ignore[type-var]
+    child = getattr(obj, head)
+    if child is None:
+        raise SpecError("is not set in this spec", path=head)
+    return dataclasses.replace(obj, **{head: _replace_path(child, parts[1:], value)})  # type: ignore[type-var]
+
+
+@dataclass(frozen=True)
+class Design:
+    """The values of a fully fixed spec, by name (SI).
+
+    Attributes
+    ----------
+    spec : Spec
+        The fixed spec.
+    brush_length : float  [m]
+    inclination : float  [rad]   from the ground, in (0, pi/2)
+    motor_speed : float  [rad/s]
+    bristle_count : int
+    bristle_diameter : float or None  [m]  (circle sections)
+    track_width : float or None  [m]
+    """
+
+    spec: Spec
+    brush_length: float
+    inclination: float
+    motor_speed: float
+    bristle_count: int
+    bristle_diameter: float | None
+    track_width: float | None
+
+    @classmethod
+    def from_spec(cls, spec: Spec) -> Design:
+        """Build from a spec whose design variables are all fixed.
+
+        Raises
+        ------
+        SpecError
+            Naming the first variable still given as a range.
+        """
+        free = spec.free_variables()
+        if free:
+            path = next(iter(free))
+            raise SpecError(
+                "is a range; give it a value (in the spec or with --set "
+                f"{path}=VALUE) or run 'brushdesign optimize'",
+                path=path,
+                file=spec.source or None,
+            )
+        return cls(
+            spec=spec,
+            brush_length=float(spec.brush.length),  # type: ignore[arg-type]
+            inclination=float(spec.brush.inclination),  # type: ignore[arg-type]
+            motor_speed=float(spec.motor.speed),  # type: ignore[arg-type]
+            bristle_count=int(spec.brush.bristles),  # type: ignore[arg-type]
+            bristle_diameter=(
+                float(spec.brush.section.diameter)  # type: ignore[arg-type]
+                if spec.brush.section.shape == "circle"
+                else None
+            ),
+            track_width=(
+                float(spec.robot.track_width)  # type: ignore[arg-type]
+                if spec.robot.track_width is not None
+                else None
+            ),
+        )
+
+    def values(self) -> dict[str, float]:
+        """The design variables in the public JSON naming (``brush_length_m``, ...)."""
+        out = {
+            "brush_length_m": self.brush_length,
+            "inclination_rad": self.inclination,
+            "motor_speed_rad_s": self.motor_speed,
+            "bristle_count": self.bristle_count,
+        }
+        if self.bristle_diameter is not None:
+            out["bristle_diameter_m"] = self.bristle_diameter
+        if self.track_width is not None:
+            out["track_width_m"] = self.track_width
+        return out

@@ -1,0 +1,161 @@
+"""The table of spec fields: kind, dimension, default and admissible range.
+
+One entry per field, so the loader, the documentation and the error messages
+read from the same table.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+
+@dataclass(frozen=True)
+class Field:
+    """One spec field.
+
+    Attributes
+    ----------
+    kind : str
+        ``quantity`` (with ``dimension``), ``number``, ``integer``, ``bool``,
+        ``choice``, ``string``, ``group``, ``material`` or ``section``.
+    dimension : str
+        Unit dimension for quantities (see :mod:`brushdesign.spec.units`).
+    required : bool
+    default : object
+        Raw default (as a user would write it), or None for no default.
+    variable : bool
+        Whether ``{min, max}`` is allowed (a design variable).
+    lower, upper : float or None
+        Admissible bounds in SI.
+    lower_open, upper_open : bool
+        Whether the bound itself is excluded.
+    choices : tuple of str
+    children : dict
+        Sub-fields of a group.
+    doc : str
+    """
+
+    kind: str
+    dimension: str = "dimensionless"
+    required: bool = False
+    default: object = None
+    variable: bool = False
+    lower: float | None = None
+    upper: float | None = None
+    lower_open: bool = True
+    upper_open: bool = False
+    choices: tuple[str, ...] = ()
+    children: dict[str, Field] = field(default_factory=dict)
+    doc: str = ""
+
+
+def _positive(dimension: str, doc: str, **kw: object) -> Field:
+    return Field("quantity", dimension, lower=0.0, lower_open=True, doc=doc, **kw)  # type: ignore[arg-type]
+
+
+STEWART = {
+    "crank_length": _positive("length", "servo crank length d", default="8 mm"),
+    "link_length": _positive("length", "link length, crank tip to platform joint", default="20 mm"),
+    "joint_radius": _positive("length", "radius of the platform joints", default="20 mm"),
+    "servo_range": Field(
+        "quantity", "angle", default="60 deg", lower=0.0, upper=math.pi / 2, upper_open=False,
+        doc="crank travel either side of horizontal",
+    ),
+    "servo_rate": _positive("angular_velocity", "largest servo speed", default="600 deg/s"),
+    "height": _positive("length", "nominal platform height above the servo axes", default="18 mm"),
+}
+
+BODY = {
+    "length": _positive("length", "body length (direction of travel)"),
+    "width": _positive("length", "body width"),
+    "height": _positive("length", "body height"),
+}
+
+SCHEMA: dict[str, Field] = {
+    "name": Field("string", required=True, doc="design name; used for output folders"),
+    "model": Field(
+        "choice", choices=("quasi-static", "resonant"), default="quasi-static",
+        doc="regime I speed model reported as velocity_m_s",
+    ),
+    "robot": Field("group", required=True, children={
+        "layout": Field("choice", required=True, choices=("single", "differential", "holonomic")),
+        "mass": _positive("mass", "robot mass M", required=True),
+        "track_width": _positive("length", "W between the two brush sets", variable=True),
+        "pivot_height": _positive("length", "h, regime II"),
+        "motor_arm": _positive("length", "w, regime II lever arm of the vibration force"),
+        "gravity_arm": _positive("length", "w_G, regime II lever arm of the weight"),
+        "inertia_about_pivot": _positive("inertia", "I_P, regime II"),
+        "body": Field("group", children=BODY, doc="outer body size"),
+        "body_radius": _positive("length", "collision radius in swarms"),
+        "stewart": Field("group", children=STEWART, doc="Stewart platform (holonomic)"),
+    }),
+    "motor": Field("group", required=True, children={
+        "unbalance": _positive("unbalance", "m r of the eccentric mass", required=True),
+        "speed": _positive("angular_velocity", "motor speed omega", required=True, variable=True),
+        "time_constant": _positive("time", "first-order spin-up lag", default="30 ms"),
+        "shape": Field("choice", choices=("cylinder", "coin"), default="cylinder"),
+        "diameter": _positive("length", "motor can diameter"),
+        "length": _positive("length", "motor can length (coin: thickness)"),
+    }),
+    "brush": Field("group", required=True, children={
+        "material": Field("material", required=True),
+        "section": Field("section", required=True),
+        "bristles": Field(
+            "integer", required=True, variable=True, lower=1.0, lower_open=False, upper=1e5,
+            doc="bristles (or rods) per brush set, in parallel",
+        ),
+        "length": _positive("length", "free brush length l", required=True, variable=True),
+        "inclination": Field(
+            "quantity", "angle", required=True, variable=True, lower=0.0, upper=math.pi / 2,
+            lower_open=True, upper_open=True, doc="angle from the ground, inside (0, 90 deg)",
+        ),
+    }),
+    "target": Field("group", required=True, children={
+        "velocity": _positive("velocity", "target body speed", required=True),
+        "resonance": Field("bool", default=False),
+        "resonance_tolerance": Field(
+            "number", default=0.05, lower=0.0, upper=1.0, doc="relative |omega/omega_n - 1|"
+        ),
+    }),
+    "limits": Field("group", children={
+        "liftoff_margin": Field("number", default=1.5, lower=1.0, lower_open=False, upper=1e3),
+        "max_bend_angle": Field(
+            "quantity", "angle", default="8 deg", lower=0.0, upper=math.pi / 4, upper_open=False
+        ),
+        "stress_safety_factor": Field("number", default=2.0, lower=1.0, lower_open=False, upper=1e3),
+        "max_length_to_body": Field(
+            "number", default=1.0, lower=0.0, upper=10.0,
+            doc="brush length at most this times the body length",
+        ),
+    }),
+    "control": Field("group", children={
+        "horizon": Field("integer", default=20, lower=1.0, lower_open=False, upper=500.0),
+        "step": _positive("time", "controller sample time", default="50 ms"),
+        "position_noise": Field(
+            "quantity", "length", default="0 mm", lower=0.0, lower_open=False,
+            doc="standard deviation of the measured position",
+        ),
+    }),
+    "cad": Field("group", children={
+        "nozzle": _positive("length", "printer nozzle", default="0.4 mm"),
+        "min_wall": _positive("length", "thinnest printable wall", default="0.8 mm"),
+        "clearance": Field("quantity", "length", default="0.2 mm", lower=0.0, lower_open=False),
+        "density": _positive("density", "print material density", default="1240 kg/m^3"),
+    }),
+}
+
+MATERIAL_FIELDS: dict[str, Field] = {
+    "youngs_modulus": _positive("pressure", "Young's modulus E", required=True),
+    "density": _positive("density", "density", required=True),
+    "yield_strength": _positive("pressure", "strength used for the root stress", required=True),
+    "damping_ratio": Field("number", required=True, lower=0.0, upper=1.0, upper_open=True),
+}
+
+SECTION_FIELDS: dict[str, dict[str, Field]] = {
+    "circle": {"diameter": _positive("length", "bristle diameter", required=True, variable=True)},
+    "rectangle": {
+        "width": _positive("length", "bristle width (stiff direction)", required=True),
+        "thickness": _positive("length", "bristle thickness (bending direction)", required=True),
+    },
+}

@@ -1,0 +1,164 @@
+"""Quantities with units: parsing spec strings into SI floats (pint).
+
+This module is the only place where units are parsed.  Everything past the
+spec layer works in SI floats.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from functools import lru_cache
+
+import pint
+
+#: The dimensions the spec knows, by name, as pint dimensionality strings.
+DIMENSIONS: dict[str, str] = {
+    "length": "[length]",
+    "mass": "[mass]",
+    "time": "[time]",
+    "angle": "",
+    "angular_velocity": "1 / [time]",
+    "velocity": "[length] / [time]",
+    "pressure": "[mass] / [length] / [time] ** 2",
+    "density": "[mass] / [length] ** 3",
+    "inertia": "[mass] * [length] ** 2",
+    "unbalance": "[mass] * [length]",
+    "dimensionless": "",
+}
+
+#: SI unit of each dimension, used to convert and to print.
+SI_UNITS: dict[str, str] = {
+    "length": "m",
+    "mass": "kg",
+    "time": "s",
+    "angle": "rad",
+    "angular_velocity": "rad/s",
+    "velocity": "m/s",
+    "pressure": "Pa",
+    "density": "kg/m^3",
+    "inertia": "kg*m^2",
+    "unbalance": "kg*m",
+    "dimensionless": "",
+}
+
+_NUMBER = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|[-+]?inf|nan)\s*(.*?)\s*$", re.I)
+_UNIT_CHARS = re.compile(r"^[A-Za-z_ */^0-9.()-]*$")
+_EXPONENT = re.compile(r"(?:\^|\*\*)\s*\(?\s*-?(\d+)")
+
+
+class UnitParseError(ValueError):
+    """A quantity string that could not be read or has the wrong dimension."""
+
+
+@lru_cache(maxsize=1)
+def registry() -> pint.UnitRegistry:
+    """The one pint registry of the package (created on first use)."""
+    return pint.UnitRegistry(autoconvert_offset_to_baseunit=False)
+
+
+def _parse_units(text: str) -> pint.Unit:
+    if len(text) > 60 or not _UNIT_CHARS.match(text):
+        raise UnitParseError(f"cannot read unit {text!r}")
+    for exponent in _EXPONENT.findall(text):
+        if len(exponent) > 2:
+            raise UnitParseError(f"unit exponent too large in {text!r}")
+    try:
+        return registry().parse_units(text.replace("^", "**"))
+    except (pint.PintError, AttributeError, AssertionError, SyntaxError, TypeError, ValueError) as exc:
+        raise UnitParseError(f"unknown unit {text!r}") from exc
+
+
+def parse_quantity(value: object, dimension: str) -> float:
+    """Read a spec value into an SI float of the given dimension.
+
+    Parameters
+    ----------
+    value : str or float or int
+        A string such as ``"12 mm"`` or ``"15000 rpm"``; a bare number is
+        accepted only for dimensionless quantities.
+    dimension : str
+        One of :data:`DIMENSIONS`.
+
+    Returns
+    -------
+    float
+        The value in SI units (radians for angles).
+
+    Raises
+    ------
+    UnitParseError
+        If the value cannot be read, has no unit where one is needed, has the
+        wrong dimension, or is not finite.
+
+    Examples
+    --------
+    >>> parse_quantity("12 mm", "length")
+    0.012
+    >>> round(parse_quantity("15000 rpm", "angular_velocity"), 3)
+    1570.796
+    >>> round(parse_quantity("30 deg", "angle"), 6)
+    0.523599
+    """
+    if isinstance(value, bool):
+        raise UnitParseError(f"expected a quantity, got {value!r}")
+    if isinstance(value, (int, float)):
+        if dimension != "dimensionless":
+            raise UnitParseError(
+                f"{value!r} has no unit; write it with a unit of {dimension}, "
+                f"e.g. '{value} {SI_UNITS[dimension]}'"
+            )
+        number = float(value)
+    elif isinstance(value, str):
+        match = _NUMBER.match(value)
+        if not match:
+            raise UnitParseError(f"cannot read quantity {value!r}")
+        number = float(match.group(1))
+        unit_text = match.group(2)
+        if unit_text:
+            units = _parse_units(unit_text)
+            number = _convert(number, units, dimension, value)
+        elif dimension != "dimensionless":
+            raise UnitParseError(
+                f"{value!r} has no unit; write it with a unit of {dimension}, "
+                f"e.g. '{value.strip()} {SI_UNITS[dimension]}'"
+            )
+    else:
+        raise UnitParseError(f"expected a quantity such as '12 mm', got {type(value).__name__}")
+    if not math.isfinite(number):
+        raise UnitParseError(f"{value!r} is not a finite number")
+    return number
+
+
+def _convert(number: float, units: pint.Unit, dimension: str, original: str) -> float:
+    ureg = registry()
+    quantity = ureg.Quantity(number, units)
+    wanted = ureg.parse_units(SI_UNITS[dimension].replace("^", "**")) if SI_UNITS[dimension] else None
+    if dimension == "dimensionless":
+        if not quantity.dimensionless or "radian" in str(units) or "degree" in str(units):
+            raise UnitParseError(f"{original!r} should be a plain number")
+        return float(quantity.to("dimensionless").magnitude)
+    if dimension == "angle":
+        if not quantity.dimensionless or units == ureg.dimensionless:
+            raise UnitParseError(f"{original!r} is not an angle; write e.g. '30 deg'")
+        return float(quantity.to("radian").magnitude)
+    if quantity.dimensionality != ureg.get_dimensionality(DIMENSIONS[dimension]):
+        raise UnitParseError(
+            f"{original!r} has dimension {quantity.dimensionality}, expected {dimension} "
+            f"(e.g. {SI_UNITS[dimension]})"
+        )
+    return float(quantity.to(wanted).magnitude)
+
+
+def format_quantity(value: float, unit: str, digits: int = 4) -> str:
+    """Format an SI float in a display unit, e.g. ``format_quantity(0.012, "mm")``.
+
+    Examples
+    --------
+    >>> format_quantity(0.012, "mm")
+    '12 mm'
+    """
+    ureg = registry()
+    base = ureg.Quantity(1.0, ureg.parse_units(unit.replace("^", "**"))).to_base_units()
+    shown = value / float(base.magnitude) if unit not in ("rad",) else value
+    return f"{shown:.{digits}g} {unit}"

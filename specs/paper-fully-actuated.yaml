@@ -1,0 +1,44 @@
+# The fully-actuated brushbot of Notomista et al. (2019), Sec. "Design and control".
+# Published: l = 0.01 m, m r = 1e-4 kg m, E = 2.1e11 N/m^2, I = (1/4) pi (1.2 mm)^4
+# (a round steel rod of 2.4 mm diameter), one rod per brush set, three sets tilted
+# together by a 3-DOF Stewart platform.
+# Not published, assumed here: the robot mass (250 g with three servos, three motors
+# and a battery), the regime II geometry and the Stewart platform dimensions.
+name: paper-fully-actuated
+model: quasi-static
+robot:
+  layout: holonomic
+  mass: 250 g
+  pivot_height: 30 mm
+  motor_arm: 25 mm
+  gravity_arm: 25 mm
+  body: {length: 70 mm, width: 70 mm, height: 45 mm}
+  stewart:
+    crank_length: 8 mm
+    link_length: 20 mm
+    joint_radius: 22 mm
+    servo_range: 60 deg
+    servo_rate: 600 deg/s
+    height: 18 mm
+motor:
+  unbalance: 1e-4 kg*m
+  speed: {min: 1000 rpm, max: 20000 rpm}
+  diameter: 12 mm
+  length: 25 mm
+brush:
+  material:
+    youngs_modulus: 2.1e11 N/m^2
+    density: 7850 kg/m^3
+    yield_strength: 250 MPa
+    damping_ratio: 0.005
+  section: {shape: circle, diameter: 2.4 mm}
+  bristles: 1
+  length: 10 mm
+  inclination: {min: 15 deg, max: 75 deg}
+target:
+  velocity: 3.5 cm/s
+  resonance: true
+limits:
+  liftoff_margin: 1.5
+  max_bend_angle: 8 deg
+  stress_safety_factor: 2
