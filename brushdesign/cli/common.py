@@ -22,13 +22,20 @@ def parse_sets(items: list[str] | None) -> dict[str, str]:
 
 
 def _yaml_value(text: str) -> object:
+    """A ``--set`` value: a bool, an integer, a ``{min: ..., max: ...}`` range or text."""
     if text.lower() in ("true", "false"):
         return text.lower() == "true"
+    if text.startswith("{"):
+        from brushdesign.spec.loader import parse_yaml
+
+        value, _ = parse_yaml(text, source="--set")
+        return value
     try:
         number = float(text)
     except ValueError:
         return text
-    return int(number) if number.is_integer() and "." not in text and "e" not in text.lower() else text
+    whole = number.is_integer() and "." not in text and "e" not in text.lower()
+    return int(number) if whole else text
 
 
 def load_input(path: str, overrides: dict[str, str] | None = None) -> Spec:

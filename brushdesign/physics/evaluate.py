@@ -43,7 +43,7 @@ def design_terms(spec: Spec, length, inclination, omega, bending_stiffness, brus
         ``resonance_error`` (``omega / omega_n - 1``) and ``margins`` (a dict over
         :data:`MARGIN_NAMES`, each ``allowed / actual``).
     """
-    ns = namespace(length, inclination, omega, bending_stiffness, brush_mass)
+    ns = namespace(length, inclination, omega, bending_stiffness, brush_mass, fiber_distance)
     material = spec.brush.material
     unbalance = spec.motor.unbalance
     theta_s = r1.bend_angle_static(unbalance, omega, length, inclination, bending_stiffness)

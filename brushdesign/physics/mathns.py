@@ -1,8 +1,10 @@
 """A tiny math namespace so one formula serves numpy and CasADi.
 
 >>> import numpy as np
->>> namespace(1.0).cos(0.0)
+>>> float(namespace(1.0).cos(0.0))
 1.0
+>>> namespace(casadi.SX.sym('x')) is CASADI
+True
 """
 
 from __future__ import annotations

@@ -147,7 +147,7 @@ def simulate_hopping(
             peaks.append(peak)
             times.append(t)
         end_measure = start_measure + revolutions * period
-        if t >= end_measure and len(peaks) >= 10:
+        if t >= end_measure and len(peaks) > 10:  # at least 10 whole flights
             break
         if len(peaks) >= 2000:
             break

@@ -61,19 +61,21 @@ def read_text(path: str | os.PathLike[str], limit: int = MAX_SPEC_BYTES) -> str:
         raise SpecError(f"is not valid UTF-8 (byte {exc.start})", file=str(path)) from exc
 
 
+#: Deepest nesting of mappings and lists accepted (the spec needs 4).
+MAX_YAML_DEPTH = 32
+
+
 def parse_yaml(text: str, source: str = "<spec>") -> tuple[object, dict[str, int]]:
     """Parse YAML safely; return the data and a map from field path to line.
 
     Raises
     ------
     SpecError
-        For malformed YAML, aliases/anchors, or tags that would build objects.
+        For malformed YAML, aliases/anchors, tags that would build objects,
+        nesting deeper than :data:`MAX_YAML_DEPTH` or a key given twice.
     """
     try:
-        for event in yaml.parse(text, Loader=yaml.SafeLoader):
-            if isinstance(event, yaml.AliasEvent) or getattr(event, "anchor", None):
-                line = event.start_mark.line + 1
-                raise SpecError("YAML anchors and aliases are not allowed", file=source, line=line)
+        _check_events(text, source)
         node = yaml.compose(text, Loader=yaml.SafeLoader)
         data = yaml.load(text, Loader=yaml.SafeLoader)  # noqa: S506 - SafeLoader
     except yaml.MarkedYAMLError as exc:
@@ -82,21 +84,59 @@ def parse_yaml(text: str, source: str = "<spec>") -> tuple[object, dict[str, int
         problem = (exc.problem or exc.context or "malformed YAML").strip()
         if "could not determine a constructor" in str(exc):
             problem = "YAML tags that build objects are not allowed"
-        raise SpecError(f"malformed YAML: {problem}", file=source, line=line) from exc
+        raise SpecError(f"malformed YAML: {_one_line(problem)}", file=source, line=line) from exc
+    except yaml.reader.ReaderError as exc:
+        line = text[: max(exc.position, 0)].count("\n") + 1
+        code = exc.character if isinstance(exc.character, int) else ord(exc.character)
+        raise SpecError(f"malformed YAML: control character #x{code:02x} is not allowed",
+                        file=source, line=line) from exc
     except yaml.YAMLError as exc:
-        raise SpecError(f"malformed YAML: {exc}", file=source) from exc
+        raise SpecError(f"malformed YAML: {_one_line(str(exc))}", file=source) from exc
     lines: dict[str, int] = {}
     if node is not None:
-        _collect_lines(node, "", lines)
+        _collect_lines(node, "", lines, source)
     return data, lines
 
 
-def _collect_lines(node: yaml.Node, prefix: str, lines: dict[str, int]) -> None:
+def _check_events(text: str, source: str) -> None:
+    """Refuse anchors, aliases and deep nesting before anything is built."""
+    depth = 0
+    for event in yaml.parse(text, Loader=yaml.SafeLoader):
+        line = event.start_mark.line + 1
+        if isinstance(event, yaml.AliasEvent) or getattr(event, "anchor", None):
+            raise SpecError("YAML anchors and aliases are not allowed", file=source, line=line)
+        if isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
+            depth += 1
+            if depth > MAX_YAML_DEPTH:
+                raise SpecError(f"YAML nested deeper than {MAX_YAML_DEPTH} levels",
+                                file=source, line=line)
+        elif isinstance(event, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
+            depth -= 1
+
+
+def _one_line(message: str) -> str:
+    return " ".join(part.strip() for part in message.splitlines() if part.strip())
+
+
+def _collect_lines(node: yaml.Node, prefix: str, lines: dict[str, int], source: str) -> None:
     if isinstance(node, yaml.MappingNode):
+        seen: set[str] = set()
         for key, value in node.value:
             name = f"{prefix}.{key.value}" if prefix else str(key.value)
-            lines[name] = key.start_mark.line + 1
-            _collect_lines(value, name, lines)
+            line = key.start_mark.line + 1
+            if name in seen:
+                raise SpecError("is given twice", path=name, file=source, line=line)
+            seen.add(name)
+            lines[name] = line
+            _collect_lines(value, name, lines, source)
+
+
+def field_line(text: str, path: str) -> int | None:
+    """The 1-based line of the field at dotted ``path`` in spec text (None if absent)."""
+    try:
+        return parse_yaml(text)[1].get(path)
+    except SpecError:
+        return None
 
 
 @lru_cache(maxsize=1)
@@ -125,20 +165,28 @@ def load_spec(path: str | os.PathLike[str], overrides: dict[str, str] | None = N
 
 
 def parse_spec(text: str, source: str = "<spec>", overrides: dict[str, str] | None = None) -> Spec:
-    """Validate spec text (see :func:`load_spec`)."""
+    """Validate spec text (see :func:`load_spec`).
+
+    An error in a value given in ``overrides`` names ``SOURCE (--set)`` and no
+    line, since the bad value is not in the file.
+    """
     data, lines = parse_yaml(text, source)
     if data is None:
         raise SpecError("the spec is empty", file=source)
     if not isinstance(data, dict):
         raise SpecError("the spec must be a mapping of fields", file=source, line=1)
+    overridden = tuple(overrides or {})
     for key, value in (overrides or {}).items():
-        _set_path(data, key, value, source)
-    reader = _Reader(source, lines)
+        _set_path(data, key, value, f"{source} (--set)")
+    for key in overridden:
+        for path in [p for p in lines if p == key or p.startswith(key + ".")]:
+            del lines[path]
+    reader = _Reader(source, lines, overridden)
     try:
         values = reader.group(data, SCHEMA, "")
         return _build(values, source, text)
     except SpecError as exc:
-        raise exc.located(source, lines.get(exc.path or "")) from None
+        raise exc.located(reader.file_for(exc.path), lines.get(exc.path or "")) from None
 
 
 def _set_path(data: dict, path: str, value: object, source: str) -> None:
@@ -150,7 +198,7 @@ def _set_path(data: dict, path: str, value: object, source: str) -> None:
             child = node[part] = {}
         if not isinstance(child, dict):
             raise SpecError("cannot set a field below a value", path=".".join(parts[: i + 1]),
-                            file="--set")
+                            file=source)
         node = child
     node[parts[-1]] = value
 
@@ -158,12 +206,22 @@ def _set_path(data: dict, path: str, value: object, source: str) -> None:
 class _Reader:
     """Walks raw YAML data against the schema table."""
 
-    def __init__(self, source: str, lines: dict[str, int]) -> None:
+    def __init__(
+        self, source: str, lines: dict[str, int], overridden: tuple[str, ...] = ()
+    ) -> None:
         self.source = source
         self.lines = lines
+        self.overridden = overridden
+
+    def file_for(self, path: str | None) -> str:
+        """The source to name for ``path``: the file, or ``FILE (--set)`` for an override."""
+        for key in self.overridden:
+            if path and (path == key or path.startswith(key + ".")):
+                return f"{self.source} (--set)"
+        return self.source
 
     def error(self, path: str, message: str) -> SpecError:
-        return SpecError(message, path=path, file=self.source, line=self.lines.get(path))
+        return SpecError(message, path=path, file=self.file_for(path), line=self.lines.get(path))
 
     def group(self, data: object, fields: dict[str, Field], prefix: str) -> dict[str, object]:
         if not isinstance(data, dict):
@@ -218,6 +276,8 @@ class _Reader:
         if kind == "string":
             if not isinstance(raw, (str, int, float)) or isinstance(raw, bool):
                 raise self.error(path, f"expected text, got {_kind(raw)}")
+            if not str(raw).strip():
+                raise self.error(path, "is empty")
             return str(raw)
         if kind == "bool":
             if not isinstance(raw, bool):
@@ -234,11 +294,13 @@ class _Reader:
         if isinstance(raw, dict) or isinstance(raw, list):
             raise self.error(path, f"expected a single value, got {_kind(raw)}")
         try:
-            value = parse_quantity(raw, spec_field.dimension if kind == "quantity" else "dimensionless")
+            dimension = spec_field.dimension if kind == "quantity" else "dimensionless"
+            value = parse_quantity(raw, dimension)
         except UnitParseError as exc:
             raise self.error(path, str(exc)) from None
         if kind == "integer":
-            if isinstance(raw, float) and not float(raw).is_integer() or not float(value).is_integer():
+            fractional = isinstance(raw, float) and not float(raw).is_integer()
+            if fractional or not float(value).is_integer():
                 raise self.error(path, f"expected a whole number, got {raw!r}")
         self.check_bounds(value, raw, spec_field, path)
         return int(value) if kind == "integer" else value

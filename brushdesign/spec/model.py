@@ -10,7 +10,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
-from typing import Literal, Union
+from typing import Literal
 
 from brushdesign.errors import SpecError
 
@@ -37,7 +37,7 @@ class Range:
         return self.min - slack <= value <= self.max + slack
 
 
-Quantity = Union[float, Range]
+Quantity = float | Range
 
 
 @dataclass(frozen=True)
@@ -348,12 +348,15 @@ class Design:
         """
         free = spec.free_variables()
         if free:
+            from brushdesign.spec.loader import field_line  # the loader imports this module
+
             path = next(iter(free))
             raise SpecError(
                 "is a range; give it a value (in the spec or with --set "
                 f"{path}=VALUE) or run 'brushdesign optimize'",
                 path=path,
                 file=spec.source or None,
+                line=field_line(spec.text, path) if spec.text else None,
             )
         return cls(
             spec=spec,

@@ -123,7 +123,9 @@ SCHEMA: dict[str, Field] = {
         "max_bend_angle": Field(
             "quantity", "angle", default="8 deg", lower=0.0, upper=math.pi / 4, upper_open=False
         ),
-        "stress_safety_factor": Field("number", default=2.0, lower=1.0, lower_open=False, upper=1e3),
+        "stress_safety_factor": Field(
+            "number", default=2.0, lower=1.0, lower_open=False, upper=1e3
+        ),
         "max_length_to_body": Field(
             "number", default=1.0, lower=0.0, upper=10.0,
             doc="brush length at most this times the body length",

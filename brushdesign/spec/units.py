@@ -42,7 +42,9 @@ SI_UNITS: dict[str, str] = {
     "dimensionless": "",
 }
 
-_NUMBER = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|[-+]?inf|nan)\s*(.*?)\s*$", re.I)
+_NUMBER = re.compile(
+    r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|[-+]?inf|nan)\s*(.*?)\s*$", re.I
+)
 _UNIT_CHARS = re.compile(r"^[A-Za-z_ */^0-9.()-]*$")
 _EXPONENT = re.compile(r"(?:\^|\*\*)\s*\(?\s*-?(\d+)")
 
@@ -65,7 +67,8 @@ def _parse_units(text: str) -> pint.Unit:
             raise UnitParseError(f"unit exponent too large in {text!r}")
     try:
         return registry().parse_units(text.replace("^", "**"))
-    except (pint.PintError, AttributeError, AssertionError, SyntaxError, TypeError, ValueError) as exc:
+    except (pint.PintError, AttributeError, AssertionError, SyntaxError, TypeError,
+            ValueError) as exc:
         raise UnitParseError(f"unknown unit {text!r}") from exc
 
 
@@ -130,23 +133,43 @@ def parse_quantity(value: object, dimension: str) -> float:
     return number
 
 
+#: Power of the radian each dimension's unit must carry.  pint counts the radian as
+#: dimensionless, so without this check '30 percent' would read as an angle, '1 turn'
+#: as a plain number and '200 Hz' as 200 rad/s (a factor 2 pi off).
+_RADIAN_POWER: dict[str, int] = {"angle": 1, "angular_velocity": 1}
+
+
+def _radian_power(units: pint.Unit) -> float:
+    _, root = registry().get_root_units(units)
+    return dict(root._units).get("radian", 0)  # pint has no public accessor for this
+
+
 def _convert(number: float, units: pint.Unit, dimension: str, original: str) -> float:
     ureg = registry()
     quantity = ureg.Quantity(number, units)
-    wanted = ureg.parse_units(SI_UNITS[dimension].replace("^", "**")) if SI_UNITS[dimension] else None
+    radians = _radian_power(units)
     if dimension == "dimensionless":
-        if not quantity.dimensionless or "radian" in str(units) or "degree" in str(units):
+        if not quantity.dimensionless or radians:
             raise UnitParseError(f"{original!r} should be a plain number")
         return float(quantity.to("dimensionless").magnitude)
     if dimension == "angle":
-        if not quantity.dimensionless or units == ureg.dimensionless:
+        if not quantity.dimensionless or radians != 1:
             raise UnitParseError(f"{original!r} is not an angle; write e.g. '30 deg'")
         return float(quantity.to("radian").magnitude)
+    wanted_power = _RADIAN_POWER.get(dimension, 0)
     if quantity.dimensionality != ureg.get_dimensionality(DIMENSIONS[dimension]):
         raise UnitParseError(
             f"{original!r} has dimension {quantity.dimensionality}, expected {dimension} "
             f"(e.g. {SI_UNITS[dimension]})"
         )
+    if dimension == "angular_velocity" and radians != 1:
+        raise UnitParseError(
+            f"{original!r} does not say what turns (Hz and 1/s are ambiguous for a motor "
+            "speed); write e.g. '12000 rpm', '200 rps' or '1257 rad/s'"
+        )
+    if radians != wanted_power:
+        raise UnitParseError(f"{original!r} should not contain an angle unit")
+    wanted = ureg.parse_units(SI_UNITS[dimension].replace("^", "**"))
     return float(quantity.to(wanted).magnitude)
 
 

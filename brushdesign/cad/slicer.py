@@ -1,0 +1,114 @@
+"""The PrusaSlicer command line: mesh information and a test slice.
+
+PrusaSlicer repairs broken meshes silently and still exits 0, so
+:func:`mesh_info` reads what ``--info`` prints (``manifold = yes``,
+``number_of_parts``) rather than trusting the exit status.  :func:`slice_part`
+runs ``--export-gcode`` into a temporary folder (no display needed) and reads
+the estimated printing time from the G-code comments.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+from brushdesign.cad import units
+from brushdesign.errors import BrushDesignError
+from brushdesign.spec.model import Cad
+
+#: Names of the PrusaSlicer executable, tried in order.
+EXECUTABLES = ("prusa-slicer", "PrusaSlicer", "prusa-slicer-console")
+#: Seconds one slicer run may take before it is abandoned.
+TIMEOUT = 300.0
+_TIME = re.compile(r";\s*estimated printing time \(normal mode\)\s*=\s*(.+)")
+_UNIT_SECONDS = {"d": 86400.0, "h": 3600.0, "m": 60.0, "s": 1.0}
+
+
+class SlicerError(BrushDesignError, RuntimeError):
+    """PrusaSlicer failed or rejected a part."""
+
+
+@dataclass(frozen=True)
+class MeshInfo:
+    """What ``prusa-slicer --info`` reports for one file."""
+
+    manifold: bool
+    parts: int
+    facets: int
+    volume_mm3: float
+    text: str
+
+
+def find_slicer() -> str | None:
+    """Path of the PrusaSlicer executable, or None (``BRUSHDESIGN_SLICER`` overrides)."""
+    override = os.environ.get("BRUSHDESIGN_SLICER")
+    if override:
+        return shutil.which(override)
+    for name in EXECUTABLES:
+        found = shutil.which(name)
+        if found:
+            return found
+    return None
+
+
+def _run(arguments: list[str]) -> subprocess.CompletedProcess[str]:
+    executable = find_slicer()
+    if executable is None:
+        raise SlicerError("prusa-slicer is not installed")
+    environment = {**os.environ, "LC_ALL": "C"}
+    environment.pop("DISPLAY", None)
+    try:
+        return subprocess.run([executable, "--loglevel=1", *arguments], capture_output=True,
+                              text=True, timeout=TIMEOUT, env=environment, check=False)
+    except (OSError, subprocess.TimeoutExpired) as exc:
+        raise SlicerError(f"prusa-slicer could not run: {exc}") from exc
+
+
+def mesh_info(path: str | os.PathLike[str]) -> MeshInfo:
+    """Parse ``prusa-slicer --info FILE``."""
+    result = _run(["--info", str(path)])
+    fields = dict(re.findall(r"^\s*(\w+)\s*=\s*(.*?)\s*$", result.stdout, re.MULTILINE))
+    if "manifold" not in fields:
+        raise SlicerError(f"prusa-slicer --info gave no mesh information for {path}: "
+                          f"{(result.stderr or result.stdout).strip()[-300:]}")
+    return MeshInfo(manifold=fields["manifold"].startswith("yes"),
+                    parts=int(fields.get("number_of_parts", "0")),
+                    facets=int(fields.get("number_of_facets", "0")),
+                    volume_mm3=float(fields.get("volume", "nan")), text=result.stdout)
+
+
+def parse_print_time(text: str) -> float:
+    """Seconds from a G-code comment such as ``1h 2m 3s``.
+
+    Examples
+    --------
+    >>> parse_print_time("; estimated printing time (normal mode) = 1h 2m 3s")
+    3723.0
+    """
+    match = _TIME.search(text)
+    if match is None:
+        raise SlicerError("the G-code has no estimated printing time")
+    total = 0.0
+    for value, unit in re.findall(r"(\d+)\s*([dhms])", match.group(1)):
+        total += int(value) * _UNIT_SECONDS[unit]
+    return total
+
+
+def slice_part(path: str | os.PathLike[str], cad: Cad) -> float:
+    """Slice one STL with the spec's nozzle (layer = nozzle / 2); printing time [s]."""
+    nozzle_mm = units.to_millimetres(cad.nozzle)
+    with tempfile.TemporaryDirectory(prefix="brushdesign-slice-") as folder:
+        gcode = Path(folder) / "part.gcode"
+        result = _run(["--export-gcode", "--nozzle-diameter", f"{nozzle_mm:g}",
+                       "--layer-height", f"{0.5 * nozzle_mm:g}",
+                       "--first-layer-height", f"{0.5 * nozzle_mm:g}",
+                       "--output", str(gcode), str(path)])
+        if result.returncode != 0 or not gcode.is_file():
+            raise SlicerError(f"prusa-slicer could not slice {path}: "
+                              f"{(result.stderr or result.stdout).strip()[-300:]}")
+        return parse_print_time(gcode.read_text("utf-8", errors="replace"))

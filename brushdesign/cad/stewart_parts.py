@@ -1,0 +1,201 @@
+"""Parts of the fully-actuated (holonomic) robot: Stewart platform, links, cranks, main body.
+
+Dimensions come from the controller's kinematics,
+:class:`brushdesign.control.stewart.StewartGeometry` and
+:func:`~brushdesign.control.stewart.linkage_parts` (one convention for both):
+platform joints ``i = 0, 1, 2`` at body-frame angles ``90 + 120 i`` deg on the
+circle ``joint_radius``, cranks of centre distance ``d = crank_length``, links
+of centre distance ``link_length``, rods normal to the platform.
+
+* **Platform** (printed flat): a disc with the three joint pin holes and, at
+  ``ROD_RADIUS_FRACTION * joint_radius`` on the joint angles, three rod
+  sleeves (the rods' prismatic joints), normal to the plate, ``ENGAGEMENT``
+  rod diameters long.
+* **Links** and **cranks**: flat bars with a pin hole at each end at the
+  computed centre distance (a link's ends take ball studs or pins of
+  ``JOINT_PIN_DIAMETER``; a crank's hub hole takes the servo horn screw).
+* **Main body**: a plate of the spec's body footprint, below the platform
+  (top face in the servo-axis plane ``z = 0``), with one guide per rod.  Each
+  guide is a vertical hole wide enough for the rod over the whole workspace:
+  the rod line, normal to the platform, is intersected with the plate's top
+  and bottom planes for the nominal pose and for the workspace boundary
+  (``max_tilt`` in 72 directions), and the guide radius is the largest
+  offset from the nominal crossing plus the rod's tilted half-width
+  ``r / cos(max_tilt)``, plus the clearance.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from brushdesign.cad.solids import Hole, Manifold, Part, box, cylinder, on_bed, union
+from brushdesign.control.stewart import (
+    JOINT_ANGLES,
+    StewartGeometry,
+    UnreachablePoseError,
+    linkage_parts,
+)
+from brushdesign.errors import GeometryError
+from brushdesign.spec import Design
+
+#: Pins / ball studs at the link and platform joints, and the servo horn screw [m].
+JOINT_PIN_DIAMETER = 2.0e-3
+#: Rods sit at this fraction of the joint radius, on the joint angles.
+ROD_RADIUS_FRACTION = 0.5
+#: Rod sleeve length, in rod-hole diameters.
+ENGAGEMENT = 3.0
+#: Walls, plates and bars, in units of the spec's min_wall.
+WALL_FACTOR = 2.0
+PLATE_FACTOR = 4.0
+
+
+def _geometry(design: Design) -> StewartGeometry:
+    stewart = design.spec.robot.stewart
+    if stewart is None:
+        raise GeometryError("stewart-platform", "robot.stewart",
+                            "the holonomic layout needs the Stewart platform dimensions")
+    geometry = StewartGeometry.from_spec(stewart)
+    try:
+        geometry.nominal_crank_angle  # noqa: B018  (raises when the linkage cannot close)
+    except UnreachablePoseError as exc:
+        raise GeometryError("link", "robot.stewart.link_length",
+                            f"the linkage cannot reach the nominal pose: {exc.reason}") from exc
+    return geometry
+
+
+def _rod_hole(design: Design) -> float:
+    if design.bristle_count != 1 or design.bristle_diameter is None:
+        raise GeometryError("stewart-platform", "brush.bristles",
+                            "the holonomic layout carries one round rod per brush set")
+    return design.bristle_diameter + design.spec.cad.clearance
+
+
+def bar(name: str, centre_distance: float, hole_diameters: tuple[float, float],
+        design: Design, quantity: int, description: str) -> Part:
+    """A flat bar with a hole at each end ``centre_distance`` apart (a link or crank)."""
+    cad = design.spec.cad
+    wall, thickness = WALL_FACTOR * cad.min_wall, PLATE_FACTOR * cad.min_wall
+    end_radius = 0.5 * max(hole_diameters) + wall
+    if centre_distance < 2.0 * end_radius:
+        raise GeometryError(name, "robot.stewart", f"centre distance {centre_distance:.3g} m "
+                            f"is shorter than two joint eyes ({2 * end_radius:.3g} m)")
+    ends = [cylinder((x, 0.0, 0.5 * thickness), (0, 0, 1), thickness, end_radius)
+            for x in (-0.5 * centre_distance, 0.5 * centre_distance)]
+    outline = Manifold.batch_hull(ends)
+    cutters = [cylinder((x, 0.0, 0.5 * thickness), (0, 0, 1), 2.0 * thickness, 0.5 * d)
+               for x, d in zip((-0.5 * centre_distance, 0.5 * centre_distance), hole_diameters,
+                               strict=True)]
+    solid = on_bed(outline - union(cutters))
+    holes = tuple(Hole(f"joint {i}", c.original_id(), d, 0.5 * math.pi)
+                  for i, (c, d) in enumerate(zip(cutters, hole_diameters, strict=True)))
+    return Part(name=name, solid=solid, quantity=quantity, description=description,
+                holes=holes, layout={"centre_distance_m": centre_distance,
+                                     "hole_diameters_m": list(hole_diameters),
+                                     "thickness_m": thickness})
+
+
+def platform(design: Design, geometry: StewartGeometry) -> Part:
+    """The Stewart platform plate: three joint holes and three rod sleeves."""
+    cad = design.spec.cad
+    wall, thickness = WALL_FACTOR * cad.min_wall, PLATE_FACTOR * cad.min_wall
+    pin = JOINT_PIN_DIAMETER + cad.clearance
+    rod = _rod_hole(design)
+    sleeve_radius, sleeve_height = 0.5 * rod + wall, ENGAGEMENT * rod
+    radius = geometry.joint_radius + 0.5 * pin + wall
+    rod_radius = ROD_RADIUS_FRACTION * geometry.joint_radius
+    if rod_radius < sleeve_radius + wall / 2 or rod_radius + sleeve_radius > radius:
+        raise GeometryError("stewart-platform", "robot.stewart.joint_radius",
+                            f"a joint radius of {geometry.joint_radius:.3g} m leaves no room "
+                            f"for three rod sleeves of {2 * sleeve_radius:.3g} m")
+    unit = np.stack([np.cos(JOINT_ANGLES), np.sin(JOINT_ANGLES)], 1)
+    solids = [cylinder((0, 0, 0.5 * thickness), (0, 0, 1), thickness, radius)]
+    solids += [cylinder((*(rod_radius * u), 0.5 * sleeve_height), (0, 0, 1), sleeve_height,
+                        sleeve_radius) for u in unit]
+    rods = [cylinder((*(rod_radius * u), 0.5 * sleeve_height), (0, 0, 1), 2 * sleeve_height,
+                     0.5 * rod) for u in unit]
+    pins = [cylinder((*(geometry.joint_radius * u), 0.5 * thickness), (0, 0, 1), 2 * thickness,
+                     0.5 * pin) for u in unit]
+    solid = on_bed(union(solids) - union(rods + pins))
+    holes = tuple(Hole(f"rod {i}", c.original_id(), rod, 0.5 * math.pi) for i, c in enumerate(rods))
+    holes += tuple(Hole(f"joint {i}", c.original_id(), pin, 0.5 * math.pi)
+                   for i, c in enumerate(pins))
+    return Part(name="stewart-platform", solid=solid, quantity=1,
+                description="Stewart platform: three joint holes at the joint radius and three "
+                            "rod sleeves normal to the plate",
+                holes=holes, layout={"joint_radius_m": geometry.joint_radius,
+                                     "rod_radius_m": rod_radius, "rod_hole_m": rod,
+                                     "sleeve_length_m": sleeve_height, "thickness_m": thickness})
+
+
+def guide_size(design: Design, geometry: StewartGeometry, top: float, bottom: float) -> float:
+    """Guide hole diameter [m] for a rod through the main body plate ``bottom < z < top``."""
+    tilt = geometry.max_tilt
+    slope = math.tan(tilt)
+    directions = np.linspace(0.0, 2.0 * math.pi, 72, endpoint=False)
+    A = np.concatenate([[0.0], slope * np.cos(directions)])
+    B = np.concatenate([[0.0], slope * np.sin(directions)])
+    rods = dataclasses.replace(geometry, joint_radius=ROD_RADIUS_FRACTION * geometry.joint_radius)
+    points = rods.joint_points(A, B, np.zeros_like(A))  # (poses, 3, 3)
+    normal = np.stack([A, B, np.ones_like(A)], 1) / np.sqrt(1 + A**2 + B**2)[:, None]
+    wander = 0.0
+    for plane in (top, bottom):
+        s = (plane - points[..., 2]) / normal[:, None, 2]
+        crossing = points[..., :2] + s[..., None] * normal[:, None, :2]
+        wander = max(wander, float(np.max(np.linalg.norm(crossing - crossing[0], axis=-1))))
+    rod = design.bristle_diameter or 0.0
+    return 2.0 * (wander + 0.5 * rod / math.cos(tilt)) + design.spec.cad.clearance
+
+
+def main_body(design: Design, geometry: StewartGeometry) -> Part:
+    """The main body plate under the platform, with the three rod guides."""
+    spec = design.spec
+    body, cad = spec.robot.body, spec.cad
+    thickness, wall = PLATE_FACTOR * cad.min_wall, WALL_FACTOR * cad.min_wall
+    _rod_hole(design)
+    guide = guide_size(design, geometry, 0.0, -thickness)
+    rod_radius = ROD_RADIUS_FRACTION * geometry.joint_radius
+    unit = np.stack([np.cos(JOINT_ANGLES), np.sin(JOINT_ANGLES)], 1)
+    centres = rod_radius * unit
+    spacing = float(np.linalg.norm(centres[0] - centres[1]))
+    reach = float(np.max(np.abs(centres), 0).max()) + 0.5 * guide + wall
+    if spacing < guide + wall or reach > 0.5 * min(body.length, body.width):
+        raise GeometryError("main-body", "robot.stewart.joint_radius",
+                            f"rod guides of {guide:.3g} m do not fit {rod_radius:.3g} m from "
+                            f"the centre of a {body.length:.3g} x {body.width:.3g} m body")
+    cutters = [cylinder((*c, -0.5 * thickness), (0, 0, 1), 2 * thickness, 0.5 * guide)
+               for c in centres]
+    plate = box((body.length, body.width, thickness), (0, 0, -0.5 * thickness))
+    solid = on_bed(plate - union(cutters))
+    holes = tuple(Hole(f"rod guide {i}", c.original_id(), guide, 0.5 * math.pi)
+                  for i, c in enumerate(cutters))
+    return Part(name="main-body", solid=solid, quantity=1,
+                description="main body plate with the three rod guides (clear over the "
+                            "platform workspace)",
+                holes=holes, layout={"guide_diameter_m": guide, "rod_radius_m": rod_radius,
+                                     "thickness_m": thickness})
+
+
+def holonomic_parts(design: Design) -> list[Part]:
+    """All parts of the fully-actuated robot."""
+    geometry = _geometry(design)
+    linkage = linkage_parts(geometry)
+    pin = JOINT_PIN_DIAMETER + design.spec.cad.clearance
+    plate = platform(design, geometry)
+    reachable = design.inclination >= geometry.min_inclination() - 1e-12
+    plate = dataclasses.replace(plate, layout={
+        **plate.layout, "max_tilt_rad": linkage.max_tilt,
+        "min_inclination_rad": geometry.min_inclination(),
+        "design_inclination_rad": design.inclination,
+        "design_inclination_reachable": bool(reachable),
+        "max_link_angle_rad": linkage.max_link_angle})
+    return [
+        plate,
+        bar("link", linkage.link_centre_distance, (pin, pin), design, 3,
+            "Stewart link: ball-joint pin holes at the link centre distance"),
+        bar("crank", linkage.crank_length, (pin, pin), design, 3,
+            "servo crank: horn screw hole and crank pin hole at the crank length d"),
+        main_body(design, geometry),
+    ]

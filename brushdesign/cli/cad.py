@@ -1,0 +1,62 @@
+"""``brushdesign cad DESIGN_OR_SPEC [-o DIR] [--force] [--set KEY=VALUE ...] [--no-slice]``."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from rich.console import Console
+from rich.table import Table
+
+from brushdesign.cad import write_parts
+from brushdesign.cad.units import to_millimetres
+from brushdesign.cli.common import load_input, parse_sets
+from brushdesign.io import OutputDir, safe_name
+
+
+def add_parser(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "cad", help="write printable parts (STL, 3MF, parts.json) of a fixed design",
+        description="Build, check and write the printable parts of a design (a design.json "
+        "or a spec with every variable fixed): binary STL per part and one 3MF in "
+        "millimetres, and parts.json (SI) with volume, mass, bounding box, thinnest wall and "
+        "the PrusaSlicer printing time when the slicer is installed.",
+    )
+    parser.add_argument("spec", help="design.json or spec YAML")
+    parser.add_argument("-o", "--output", metavar="DIR",
+                        help="output folder (default cad/<name>/)")
+    parser.add_argument("--force", action="store_true",
+                        help="write into a folder holding other files (they are kept)")
+    parser.add_argument("--set", action="append", metavar="KEY=VALUE", dest="sets",
+                        help="fix a field, e.g. --set brush.inclination=40deg (repeatable)")
+    parser.add_argument("--no-slice", action="store_true",
+                        help="skip the PrusaSlicer check and printing-time estimate")
+    parser.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    spec = load_input(args.spec, overrides=parse_sets(args.sets))
+    folder = Path(args.output) if args.output else Path("cad") / safe_name(spec.name)
+    outdir = OutputDir(folder, force=args.force)
+    summary = write_parts(spec, outdir, slice_with_slicer=False if args.no_slice else None)
+    print_summary(summary, folder)
+    return 0
+
+
+def print_summary(summary: dict, folder: Path, console: Console | None = None) -> None:
+    """A table of the parts written."""
+    console = console or Console()
+    table = Table(title=f"parts of {summary['name']} in {folder}")
+    for column in ("part", "qty", "file", "mass", "size", "thinnest wall", "print time"):
+        table.add_column(column, justify="left" if column in ("part", "file") else "right")
+    for part in summary["parts"]:
+        size = " x ".join(f"{to_millimetres(v):.1f}" for v in part["bounding_box_m"]["size"])
+        size += " mm"
+        time = part["print_time_s"]
+        table.add_row(part["name"], str(part["quantity"]), part["file"],
+                      f"{part['mass_kg'] * 1e3:.2f} g", size,
+                      f"{to_millimetres(part['thinnest_wall_m']):.2f} mm",
+                      "-" if time is None else f"{time / 60:.0f} min")
+    console.print(table)
+    console.print(f"total printed mass {summary['total_mass_kg'] * 1e3:.2f} g; "
+                  f"all parts in {folder / 'parts.3mf'}")

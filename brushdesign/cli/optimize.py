@@ -1,0 +1,159 @@
+"""``brushdesign optimize SPEC [-o OUTDIR] [--json] [--no-report] [--no-cad] [--force]``."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+from pathlib import Path
+
+from rich.console import Console
+from rich.table import Table
+
+from brushdesign.cli.common import load_input, print_json
+from brushdesign.errors import InfeasibleError
+from brushdesign.io import OutputDir, safe_name
+from brushdesign.optimize import OptimizationResult, optimize_spec, write_design_file
+from brushdesign.optimize.explain import describe_sensitivity
+from brushdesign.optimize.solve import DEFAULT_STARTS
+from brushdesign.optimize.units import number, show
+from brushdesign.spec import Design
+
+
+def add_parser(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "optimize", help="choose the design variables of a spec",
+        description="Choose every quantity given as {min, max}: among the designs that meet "
+        "the targets, the one with the largest smallest margin. Exit 3 when the targets are "
+        "out of reach (the closest design is still written, marked infeasible).",
+    )
+    parser.add_argument("spec", help="spec YAML")
+    parser.add_argument("-o", "--output", metavar="DIR",
+                        help="write everything under DIR (default reports/<name>/, cad/<name>/)")
+    parser.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    parser.add_argument("--no-report", action="store_true", help="do not build report.html")
+    parser.add_argument("--no-cad", action="store_true", help="do not build the parts")
+    parser.add_argument("--force", action="store_true",
+                        help="write into a folder holding files brushdesign did not write")
+    parser.add_argument("--starts", type=int, default=DEFAULT_STARTS, metavar="N",
+                        help=f"multi-start points (default {DEFAULT_STARTS})")
+    parser.set_defaults(run=run)
+
+
+def output_folders(spec_name: str, output: str | None) -> tuple[Path, Path]:
+    """``(design folder, parts folder)`` for a spec name and an optional ``-o DIR``."""
+    if output:
+        return Path(output), Path(output) / "cad"
+    name = safe_name(spec_name)
+    return Path("reports") / name, Path("cad") / name
+
+
+def run(args: argparse.Namespace) -> int:
+    spec = load_input(args.spec)
+    if args.starts < 1:
+        from brushdesign.errors import InputError
+
+        raise InputError(f"--starts must be at least 1, got {args.starts}")
+    design_dir, cad_dir = output_folders(spec.name, args.output)
+    outdir = OutputDir(design_dir, force=args.force)
+    stderr = Console(stderr=True)
+    if args.json:
+        result = optimize_spec(spec, starts=args.starts)
+    else:
+        with stderr.status("multi-start ...") as status:
+            def progress(stage: str, done: int, total: int) -> None:
+                status.update(f"multi-start: stage {stage}, start {done}/{total}")
+            result = optimize_spec(spec, starts=args.starts, progress=progress)
+    files = write_outputs(result, outdir, cad_dir, args)
+    if args.json:
+        print_json(json_summary(result, files))
+    else:
+        print_summary(result, files)
+        stderr.print(f"solver built in {result.timing['build_s'] * 1e3:.1f} ms, solved in "
+                     f"{result.timing['solve_s'] * 1e3:.0f} ms ({result.solver.solves} solves)")
+    if not result.feasible:
+        if args.json:
+            for line in result.explanation:
+                stderr.print(line)
+        raise InfeasibleError(
+            f"the targets are out of reach (binding: {', '.join(result.binding_names)}); the "
+            f"closest design, marked infeasible, is in {files['design']}",
+            result.binding_names, result)
+    return 0
+
+
+def write_outputs(result: OptimizationResult, outdir: OutputDir, cad_dir: Path,
+                  args: argparse.Namespace) -> dict[str, Path]:
+    """design.json, then the parts and the report unless switched off."""
+    written: dict[str, Path] = {}
+    listed: dict[str, str] = {}
+    if not args.no_cad:
+        from brushdesign.cad import write_parts
+
+        parts = OutputDir(cad_dir, force=args.force) if args.output is None else outdir.subdir(
+            "cad")
+        write_parts(result.fixed_spec, parts)
+        written["cad"] = parts.path
+        listed["cad"] = os.path.relpath(parts.path, outdir.path).replace(os.sep, "/")
+    if not args.no_report:
+        listed["report"] = "report.html"
+    design_path = write_design_file(result, outdir, listed)
+    written["design"] = design_path
+    if not args.no_report:
+        from brushdesign.report import write_report
+
+        try:
+            written["report"] = write_report(design_path, "report.html", output_dir=outdir)
+        except BaseException:
+            listed.pop("report")
+            write_design_file(result, outdir, listed)
+            raise
+    return written
+
+
+def json_summary(result: OptimizationResult, files: dict[str, Path]) -> dict:
+    """The ``--json`` object."""
+    return {
+        "status": result.status,
+        "design": Design.from_spec(result.fixed_spec).values(),
+        "predicted": result.predicted,
+        "binding_constraints": [b.to_json() for b in result.binding],
+        "files": {name: str(path) for name, path in files.items()},
+    }
+
+
+def print_summary(result: OptimizationResult, files: dict[str, Path],
+                  console: Console | None = None) -> None:
+    """A readable summary: chosen values, prediction, margins, what binds, sensitivities."""
+    console = console or Console()
+    colour = "green" if result.feasible else "red"
+    table = Table(title=f"{result.spec.name}: [{colour}]{result.status}[/{colour}]")
+    table.add_column("quantity")
+    table.add_column("value", justify="right")
+    for path, value in result.values.items():
+        table.add_row(path, show(path, value) if path != "brush.bristles" else str(value))
+    p = result.predicted
+    table.add_row(f"velocity ({p['model']})", show("target.velocity", p["velocity_m_s"]))
+    table.add_row("target velocity", show("target.velocity", result.spec.target.velocity))
+    table.add_row("natural frequency", show("motor.speed", p["natural_frequency_rad_s"]))
+    table.add_row("motor / natural frequency", number(p["resonance_ratio"], 4))
+    table.add_row("regime", p["regime"])
+    for name, value in result.margins.items():
+        mark = "" if value >= 1.0 else " [red](not met)[/red]"
+        table.add_row(f"margin {name}", number(value, 4) + mark)
+    console.print(table)
+    console.print(result.objective["statement"].capitalize() + ".")
+    for line in result.explanation:
+        console.print(line)
+    if result.sensitivities:
+        sens = Table(title="sensitivities (from the multipliers)")
+        sens.add_column("a 1 % change of", overflow="fold")
+        sens.add_column("gives", justify="right")
+        for s in result.sensitivities[:8]:
+            change, _, effect = describe_sensitivity(s, result.feasible).partition(" by 1 %: ")
+            sens.add_row(change, effect)
+        console.print(sens)
+    for name, path in files.items():
+        console.print(f"wrote {name}: {path}")
+    if not math.isfinite(result.min_margin):
+        console.print("[yellow]a margin is not finite[/yellow]")

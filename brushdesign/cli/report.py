@@ -1,0 +1,35 @@
+"""``brushdesign report DESIGN.json [-o FILE] [--force]``."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from brushdesign.errors import InputError
+
+
+def add_parser(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "report", help="rebuild the HTML report of a design.json",
+        description="Write one self-contained HTML report (no network access needed) for a "
+        "design.json, with tracking.json, swarm.json and the parts beside it when present.",
+    )
+    parser.add_argument("design", help="design.json written by 'brushdesign optimize'")
+    parser.add_argument("-o", "--output", metavar="FILE",
+                        help="report file (default: report.html beside the design file)")
+    parser.add_argument("--force", action="store_true",
+                        help="write into a folder that holds files brushdesign did not write "
+                        "(those files are never replaced)")
+    parser.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from brushdesign.report import write_report
+
+    design = Path(args.design)
+    if design.suffix.lower() != ".json":
+        raise InputError(f"{design}: expected a design.json (run 'brushdesign optimize' on a "
+                         "spec first)")
+    path = write_report(design, Path(args.output) if args.output else None, force=args.force)
+    print(f"report written: {path}")
+    return 0

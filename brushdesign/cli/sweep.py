@@ -1,0 +1,74 @@
+"""``brushdesign sweep SPEC --vary PATH=START:STOP:COUNT [--vary ...] [--json] [-o DIR]``."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
+from rich.table import Table
+
+from brushdesign.cli.common import load_input, print_json
+from brushdesign.errors import InputError
+from brushdesign.io import OutputDir, safe_name
+from brushdesign.optimize.solve import DEFAULT_STARTS
+from brushdesign.optimize.sweep import parse_axis, run_sweep, sweep_csv, sweep_json
+from brushdesign.optimize.units import number, show
+
+
+def add_parser(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "sweep", help="re-optimize over a grid of spec values",
+        description="Optimize the spec at every point of a grid of spec values, reusing the "
+        "built solver; saves sweep.csv and sweep.json. Infeasible points are marked, the exit "
+        "status stays 0.",
+    )
+    parser.add_argument("spec", help="spec YAML")
+    parser.add_argument("--vary", action="append", metavar="PATH=START:STOP:COUNT",
+                        required=True, help="e.g. target.velocity=1cm/s:8cm/s:15 (repeatable)")
+    parser.add_argument("-o", "--output", metavar="DIR", help="folder (default reports/<name>/)")
+    parser.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    parser.add_argument("--force", action="store_true",
+                        help="write into a folder holding files brushdesign did not write")
+    parser.add_argument("--starts", type=int, default=DEFAULT_STARTS, metavar="N",
+                        help=f"multi-start points per grid point (default {DEFAULT_STARTS})")
+    parser.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    spec = load_input(args.spec)
+    if args.starts < 1:
+        raise InputError(f"--starts must be at least 1, got {args.starts}")
+    axes = [parse_axis(spec, text) for text in args.vary]
+    folder = Path(args.output) if args.output else Path("reports") / safe_name(spec.name)
+    outdir = OutputDir(folder, force=args.force)
+    console = Console(stderr=True)
+    columns = (TextColumn("sweep"), BarColumn(), MofNCompleteColumn())
+    with Progress(*columns, console=console, disable=args.json) as bar:
+        task = bar.add_task("sweep", total=None)
+
+        def progress(done: int, total: int) -> None:
+            bar.update(task, completed=done, total=total)
+
+        points = run_sweep(spec, axes, starts=args.starts, progress=progress)
+    data = sweep_json(spec, axes, points)
+    csv_path = outdir.write_text("sweep.csv", sweep_csv(points))
+    json_path = outdir.write_json("sweep.json", data)
+    if args.json:
+        print_json({**data, "files": {"csv": str(csv_path), "json": str(json_path)}})
+        return 0
+    table = Table(title=f"{spec.name}: sweep")
+    for axis in axes:
+        table.add_column(axis.path, justify="right")
+    for name in ("status", "velocity", "smallest margin", "binding"):
+        table.add_column(name)
+    for point in points:
+        table.add_row(*(show(a.path, point.settings[a.path]) for a in axes),
+                      point.status if point.status == "optimal" else "[red]infeasible[/red]",
+                      show("target.velocity", point.velocity_m_s),
+                      f"{number(point.min_margin, 3)} ({point.min_margin_name})",
+                      ", ".join(point.binding[:2]))
+    Console().print(table)
+    Console().print(f"wrote {csv_path} and {json_path}")
+    return 0

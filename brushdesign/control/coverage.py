@@ -1,0 +1,417 @@
+"""Coverage control geometry: Voronoi cells in a rectangle, their masses and centroids.
+
+The locational cost of Cortes et al. (2004) for generators ``p_i`` in a domain
+``D`` with density ``rho`` is
+
+    H(p) = sum_i  integral over V_i of |q - p_i|^2 rho(q) dq,
+
+with ``V_i`` the Voronoi cell of ``p_i`` inside ``D``.  Its gradient vanishes
+when every generator sits at the centroid of its cell (a centroidal Voronoi
+configuration); Lloyd's algorithm and the continuous law ``p' = k (C - p)``
+drive the generators there.
+
+The domain is the rectangle ``[0, width] x [0, height]`` (lower-left corner at
+the origin).  Cells are exact polygons: the Delaunay triangulation of the
+generators together with their mirror images across the walls near them (a
+mirror image across a wall makes that wall the bisector), whose circumcentres
+around each generator are the cell's corners.  Every result is checked to be
+closed and inside the rectangle; if not, all generators are mirrored across
+all four walls, which is always exact for a rectangle.
+
+Densities
+---------
+``UniformDensity``: ``rho = 1``; masses, moments and costs by the polygon
+(shoelace) formulas, exact up to rounding.
+
+``GaussianDensity``: ``rho(q) = exp(-|q - c|^2 / (2 sigma^2))`` (peak 1).  The
+integrals are exact, with no quadrature: in standard coordinates
+``u = (q - c) / sigma`` the mass of a fan triangle (origin, a, b) is the
+wedge angle over ``2 pi`` minus a difference of Owen's T function
+(``scipy.special.owens_t``); the first and second moments follow from the
+divergence theorem (``u phi = -grad phi`` and ``|u|^2 phi = lap phi + 2 phi``)
+as line integrals of a Gaussian along straight edges, which are error
+functions.  The accuracy is that of ``owens_t`` and ``erf`` (about 1e-15
+relative for cells within a few sigma of the centre; cells so far away that
+their mass underflows fall back to the uniform centroid).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import Delaunay
+from scipy.special import erf, erfc, owens_t
+
+
+@dataclass(frozen=True)
+class UniformDensity:
+    """``rho = 1`` over the whole domain (the cost is then in m^4)."""
+
+    def value(self, points: np.ndarray) -> np.ndarray:
+        """Density at ``points`` (shape ``(..., 2)``, [m]); ones."""
+        return np.ones(np.shape(points)[:-1])
+
+    def to_json(self) -> dict:
+        """``{"kind": "uniform"}``."""
+        return {"kind": "uniform"}
+
+
+@dataclass(frozen=True)
+class GaussianDensity:
+    """``rho(q) = exp(-|q - center|^2 / (2 sigma^2))``, dimensionless with peak 1.
+
+    Attributes
+    ----------
+    center : tuple of float  [m]  ``(x, y)`` in domain coordinates
+    sigma : float  [m]            standard deviation, > 0
+    """
+
+    center: tuple[float, float]
+    sigma: float
+
+    def __post_init__(self) -> None:
+        if not (self.sigma > 0 and math.isfinite(self.sigma)):
+            raise ValueError(f"gaussian sigma must be positive and finite, got {self.sigma!r}")
+
+    def value(self, points: np.ndarray) -> np.ndarray:
+        """Density at ``points`` (shape ``(..., 2)``, [m])."""
+        offset = np.asarray(points, dtype=float) - np.asarray(self.center)
+        return np.exp(-np.sum(offset**2, axis=-1) / (2.0 * self.sigma**2))
+
+    def to_json(self) -> dict:
+        """``{"kind": "gaussian", "center_m": [x, y], "sigma_m": s}``."""
+        return {"kind": "gaussian", "center_m": [float(c) for c in self.center],
+                "sigma_m": float(self.sigma)}
+
+
+Density = UniformDensity | GaussianDensity
+
+
+@dataclass(frozen=True)
+class Cells:
+    """Bounded Voronoi cells of ``n`` generators, as one flat array of corners.
+
+    Attributes
+    ----------
+    generators : ndarray, shape (n, 2)  [m]
+    vertices : ndarray, shape (k, 2)  [m]
+        Cell corners, cell after cell, counter-clockwise within a cell.
+    cell_index : ndarray of int, shape (k,)
+        The cell (generator) of each corner; non-decreasing.
+    offsets : ndarray of int, shape (n + 1,)
+        Corners of cell ``i`` are ``vertices[offsets[i]:offsets[i + 1]]``.
+    """
+
+    generators: np.ndarray
+    vertices: np.ndarray
+    cell_index: np.ndarray
+    offsets: np.ndarray
+
+    def polygon(self, i: int) -> np.ndarray:
+        """Corners of cell ``i``, shape ``(m, 2)`` [m]."""
+        return self.vertices[self.offsets[i]:self.offsets[i + 1]]
+
+    def next_vertex(self) -> np.ndarray:
+        """Index of the next corner of each corner's cell (wrapping), shape ``(k,)``."""
+        following = np.arange(1, len(self.vertices) + 1)
+        last = self.offsets[1:] - 1
+        following[last] = self.offsets[:-1]
+        return following
+
+
+@dataclass(frozen=True)
+class CellMoments:
+    """Mass, centroid and locational cost of each cell.
+
+    Attributes
+    ----------
+    masses : ndarray, shape (n,)  [m^2]          integral of rho over the cell
+    centroids : ndarray, shape (n, 2)  [m]        centre of mass with rho
+    costs : ndarray, shape (n,)  [m^4]            integral of |q - p_i|^2 rho over the cell
+    """
+
+    masses: np.ndarray
+    centroids: np.ndarray
+    costs: np.ndarray
+
+    @property
+    def cost(self) -> float:
+        """The locational cost ``H`` [m^4]: the sum of the cells' costs."""
+        return float(np.sum(self.costs))
+
+    def centroid_distances(self, generators: np.ndarray) -> np.ndarray:
+        """Distance of each generator from its cell's centroid, shape ``(n,)`` [m]."""
+        return np.hypot(*(self.centroids - generators).T)
+
+
+def voronoi_cells(points: np.ndarray, width: float, height: float) -> Cells:
+    """Voronoi cells of ``points`` clipped to ``[0, width] x [0, height]`` (exact).
+
+    Parameters
+    ----------
+    points : array, shape (n, 2)  [m]
+        Distinct generators strictly inside the rectangle, ``n >= 1``.
+    width, height : float  [m]
+
+    Returns
+    -------
+    Cells
+
+    Raises
+    ------
+    ValueError
+        If a point is not strictly inside the rectangle or two points coincide.
+
+    Examples
+    --------
+    >>> cells = voronoi_cells(np.array([[0.3, 0.4], [0.9, 0.4]]), 1.2, 0.8)
+    >>> polygons_json(cells)[0]
+    [[0.0, 0.0], [0.6, 0.0], [0.6, 0.8], [0.0, 0.8]]
+    """
+    points = np.asarray(points, dtype=float)
+    inside = (points > 0) & (points < [width, height])
+    if points.ndim != 2 or points.shape[1] != 2 or len(points) == 0 or not inside.all():
+        raise ValueError("generators must be an (n, 2) array strictly inside the domain")
+    spacing = math.sqrt(width * height / len(points))
+    band = 2.5 * spacing
+    while True:
+        full = band >= max(width, height)
+        cells = _cells_with_mirrors(points, width, height, None if full else band)
+        if cells is not None:
+            return cells
+        if full:
+            raise ValueError("generators must be distinct")
+        band *= 2.0
+
+
+def _mirrors(points: np.ndarray, width: float, height: float, band: float | None) -> np.ndarray:
+    """Mirror images of the points within ``band`` of each wall (all when ``None``)."""
+    x, y = points[:, 0], points[:, 1]
+    images = []
+    for distance, image in (
+        (x, np.column_stack([-x, y])),
+        (width - x, np.column_stack([2 * width - x, y])),
+        (y, np.column_stack([x, -y])),
+        (height - y, np.column_stack([x, 2 * height - y])),
+    ):
+        images.append(image if band is None else image[distance < band])
+    return np.concatenate([points, *images])
+
+
+def _cells_with_mirrors(points, width, height, band) -> Cells | None:
+    """Cells from one triangulation; ``None`` when a cell is open or leaves the domain."""
+    n = len(points)
+    augmented = _mirrors(points, width, height, band)
+    triangulation = Delaunay(augmented)
+    simplices = triangulation.simplices
+    corner_owner = simplices.ravel()
+    if np.unique(corner_owner[corner_owner < n]).size != n:
+        return None  # a generator was dropped as a duplicate
+    if (triangulation.convex_hull < n).any():
+        return None  # an open cell: a generator on the hull of the mirrored set
+    centres = _circumcentres(augmented[simplices])
+    keep = corner_owner < n
+    owner = corner_owner[keep]
+    vertices = np.repeat(centres, 3, axis=0)[keep]
+    tolerance = 1e-9 * max(width, height)
+    if ((vertices < -tolerance) | (vertices > np.array([width, height]) + tolerance)).any():
+        return None
+    relative = vertices - points[owner]
+    order = np.lexsort((np.arctan2(relative[:, 1], relative[:, 0]), owner))
+    owner = owner[order]
+    vertices = np.clip(vertices[order], 0.0, [width, height])
+    offsets = np.concatenate([[0], np.cumsum(np.bincount(owner, minlength=n))])
+    return Cells(points.copy(), vertices, owner, offsets)
+
+
+def _circumcentres(triangles: np.ndarray) -> np.ndarray:
+    """Circumcentres of triangles, shape ``(t, 3, 2)`` -> ``(t, 2)``."""
+    a = triangles[:, 0]
+    b = triangles[:, 1] - a
+    c = triangles[:, 2] - a
+    d = 2.0 * (b[:, 0] * c[:, 1] - b[:, 1] * c[:, 0])
+    b2 = np.sum(b**2, axis=1)
+    c2 = np.sum(c**2, axis=1)
+    ux = (c[:, 1] * b2 - b[:, 1] * c2) / d
+    uy = (b[:, 0] * c2 - c[:, 0] * b2) / d
+    return a + np.column_stack([ux, uy])
+
+
+def cell_moments(cells: Cells, density: Density) -> CellMoments:
+    """Masses, centroids and locational costs of the cells under ``density``.
+
+    Parameters
+    ----------
+    cells : Cells
+    density : UniformDensity or GaussianDensity
+
+    Returns
+    -------
+    CellMoments
+
+    Examples
+    --------
+    Two generators on the long axis of a 1.2 m x 0.8 m rectangle split it in halves:
+
+    >>> cells = voronoi_cells(np.array([[0.2, 0.4], [0.8, 0.4]]), 1.2, 0.8)
+    >>> moments = cell_moments(cells, UniformDensity())
+    >>> np.round(moments.centroids, 12).tolist(), np.round(moments.masses, 12).tolist()
+    ([[0.25, 0.4], [0.85, 0.4]], [0.4, 0.56])
+    """
+    n = len(cells.generators)
+    start = cells.vertices - cells.generators[cells.cell_index]
+    end = start[cells.next_vertex()]
+    if isinstance(density, GaussianDensity):
+        mass, first, second, offsets = _gaussian_moments(start, end, cells, density)
+    else:
+        mass, first, second = _uniform_moments(start, end, cells.cell_index, n)
+        offsets = first / mass[:, None]
+    return CellMoments(mass, cells.generators + offsets, second)
+
+
+def _sum_by_cell(values: np.ndarray, cell_index: np.ndarray, n: int) -> np.ndarray:
+    return np.bincount(cell_index, weights=values, minlength=n)
+
+
+def _uniform_moments(start, end, cell_index, n):
+    """Shoelace sums: area, first moment and polar second moment about the generator."""
+    cross = start[:, 0] * end[:, 1] - start[:, 1] * end[:, 0]
+    mass = 0.5 * _sum_by_cell(cross, cell_index, n)
+    first = np.column_stack([
+        _sum_by_cell(cross * (start[:, k] + end[:, k]), cell_index, n) / 6.0 for k in (0, 1)])
+    squares = np.sum(start**2 + start * end + end**2, axis=1)
+    second = _sum_by_cell(cross * squares, cell_index, n) / 12.0
+    return mass, first, second
+
+
+def _gaussian_moments(start, end, cells: Cells, density: GaussianDensity):
+    """Gaussian mass, first and second moments about each generator, and centroid offsets.
+
+    Exact (Owen's T and erf) where the fan sum keeps at least 8 digits; the
+    cells far out in the tail, where it does not, use the quadrature of
+    :func:`_gaussian_quadrature` instead.
+    """
+    n = len(cells.generators)
+    sigma = density.sigma
+    offset = np.asarray(density.center) - cells.generators  # c - p, shape (n, 2)
+    a = (start - offset[cells.cell_index]) / sigma  # corners in standard coordinates
+    b = (end - offset[cells.cell_index]) / sigma
+    mass_u, first_u, second_u, magnitude = _standard_normal_moments(a, b, cells.cell_index, n)
+    scale = 2.0 * math.pi * sigma**2  # rho = 2 pi phi(u), dq = sigma^2 du
+    mass = scale * mass_u
+    first = scale * (offset * mass_u[:, None] + sigma * first_u)
+    second = scale * (np.sum(offset**2, axis=1) * mass_u
+                      + 2.0 * sigma * np.sum(offset * first_u, axis=1) + sigma**2 * second_u)
+    reliable = mass_u > 1e-8 * magnitude
+    centroid_offsets = first / np.where(reliable, mass, 1.0)[:, None]
+    if not reliable.all():
+        tail = ~reliable[cells.cell_index]
+        remap = np.cumsum(~reliable) - 1
+        q_mass, q_first, q_second, q_offsets = _gaussian_quadrature(
+            start[tail], end[tail], remap[cells.cell_index[tail]],
+            cells.generators[~reliable], density)
+        mass[~reliable], first[~reliable], second[~reliable] = q_mass, q_first, q_second
+        centroid_offsets[~reliable] = q_offsets
+    return mass, first, second, centroid_offsets
+
+
+#: Gauss-Legendre nodes and weights on [0, 1] for the tail quadrature.
+_NODES = 0.5 * (np.polynomial.legendre.leggauss(10)[0] + 1.0)
+_WEIGHTS = 0.5 * np.polynomial.legendre.leggauss(10)[1]
+
+
+def _gaussian_quadrature(start, end, cell_index, generators, density: GaussianDensity):
+    """Moments by a collapsed (Duffy) 10 x 10 Gauss-Legendre rule on each fan triangle.
+
+    Used only in the far tail, where the density is tiny and nearly
+    exponential across a cell: the weights are positive, so the centroid
+    always lies inside the cell, and densities are scaled by the largest
+    corner value so that nothing underflows before the ratio is taken.
+    """
+    n = len(generators)
+    s, t = np.meshgrid(_NODES, _NODES, indexing="ij")
+    weight = (np.outer(_WEIGHTS, _WEIGHTS) * s).ravel()  # Jacobian s of the collapse
+    s, t = s.ravel(), t.ravel()
+    points = s[None, :, None] * (start[:, None, :] + t[None, :, None] * (end - start)[:, None, :])
+    area2 = start[:, 0] * end[:, 1] - start[:, 1] * end[:, 0]  # twice the triangle area
+    world = points + generators[cell_index][:, None, :]
+    exponent = -np.sum((world - np.asarray(density.center)) ** 2, axis=2) / (2 * density.sigma**2)
+    reference = np.full(n, -np.inf)
+    np.maximum.at(reference, cell_index, exponent.max(axis=1))
+    relative = np.exp(exponent - reference[cell_index][:, None]) * weight * area2[:, None]
+    mass_r = _sum_by_cell(relative.sum(axis=1), cell_index, n)
+    first_r = np.column_stack([_sum_by_cell(np.sum(relative * points[:, :, k], axis=1),
+                                            cell_index, n) for k in (0, 1)])
+    second_r = _sum_by_cell(np.sum(relative * np.sum(points**2, axis=2), axis=1), cell_index, n)
+    level = np.exp(reference)
+    return (level * mass_r, level[:, None] * first_r, level * second_r,
+            first_r / mass_r[:, None])
+
+
+def _standard_normal_moments(a, b, cell_index, n):
+    """Integrals of ``phi``, ``u phi`` and ``|u|^2 phi`` over polygons given by edges a->b.
+
+    ``phi`` is the standard bivariate normal density; polygons are
+    counter-clockwise.  Returns shapes ``(n,)``, ``(n, 2)``, ``(n,)`` and the
+    size of the terms summed for the mass (``(n,)``), which bounds its rounding error.
+    """
+    edge = b - a
+    length = np.hypot(edge[:, 0], edge[:, 1])
+    safe_length = np.where(length > 0, length, 1.0)
+    cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]  # = a x edge
+    distance = np.abs(cross) / safe_length  # origin to the edge's line
+    along_a = np.sum(a * edge, axis=1) / safe_length
+    along_b = np.sum(b * edge, axis=1) / safe_length  # not along_a + length: tiny fans
+    line = (np.exp(-0.5 * distance**2) / (2.0 * math.pi) * math.sqrt(math.pi / 2.0)
+            / safe_length * _erf_difference(along_a / math.sqrt(2.0), along_b / math.sqrt(2.0)))
+    line = np.where(length > 0, line, 0.0)  # integral of phi along the edge, per unit t
+    safe_distance = np.where(distance > 0, distance, 1.0)
+    owen = owens_t(safe_distance, along_b / safe_distance) - owens_t(
+        safe_distance, along_a / safe_distance)
+    sign = np.sign(cross)
+    angle = np.where(sign == 0, 0.0, np.arctan2(cross, np.sum(a * b, axis=1)))
+    # Fan angles sum to 2 pi times the winding number (0 or 1), or to the interior
+    # angle when the centre lies on the boundary; snap to whole turns when close.
+    turns = _sum_by_cell(angle, cell_index, n) / (2.0 * math.pi)
+    winding = np.where(np.abs(turns - np.rint(turns)) < 1e-9, np.rint(turns), turns)
+    mass = winding - _sum_by_cell(sign * owen, cell_index, n)
+    first = np.column_stack([
+        -_sum_by_cell(edge[:, 1] * line, cell_index, n),
+        _sum_by_cell(edge[:, 0] * line, cell_index, n),
+    ])
+    second = 2.0 * mass - _sum_by_cell(cross * line, cell_index, n)
+    magnitude = _sum_by_cell(np.abs(angle) / (2.0 * math.pi) + np.abs(owen), cell_index, n)
+    return mass, first, second, magnitude
+
+
+def _erf_difference(low: np.ndarray, high: np.ndarray) -> np.ndarray:
+    """``erf(high) - erf(low)`` for ``high >= low`` without cancellation in the tails."""
+    right = low > 0
+    left = high < 0
+    middle = erf(high) - erf(low)
+    return np.where(right, erfc(low) - erfc(high),
+                    np.where(left, erfc(-high) - erfc(-low), middle))
+
+
+def lloyd_step(points: np.ndarray, width: float, height: float,
+               density: Density) -> tuple[np.ndarray, CellMoments]:
+    """One step of Lloyd's algorithm: every generator jumps to its cell's centroid.
+
+    Returns the new generators (shape ``(n, 2)`` [m]) and the moments of the
+    cells of the old ones.  The locational cost never increases along Lloyd
+    steps (Cortes et al. 2004, Prop. 2.x; Du, Faber, Gunzburger 1999).
+    """
+    moments = cell_moments(voronoi_cells(points, width, height), density)
+    return moments.centroids, moments
+
+
+def polygons_json(cells: Cells, digits: int = 5) -> list[list[list[float]]]:
+    """Cells as lists of ``[x, y]`` corners [m], rounded, repeated corners dropped."""
+    out = []
+    for i in range(len(cells.generators)):
+        corners = np.round(cells.polygon(i), digits)
+        keep = np.any(corners != np.roll(corners, 1, axis=0), axis=1)
+        out.append(corners[keep].tolist() if keep.any() else corners[:1].tolist())
+    return out

@@ -1,0 +1,384 @@
+"""MPC for the holonomic (fully-actuated) brushbot, solved with OSQP.
+
+Planar model in scaled units (velocities in units of ``v_s``, the valid speed
+limit, positions in units of ``v_s dt``), so ``x_{k+1} = x_k + u_k``:
+
+``min  sum_{k=1..N} |x_k - r_k|_Q^2 + sum_{k=0..N-1} |u_k - w_k|_R^2 + |u_k - u_{k-1}|_S^2``
+
+with ``r_k`` the reference positions, ``w_k`` the reference velocities and
+``u_{-1}`` the input applied last.  Constraints on every ``u_k``:
+
+* speed: ``G_s u_k <= g_s``, a regular polygon inscribed in the reachable disc;
+* change: ``G_r (u_k - u_{k-1}) <= g_r``, a polygon of radius ``delta``, the
+  smaller of the motor-lag bound ``1 - exp(-dt / tau)`` and the servo bound
+  (direction change at the operating tilt the servo rate allows, through
+  ``eq:servomotorinputs``).
+
+The sparse QP (states and inputs as variables, dynamics as equalities) is set
+up once; each step updates only ``q``, ``l`` and ``u`` and warm-starts from
+the previous solution shifted by one step.  The QP is always feasible
+(holding ``u_{-1}`` satisfies every constraint); when OSQP still does not
+return a solution, the fallback is the previous plan shifted by one step, and
+the step is counted in ``infeasible_steps``.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import osqp
+from scipy import sparse
+
+from brushdesign.control.point_tracking import (
+    TILT_FRACTION,
+    HolonomicActuation,
+    PaperPointTracker,
+)
+from brushdesign.control.speedmap import SpeedMap
+from brushdesign.control.stewart import StewartGeometry
+from brushdesign.spec.model import Design
+
+
+@dataclass(frozen=True)
+class MPCWeights:
+    """Weights in scaled units (see the module docstring).
+
+    Attributes
+    ----------
+    tracking : float   ``Q`` per (step length)^2 of position error
+    input : float      ``R`` per (speed limit)^2 of deviation from the reference velocity
+    change : float     ``S`` per (speed limit)^2 of input change
+    """
+
+    tracking: float = 1.0
+    input: float = 0.1
+    change: float = 1.0
+
+
+@dataclass(frozen=True)
+class HolonomicMPCConfig:
+    """What the holonomic MPC needs from the design.
+
+    Attributes
+    ----------
+    horizon : int                  ``N``
+    step : float  [s]              ``dt``
+    speed_max : float  [m/s]       radius of the reachable velocity disc ``v_s``
+    change_max : float  [-]        largest input change per step, in units of ``v_s``
+    polygon_sides : int            sides of the speed and change polygons
+    weights : MPCWeights
+    """
+
+    horizon: int
+    step: float
+    speed_max: float
+    change_max: float
+    polygon_sides: int = 8
+    weights: MPCWeights = field(default_factory=MPCWeights)
+
+    @property
+    def length_scale(self) -> float:
+        """``v_s dt`` [m]: one scaled position unit."""
+        return self.speed_max * self.step
+
+
+def inscribed_polygon(sides: int, radius: float) -> tuple[np.ndarray, np.ndarray]:
+    """Half-planes ``G v <= g`` of a regular polygon inscribed in a disc.
+
+    Its vertices lie on the circle of ``radius``; shape (sides, 2), (sides,).
+    """
+    angles = 2.0 * np.pi * (np.arange(sides) + 0.5) / sides
+    G = np.stack([np.cos(angles), np.sin(angles)], 1)
+    return G, np.full(sides, radius * math.cos(math.pi / sides))
+
+
+def change_limit(speed_max: float, step: float, time_constant: float, tilt: float,
+                 tilt_rate_radius: float) -> tuple[float, str]:
+    """Largest input change per step in units of ``v_s``, and what sets it.
+
+    Parameters
+    ----------
+    speed_max : [m/s], step : [s], time_constant : [s]
+    tilt : float  [rad]            operating tilt of the platform
+    tilt_rate_radius : float [1/s] largest ``|(A', B')|`` in every direction (servo rate)
+    """
+    lag = 1.0 - math.exp(-step / time_constant) if time_constant > 0 else 1.0
+    servo = tilt_rate_radius * step / max(math.tan(tilt), 1e-12)
+    return (lag, "motor_lag") if lag <= servo else (min(servo, 2.0), "servo_rate")
+
+
+def build_qp(config: HolonomicMPCConfig) -> dict:
+    """The constant matrices of the QP and the index layout.
+
+    Returns a dict with ``P``, ``A`` (CSC), template ``l``, ``u``, and the
+    polygons; variables are ``z = [x_1..x_N, u_0..u_{N-1}]`` (2 each).
+    """
+    N, w = config.horizon, config.weights
+    eye2 = sparse.identity(2, format="csc")
+    difference = sparse.identity(N) - sparse.eye(N, k=-1)
+    P_x = sparse.kron(sparse.identity(N), w.tracking * eye2)
+    P_u = sparse.kron(w.input * sparse.identity(N) + w.change * (difference.T @ difference), eye2)
+    P = sparse.block_diag([P_x, P_u], format="csc")
+    dynamics = sparse.hstack([sparse.kron(difference, eye2), -sparse.kron(sparse.identity(N),
+                                                                          eye2)])
+    G_s, g_s = inscribed_polygon(config.polygon_sides, 1.0)
+    G_r, g_r = inscribed_polygon(config.polygon_sides, config.change_max)
+    zeros = sparse.csc_matrix((config.polygon_sides * N, 2 * N))
+    speed_rows = sparse.hstack([zeros, sparse.kron(sparse.identity(N), G_s)])
+    change_rows = sparse.hstack([zeros, sparse.kron(difference, G_r)])
+    A = sparse.vstack([dynamics, speed_rows, change_rows], format="csc")
+    n_eq, n_poly = 2 * N, config.polygon_sides * N
+    lower = np.concatenate([np.zeros(n_eq), np.full(2 * n_poly, -np.inf)])
+    upper = np.concatenate([np.zeros(n_eq), np.tile(g_s, N), np.tile(g_r, N)])
+    return {"P": P, "A": A, "l": lower, "u": upper, "G_speed": G_s, "g_speed": g_s,
+            "G_change": G_r, "g_change": g_r, "n_eq": n_eq, "n_poly": n_poly}
+
+
+def condition_reference(position, reference, reference_velocity, horizon: int):
+    """Pull a far-out-of-reach reference in, in scaled units.
+
+    Reference points farther from ``position`` than ``2 N`` (twice what the
+    robot covers in the horizon) are moved onto that circle, keeping their
+    direction, and reference velocities are clipped to the unit disc.  This
+    only acts when the reference cannot be reached in the horizon, where the
+    best move is toward it at full speed either way; it keeps the QP well
+    scaled (a reference thousands of step lengths away otherwise costs OSQP
+    many iterations).  Returns ``(reference, reference_velocity)``.
+    """
+    offset = np.asarray(reference, dtype=float) - np.asarray(position, dtype=float)
+    distance = np.linalg.norm(offset, axis=1, keepdims=True)
+    reach = 2.0 * horizon
+    reference = np.asarray(position) + offset * np.minimum(1.0, reach / np.maximum(distance,
+                                                                                  1e-300))
+    velocity = np.asarray(reference_velocity, dtype=float)
+    speed = np.linalg.norm(velocity, axis=1, keepdims=True)
+    return reference, velocity * np.minimum(1.0, 1.0 / np.maximum(speed, 1e-300))
+
+
+def qp_vectors(config: HolonomicMPCConfig, qp: dict, position, reference, reference_velocity,
+               last_input) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``q``, ``l``, ``u`` for one step, all in scaled units.
+
+    Parameters
+    ----------
+    position : (2,)  scaled           current position ``x_0``
+    reference : (N, 2) scaled         ``r_1..r_N``
+    reference_velocity : (N, 2)       ``w_0..w_{N-1}``, units of ``v_s``
+    last_input : (2,)                 ``u_{-1}``, units of ``v_s``
+    """
+    w = config.weights
+    q_x = -w.tracking * np.asarray(reference, dtype=float).ravel()
+    q_u = -w.input * np.asarray(reference_velocity, dtype=float).ravel()
+    q_u[:2] -= w.change * np.asarray(last_input, dtype=float)
+    lower, upper = qp["l"].copy(), qp["u"].copy()
+    lower[:2] = upper[:2] = np.asarray(position, dtype=float)
+    start = qp["n_eq"] + qp["n_poly"]
+    upper[start:start + config.polygon_sides] += qp["G_change"] @ np.asarray(last_input)
+    return np.concatenate([q_x, q_u]), lower, upper
+
+
+@dataclass
+class StepResult:
+    """One MPC step: the input applied and the solver's statistics."""
+
+    input: np.ndarray
+    status: str
+    solved: bool
+    iterations: int
+    solver_time: float
+    wall_time: float
+    saturated: bool
+
+
+class HolonomicMPC:
+    """The OSQP-based MPC (see the module docstring).
+
+    Parameters
+    ----------
+    config : HolonomicMPCConfig
+    settings : dict, optional   OSQP settings (defaults: eps 1e-5, polish off)
+    """
+
+    DEFAULT_SETTINGS = {"eps_abs": 1e-5, "eps_rel": 1e-5, "max_iter": 4000, "polishing": False,
+                        "verbose": False, "warm_starting": True,
+                        "adaptive_rho_interval": 25}
+
+    def __init__(self, config: HolonomicMPCConfig, settings: dict | None = None) -> None:
+        self.config = config
+        self.qp = build_qp(config)
+        self.settings = {**self.DEFAULT_SETTINGS, **(settings or {})}
+        self.solver = osqp.OSQP()
+        self.solver.setup(self.qp["P"], np.zeros(self.qp["P"].shape[0]), self.qp["A"],
+                          self.qp["l"], self.qp["u"], **self.settings)
+        self.last_input = np.zeros(2)
+        self.plan: np.ndarray | None = None
+        self.infeasible_steps = 0
+        self.saturated_steps = 0
+
+    def reset(self, last_input=(0.0, 0.0)) -> None:
+        """Forget the previous plan and set ``u_{-1}`` [m/s]."""
+        self.last_input = np.asarray(last_input, dtype=float) / self.config.speed_max
+        self.plan = None
+
+    def step(self, position, reference, reference_velocity) -> StepResult:
+        """Solve one step and return the first input [m/s] (world frame).
+
+        Parameters
+        ----------
+        position : (2,)  [m]
+        reference : (N, 2)  [m]             reference positions at ``t + k dt``, k = 1..N
+        reference_velocity : (N, 2)  [m/s]  reference velocities at k = 0..N-1
+        """
+        start = time.perf_counter()
+        c = self.config
+        scale = c.length_scale
+        x0 = np.asarray(position, dtype=float) / scale
+        reference, velocity = condition_reference(
+            x0, np.asarray(reference) / scale, np.asarray(reference_velocity) / c.speed_max,
+            c.horizon)
+        q, lower, upper = qp_vectors(c, self.qp, x0, reference, velocity, self.last_input)
+        self.solver.update(q=q, l=lower, u=upper)
+        if self.plan is not None:
+            self.solver.warm_start(x=self.plan)
+        result = self.solver.solve(raise_error=False)
+        status = str(result.info.status)
+        solved = result.info.status_val in (1, 2) and result.x is not None and np.all(
+            np.isfinite(result.x))
+        N = c.horizon
+        if solved:
+            z = np.asarray(result.x, dtype=float)
+            self.plan = _shifted(z, N)
+            u0 = z[2 * N:2 * N + 2]
+        else:
+            self.infeasible_steps += 1
+            u0 = self._fallback()
+        u0 = _project_polygon(u0, self.qp["G_speed"], self.qp["g_speed"])
+        saturated = bool(np.max(self.qp["G_speed"] @ u0 - self.qp["g_speed"]) > -1e-4)
+        self.saturated_steps += int(saturated)
+        self.last_input = u0
+        wall = time.perf_counter() - start
+        return StepResult(u0 * c.speed_max, status, bool(solved), int(result.info.iter),
+                          float(result.info.solve_time + result.info.update_time), wall,
+                          saturated)
+
+    def _fallback(self) -> np.ndarray:
+        if self.plan is not None:
+            N = self.config.horizon
+            u0 = self.plan[2 * N:2 * N + 2].copy()
+            self.plan = _shifted(self.plan, N)
+            return u0
+        return self.last_input.copy()
+
+
+def _shifted(z: np.ndarray, N: int) -> np.ndarray:
+    """The plan moved one step ahead, its last state and input repeated."""
+    x, u = z[:2 * N].reshape(N, 2), z[2 * N:].reshape(N, 2)
+    x = np.vstack([x[1:], x[-1:] + u[-1:]])
+    u = np.vstack([u[1:], u[-1:]])
+    return np.concatenate([x.ravel(), u.ravel()])
+
+
+def _project_polygon(v: np.ndarray, G: np.ndarray, g: np.ndarray) -> np.ndarray:
+    """Scale ``v`` into ``G v <= g`` (removes solver tolerance overshoot)."""
+    excess = np.max((G @ v) / g)
+    return v / excess if excess > 1.0 else v
+
+
+def unconstrained_gain(config: HolonomicMPCConfig) -> np.ndarray:
+    """First-input gain ``u_0 = -K [x_0 - r; u_{-1}]`` with no constraints, reference 0.
+
+    From the KKT system of the equality-constrained QP; shape (2, 4).  Used to
+    check the MPC against the discrete LQR gain for a long horizon.
+    """
+    qp = build_qp(config)
+    P, A_eq = qp["P"].toarray(), qp["A"][: qp["n_eq"]].toarray()
+    n, m = P.shape[0], A_eq.shape[0]
+    kkt = np.block([[P, A_eq.T], [A_eq, np.zeros((m, m))]])
+    N, w = config.horizon, config.weights
+    gains = np.zeros((2, 4))
+    for column in range(4):
+        rhs_q = np.zeros(n)
+        rhs_b = np.zeros(m)
+        if column < 2:
+            rhs_b[column] = -1.0  # x_1 - u_0 = x_0
+        else:
+            rhs_q[2 * N + column - 2] = -w.change  # q_u0 = -S u_prev
+        solution = np.linalg.solve(kkt, np.concatenate([-rhs_q, -rhs_b]))
+        gains[:, column] = -solution[2 * N:2 * N + 2]
+    return gains
+
+
+@dataclass(frozen=True)
+class HolonomicSetup:
+    """Everything the holonomic controllers need, derived from a design.
+
+    Attributes
+    ----------
+    geometry : StewartGeometry
+    speed_map : SpeedMap            over the workspace inclinations
+    actuation : HolonomicActuation  velocity -> motor speed and cranks (MPC output stage)
+    config : HolonomicMPCConfig
+    change_source : str             what limits the input change ("motor_lag" / "servo_rate")
+    point : PaperPointTracker       the paper's law with its gains
+    """
+
+    geometry: StewartGeometry
+    speed_map: SpeedMap
+    actuation: HolonomicActuation
+    config: HolonomicMPCConfig
+    change_source: str
+    point: PaperPointTracker
+
+    def mpc(self, settings: dict | None = None) -> HolonomicMPC:
+        """A fresh OSQP MPC for this design."""
+        return HolonomicMPC(self.config, settings)
+
+    def describe(self, name: str) -> str:
+        """One line on the controller ``name``."""
+        if name == "mpc":
+            return (f"MPC (OSQP), horizon {self.config.horizon}, step {self.config.step:g} s, "
+                    f"{self.config.polygon_sides}-gon speed and change limits")
+        return "point tracking of the paper (eq:pointtracking) with the servo map"
+
+    def limits_json(self, trajectory) -> dict:
+        """The reachable velocities against the reference (SI)."""
+        reference_speed = float(np.max(np.linalg.norm(trajectory.velocity(trajectory.t), axis=1)))
+        alpha = self.actuation.inclination
+        return {
+            "speed_max_m_s": self.actuation.speed_max,
+            "operating_inclination_rad": alpha,
+            "max_tilt_rad": self.geometry.max_tilt,
+            "omega_max_rad_s": float(self.speed_map.omega_limit(alpha)),
+            "limit": self.speed_map.binding[int(np.argmax(self.speed_map.speed_max))],
+            "reference_speed_max_m_s": reference_speed,
+            "reference_exceeds_reachable": bool(reference_speed > self.actuation.speed_max),
+            "change_max": self.config.change_max,
+            "change_limit": self.change_source,
+        }
+
+
+def holonomic_setup(design: Design, saturation_time: float = 0.5) -> HolonomicSetup:
+    """Build the holonomic controllers of a design.
+
+    The speed map is tabulated over the Stewart workspace; the paper's gains
+    reach the limits at the error the reference covers in ``saturation_time`` [s]
+    (at least the distance the robot covers in that time).
+    """
+    spec = design.spec
+    geometry = StewartGeometry.from_spec(spec.robot.stewart)  # type: ignore[arg-type]
+    tilt = TILT_FRACTION * geometry.max_tilt
+    alphas = np.linspace(0.5 * math.pi - tilt, 0.5 * math.pi - 1e-3, 25)
+    speed_map = SpeedMap.build(design, alphas)
+    actuation = HolonomicActuation.build(geometry, speed_map)
+    rate_radius = geometry.crank_length * geometry.servo_rate / geometry.joint_radius
+    change, source = change_limit(actuation.speed_max, spec.control.step,
+                                  spec.motor.time_constant, actuation.tilt, rate_radius)
+    config = HolonomicMPCConfig(spec.control.horizon, spec.control.step,
+                                max(actuation.speed_max, 1e-12), change)
+    distance = max(spec.target.velocity, actuation.speed_max) * saturation_time
+    point = PaperPointTracker.with_saturation_distance(geometry, speed_map,
+                                                       actuation.inclination, distance)
+    return HolonomicSetup(geometry, speed_map, actuation, config, source, point)

@@ -1,0 +1,207 @@
+"""``optimize_spec``: from a spec with ranges to an :class:`OptimizationResult`."""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from brushdesign.optimize import explain, whatif
+from brushdesign.optimize.buildability import bristle_cell_area, buildability_margins
+from brushdesign.optimize.problem import DesignProblem, get_problem
+from brushdesign.optimize.result import INFEASIBLE, OPTIMAL, OptimizationResult, SolverStats
+from brushdesign.optimize.solve import (
+    DEFAULT_STARTS,
+    TARGET_TOLERANCE,
+    Progress,
+    Solver,
+    closest_mode,
+    solve_integer,
+    starting_points,
+)
+from brushdesign.optimize.units import number, show
+from brushdesign.physics.evaluate import Performance, evaluate
+from brushdesign.spec.model import Design, Spec
+
+
+def fixed_margins(fixed_spec: Spec, performance: Performance) -> dict[str, float]:
+    """Every margin of a fixed design: the physics ones and the buildability ones."""
+    design = Design.from_spec(fixed_spec)
+    section = fixed_spec.brush.section
+    robot = fixed_spec.robot
+    cell = bristle_cell_area(section.shape, diameter=design.bristle_diameter,
+                             width=section.width, thickness=section.thickness)
+    build = buildability_margins(robot.layout, design.bristle_count, cell, robot.body.length,
+                                 robot.body.width, design.track_width, robot.brush_sets)
+    return {**performance.margins, **{k: float(v) for k, v in build.items()}}
+
+
+def optimize_spec(spec: Spec, starts: int = DEFAULT_STARTS, progress: Progress | None = None,
+                  explain_infeasible: bool = True,
+                  problem: DesignProblem | None = None) -> OptimizationResult:
+    """Choose the free variables of a spec.
+
+    Among the designs that meet the targets (velocity, and resonance when asked)
+    with every margin >= 1, the one with the largest smallest margin; when none
+    does, the closest achievable design, marked infeasible, with what binds and
+    what would make the targets reachable.
+
+    Parameters
+    ----------
+    spec : Spec            with at least one free variable
+    starts : int           multi-start points (deterministic)
+    progress : callable, optional  ``progress(stage, done, total)``
+    explain_infeasible : bool      run the what-if searches for an infeasible spec
+    problem : DesignProblem, optional  a solver already built for this structure
+
+    Returns
+    -------
+    OptimizationResult
+        Never raises for unreachable targets: check ``result.status``.
+    """
+    clock = time.perf_counter()
+    problem = problem or get_problem(spec)
+    built = time.perf_counter()
+    p = problem.parameter_values(spec)
+    solver = Solver(problem, p, spec.target.resonance, spec.target.resonance_tolerance)
+    points = starting_points(problem.n_free, starts)
+    relaxed, met, (count, successful) = solver.pipeline(points, progress=progress)
+    final, met, candidates = solve_integer(solver, relaxed, met, progress)
+    fixed = ({problem.bristle_index: float(final.u[problem.bristle_index])}
+             if candidates else {})
+    goal_solution = final if met else solver.solve(
+        closest_mode(min(0.0, final.log_min_margin - 1e-9)), final.u, fixed)
+    if not goal_solution.success:
+        goal_solution = final
+    values = _values(problem, p, final.u)
+    fixed_spec = spec.with_values(values)
+    performance = evaluate(Design.from_spec(fixed_spec))
+    margins = fixed_margins(fixed_spec, performance)
+    resonance, tolerance = spec.target.resonance, spec.target.resonance_tolerance
+    binding = explain.bindings(problem, p, final, met, resonance, tolerance, goal_solution)
+    sensitivity = explain.sensitivities(problem, p, goal_solution)
+    lines = explain.summary_lines(met, binding, margins)
+    reachable: dict = {}
+    if not met and explain_infeasible:
+        more, reachable = _what_if(solver, final, points)
+        lines += more
+    solved = time.perf_counter()
+    stats = SolverStats("ipopt", count, successful, solver.solves, solver.iterations,
+                        final.mode, final.return_status, candidates)
+    return OptimizationResult(
+        status=OPTIMAL if met else INFEASIBLE, spec=spec, fixed_spec=fixed_spec,
+        values=values, predicted=performance.to_json(), margins=margins,
+        velocity=performance.velocity_m_s,
+        resonance_ratio=performance.resonance_ratio,
+        objective=explain.objective_json(met, final, margins), binding=binding,
+        sensitivities=sensitivity, explanation=tuple(lines), reachable=reachable,
+        solver=stats, timing={"build_s": built - clock, "solve_s": solved - built})
+
+
+def _values(problem: DesignProblem, p: np.ndarray, u: np.ndarray) -> dict:
+    x = problem.evaluate(u, p)["x"]
+    values: dict = {}
+    for path, value in zip(problem.free_paths, x, strict=True):
+        values[path] = int(round(float(value))) if path == "brush.bristles" else float(value)
+    return values
+
+
+def _what_if(solver: Solver, final, points: np.ndarray) -> tuple[list[str], dict]:
+    """Plain-words lines and numbers on what would make the targets reachable."""
+    problem, p = solver.problem, solver.p
+    lines: list[str] = []
+    found: dict = {}
+    margins_solution = solver.margins_solution
+    t_floor = 0.0
+    if margins_solution is not None and margins_solution.log_min_margin < 0:
+        t_floor = margins_solution.log_min_margin - 1e-9
+        terms = problem.evaluate(margins_solution.u, p)
+        name = min(terms["margins"], key=terms["margins"].get)
+        lines.append(f"The limits cannot all be met anywhere in the ranges: the best smallest "
+                     f"margin is {number(math.exp(margins_solution.log_min_margin))} ({name}).")
+    starts = np.vstack([final.u, points])
+    fastest = whatif.largest_velocity(solver, t_floor, starts)
+    target = problem.parameter(p, "target.velocity")
+    if fastest is not None:
+        terms = problem.evaluate(fastest.u, p)
+        found["max_velocity_m_s"] = terms["velocity"]
+        limited = [b.name for b in explain.bindings(problem, p, fastest, False, False, 0.0)
+                   if b.kind != "target"]
+        lines.append(f"The largest velocity reachable under the limits is "
+                     f"{show('target.velocity', terms['velocity'])} (target "
+                     f"{show('target.velocity', target)}), limited by "
+                     f"{', '.join(limited) or 'the variable ranges'}.")
+    if solver.resonance:
+        nearest = whatif.closest_resonance(solver, t_floor, starts)
+        if nearest is not None:
+            terms = problem.evaluate(nearest.u, p)
+            ratio = terms["resonance_error"] + 1.0
+            omega = ratio * terms["omega_n"]
+            found["closest_resonance_ratio"] = ratio
+            found["natural_frequency_rad_s"] = terms["omega_n"]
+            lines.append(
+                f"Closest to resonance under the limits: motor {show('motor.speed', omega)} "
+                f"against a natural frequency of {show('motor.speed', terms['omega_n'])} "
+                f"(ratio {number(ratio, 3)}; the target band is 1 +- "
+                f"{number(solver.tolerance, 3)}).")
+    needed: list[dict] = []
+    groups = [("the velocity target alone", True, False),
+              ("the resonance target alone", False, True)] if solver.resonance else [
+              ("the velocity target", True, False)]
+    alone_met = 0
+    while groups:
+        words, velocity_on, resonance_on = groups.pop(0)
+        sub = Solver(problem, p, resonance_on, solver.tolerance, velocity_on)
+        met = _search_group(sub, words, t_floor, starts, lines, needed)
+        solver.solves += sub.solves
+        solver.iterations += sub.iterations
+        alone_met += int(met)
+        if met and alone_met == 2:  # each alone is fine: search for both together
+            groups.append(("both targets together", True, True))
+    found["single_changes"] = needed
+    return lines, found
+
+
+def _search_group(sub: Solver, words: str, t_floor: float, starts: np.ndarray,
+                  lines: list[str], needed: list[dict]) -> bool:
+    """What-if searches for one group of targets; returns whether it is met as is."""
+    problem, p = sub.problem, sub.p
+    closest = sub.best(whatif.closest_for(sub, t_floor), starts[:4])
+    if closest is None:
+        return False
+    miss = closest.slack if sub.velocity_target else closest.slack[2:]
+    if float(np.sum(miss)) <= 10 * TARGET_TOLERANCE:
+        lines.append(f"{words[0].upper()}{words[1:]} can be met under the limits.")
+        return True
+    for candidate in _candidates(problem, p, closest):
+        increase = candidate.better == "increase"
+        value = whatif.needed_value(sub, candidate.parameter, increase, closest.u[None, :])
+        needed.append({"targets": words, "parameter": candidate.parameter,
+                       "current": candidate.value, "needed": value})
+        now = show(candidate.parameter, candidate.value)
+        if value is None:
+            lines.append(f"For {words}: changing {candidate.parameter} alone ({now} now) "
+                         f"does not reach it within its admissible values (up to x"
+                         f"{number(whatif.MAX_FACTOR)}).")
+        else:
+            lines.append(f"For {words}: reachable with {candidate.parameter} = "
+                         f"{show(candidate.parameter, value)} ({now} now), all else unchanged.")
+    return False
+
+
+def _candidates(problem: DesignProblem, p: np.ndarray, closest) -> list:
+    """Spec numbers to search: the two most effective, the mass and top speed when binding."""
+    sensitivity = explain.sensitivities(problem, p, closest)
+    chosen = whatif.search_candidates(sensitivity, 2)
+    binding = {b.name for b in explain.bindings(problem, p, closest, False, False, 0.0)}
+    wanted = []
+    if "liftoff" in binding:
+        wanted.append("robot.mass")
+    if "motor.speed.max" in binding:
+        wanted.append("motor.speed.max")
+    names = {s.parameter for s in chosen}
+    for name in wanted:
+        extra = [s for s in sensitivity if s.parameter == name and name not in names]
+        chosen += extra
+    return chosen

@@ -1,0 +1,280 @@
+"""Multi-start IPOPT solves, the staged search for infeasible specs, whole bristle counts.
+
+Stages (all on the one solver of a :class:`~brushdesign.optimize.problem.DesignProblem`,
+switched by the weights and bounds):
+
+1. ``robust``: the targets are hard; maximize the smallest margin.  Met with a
+   smallest margin >= 1: the spec is feasible and this is the design.
+2. otherwise ``margins``: the largest smallest margin with the targets ignored,
+   which tells whether the limits can be met anywhere in the box;
+3. ``closest``: the least target miss with every margin >= 1 (or, if the limits
+   cannot all be met, no worse than in stage 2);
+4. ``robust-closest``: among designs with that miss, the largest smallest margin.
+
+A free bristle count is solved relaxed, then the neighbouring whole counts are
+solved with the count fixed and the better kept.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.stats import qmc
+
+from brushdesign.optimize.problem import LOG_MARGIN_BOUND, WEIGHT_NAMES, DesignProblem
+
+#: Default number of starting points (the box centre plus scrambled Sobol points).
+DEFAULT_STARTS = 8
+#: Seed of the Sobol sequence (fixed: same spec, same starts, same design).
+SOBOL_SEED = 20190227
+#: Tiny pull toward the box centre that makes flat directions unique [log-margin units].
+REGULARIZATION = 1e-7
+#: Tolerances for "met": margins (relative) and targets (relative miss).
+MARGIN_TOLERANCE = 1e-7
+TARGET_TOLERANCE = 1e-6
+_SUCCESS = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+
+Progress = Callable[[str, int, int], None]
+
+
+@dataclass(frozen=True)
+class Mode:
+    """One stage: objective weights and the bounds on ``t`` and the slacks."""
+
+    name: str
+    margin: float = 0.0
+    velocity_slack: float = 0.0
+    resonance_slack: float = 0.0
+    velocity: float = 0.0
+    t_lower: float = -LOG_MARGIN_BOUND
+    velocity_slack_cap: float = 0.0
+    resonance_slack_cap: float = 0.0
+
+    def weights(self) -> np.ndarray:
+        """The weight vector in :data:`WEIGHT_NAMES` order."""
+        values = dict(margin=self.margin, velocity_slack=self.velocity_slack,
+                      resonance_slack=self.resonance_slack, velocity=self.velocity,
+                      regularization=REGULARIZATION)
+        return np.array([values[name] for name in WEIGHT_NAMES])
+
+
+ROBUST = Mode("robust", margin=1.0)
+MARGINS_ONLY = Mode("margins", margin=1.0, velocity_slack_cap=math.inf,
+                    resonance_slack_cap=math.inf)
+
+
+def closest_mode(t_floor: float) -> Mode:
+    """Least target miss with the log smallest margin at least ``t_floor``."""
+    return Mode("closest", velocity_slack=1.0, resonance_slack=1.0, t_lower=t_floor,
+                velocity_slack_cap=math.inf, resonance_slack_cap=math.inf)
+
+
+def robust_closest_mode(t_floor: float, velocity_miss: float, resonance_miss: float) -> Mode:
+    """Largest smallest margin among designs missing the targets by at most the given."""
+    return Mode("robust-closest", margin=1.0, t_lower=t_floor,
+                velocity_slack_cap=velocity_miss + TARGET_TOLERANCE,
+                resonance_slack_cap=resonance_miss + TARGET_TOLERANCE)
+
+
+def starting_points(n_free: int, count: int = DEFAULT_STARTS) -> np.ndarray:
+    """Deterministic starts in ``[0, 1]^n``: the centre, then scrambled Sobol points.
+
+    Returns
+    -------
+    ndarray, shape (count, n_free)
+    """
+    centre = np.full((1, n_free), 0.5)
+    if count <= 1:
+        return centre
+    power = max(0, math.ceil(math.log2(count - 1)))
+    sobol = qmc.Sobol(n_free, scramble=True, rng=SOBOL_SEED).random_base2(power)[: count - 1]
+    return np.vstack([centre, 0.05 + 0.9 * sobol])
+
+
+class Solver:
+    """Runs the stages of one :class:`DesignProblem` for one parameter vector.
+
+    Parameters
+    ----------
+    problem : DesignProblem
+    p : ndarray       spec parameters (:meth:`DesignProblem.parameter_values`)
+    resonance : bool  whether the resonance target applies
+    tolerance : float the resonance band ``|omega / omega_n - 1| <= tolerance``
+    velocity_target : bool  whether the velocity target applies (off: what-if searches
+                      on the resonance target alone)
+    """
+
+    def __init__(self, problem: DesignProblem, p: np.ndarray, resonance: bool,
+                 tolerance: float, velocity_target: bool = True) -> None:
+        self.problem = problem
+        self.p = np.asarray(p, dtype=float)
+        self.resonance = resonance
+        self.tolerance = tolerance
+        self.velocity_target = velocity_target
+        self.solves = 0
+        self.iterations = 0
+        self.margins_solution = None
+
+    # -- one solve -----------------------------------------------------------------------
+    def bounds(self, mode: Mode, fixed: dict[int, float]) -> tuple:
+        """``lbx, ubx, lbg, ubg`` of a stage (``fixed``: index of ``u`` -> value)."""
+        problem = self.problem
+        n = problem.n_free
+        lbx = np.concatenate([np.zeros(n), [mode.t_lower], np.zeros(4)])
+        resonance_cap = mode.resonance_slack_cap if self.resonance else 0.0
+        velocity_cap = mode.velocity_slack_cap if self.velocity_target else math.inf
+        ubx = np.concatenate([np.ones(n), [LOG_MARGIN_BOUND],
+                              [velocity_cap] * 2, [resonance_cap] * 2])
+        for index, value in fixed.items():
+            lbx[index] = ubx[index] = value
+        band = self.tolerance if self.resonance else math.inf
+        lbg = np.concatenate([np.zeros(problem.n_margins), [0.0, -band]])
+        ubg = np.concatenate([np.full(problem.n_margins, math.inf), [0.0, band]])
+        return lbx, ubx, lbg, ubg
+
+    def initial(self, u0: np.ndarray, mode: Mode) -> np.ndarray:
+        """A full starting vector: ``u0``, then ``t`` and slacks that fit it."""
+        terms = self.problem.evaluate(u0, self.p)
+        smallest = min(terms["margins"].values())
+        t0 = math.log(smallest) if smallest > 0 else -LOG_MARGIN_BOUND
+        t0 = min(max(t0, mode.t_lower), LOG_MARGIN_BOUND)
+        miss = terms["velocity"] / self.problem.parameter(self.p, "target.velocity") - 1.0
+        cap_v = mode.velocity_slack_cap if self.velocity_target else math.inf
+        slack = [min(max(-miss, 0.0), cap_v), min(max(miss, 0.0), cap_v), 0.0, 0.0]
+        if self.resonance:
+            error, cap_r = terms["resonance_error"], mode.resonance_slack_cap
+            slack[2] = min(max(-self.tolerance - error, 0.0), cap_r)
+            slack[3] = min(max(error - self.tolerance, 0.0), cap_r)
+        return np.concatenate([u0, [t0], slack])
+
+    def solve(self, mode: Mode, u0: np.ndarray, fixed: dict[int, float] | None = None):
+        """One IPOPT solve of a stage from ``u0``; returns a :class:`Solution`."""
+        from brushdesign.optimize.result import Solution
+
+        fixed = fixed or {}
+        u0 = np.clip(np.asarray(u0, dtype=float), 0.0, 1.0)
+        for index, value in fixed.items():
+            u0[index] = value
+        lbx, ubx, lbg, ubg = self.bounds(mode, fixed)
+        x0 = np.clip(self.initial(u0, mode), lbx, ubx)
+        p_all = np.concatenate([self.p, mode.weights()])
+        out = self.problem.solver(x0=x0, p=p_all, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+        stats = self.problem.solver.stats()
+        self.solves += 1
+        self.iterations += int(stats.get("iter_count", 0))
+        w = np.asarray(out["x"]).ravel()
+        w[: self.problem.n_free] = np.clip(w[: self.problem.n_free], 0.0, 1.0)  # IPOPT relaxes
+        g = np.asarray(out["g"]).ravel()
+        violation = float(max(np.max(lbg - g, initial=0.0), np.max(g - ubg, initial=0.0),
+                              np.max(lbx - w, initial=0.0), np.max(w - ubx, initial=0.0)))
+        status = str(stats.get("return_status", "unknown"))
+        n = self.problem.n_free
+        finite = bool(np.all(np.isfinite(w)))
+        return Solution(
+            mode=mode.name, u=w[:n], log_min_margin=float(w[n]), slack=w[n + 1:],
+            objective=float(out["f"]), success=status in _SUCCESS and finite and violation < 1e-6,
+            return_status=status, iterations=int(stats.get("iter_count", 0)),
+            lam_g=np.asarray(out["lam_g"]).ravel(), lam_x=np.asarray(out["lam_x"]).ravel(),
+            lam_p=np.asarray(out["lam_p"]).ravel()[: len(self.p)], violation=violation)
+
+    def best(self, mode: Mode, starts: np.ndarray, fixed: dict[int, float] | None = None,
+             progress: Progress | None = None):
+        """The best successful solve over ``starts`` (lowest objective), or None."""
+        best = None
+        for i, u0 in enumerate(starts):
+            solution = self.solve(mode, u0, fixed)
+            if solution.success and (best is None or solution.objective < best.objective - 1e-12):
+                best = solution
+            if progress is not None:
+                progress(mode.name, i + 1, len(starts))
+        return best
+
+    # -- the stages ----------------------------------------------------------------------
+    def is_met(self, solution) -> bool:
+        """Targets met and every margin >= 1."""
+        if solution is None or not solution.success:
+            return False
+        miss = solution.slack[2:] if not self.velocity_target else solution.slack
+        return bool(solution.log_min_margin >= -MARGIN_TOLERANCE
+                    and float(np.sum(miss)) <= TARGET_TOLERANCE)
+
+    def robust(self, starts: np.ndarray, fixed: dict[int, float] | None = None,
+               progress: Progress | None = None) -> tuple:
+        """Stage 1 over all starts; returns ``(best or None, met, successful starts)``."""
+        count = 0
+        best = None
+        for i, u0 in enumerate(starts):
+            solution = self.solve(ROBUST, u0, fixed)
+            if solution.success:
+                count += 1
+                if best is None or solution.objective < best.objective - 1e-12:
+                    best = solution
+            if progress is not None:
+                progress("robust", i + 1, len(starts))
+        return best, self.is_met(best), count
+
+    def pipeline(self, starts: np.ndarray, fixed: dict[int, float] | None = None,
+                 progress: Progress | None = None) -> tuple:
+        """Run the stages; returns ``(solution, met, counts)``.
+
+        ``counts`` is ``(starts, successful robust starts)``.  The stage 2
+        solution is kept as :attr:`margins_solution`.
+        """
+        best, met, robust_count = self.robust(starts, fixed, progress)
+        self.margins_solution = None
+        if met:
+            return best, True, (len(starts), robust_count)
+        margins = self.margins_solution = self.best(MARGINS_ONLY, starts, fixed, progress)
+        t_floor = 0.0 if margins is None else min(0.0, margins.log_min_margin - 1e-9)
+        extra = [margins.u] if margins is not None else []
+        closest = self.best(closest_mode(t_floor), np.vstack([*extra, *starts]), fixed, progress)
+        if closest is None:
+            closest = margins or self.solve(MARGINS_ONLY, starts[0], fixed)
+            return closest, False, (len(starts), robust_count)
+        refine = robust_closest_mode(t_floor, float(np.sum(closest.slack[:2])),
+                                     float(np.sum(closest.slack[2:])))
+        refined = self.solve(refine, closest.u, fixed)
+        final = refined if refined.success else closest
+        if self.is_met(final):  # stage 1 missed it numerically; polish as robust
+            polished = self.solve(ROBUST, final.u, fixed)
+            return (polished if self.is_met(polished) else final), True, (len(starts),
+                                                                           robust_count)
+        return final, False, (len(starts), robust_count)
+
+
+def rank(solution, met: bool) -> tuple:
+    """Sort key, larger is better: met first, then less target miss, then more margin."""
+    if solution is None:
+        return (False, -math.inf, -math.inf)
+    return (met, -round(solution.target_miss, 9), solution.log_min_margin)
+
+
+def solve_integer(solver: Solver, relaxed, met: bool, progress: Progress | None = None):
+    """Check the whole bristle counts around a relaxed solution.
+
+    Returns
+    -------
+    (solution, met, candidates)
+        The better neighbour (or the relaxed solution when the count is not free).
+    """
+    problem = solver.problem
+    index = problem.bristle_index
+    if index is None:
+        return relaxed, met, ()
+    path = problem.free_paths[index]
+    low = problem.parameter(solver.p, f"{path}.min")
+    high = problem.parameter(solver.p, f"{path}.max")
+    count = float(problem.evaluate(relaxed.u, solver.p)["x"][index])
+    candidates = sorted({int(min(max(math.floor(count + 1e-9), low), high)),
+                         int(min(max(math.ceil(count - 1e-9), low), high))})
+    best, best_met = None, False
+    for candidate in candidates:
+        fixed = {index: problem.to_unit(path, candidate, solver.p)}
+        starts = np.vstack([relaxed.u, np.full(problem.n_free, 0.5)])
+        solution, ok, _ = solver.pipeline(starts, fixed, progress)
+        if best is None or rank(solution, ok) > rank(best, best_met):
+            best, best_met = solution, ok
+    return best, best_met, tuple(candidates)

@@ -1,0 +1,77 @@
+"""Display units for the optimizer's messages (SI inside, readable units in words)."""
+
+from __future__ import annotations
+
+import math
+
+#: Dimension of each spec parameter the optimizer names (the rest are plain numbers).
+DIMENSION_OF = {
+    "robot.mass": "mass",
+    "motor.unbalance": "unbalance",
+    "motor.speed": "angular_velocity",
+    "brush.length": "length",
+    "brush.inclination": "angle",
+    "brush.section.diameter": "length",
+    "brush.section.width": "length",
+    "brush.section.thickness": "length",
+    "robot.track_width": "length",
+    "robot.body.length": "length",
+    "robot.body.width": "length",
+    "limits.max_bend_angle": "angle",
+    "target.velocity": "velocity",
+    "brush.material.youngs_modulus": "pressure",
+    "brush.material.yield_strength": "pressure",
+    "brush.material.density": "density",
+}
+
+_SHOW = {
+    "mass": (1e-3, "g"),
+    "length": (1e-3, "mm"),
+    "angle": (math.pi / 180.0, "deg"),
+    "angular_velocity": (2.0 * math.pi / 60.0, "rpm"),
+    "velocity": (1e-2, "cm/s"),
+    "unbalance": (1.0, "kg*m"),
+    "pressure": (1e6, "MPa"),
+    "density": (1.0, "kg/m^3"),
+}
+
+
+def base_path(parameter: str) -> str:
+    """``motor.speed.max`` -> ``motor.speed``."""
+    head, _, end = parameter.rpartition(".")
+    return head if end in ("min", "max") else parameter
+
+
+def show(parameter: str, value: float, digits: int = 4) -> str:
+    """An SI value of a named parameter in a readable unit.
+
+    Examples
+    --------
+    >>> show("motor.speed.max", 2 * math.pi * 14000 / 60)
+    '14000 rpm'
+    >>> show("brush.length", 0.012)
+    '12 mm'
+    """
+    dimension = DIMENSION_OF.get(base_path(parameter))
+    if dimension is None:
+        return number(value, digits)
+    scale, unit = _SHOW[dimension]
+    return f"{number(value / scale, digits)} {unit}"
+
+
+def number(value: float, digits: int = 4) -> str:
+    """A number with ``digits`` significant digits, without an exponent when it is readable.
+
+    Examples
+    --------
+    >>> number(14000.4), number(0.0123456), number(2.5e-9)
+    ('14000', '0.01235', '2.5e-09')
+    """
+    if value == 0 or not math.isfinite(value):
+        return f"{value:g}"
+    magnitude = math.floor(math.log10(abs(value)))
+    if not -3 <= magnitude < 7:
+        return f"{value:.{digits}g}"
+    decimals = max(0, digits - 1 - magnitude)
+    text = f"{value:.{decimals}f}"
+    return text.rstrip("0").rstrip(".") if "." in text else text

@@ -1,0 +1,168 @@
+"""Everything the template shows, gathered from the report's inputs."""
+
+from __future__ import annotations
+
+import math
+
+import plotly.graph_objects as go
+
+from brushdesign import __version__
+from brushdesign.physics.evaluate import evaluate
+from brushdesign.report import figures, figures_runs, parts3d, sections
+from brushdesign.report.bom import UNIT_PRICES, bill_of_materials
+from brushdesign.report.inputs import ReportInputs
+from brushdesign.report.runs import swarm_run, tracking_runs
+from brushdesign.spec import Design
+
+
+def _figure(figure_id: str, fig: go.Figure, caption: str = "") -> dict:
+    return {"id": figure_id, "figure": fig, "caption": caption}
+
+
+def _consistency(document: dict, fresh: dict) -> str:
+    """A warning when re-evaluating the design disagrees with the stored prediction."""
+    stored = document["predicted"].get("velocity_m_s")
+    now = fresh["velocity_m_s"]
+    if not isinstance(stored, (int, float)) or isinstance(stored, bool):
+        return "the design file holds no predicted speed; the values shown are re-evaluated"
+    if abs(stored - now) > 1e-6 * max(abs(now), 1e-12):
+        return (f"re-evaluating this design gives {now * 100:.4g} cm/s, the design file says "
+                f"{stored * 100:.4g} cm/s: the file and this tool version disagree")
+    return ""
+
+
+def physics_context(inputs: ReportInputs) -> dict:
+    """Header, tables and physics figures."""
+    document, spec, original = inputs.document, inputs.spec, inputs.original
+    design = Design.from_spec(spec)
+    fresh = evaluate(design).to_json()
+    predicted = document["predicted"] if "velocity_m_s" in document["predicted"] else fresh
+    detail = fresh["regime_detail"]
+    constraints = sections.constraint_rows(document, spec, predicted)
+    smallest = min((float(r["margin"]) for r in constraints if r["margin"]), default=None)
+    sensitivity_columns, sensitivity_rows = sections.generic_table(document.get("sensitivities"))
+    return {
+        "name": document["name"],
+        "status": document["status"],
+        "regime": fresh["regime"],
+        "regime_reason": detail["reason"],
+        "velocity_cm_s": sections.fmt(predicted.get("velocity_m_s", 0.0) * 100.0, 3),
+        "target_cm_s": sections.fmt(spec.target.velocity * 100.0, 3),
+        "motor_rpm": sections.fmt(design.motor_speed * 60.0 / (2.0 * math.pi), 4),
+        "smallest_margin": sections.fmt(smallest, 3),
+        "model": spec.model,
+        "layout": spec.robot.layout,
+        "spec_text": document["spec"]["text"],
+        "spec_source": str(document["spec"].get("source", "")),
+        "sha256": document["spec"]["sha256"],
+        "design_version": str(document.get("version", "unknown")),
+        "tool_version": __version__,
+        "consistency": _consistency(document, fresh),
+        "design_rows": sections.design_rows(spec),
+        "performance_rows": sections.performance_rows(predicted),
+        "variables": sections.variable_rows(original, spec),
+        "constraints": constraints,
+        "binding": sorted(sections.binding_names(document)),
+        "binding_messages": sections.binding_messages(document),
+        "explanation": [str(line) for line in document.get("explanation") or []
+                        if isinstance(line, str)],
+        "reachable_rows": sections.flat_rows(document.get("reachable") or None),
+        "sensitivity_columns": sensitivity_columns,
+        "sensitivity_rows": sensitivity_rows,
+        "solver_rows": sections.flat_rows(document.get("solver")),
+        "objective_rows": sections.flat_rows(document.get("objective")),
+        "physics_figures": [
+            _figure("fig-speed", figures.speed_figure(design, original, fresh["velocity_m_s"]),
+                    "Solid: the model holds with the spec's margins; dotted: it does not (bend "
+                    "angle over the limit). Shaded: the lift-off margin is not met (amber) and "
+                    "the body lifts off (red). Star: the design (filled on its own model)."),
+            _figure("fig-resonance", figures.resonance_figure(design, original),
+                    "Static angle F l^2 cos(a) / (3 E I) and the damped amplitude of the lumped "
+                    "brush at the design's length and inclination."),
+            _figure("fig-regime", figures.regime_map_figure(design, original,
+                                                          detail["step_ratio"], fresh["regime"]),
+                    "Boundaries from w = sqrt(M g / (m r)) (lift-off) and the same over the "
+                    "square root of the lift-off margin."),
+        ],
+        "brush_mass_kg": fresh["regime1"]["brush_mass_kg"],
+    }
+
+
+def tracking_context(inputs: ReportInputs) -> dict:
+    """The tracking section: summary rows and figures, or why it is absent."""
+    if inputs.tracking.data is None:
+        return {"reason": inputs.tracking.reason, "figures": [], "rows": []}
+    runs = tracking_runs(inputs.tracking.data)  # type: ignore[arg-type]
+    if not runs:
+        return {"reason": "tracking.json holds no run with controllers", "figures": [],
+                "rows": []}
+    rows = []
+    for run in runs:
+        for name, ctrl in run["controllers"].items():
+            stats = ctrl["stats"]
+            rows.append([
+                "" if run["speed_m_s"] is None else sections.fmt(run["speed_m_s"] * 100, 3),
+                name,
+                *(sections.fmt(stats[key] * factor, 3) if key in stats else ""
+                  for key, factor in (("rms_error_m", 100), ("max_error_m", 100),
+                                      ("solve_time_median_s", 1e3),
+                                      ("solve_time_p95_s", 1e3))),
+                sections.fmt(stats.get("infeasible_steps")),
+            ])
+    shown = []
+    if figures_runs.has_paths(runs):
+        shown.append(_figure("fig-tracking-paths", figures_runs.tracking_paths_figure(runs)))
+    if figures_runs.has_errors(runs):
+        shown.append(_figure("fig-tracking-error", figures_runs.tracking_error_figure(runs)))
+    if figures_runs.has_solve_times(runs):
+        shown.append(_figure("fig-solve-times", figures_runs.solve_time_figure(runs)))
+    notes = []
+    if not figures_runs.has_solve_times(runs):
+        notes.append("tracking.json holds no per-step solve times (they are wall-clock and "
+                     "differ from run to run); the table shows any the file records")
+    if len(runs) < 2:
+        notes.append("one reference speed only; the paper's experiment compares 3.5 and 7 cm/s")
+    return {"reason": "", "figures": shown, "rows": rows, "notes": notes,
+            "trajectory": runs[0]["trajectory"]}
+
+
+def swarm_context(inputs: ReportInputs) -> dict:
+    """The swarm section."""
+    if inputs.swarm.data is None:
+        return {"reason": inputs.swarm.reason, "figures": [], "rows": []}
+    run = swarm_run(inputs.swarm.data)  # type: ignore[arg-type]
+    shown = []
+    if run["cells"] or run["paths"] or run["final"]:
+        shown.append(_figure("fig-swarm", figures_runs.swarm_figure(run)))
+    if run["cost"]:
+        shown.append(_figure("fig-coverage-cost", figures_runs.coverage_cost_figure(run["cost"])))
+    reason = "" if shown else "swarm.json holds no cells, paths or costs to draw"
+    return {"reason": reason, "figures": shown, "rows": sections.flat_rows(run["stats"])}
+
+
+def parts_context(inputs: ReportInputs, brush_mass_kg: float) -> dict:
+    """Parts table, 3D preview and the bill of materials."""
+    rows, shown, unreadable = [], [], []
+    reason = inputs.parts.reason
+    if inputs.parts.data is not None and inputs.cad_dir is not None:
+        rows = parts3d.part_rows(inputs.parts.data, inputs.cad_dir)  # type: ignore[arg-type]
+        if not rows:
+            reason = "parts.json lists no parts"
+        fig, unreadable = parts3d.parts_figure(rows)
+        if fig is not None:
+            shown.append(_figure("fig-parts", fig, "Drag to rotate; pick a part in the menu."))
+    masses = [r["mass_g"] * r["quantity"] for r in rows if r["mass_g"] is not None]
+    printed = sum(masses) / 1e3 if rows and len(masses) == len(rows) else None
+    lines, total, notes = bill_of_materials(inputs.spec, brush_mass_kg, printed)
+    return {"reason": reason, "rows": rows, "figures": shown, "unreadable": unreadable,
+            "bom": lines, "bom_total": f"{total:.2f}", "bom_notes": notes,
+            "prices": UNIT_PRICES}
+
+
+def build_context(inputs: ReportInputs) -> dict:
+    """The whole template context."""
+    context = physics_context(inputs)
+    context["tracking"] = tracking_context(inputs)
+    context["swarm"] = swarm_context(inputs)
+    context["parts"] = parts_context(inputs, context["brush_mass_kg"])
+    return context

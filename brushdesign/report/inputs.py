@@ -1,0 +1,229 @@
+"""Reading what a report is built from: ``design.json`` and the files beside it.
+
+``design.json`` is required and read strictly (a missing or malformed required
+field is a :class:`~brushdesign.errors.DesignFileError`).  ``tracking.json``,
+``swarm.json`` and ``parts.json`` are optional: each reader returns the data or
+a plain-words reason why the section is absent, never raises on their content.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from brushdesign.errors import DesignFileError, SpecError
+from brushdesign.spec import Spec, parse_spec
+
+#: Largest design.json read [bytes].
+MAX_DESIGN_BYTES = 4 * 1024 * 1024
+#: Largest tracking.json / swarm.json / parts.json read [bytes].
+MAX_COMPANION_BYTES = 64 * 1024 * 1024
+#: Largest STL file previewed [bytes].
+MAX_STL_BYTES = 64 * 1024 * 1024
+
+_STATUSES = ("optimal", "infeasible")
+
+
+@dataclass(frozen=True)
+class Companion:
+    """An optional input: its data, or why it is absent.
+
+    Attributes
+    ----------
+    data : object or None
+        The parsed content, None when absent or unreadable.
+    reason : str
+        Plain-words reason when ``data`` is None ('' otherwise).
+    path : Path or None
+        Where the file was looked for.
+    """
+
+    data: object = None
+    reason: str = ""
+    path: Path | None = None
+
+
+@dataclass(frozen=True)
+class ReportInputs:
+    """Everything a report is built from.
+
+    Attributes
+    ----------
+    design_path : Path
+    document : dict        the design.json object
+    spec : Spec            the fixed spec (values applied)
+    original : Spec or None  the spec as written (with its ranges), None if it cannot be parsed
+    tracking, swarm, parts : Companion
+    cad_dir : Path or None   the folder of the parts
+    """
+
+    design_path: Path
+    document: dict
+    spec: Spec
+    original: Spec | None
+    tracking: Companion = field(default_factory=Companion)
+    swarm: Companion = field(default_factory=Companion)
+    parts: Companion = field(default_factory=Companion)
+    cad_dir: Path | None = None
+
+
+def _read_json(path: Path, limit: int) -> object:
+    """Parse a JSON file with a size limit; errors are :class:`DesignFileError`."""
+    source = str(path)
+    if not path.is_file():
+        raise DesignFileError("no such file" if not path.exists() else "is not a file",
+                              file=source)
+    size = path.stat().st_size
+    if size > limit:
+        raise DesignFileError(f"file is too large ({size} bytes, limit {limit})", file=source)
+    try:
+        text = path.read_bytes().decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise DesignFileError(f"is not valid UTF-8 (byte {exc.start})", file=source) from exc
+    except OSError as exc:
+        raise DesignFileError(f"cannot read file: {exc.strerror}", file=source) from exc
+
+    def refuse_constant(name: str) -> float:
+        raise ValueError(f"{name} is not allowed")
+
+    try:
+        return json.loads(text, parse_constant=refuse_constant)
+    except ValueError as exc:
+        raise DesignFileError(f"is not valid JSON: {exc}", file=source) from exc
+
+
+def _require(document: dict, key: str, kind: type | tuple, source: str) -> object:
+    if key not in document:
+        raise DesignFileError("is missing", path=key, file=source)
+    value = document[key]
+    if not isinstance(value, kind) or isinstance(value, bool) and kind is not bool:
+        raise DesignFileError(f"has the wrong type ({type(value).__name__})", path=key,
+                              file=source)
+    return value
+
+
+def read_design_document(path: Path) -> dict:
+    """The design.json object, with its required fields checked.
+
+    Raises
+    ------
+    DesignFileError
+        Naming the file and the field that is missing or wrong.
+    """
+    source = str(path)
+    document = _read_json(path, MAX_DESIGN_BYTES)
+    if not isinstance(document, dict):
+        raise DesignFileError("expected a JSON object", file=source)
+    if document.get("tool") != "brushdesign":
+        raise DesignFileError("is not a brushdesign design file", path="tool", file=source)
+    if document.get("format") != 1:
+        raise DesignFileError(f"format {document.get('format')!r} is not supported (expected 1)",
+                              path="format", file=source)
+    if _require(document, "status", str, source) not in _STATUSES:
+        raise DesignFileError(f"must be one of {', '.join(_STATUSES)}", path="status",
+                              file=source)
+    _require(document, "name", str, source)
+    for key in ("design", "values", "predicted", "spec"):
+        _require(document, key, dict, source)
+    for key in ("text", "sha256"):
+        if not isinstance(document["spec"].get(key), str):
+            raise DesignFileError("is missing or not text", path=f"spec.{key}", file=source)
+    for name, value in document["values"].items():
+        if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(
+                value):
+            raise DesignFileError("must be a finite number", path=f"values.{name}", file=source)
+    return document
+
+
+def load_spec_from_document(path: Path, document: dict) -> tuple[Spec, Spec | None]:
+    """The fixed spec of a design file and the spec as written (with ranges).
+
+    Uses :func:`brushdesign.optimize.designfile.load_design_file` when it is
+    available; otherwise re-parses the stored text, checks its hash and applies
+    ``values``.
+    """
+    source = str(path)
+    text = document["spec"]["text"]
+    if hashlib.sha256(text.encode("utf-8")).hexdigest() != document["spec"]["sha256"]:
+        raise DesignFileError("does not match the stored spec text (edited by hand?)",
+                              path="spec.sha256", file=source)
+    spec_source = str(document["spec"].get("source") or source)
+    try:
+        original = parse_spec(text, source=spec_source)
+    except SpecError as exc:
+        raise DesignFileError(f"the stored spec does not parse: {exc}", path="spec.text",
+                              file=source) from exc
+    try:
+        from brushdesign.optimize.designfile import load_design_file
+    except ModuleNotFoundError as exc:
+        if exc.name not in ("brushdesign.optimize", "brushdesign.optimize.designfile"):
+            raise
+        try:
+            fixed = original.with_values({k: float(v) for k, v in document["values"].items()})
+        except SpecError as exc2:
+            raise DesignFileError(str(exc2), path="values", file=source) from exc2
+    else:
+        fixed = load_design_file(path)
+    if not fixed.is_fixed:
+        missing = ", ".join(fixed.free_variables())
+        raise DesignFileError(f"does not fix every design variable (open: {missing})",
+                              path="values", file=source)
+    return fixed, original
+
+
+def read_optional_json(path: Path, what: str, command: str) -> Companion:
+    """An optional companion file: its data, or why it is absent or unusable."""
+    if not path.exists():
+        return Companion(None, f"no {what} yet: {path.name} was not found beside the design "
+                        f"(run '{command}')", path)
+    try:
+        data = _read_json(path, MAX_COMPANION_BYTES)
+    except DesignFileError as exc:
+        return Companion(None, f"{path.name} cannot be used: {exc.message}", path)
+    if not isinstance(data, dict):
+        return Companion(None, f"{path.name} cannot be used: expected a JSON object", path)
+    return Companion(data, "", path)
+
+
+def cad_folder(design_path: Path, document: dict) -> tuple[Path | None, str]:
+    """The folder named by ``files.cad`` (relative to the design file), or why there is none."""
+    files = document.get("files")
+    name = files.get("cad") if isinstance(files, dict) else None
+    if not isinstance(name, str) or not name:
+        return None, "the design file names no parts folder (files.cad)"
+    folder = Path(name)
+    if not folder.is_absolute():
+        folder = design_path.parent / folder
+    if not folder.is_dir():
+        return None, f"no parts yet: the folder {name} was not found (run 'brushdesign cad')"
+    return folder, ""
+
+
+def gather(design_path: str | Path) -> ReportInputs:
+    """Read a design file and every optional input beside it."""
+    path = Path(design_path)
+    document = read_design_document(path)
+    spec, original = load_spec_from_document(path, document)
+    folder = path.parent
+    tracking = read_optional_json(folder / "tracking.json", "tracking experiment",
+                                  "brushdesign track")
+    swarm = read_optional_json(folder / "swarm.json", "swarm run", "brushdesign swarm")
+    cad_dir, reason = cad_folder(path, document)
+    if cad_dir is None:
+        parts = Companion(None, reason, None)
+    else:
+        parts = read_optional_json(cad_dir / "parts.json", "parts", "brushdesign cad")
+    return ReportInputs(path, document, spec, original, tracking, swarm, parts, cad_dir)
+
+
+def safe_member(folder: Path, name: object) -> Path | None:
+    """``folder / name`` when ``name`` is a plain file name of an existing file, else None."""
+    if not isinstance(name, str) or not name or Path(name).name != name or name in (".", ".."):
+        return None
+    candidate = folder / name
+    if not candidate.is_file() or candidate.stat().st_size > MAX_STL_BYTES:
+        return None
+    return candidate

@@ -1,0 +1,253 @@
+"""Data assembly: the tables of the report, as plain rows of display strings.
+
+Everything here is text for the template (which escapes it); numbers are SI
+inside and converted for display only here.
+"""
+
+from __future__ import annotations
+
+import math
+
+from brushdesign.spec import Range, Spec
+
+#: Display unit of each design variable: (label, unit, factor from SI).
+VARIABLE_DISPLAY: dict[str, tuple[str, str, float]] = {
+    "brush.length": ("brush length", "mm", 1e3),
+    "brush.inclination": ("inclination", "deg", 180.0 / math.pi),
+    "motor.speed": ("motor speed", "rpm", 60.0 / (2.0 * math.pi)),
+    "brush.section.diameter": ("bristle diameter", "mm", 1e3),
+    "brush.bristles": ("bristles per set", "", 1.0),
+    "robot.track_width": ("track width", "mm", 1e3),
+}
+
+#: Plain-words meaning of each margin.
+MARGIN_LABELS: dict[str, str] = {
+    "liftoff": "body stays on the ground (lift-off ratio against the margin)",
+    "bend_static": "static bend angle within the limit",
+    "bend_dynamic": "dynamic bend amplitude within the limit",
+    "stress": "root stress within yield over the safety factor",
+    "brush_length": "brush length against the body length",
+}
+
+_BINDING_TOLERANCE = 1e-3
+
+
+def fmt(value: object, digits: int = 4) -> str:
+    """A number with ``digits`` significant digits; text unchanged; '' for None."""
+    if value is None:
+        return ""
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, int):
+        return f"{value:d}"
+    if isinstance(value, float):
+        magnitude = abs(value)
+        if not math.isfinite(value) or magnitude == 0.0:
+            return f"{value:g}"
+        if 1e-3 <= magnitude < 1e9:
+            decimals = max(digits - 1 - math.floor(math.log10(magnitude)), 0)
+            text = f"{value:,.{decimals}f}"
+            return text.rstrip("0").rstrip(".") if "." in text else text
+        return f"{value:.{digits}g}"
+    return str(value)
+
+
+def variable_value(path: str, value: float) -> str:
+    """A variable in its display unit, e.g. '12 mm'."""
+    _, unit, factor = VARIABLE_DISPLAY.get(path, (path, "", 1.0))
+    return f"{fmt(value * factor)} {unit}".strip()
+
+
+def variable_rows(original: Spec | None, spec: Spec) -> list[dict]:
+    """Each design variable against its bounds, with the position inside the box."""
+    if original is None:
+        return []
+    rows = []
+    for path, bounds in original.free_variables().items():
+        value = float(spec.get(path))  # type: ignore[arg-type]
+        width = bounds.max - bounds.min
+        position = 0.5 if width <= 0 else min(max((value - bounds.min) / width, 0.0), 1.0)
+        tolerance = 1e-6 * max(abs(bounds.max), abs(bounds.min), 1e-300)
+        at = ("lower" if value - bounds.min <= tolerance else
+              "upper" if bounds.max - value <= tolerance else "")
+        rows.append({
+            "path": path,
+            "label": VARIABLE_DISPLAY.get(path, (path,))[0],
+            "min": variable_value(path, bounds.min),
+            "value": variable_value(path, value),
+            "max": variable_value(path, bounds.max),
+            "position_percent": f"{position * 100:.1f}",
+            "at_bound": at,
+        })
+    return rows
+
+
+def binding_names(document: dict) -> set[str]:
+    """Names in ``binding_constraints`` (strings, or dicts with a ``name``)."""
+    names = set()
+    raw = document.get("binding_constraints")
+    for item in raw if isinstance(raw, list) else []:
+        if isinstance(item, str):
+            names.add(item)
+        elif isinstance(item, dict) and isinstance(item.get("name"), str):
+            names.add(item["name"])
+    return names
+
+
+def binding_messages(document: dict) -> list[str]:
+    """The optimizer's plain-words message of each binding constraint (or its name)."""
+    out = []
+    raw = document.get("binding_constraints")
+    for item in raw if isinstance(raw, list) else []:
+        if isinstance(item, dict) and isinstance(item.get("message"), str):
+            out.append(item["message"])
+        elif isinstance(item, dict) and isinstance(item.get("name"), str):
+            out.append(item["name"])
+        elif isinstance(item, str):
+            out.append(item)
+    return out
+
+
+def _margin_value(value: object) -> float | None:
+    if isinstance(value, dict):
+        value = value.get("margin", value.get("value"))
+    if isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value):
+        return float(value)
+    return None
+
+
+def _actual_allowed(name: str, spec: Spec, predicted: dict) -> tuple[str, str]:
+    """The constrained quantity of a known margin and its limit, as text."""
+    limits = spec.limits
+    regime1 = predicted.get("regime1") if isinstance(predicted.get("regime1"), dict) else {}
+    degrees = 180.0 / math.pi
+    if name == "liftoff":
+        return (f"m r w^2 / (M g) = {fmt(predicted.get('liftoff_ratio'), 3)}",
+                f"<= 1 / {fmt(limits.liftoff_margin, 3)} = {fmt(1 / limits.liftoff_margin, 3)}")
+    if name in ("bend_static", "bend_dynamic"):
+        key = "bend_angle_rad" if name == "bend_static" else "bend_amplitude_rad"
+        angle = regime1.get(key)
+        shown = fmt(angle * degrees, 3) if isinstance(angle, (int, float)) else "?"
+        return f"{shown} deg", f"<= {fmt(limits.max_bend_angle * degrees, 3)} deg"
+    if name == "stress":
+        return (f"safety factor {fmt(predicted.get('stress_safety_factor'), 3)}",
+                f">= {fmt(limits.stress_safety_factor, 3)}")
+    if name == "brush_length":
+        allowed = limits.max_length_to_body * spec.robot.body.length
+        return (f"{fmt(float(spec.brush.length) * 1e3, 3)} mm",  # type: ignore[arg-type]
+                f"<= {fmt(allowed * 1e3, 3)} mm")
+    return "", ""
+
+
+def constraint_rows(document: dict, spec: Spec, predicted: dict) -> list[dict]:
+    """Every margin (allowed over actual, >= 1 when met), binding ones flagged."""
+    margins = document.get("margins")
+    if not isinstance(margins, dict) or not margins:
+        margins = predicted.get("margins") if isinstance(predicted.get("margins"), dict) else {}
+    binding = binding_names(document)
+    rows = []
+    for name, raw in margins.items():
+        value = _margin_value(raw)
+        actual, allowed = _actual_allowed(name, spec, predicted)
+        if value is not None and value < 1.0 - _BINDING_TOLERANCE:
+            state = "violated"
+        elif name in binding or (value is not None and abs(value - 1.0) <= _BINDING_TOLERANCE):
+            state = "binding"
+        else:
+            state = "met"
+        rows.append({"name": name, "label": MARGIN_LABELS.get(name, ""), "actual": actual,
+                     "allowed": allowed, "margin": fmt(value, 4), "state": state,
+                     "bar_percent": f"{min(max(value or 0.0, 0.0) / 3.0, 1.0) * 100:.1f}"})
+    return rows
+
+
+def generic_table(value: object) -> tuple[list[str], list[list[str]]]:
+    """A list of dicts (or a dict of values) as ``(columns, rows)`` of text."""
+    if isinstance(value, dict):
+        value = [{"name": key, **(item if isinstance(item, dict) else {"value": item})}
+                 for key, item in value.items()]
+    if not isinstance(value, list):
+        return [], []
+    columns: list[str] = []
+    for item in value:
+        for key in item if isinstance(item, dict) else ["value"]:
+            if key not in columns:
+                columns.append(str(key))
+    rows = []
+    for item in value:
+        item = item if isinstance(item, dict) else {"value": item}
+        rows.append([_cell(item.get(column)) for column in columns])
+    return columns, rows
+
+
+def _cell(value: object) -> str:
+    if isinstance(value, (list, tuple)):
+        return ", ".join(_cell(v) for v in value[:8]) + (" ..." if len(value) > 8 else "")
+    if isinstance(value, dict):
+        return "; ".join(f"{k}: {_cell(v)}" for k, v in list(value.items())[:8])
+    return fmt(value)
+
+
+def flat_rows(value: object, prefix: str = "") -> list[tuple[str, str]]:
+    """A nested dict as ``(dotted key, text)`` rows."""
+    if not isinstance(value, dict):
+        return [] if value is None else [(prefix or "value", _cell(value))]
+    rows = []
+    for key, item in value.items():
+        name = f"{prefix}.{key}" if prefix else str(key)
+        if isinstance(item, dict) and item:
+            rows.extend(flat_rows(item, name))
+        else:
+            rows.append((name, _cell(item)))
+    return rows
+
+
+def design_rows(spec: Spec) -> list[tuple[str, str]]:
+    """The chosen values of every design quantity (fixed or optimized)."""
+    rows = []
+    for path, (label, _, _) in VARIABLE_DISPLAY.items():
+        try:
+            value = spec.get(path)
+        except AttributeError:
+            continue
+        if value is None or isinstance(value, Range):
+            continue
+        rows.append((label, variable_value(path, float(value))))  # type: ignore[arg-type]
+    return rows
+
+
+def performance_rows(predicted: dict) -> list[tuple[str, str]]:
+    """The predicted performance in display units."""
+    r1 = predicted.get("regime1") if isinstance(predicted.get("regime1"), dict) else {}
+    rpm = 60.0 / (2.0 * math.pi)
+    degrees = 180.0 / math.pi
+
+    def scaled(value: object, factor: float, unit: str, digits: int = 4) -> str:
+        if not isinstance(value, (int, float)) or isinstance(value, bool):
+            return "not given"
+        return f"{fmt(value * factor, digits)} {unit}".strip()
+
+    rows = [
+        (f"body speed ({predicted.get('model', '?')} model)",
+         scaled(predicted.get("velocity_m_s"), 100.0, "cm/s")),
+        ("  quasi-static model", scaled(r1.get("velocity_quasi_static_m_s"), 100.0, "cm/s")),
+        ("  resonant model", scaled(r1.get("velocity_resonant_m_s"), 100.0, "cm/s")),
+        ("brush natural frequency", scaled(predicted.get("natural_frequency_rad_s"), rpm, "rpm")),
+        ("motor speed / natural frequency", scaled(predicted.get("resonance_ratio"), 1.0, "")),
+        ("static bend angle", scaled(r1.get("bend_angle_rad"), degrees, "deg", 3)),
+        ("dynamic bend amplitude", scaled(r1.get("bend_amplitude_rad"), degrees, "deg", 3)),
+        ("lift-off ratio m r w^2 / (M g)", scaled(predicted.get("liftoff_ratio"), 1.0, "", 3)),
+        ("lift-off motor speed", scaled(predicted.get("liftoff_speed_rad_s"), rpm, "rpm")),
+        ("stress safety factor", scaled(predicted.get("stress_safety_factor"), 1.0, "", 3)),
+    ]
+    r2 = predicted.get("regime2")
+    if isinstance(r2, dict):
+        rows += [
+            ("regime II body speed", scaled(r2.get("velocity_m_s"), 100.0, "cm/s")),
+            ("regime II steps per second", scaled(r2.get("steps_per_second"), 1.0, "")),
+        ]
+    layout = predicted.get("layout") if isinstance(predicted.get("layout"), dict) else {}
+    if "max_turn_rate_rad_s" in layout:
+        rows.append(("largest turn rate", scaled(layout["max_turn_rate_rad_s"], degrees,
+                                                 "deg/s", 3)))
+    return rows

@@ -1,0 +1,40 @@
+"""Every generated part of two designs through the real PrusaSlicer command line."""
+
+from __future__ import annotations
+
+import pytest
+
+from brushdesign.cad import slicer, write_parts
+from brushdesign.io import OutputDir
+
+pytestmark = [
+    pytest.mark.slicer,
+    pytest.mark.skipif(slicer.find_slicer() is None,
+                       reason="prusa-slicer is not installed (CI installs it)"),
+]
+
+
+@pytest.mark.parametrize("fixture", ["head_design", "paper_design"])
+def test_slicer_accepts_every_part(fixture, request, tmp_path):
+    design = request.getfixturevalue(fixture)
+    summary = write_parts(design.spec, OutputDir(tmp_path), slice_with_slicer=True)
+    assert summary["slicer"]["name"] == "prusa-slicer"
+    for entry in summary["parts"]:
+        info = slicer.mesh_info(tmp_path / entry["file"])
+        assert info.manifold, info.text  # --info, not the exit code: it repairs silently
+        assert info.parts == 1
+        assert info.facets == entry["triangles"]
+        assert info.volume_mm3 * 1e-9 == pytest.approx(entry["volume_m3"], rel=1e-4)
+        assert entry["print_time_s"] > 0
+
+
+def test_slicer_reports_a_broken_mesh(tmp_path):
+    """A box with a face removed: PrusaSlicer must say manifold = no (or repair it)."""
+    import trimesh
+
+    mesh = trimesh.creation.box((10, 10, 10))
+    mesh.update_faces([i for i in range(len(mesh.faces)) if i != 0])
+    path = tmp_path / "open.stl"
+    path.write_bytes(trimesh.exchange.stl.export_stl(mesh))
+    info = slicer.mesh_info(path)
+    assert not info.manifold

@@ -1,0 +1,70 @@
+"""``brushdesign optimize`` through main(argv)."""
+
+from __future__ import annotations
+
+import json
+
+from brushdesign.cli import main
+
+FLAGS = ["--no-cad", "--no-report"]
+
+
+def test_optimize_json_and_analyze_reproduce(tmp_path, specs_dir, capsys):
+    """Reference: analyze --json of the written design.json equals the stored predictions."""
+    out = tmp_path / "out"
+    assert main(["optimize", str(specs_dir / "toothbrush-diffdrive.yaml"), "-o", str(out),
+                 "--json", *FLAGS]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["status"] == "optimal"
+    assert {"brush_length_m", "inclination_rad", "motor_speed_rad_s"} <= set(summary["design"])
+    assert summary["files"]["design"] == str(out / "design.json")
+    stored = json.loads((out / "design.json").read_text())
+    assert stored["predicted"] == summary["predicted"]
+    assert main(["analyze", str(out / "design.json"), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out) == stored["predicted"]
+
+
+def test_same_spec_gives_byte_identical_design_json(tmp_path, specs_dir):
+    """Reference: determinism (fixed starts, no times in the file): two runs, same bytes."""
+    spec = str(specs_dir / "toothbrush-head.yaml")
+    assert main(["optimize", spec, "-o", str(tmp_path / "a"), *FLAGS]) == 0
+    assert main(["optimize", spec, "-o", str(tmp_path / "b"), *FLAGS]) == 0
+    assert (tmp_path / "a" / "design.json").read_bytes() == (
+        tmp_path / "b" / "design.json").read_bytes()
+
+
+def test_infeasible_spec_exits_3_and_names_the_binding_constraint(tmp_path, specs_dir, capsys):
+    """Reference: the lift-off bound sqrt(M g / (1.5 m r)) of a spec whose target needs more."""
+    text = (specs_dir / "toothbrush-diffdrive.yaml").read_text().replace(
+        "velocity: 3 cm/s", "velocity: 300 cm/s")
+    spec = tmp_path / "fast.yaml"
+    spec.write_text(text)
+    out = tmp_path / "out"
+    assert main(["optimize", str(spec), "-o", str(out), *FLAGS]) == 3
+    captured = capsys.readouterr()
+    assert "infeasible" in captured.err and "binding" in captured.err
+    assert "largest velocity reachable" in captured.out
+    stored = json.loads((out / "design.json").read_text())
+    assert stored["status"] == "infeasible"
+    names = [b["name"] for b in stored["binding_constraints"]]
+    assert "target.velocity" in names
+    assert any(b["kind"] == "margin" for b in stored["binding_constraints"])
+
+
+def test_foreign_files_are_refused_without_force(tmp_path, specs_dir, capsys):
+    """Reference: the OutputDir contract (foreign files -> exit 2, untouched)."""
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "notes.txt").write_text("mine")
+    spec = str(specs_dir / "toothbrush-diffdrive.yaml")
+    assert main(["optimize", spec, "-o", str(out), *FLAGS]) == 2
+    assert "--force" in capsys.readouterr().err
+    assert main(["optimize", spec, "-o", str(out), "--force", *FLAGS]) == 0
+    assert (out / "notes.txt").read_text() == "mine"
+
+
+def test_default_output_folder_uses_the_safe_name(tmp_path, specs_dir, monkeypatch):
+    """Reference: CONTRIBUTING.md output folders (reports/<safe name>/design.json)."""
+    monkeypatch.chdir(tmp_path)
+    assert main(["optimize", str(specs_dir / "toothbrush-diffdrive.yaml"), *FLAGS]) == 0
+    assert (tmp_path / "reports" / "toothbrush-diffdrive" / "design.json").is_file()

@@ -1,0 +1,176 @@
+"""The optimizer against independent references: brute-force grids, finite differences."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from brushdesign.optimize import get_problem, optimize_spec
+from brushdesign.optimize.buildability import bristle_cell_area, buildability_margins
+from brushdesign.physics.brush import section_area, section_fiber_distance, section_second_moment
+from brushdesign.physics.evaluate import design_terms, evaluate
+from brushdesign.spec import Design, parse_spec
+
+
+def grid_terms(spec, length, inclination, omega):
+    """Velocity and smallest margin of a fixed-section spec on numpy arrays (numpy path)."""
+    brush = spec.brush
+    size = dict(diameter=brush.section.diameter, width=brush.section.width,
+                thickness=brush.section.thickness)
+    n = brush.bristles
+    material = brush.material
+    stiffness = n * material.youngs_modulus * section_second_moment(brush.section.shape, **size)
+    mass = n * material.density * section_area(brush.section.shape, **size) * length
+    terms = design_terms(spec, length, inclination, omega, stiffness, mass,
+                         section_fiber_distance(brush.section.shape, **size))
+    robot = spec.robot
+    build = buildability_margins(robot.layout, n, bristle_cell_area(brush.section.shape, **size),
+                                 robot.body.length, robot.body.width, robot.track_width,
+                                 robot.brush_sets)
+    margins = np.minimum.reduce([np.broadcast_to(m, np.shape(length)) for m in
+                                 [*terms["margins"].values(), *build.values()]])
+    return terms["velocity"], margins, terms["resonance_error"]
+
+
+def test_diffdrive_optimum_matches_brute_force_grid(diffdrive_spec):
+    """Reference: a 120 x 120 grid over (length, inclination), the motor speed that meets the
+    target found by vectorized bisection (the quasi-static speed grows with omega)."""
+    spec = diffdrive_spec
+    result = optimize_spec(spec)
+    assert result.status == "optimal"
+    free = spec.free_variables()
+    length, inclination = np.meshgrid(
+        np.linspace(free["brush.length"].min, free["brush.length"].max, 120),
+        np.linspace(free["brush.inclination"].min, free["brush.inclination"].max, 120))
+    low = np.full(length.shape, free["motor.speed"].min)
+    high = np.full(length.shape, free["motor.speed"].max)
+    target = spec.target.velocity
+    reachable = (grid_terms(spec, length, inclination, high)[0] >= target) & (
+        grid_terms(spec, length, inclination, low)[0] <= target)
+    for _ in range(60):
+        middle = 0.5 * (low + high)
+        fast = grid_terms(spec, length, inclination, middle)[0] >= target
+        high = np.where(fast, middle, high)
+        low = np.where(fast, low, middle)
+    velocity, margins, _ = grid_terms(spec, length, inclination, high)
+    grid_best = float(np.max(np.where(reachable, margins, -np.inf)))
+    assert np.all(np.abs(velocity[reachable] / target - 1) < 1e-6)
+    # no grid point that meets the target beats the optimum ...
+    assert grid_best <= result.min_margin * (1 + 1e-6)
+    # ... and the optimum is no better than the grid by more than the grid resolution
+    assert result.min_margin <= grid_best * 1.02
+
+
+def test_resonant_head_optimum_matches_brute_force_grid(head_spec):
+    """Reference: a dense grid over (length, inclination) x the resonance band
+    omega = omega_n (1 + s), |s| <= tolerance, with the bristles fixed; grid points within
+    0.3 % of the target velocity and inside the motor range count."""
+    spec = head_spec.with_values({"brush.bristles": 1000, "brush.section.diameter": 0.0002})
+    result = optimize_spec(spec)
+    assert result.status == "optimal"
+    free = spec.free_variables()
+    tolerance = spec.target.resonance_tolerance
+    length, inclination, band = np.meshgrid(
+        np.linspace(free["brush.length"].min, free["brush.length"].max, 60),
+        np.linspace(free["brush.inclination"].min, free["brush.inclination"].max, 60),
+        np.linspace(-tolerance, tolerance, 801), indexing="ij")
+    _, _, error = grid_terms(spec, length, inclination, np.ones_like(length))
+    omega_n = 1.0 / (error + 1.0)
+    omega = omega_n * (1.0 + band)
+    velocity, margins, _ = grid_terms(spec, length, inclination, omega)
+    speed = free["motor.speed"]
+    ok = (np.abs(velocity / spec.target.velocity - 1) < 3e-3) & (omega >= speed.min) & (
+        omega <= speed.max)
+    assert ok.sum() > 10
+    grid_best = float(np.max(margins[ok]))
+    assert grid_best <= result.min_margin * 1.01
+    assert result.min_margin <= grid_best * 1.03
+    assert abs(result.resonance_ratio - 1) <= tolerance + 1e-6
+
+
+def test_optimum_agrees_with_analysis_and_regime2(diffdrive_spec):
+    """Reference: brushdesign.physics.evaluate (analyze) and the regime II hybrid simulator,
+    run on the chosen values independently of the CasADi expressions."""
+    result = optimize_spec(diffdrive_spec)
+    performance = evaluate(Design.from_spec(result.fixed_spec))
+    assert performance.velocity_m_s == pytest.approx(diffdrive_spec.target.velocity, rel=1e-6)
+    assert performance.to_json() == result.predicted
+    assert min(performance.margins.values()) >= 1.0 - 1e-7
+    assert performance.regime == "I"
+    assert performance.regime2 is not None and not performance.regime2["lifts_off"]
+    assert result.min_margin == pytest.approx(min(result.margins.values()))
+
+
+def test_objective_gradient_matches_finite_differences(head_spec):
+    """Reference: central finite differences of the CasADi objective function."""
+    problem = get_problem(head_spec)
+    p = np.concatenate([problem.parameter_values(head_spec), [1.0, 0.7, 0.3, 0.2, 1e-3]])
+    w = np.concatenate([np.linspace(0.2, 0.8, problem.n_free), [0.1, 0.01, 0.02, 0.03, 0.0]])
+    gradient = np.asarray(problem.objective_gradient(w, p)).ravel()
+    step = 1e-6
+    for i in range(len(w)):
+        up, down = w.copy(), w.copy()
+        up[i] += step
+        down[i] -= step
+        fd = (float(problem.objective(up, p)) - float(problem.objective(down, p))) / (2 * step)
+        assert gradient[i] == pytest.approx(fd, rel=1e-5, abs=1e-7)
+
+
+def test_sensitivity_matches_finite_difference_resolve(diffdrive_spec):
+    """Reference: re-optimizing with the bend limit moved +-0.5 % (finite difference of the
+    optimal log smallest margin) against the multiplier-based gain."""
+    result = optimize_spec(diffdrive_spec)
+    gain = {s.parameter: s.gain for s in result.sensitivities}["limits.max_bend_angle"]
+    limit = diffdrive_spec.limits.max_bend_angle
+    step = 0.005 * limit
+    outs = []
+    for sign in (1, -1):
+        spec = diffdrive_spec.with_values({"limits.max_bend_angle": limit + sign * step})
+        outs.append(math.log(optimize_spec(spec).min_margin))
+    assert gain == pytest.approx((outs[0] - outs[1]) / (2 * step), rel=2e-2)
+
+
+def test_whole_bristle_count_and_neighbours(head_spec):
+    """Reference: the bristle count must be a whole number inside its range, chosen among the
+    neighbours of the relaxed optimum, and no worse than fixing the other neighbour."""
+    result = optimize_spec(head_spec)
+    count = result.values["brush.bristles"]
+    assert isinstance(count, int)
+    assert 100 <= count <= 1500
+    assert count in result.solver.integer_candidates
+    for other in result.solver.integer_candidates:
+        if other != count:
+            alt = optimize_spec(head_spec.with_values({"brush.bristles": other}))
+            assert not alt.feasible or alt.min_margin <= result.min_margin * (1 + 1e-6)
+
+
+def test_paper_robot_is_infeasible_and_says_why(paper_spec):
+    """Reference: the paper's own numbers (NOTES.md item 5): lift-off caps the motor at
+    sqrt(M g / (1.5 m r)) and the 2.4 mm steel rod resonates far above the motor range."""
+    result = optimize_spec(paper_spec)
+    assert result.status == "infeasible"
+    assert "liftoff" in result.binding_names
+    assert "target.velocity" in result.binding_names
+    assert "target.resonance" in result.binding_names
+    cap = math.sqrt(paper_spec.robot.mass * 9.80665 / (1.5 * paper_spec.motor.unbalance))
+    assert result.values["motor.speed"] == pytest.approx(cap, rel=1e-2)
+    assert result.reachable["max_velocity_m_s"] < paper_spec.target.velocity
+    assert result.reachable["natural_frequency_rad_s"] > paper_spec.motor.speed.max
+    text = " ".join(result.explanation)
+    assert "largest velocity reachable" in text and "natural frequency" in text
+
+
+def test_spec_without_free_variable_is_an_input_error(diffdrive_design):
+    """Reference: the contract that a fixed spec has nothing to optimize (SpecError)."""
+    from brushdesign.errors import SpecError
+
+    with pytest.raises(SpecError, match="no design variable"):
+        optimize_spec(diffdrive_design.spec)
+
+
+def test_parse_spec_round_trip_keeps_problem_cached(diffdrive_spec):
+    """Reference: the structure key -- a spec with new numbers reuses the built solver."""
+    other = parse_spec(diffdrive_spec.text.replace("mass: 60 g", "mass: 80 g"))
+    assert get_problem(other) is get_problem(diffdrive_spec)

@@ -1,0 +1,72 @@
+"""Which regime a design is in (paper Sec. "Range of applicability"), with its margins."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from brushdesign.physics.evaluate import evaluate
+from brushdesign.physics.regime1 import GRAVITY
+from brushdesign.physics.regimes import classify
+from brushdesign.spec import Design
+
+
+@pytest.mark.parametrize(
+    ("liftoff_ratio", "step1", "step2", "regime"),
+    [
+        (0.2, 1e-4, None, "I"),             # heavy body: stays down with margin 1.5
+        (1 / 1.5, 1e-4, 1e-6, "I"),         # exactly at the margin
+        (0.8, 1e-4, 0.0, "transition"),     # does not lift, margin not met
+        (40.0, 1e-6, 1e-4, "II"),           # lifts, rigid hop dominates (stiff brush)
+        (40.0, 1e-4, 1e-6, "transition"),   # lifts, but the brushes bend more
+        (40.0, 1e-4, None, "transition"),   # lifts, no regime II geometry to decide
+    ],
+)
+def test_classification_table(liftoff_ratio, step1, step2, regime):
+    """Reference: the rules of the paper's Sec. "Range of applicability" as restated in
+    ``regimes.py`` -- lift-off ratio against ``1 / margin`` and 1, then the step ratio."""
+    result = classify(liftoff_ratio, 1.5, step1, step2)
+    assert result.regime == regime
+    assert result.regime1_margin == pytest.approx(1.0 / (liftoff_ratio * 1.5))
+    if step2 is None:
+        assert result.step_ratio is None
+    else:
+        assert result.step_ratio == pytest.approx(step2 / step1)
+
+
+def test_differential_design_is_regime_one(diffdrive_design):
+    """Reference: hand lift-off ratio ``m r w^2 / (M g)`` = 1e-7 (1047.2)^2 / (0.06 g)."""
+    performance = evaluate(diffdrive_design)
+    expected = 1e-7 * diffdrive_design.motor_speed**2 / (0.060 * GRAVITY)
+    assert performance.liftoff_ratio == pytest.approx(expected, rel=1e-12)
+    assert performance.regime == "I"
+    assert performance.margins["liftoff"] == pytest.approx(1 / (1.5 * expected))
+    assert performance.regime_detail["regime1_margin"] >= 1.0
+
+
+def test_differential_design_in_transition_before_liftoff(diffdrive_spec):
+    """Reference: between ``sqrt(M g / (1.5 m r))`` and ``sqrt(M g / (m r))`` the body
+    does not lift yet but the spec's margin fails: transition."""
+    liftoff_speed = math.sqrt(0.060 * GRAVITY / 1e-7)
+    spec = diffdrive_spec.with_values({"motor.speed": 0.9 * liftoff_speed,
+                                       "brush.inclination": math.radians(45),
+                                       "brush.length": 0.006})
+    performance = evaluate(Design.from_spec(spec))
+    assert performance.regime == "transition"
+    assert 1 / 1.5 < performance.liftoff_ratio < 1.0
+    assert performance.regime2["lifts_off"] is False
+
+
+def test_paper_robot_at_fifteen_thousand_rpm_is_regime_two(paper_design):
+    """Reference: NOTES.md item 5 -- with the paper's own ``m r`` the steel rod robot
+    lifts off far below the speeds of its experiments; the stiff rod barely bends, so
+    the rigid-body hop dominates: regime II."""
+    performance = evaluate(paper_design)
+    assert performance.liftoff_ratio > 50
+    assert performance.regime == "II"
+    assert performance.regime_detail["step_ratio"] > 1.0
+    step2 = performance.regime2["velocity_m_s"] / performance.regime2["steps_per_second"]
+    theta = performance.regime1["bend_angle_rad"]
+    step1 = 0.01 * (math.cos(math.radians(45) - theta) - math.cos(math.radians(45)))
+    assert performance.regime_detail["step_ratio"] == pytest.approx(step2 / step1, rel=1e-9)

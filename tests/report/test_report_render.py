@@ -1,0 +1,212 @@
+"""The report page: content, escaping, determinism, self-containment, absent parts."""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from html import unescape
+
+import numpy as np
+import plotly.offline
+import pytest
+import trimesh
+
+from brushdesign.errors import DesignFileError
+from brushdesign.physics.brush import brush_set
+from brushdesign.report import render_report, write_report
+from brushdesign.report.bom import UNIT_PRICES, bill_of_materials
+from brushdesign.report.figures import speed_figure
+from brushdesign.report.parts3d import decimate
+from brushdesign.report.render import script_json
+from brushdesign.report.runs import tracking_runs
+from brushdesign.spec import Design
+
+FIGURE_IDS = ("fig-speed", "fig-resonance", "fig-regime", "fig-tracking-paths",
+              "fig-tracking-error", "fig-solve-times", "fig-swarm", "fig-coverage-cost",
+              "fig-parts")
+
+
+def test_full_report_shows_every_section(make_design):
+    html = render_report(make_design())
+    assert "<h1>toothbrush-diffdrive</h1>" in html
+    for figure_id in FIGURE_IDS:
+        assert f'<div id="{figure_id}" class="plot" data-plot>' in html
+    for text in ("Design variables against their bounds", "Constraints", "Sensitivities",
+                 "Bill of materials", "unit cost estimate", "body.stl", "brush-mount.stl",
+                 "Solve_Succeeded", "spec SHA-256", "body: {length: 45 mm",
+                 "speed: {min: 2000 rpm"):
+        assert text in html, text
+    assert 'class="tag tag-binding">binding' in html
+    assert "no tracking experiment yet" not in html
+
+
+def test_report_is_self_contained(make_design):
+    """plotly.js inlined exactly once, no external reference, under 8 MB."""
+    html = render_report(make_design())
+    plotly_js = plotly.offline.get_plotlyjs()
+    assert html.count(plotly_js) == 1
+    page = html.replace(plotly_js, "")  # the browser test checks what plotly.js requests
+    assert not re.search(r"""(src|href)\s*=\s*["']?\s*(https?:)?//""", page, re.IGNORECASE)
+    assert not re.search(r"url\(\s*['\"]?\s*(https?:)?//", page, re.IGNORECASE)
+    assert "<link" not in page and "@import" not in page
+    (policy,) = re.findall(r'http-equiv="Content-Security-Policy" content="([^"]*)"', html)
+    assert "default-src 'none'" in unescape(policy) and "connect-src 'none'" in unescape(policy)
+    assert len(html.encode("utf-8")) < 8 * 1024 * 1024
+
+
+def test_same_inputs_same_bytes(make_design, tmp_path):
+    first = write_report(make_design(folder=tmp_path / "one"))
+    second = write_report(make_design(folder=tmp_path / "two"))
+    assert first.read_bytes() == second.read_bytes()
+    assert first.read_bytes() == write_report(first.parent / "design.json").read_bytes()
+
+
+def test_markup_in_the_name_is_escaped_everywhere(make_design):
+    name = "<script>alert(1)</script> & <!-- x"
+    html = render_report(make_design(name=name))
+    assert "<script>alert(1)" not in html
+    assert "&lt;script&gt;alert(1)&lt;/script&gt; &amp; &lt;!-- x" in html
+    assert "<!-- x" not in html
+    # the only <script> elements are the plot data blocks and the two inlined scripts
+    assert html.count("<script") == len(FIGURE_IDS) + 2
+    for block in re.findall(r'<script type="application/json"[^>]*>(.*?)</script>', html,
+                            re.DOTALL):
+        assert "<" not in block
+        json.loads(block)
+
+
+def test_script_json_cannot_close_the_element():
+    text = json.dumps({"name": "</script><!--<script>"})
+    escaped = str(script_json(text))
+    assert "</" not in escaped and "<!--" not in escaped
+    assert json.loads(escaped) == json.loads(text)
+
+
+def test_infeasible_design_says_so_prominently(make_design):
+    html = render_report(make_design(status="infeasible", extras=False))
+    assert 'class="alert alert-bad" role="alert"' in html
+    assert "Infeasible: the targets of this spec cannot be met." in html
+    assert '<span class="badge badge-infeasible">infeasible</span>' in html
+
+
+def test_absent_results_are_named_not_blank(make_design):
+    html = render_report(make_design(extras=False))
+    assert "no tracking experiment yet: tracking.json was not found" in html
+    assert "no swarm run yet: swarm.json was not found" in html
+    assert "no parts yet: the folder cad was not found" in html
+    assert "printed parts are not included: no parts.json yet" in html
+    for figure_id in ("fig-speed", "fig-resonance", "fig-regime"):
+        assert f'id="{figure_id}"' in html
+    assert 'id="fig-swarm"' not in html
+
+
+@pytest.mark.parametrize("damage", ["drop-predicted", "edit-spec", "format", "nan-value"])
+def test_broken_design_file_is_refused(make_design, damage):
+    path = make_design(extras=False)
+    document = json.loads(path.read_text())
+    if damage == "drop-predicted":
+        del document["predicted"]
+    elif damage == "edit-spec":
+        document["spec"]["text"] = document["spec"]["text"].replace("60 g", "90 g")
+    elif damage == "format":
+        document["format"] = 2
+    text = json.dumps(document)
+    if damage == "nan-value":
+        text = text.replace('"brush.length": 0.006', '"brush.length": NaN')
+    path.write_text(text)
+    with pytest.raises(DesignFileError) as info:
+        render_report(path)
+    assert str(path) in str(info.value)
+
+
+def test_speed_curve_validity_matches_the_closed_form(make_design, diffdrive_design):
+    """Reference: eq:vertdisp, theta = m r w^2 l^2 cos(a) / (3 E I), against the limit.
+
+    A point of the quasi-static curve is drawn solid exactly where that angle is
+    within the bend limit and the lift-off margin holds.
+    """
+    design = diffdrive_design
+    spec = design.spec
+    fig = speed_figure(design, None, 0.03)
+    brush = brush_set(design)
+    liftoff_speed = math.sqrt(spec.robot.mass * 9.80665 / (spec.limits.liftoff_margin
+                                                            * spec.motor.unbalance))
+    checked = 0
+    for trace in fig.data:
+        if trace.xaxis != "x" or trace.mode != "lines" or "not valid" in trace.name:
+            continue
+        alpha = math.radians(float(trace.name.split()[0]))
+        for rpm, value in zip(trace.x, trace.y, strict=True):
+            omega = rpm * 2 * math.pi / 60
+            theta = spec.motor.unbalance * omega**2 * design.brush_length**2 * math.cos(
+                alpha) / (3 * brush.bending_stiffness)
+            inside = theta <= spec.limits.max_bend_angle and omega <= liftoff_speed
+            assert (value is not None) == inside
+            checked += 1
+    assert checked > 1000
+
+
+def test_decimate_keeps_the_shape_and_is_deterministic():
+    sphere = trimesh.creation.icosphere(subdivisions=6, radius=10.0)
+    vertices, faces = decimate(np.asarray(sphere.vertices), np.asarray(sphere.faces), 4000)
+    assert len(faces) <= 4000 < len(sphere.faces)
+    radii = np.linalg.norm(vertices[np.unique(faces)], axis=1)
+    assert np.all(np.abs(radii - 10.0) < 0.5)
+    again = decimate(np.asarray(sphere.vertices), np.asarray(sphere.faces), 4000)
+    assert np.array_equal(faces, again[1]) and np.array_equal(vertices, again[0])
+
+
+def test_bill_of_materials_adds_up(paper_design):
+    """Holonomic robot: three motors and three servos; the total is the sum of the lines."""
+    lines, total, notes = bill_of_materials(paper_design.spec, 1e-3, 0.05)
+    prices = {p.item: p.price_usd for p in UNIT_PRICES}
+    assert total == pytest.approx(sum(line["cost_usd"] for line in lines))
+    by_item = {line["item"]: line for line in lines}
+    assert by_item["micro servo (9 g class)"]["cost_usd"] == pytest.approx(
+        3 * prices["micro servo (9 g class)"])
+    assert by_item["PLA filament"]["cost_usd"] == pytest.approx(0.05 * prices["PLA filament"])
+    assert by_item["steel rod or wire"]["quantity"] == "6 g"
+    assert notes == ["wires, glue and fasteners are not included"]
+
+
+def test_tracking_reader_accepts_a_single_run():
+    data = {"speed_m_s": 0.035, "reference": {"t": [0, 1], "x": [0, 1], "y": [0, 0]},
+            "controllers": {"mpc": {"t": [0, 1], "x": [0, 1.0], "y": [0, 0.01],
+                                    "rms_error_m": 0.01, "solve_times_s": [1e-4, float("nan")]}}}
+    (run,) = tracking_runs(data)
+    assert run["speed_m_s"] == 0.035
+    assert run["controllers"]["mpc"]["xy"] == ([0.0, 1.0], [0.0, 0.01])
+    assert run["controllers"]["mpc"]["solve_times"] == [1e-4, None]
+    assert run["controllers"]["mpc"]["stats"]["rms_error_m"] == 0.01
+
+
+def test_fixed_variables_are_shown_at_their_bounds(make_design):
+    html = render_report(make_design(extras=False))
+    rows = re.findall(r'<tr class="(at-bound)?">\s*<th scope="row">([a-z ]+) <code>', html)
+    assert [label for _, label in rows] == ["brush length", "inclination", "motor speed"]
+    assert Design  # the public dataclass the fixture builds on
+
+
+def test_readers_accept_the_files_track_and_swarm_write():
+    """The shapes of brushdesign.cli.track.tracking_json and SwarmResult.to_json."""
+    from brushdesign.report.runs import swarm_run
+
+    tracking = {"speed_m_s": 0.03, "trajectory": "circle", "t_s": [0.0, 0.05, 0.1],
+                "reference_x_m": [0.0, 0.1, 0.2], "reference_y_m": [0.0, 0.0, 0.1],
+                "controllers": {"mpc": {"x_m": [0.0, 0.1, 0.19], "y_m": [0.0, 0.0, 0.1],
+                                        "error_m": [0.0, 0.0, 0.01], "rms_error_m": 0.005}}}
+    (run,) = tracking_runs(tracking)
+    assert run["reference"]["xy"] == ([0.0, 0.1, 0.2], [0.0, 0.0, 0.1])
+    assert run["controllers"]["mpc"]["t"] == [0.0, 0.05, 0.1]
+    assert run["controllers"]["mpc"]["error"] == [0.0, 0.0, 0.01]
+    assert run["trajectory"] == "circle"
+    swarm = {"robots": 2, "positions_m": [[0.3, 0.4], [0.9, 0.4]], "domain_m": [1.2, 0.8],
+             "cells_m": [[[0, 0], [0.6, 0], [0.6, 0.8]], [[0.6, 0], [1.2, 0], [1.2, 0.8]]],
+             "coverage_cost": [0.2, 0.1], "stopped": "centroidal",
+             "frames": {"step": [0, 10], "positions_m": [[[0.1, 0.1], [0.2, 0.7]],
+                                                         [[0.3, 0.4], [0.9, 0.4]]]}}
+    result = swarm_run(swarm)
+    assert result["paths"] == [([0.1, 0.3], [0.1, 0.4]), ([0.2, 0.9], [0.7, 0.4])]
+    assert len(result["cells"]) == 2 and result["domain"] == (1.2, 0.8)
+    assert result["stats"]["stopped"] == "centroidal"

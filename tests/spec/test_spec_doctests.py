@@ -1,0 +1,22 @@
+"""Run the Examples in the docstrings of brushdesign.spec as tests."""
+
+from __future__ import annotations
+
+import doctest
+import importlib
+import pkgutil
+
+import brushdesign.spec
+
+
+def test_docstring_examples(monkeypatch, specs_dir):
+    """Reference: the hand-computed values written in each docstring's Examples."""
+    monkeypatch.chdir(specs_dir.parent)  # examples load specs/*.yaml
+    failed, attempted = 0, 0
+    for info in pkgutil.iter_modules(brushdesign.spec.__path__):
+        module = importlib.import_module(f"brushdesign.spec.{info.name}")
+        result = doctest.testmod(module, optionflags=doctest.ELLIPSIS)
+        failed += result.failed
+        attempted += result.attempted
+    assert attempted >= 3
+    assert failed == 0
