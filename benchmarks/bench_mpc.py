@@ -119,7 +119,6 @@ def main() -> None:
     share = np.median(np.array(inner)) / np.median(own)
     print(f"time in OSQP's solve+update: median {np.median(inner) * 1e6:.1f} us "
           f"({share:.0%} of the step); the rest is Python (vectors, update call, result)")
-    print(f"OSQP iterations: median {np.median([0])}" if False else "", end="")
 
 
 if __name__ == "__main__":

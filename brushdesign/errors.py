@@ -89,8 +89,8 @@ class InfeasibleError(BrushDesignError, RuntimeError):
         super().__init__(message)
 
 
-class GeometryError(BrushDesignError, ValueError):
-    """A part cannot be built as a printable solid.
+class GeometryError(InputError):
+    """A part cannot be built as a printable solid (the design's numbers do not print; exit 2).
 
     Parameters
     ----------

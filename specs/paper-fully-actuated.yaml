@@ -3,7 +3,8 @@
 # (a round steel rod of 2.4 mm diameter), one rod per brush set, three sets tilted
 # together by a 3-DOF Stewart platform.
 # Not published, assumed here: the robot mass (250 g with three servos, three motors
-# and a battery), the regime II geometry and the Stewart platform dimensions.
+# and a battery), the regime II geometry and the Stewart platform dimensions (chosen so
+# the platform tilts the rods up to ~17 deg from vertical: inclinations down to ~73 deg).
 name: paper-fully-actuated
 model: quasi-static
 robot:
@@ -14,12 +15,12 @@ robot:
   gravity_arm: 25 mm
   body: {length: 70 mm, width: 70 mm, height: 45 mm}
   stewart:
-    crank_length: 8 mm
+    crank_length: 10 mm
     link_length: 20 mm
     joint_radius: 22 mm
     servo_range: 60 deg
     servo_rate: 600 deg/s
-    height: 18 mm
+    height: 17 mm
 motor:
   unbalance: 1e-4 kg*m
   speed: {min: 1000 rpm, max: 20000 rpm}
@@ -34,7 +35,7 @@ brush:
   section: {shape: circle, diameter: 2.4 mm}
   bristles: 1
   length: 10 mm
-  inclination: {min: 15 deg, max: 75 deg}
+  inclination: {min: 73 deg, max: 88 deg}   # inside the platform's workspace (tilt <= 17 deg)
 target:
   velocity: 3.5 cm/s
   resonance: true

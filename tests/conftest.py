@@ -43,9 +43,9 @@ def head_spec():
 
 @pytest.fixture(scope="session")
 def paper_design(paper_spec) -> Design:
-    """The paper's robot at 15000 rpm and 45 deg."""
+    """The paper's robot at 15000 rpm and 75 deg (inside the platform's workspace)."""
     return Design.from_spec(paper_spec.with_values(
-        {"motor.speed": 15000 * 2 * math.pi / 60, "brush.inclination": math.radians(45)}))
+        {"motor.speed": 15000 * 2 * math.pi / 60, "brush.inclination": math.radians(75)}))
 
 
 @pytest.fixture(scope="session")

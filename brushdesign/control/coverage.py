@@ -30,9 +30,11 @@ wedge angle over ``2 pi`` minus a difference of Owen's T function
 (``scipy.special.owens_t``); the first and second moments follow from the
 divergence theorem (``u phi = -grad phi`` and ``|u|^2 phi = lap phi + 2 phi``)
 as line integrals of a Gaussian along straight edges, which are error
-functions.  The accuracy is that of ``owens_t`` and ``erf`` (about 1e-15
-relative for cells within a few sigma of the centre; cells so far away that
-their mass underflows fall back to the uniform centroid).
+functions.  Their absolute error is that of ``owens_t`` and ``erf`` (about
+1e-15 of the Gaussian's total mass), so a cell's relative error is about
+1e-15 over its share of the total; cells whose share is too small for 8
+digits (far in the tail) use a 10 x 10 collapsed Gauss-Legendre rule on
+their fan triangles instead, whose centroid always lies inside the cell.
 """
 
 from __future__ import annotations
@@ -223,7 +225,15 @@ def _cells_with_mirrors(points, width, height, band) -> Cells | None:
     owner = owner[order]
     vertices = np.clip(vertices[order], 0.0, [width, height])
     offsets = np.concatenate([[0], np.cumsum(np.bincount(owner, minlength=n))])
-    return Cells(points.copy(), vertices, owner, offsets)
+    cells = Cells(points.copy(), vertices, owner, offsets)
+    # Co-circular generators give repeated corners; drop a corner equal to its successor.
+    gap = np.abs(vertices - vertices[cells.next_vertex()]).max(axis=1)
+    keep = gap > tolerance
+    if keep.all():
+        return cells
+    owner = owner[keep]
+    offsets = np.concatenate([[0], np.cumsum(np.bincount(owner, minlength=n))])
+    return Cells(points.copy(), vertices[keep], owner, offsets)
 
 
 def _circumcentres(triangles: np.ndarray) -> np.ndarray:

@@ -148,14 +148,18 @@ def condition_reference(position, reference, reference_velocity, horizon: int):
     scaled (a reference thousands of step lengths away otherwise costs OSQP
     many iterations).  Returns ``(reference, reference_velocity)``.
     """
-    offset = np.asarray(reference, dtype=float) - np.asarray(position, dtype=float)
-    distance = np.linalg.norm(offset, axis=1, keepdims=True)
-    reach = 2.0 * horizon
-    reference = np.asarray(position) + offset * np.minimum(1.0, reach / np.maximum(distance,
-                                                                                  1e-300))
+    reference = np.asarray(reference, dtype=float)
     velocity = np.asarray(reference_velocity, dtype=float)
-    speed = np.linalg.norm(velocity, axis=1, keepdims=True)
-    return reference, velocity * np.minimum(1.0, 1.0 / np.maximum(speed, 1e-300))
+    offset = reference - np.asarray(position, dtype=float)
+    distance2 = np.einsum("ij,ij->i", offset, offset)
+    reach = 2.0 * horizon
+    if np.any(distance2 > reach * reach):
+        factor = np.minimum(1.0, reach / np.sqrt(np.maximum(distance2, 1e-300)))
+        reference = np.asarray(position) + offset * factor[:, None]
+    speed2 = np.einsum("ij,ij->i", velocity, velocity)
+    if np.any(speed2 > 1.0):
+        velocity = velocity / np.sqrt(np.maximum(speed2, 1.0))[:, None]
+    return reference, velocity
 
 
 def qp_vectors(config: HolonomicMPCConfig, qp: dict, position, reference, reference_velocity,
@@ -275,10 +279,12 @@ class HolonomicMPC:
 
 def _shifted(z: np.ndarray, N: int) -> np.ndarray:
     """The plan moved one step ahead, its last state and input repeated."""
-    x, u = z[:2 * N].reshape(N, 2), z[2 * N:].reshape(N, 2)
-    x = np.vstack([x[1:], x[-1:] + u[-1:]])
-    u = np.vstack([u[1:], u[-1:]])
-    return np.concatenate([x.ravel(), u.ravel()])
+    out = np.empty_like(z)
+    out[:2 * N - 2] = z[2:2 * N]
+    out[2 * N - 2:2 * N] = z[2 * N - 2:2 * N] + z[-2:]
+    out[2 * N:-2] = z[2 * N + 2:]
+    out[-2:] = z[-2:]
+    return out
 
 
 def _project_polygon(v: np.ndarray, G: np.ndarray, g: np.ndarray) -> np.ndarray:

@@ -16,9 +16,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from brushdesign.control.mpc_holonomic import holonomic_setup
 from brushdesign.control.diffdrive import DiffDriveLimits
 from brushdesign.control.mpc_diffdrive import DiffDriveMPC, DiffDriveMPCConfig, unicycle_reference
+from brushdesign.control.mpc_holonomic import holonomic_setup
 from brushdesign.control.plant import DiffDrivePlant, HolonomicPlant
 from brushdesign.control.point_tracking import PointAheadTracker
 from brushdesign.control.trajectories import Trajectory

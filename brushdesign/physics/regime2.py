@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
+from brushdesign.errors import SolverError
 from brushdesign.physics.regime1 import GRAVITY
 
 _SAMPLES_PER_REVOLUTION = 48
@@ -140,8 +141,8 @@ def simulate_hopping(
         flight = _Flight(a, b, omega, t, 0.0, 0.0)
         # th'' = 0 and th' = 0 at lift-off; th > 0 just after (th''' > 0); skip a sliver
         touch = _first_root(flight.angle, t + 1e-6 * period, dt, t + max_flight)
-        if touch is None:  # numerically: treat as one period flight (should not happen)
-            touch = t + max_flight
+        if touch is None:  # the bound above makes this impossible; never guess a landing
+            raise SolverError(f"regime II: no touch-down within {max_flight:.3g} s of lift-off")
         peak = _flight_peak(flight, t, touch, dt)
         if t >= start_measure:
             peaks.append(peak)

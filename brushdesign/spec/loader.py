@@ -363,6 +363,13 @@ def _build(v: dict, source: str, text: str) -> Spec:
     layout = robot_raw["layout"]
     if layout == "differential" and robot_raw["track_width"] is None:
         raise SpecError("is required for layout 'differential'", path="robot.track_width")
+    inclination = brush_raw["inclination"]
+    smallest = inclination.min if isinstance(inclination, Range) else inclination
+    if v["limits"]["max_bend_angle"] >= smallest:
+        raise SpecError(
+            f"max bend angle ({math.degrees(v['limits']['max_bend_angle']):g} deg) must be below "
+            f"the smallest brush inclination ({math.degrees(smallest):g} deg): past it the "
+            "bent brush would cross the vertical", path="limits.max_bend_angle")
     motor_defaults = {"cylinder": (0.007, 0.020), "coin": (0.010, 0.0034)}[motor_raw["shape"]]
     motor = Motor(
         unbalance=motor_raw["unbalance"],

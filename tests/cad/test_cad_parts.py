@@ -71,19 +71,20 @@ def test_stewart_holes_are_normal_to_the_plate(checked):
 
 
 def test_stewart_dimensions_come_from_the_kinematics(checked, paper_spec):
-    """Reference: the spec's Stewart dimensions (crank 8 mm, link 20 mm, joints at 22 mm)."""
+    """Reference: the spec's Stewart dimensions (crank 10 mm, link 20 mm, joints at 22 mm)."""
     parts = {part.name: (part, mesh) for part, _, mesh in checked["paper"]}
     link, crank = parts["link"][0], parts["crank"][0]
     assert link.layout["centre_distance_m"] == pytest.approx(0.020)
-    assert crank.layout["centre_distance_m"] == pytest.approx(0.008)
+    assert crank.layout["centre_distance_m"] == pytest.approx(0.010)
     plate, mesh = parts["stewart-platform"]
     _, original_ids = mesh_in_millimetres(plate.solid)
     for hole in plate.holes:
         if hole.label.startswith("joint"):
             centre = mesh.triangles_center[original_ids == hole.original_id].mean(0)
             assert math.hypot(centre[0], centre[1]) == pytest.approx(22.0, abs=0.05)
-    # 45 deg is outside the platform workspace; the parts say so
-    assert plate.layout["design_inclination_reachable"] is False
+    # 75 deg is inside the platform workspace (down to ~72.6 deg); the parts say so
+    assert plate.layout["design_inclination_reachable"] is True
+    assert plate.layout["min_inclination_rad"] < math.radians(75)
 
 
 def test_tuft_rule_for_the_toothbrush_head(head_design):

@@ -92,10 +92,12 @@ def test_two_halves_exact():
     np.testing.assert_allclose(moments.costs, [expected, expected], rtol=1e-12)
 
 
-@pytest.mark.parametrize("center, sigma", [((0.3, 0.4), 0.2), ((0.0, 0.0), 0.1),
-                                           ((5.0, -3.0), 0.2)],
-                         ids=["inside", "corner", "far-tail"])
-def test_gaussian_rectangle_cells_closed_form(center, sigma):
+@pytest.mark.parametrize("center, sigma, tolerance, mass_tolerance", [
+    ((0.3, 0.4), 0.2, 1e-10, 1e-10),
+    ((0.0, 0.0), 0.1, 1e-5, 1e-5),  # the far cell holds 2e-9 of the mass: fewer digits
+    ((5.0, -3.0), 0.2, 1e-3, None),
+], ids=["inside", "corner", "far-tail"])
+def test_gaussian_rectangle_cells_closed_form(center, sigma, tolerance, mass_tolerance):
     """Gaussian mass and centroid of rectangular cells against closed forms.
 
     Reference: a rectangle's Gaussian mass is a product of normal-CDF
@@ -110,12 +112,11 @@ def test_gaussian_rectangle_cells_closed_form(center, sigma):
         bounds_y = ((0.0 - center[1]) / sigma, (HEIGHT - center[1]) / sigma)
         mean_x = center[0] + sigma * truncnorm.mean(*bounds_x)
         mean_y = center[1] + sigma * truncnorm.mean(*bounds_y)
-        tolerance = 1e-9 if center[0] < 1 else 1e-3
         np.testing.assert_allclose(moments.centroids[i], [mean_x, mean_y], atol=tolerance)
-        if center[0] < 1:
+        if mass_tolerance is not None:
             mass = 2 * math.pi * sigma**2 * np.prod(
                 [norm.cdf(b) - norm.cdf(a) for a, b in (bounds_x, bounds_y)])
-            assert math.isclose(moments.masses[i], mass, rel_tol=1e-10)
+            assert math.isclose(moments.masses[i], mass, rel_tol=mass_tolerance)
 
 
 @pytest.mark.parametrize("density", [UniformDensity(), GaussianDensity((0.8, 0.3), 0.25)],

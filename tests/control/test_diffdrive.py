@@ -32,7 +32,8 @@ def test_project_sides_matches_brute_force():
 
 def test_point_ahead_jacobian_is_the_derivative():
     """Reference: a finite difference of the point ahead along the unicycle motion."""
-    pose, sides, ell, W, h = np.array([[0.1, -0.2, 0.7]]), np.array([[0.01, 0.03]]), 0.02, 0.04, 1e-7
+    pose, sides = np.array([[0.1, -0.2, 0.7]]), np.array([[0.01, 0.03]])
+    ell, W, h = 0.02, 0.04, 1e-7
     moved = unicycle_arc(pose, sides, W, h)
 
     def point(p):

@@ -7,8 +7,8 @@ import math
 import numpy as np
 
 from brushdesign.control.speedmap import SpeedMap, liftoff_valid_speed, motor_range_max
-from brushdesign.physics.evaluate import design_terms, speed_curve
 from brushdesign.physics.brush import brush_set
+from brushdesign.physics.evaluate import design_terms, speed_curve
 
 
 def test_inverse_round_trip(diffdrive_design):

@@ -68,5 +68,20 @@ def test_paper_robot_at_fifteen_thousand_rpm_is_regime_two(paper_design):
     assert performance.regime_detail["step_ratio"] > 1.0
     step2 = performance.regime2["velocity_m_s"] / performance.regime2["steps_per_second"]
     theta = performance.regime1["bend_angle_rad"]
-    step1 = 0.01 * (math.cos(math.radians(45) - theta) - math.cos(math.radians(45)))
+    alpha = paper_design.inclination
+    step1 = 0.01 * (math.cos(alpha - theta) - math.cos(alpha))
     assert performance.regime_detail["step_ratio"] == pytest.approx(step2 / step1, rel=1e-9)
+
+
+def test_speed_curve_agrees_with_evaluate(diffdrive_design):
+    """Reference: ``evaluate`` at each motor speed (the curve is the vectorized twin)."""
+    from brushdesign.physics.evaluate import speed_curve
+
+    omegas = [600.0, diffdrive_design.motor_speed, 1400.0]
+    for model, key in (("quasi-static", "velocity_quasi_static_m_s"),
+                       ("resonant", "velocity_resonant_m_s")):
+        curve = speed_curve(diffdrive_design, omegas, model=model)
+        for omega, value in zip(omegas, curve, strict=True):
+            spec = diffdrive_design.spec.with_values({"motor.speed": omega})
+            expected = evaluate(Design.from_spec(spec), hopping=False).regime1[key]
+            assert value == pytest.approx(expected, rel=1e-12)
