@@ -18,7 +18,7 @@ import numpy as np
 from scipy.optimize import minimize
 
 from brushdesign.optimize import optimize_spec
-from brushdesign.optimize.buildability import bristle_cell_area, buildability_margins
+from brushdesign.optimize.buildability import bristle_outer_diameter, buildability_margins
 from brushdesign.optimize.problem import DesignProblem
 from brushdesign.optimize.solve import DEFAULT_STARTS, starting_points
 from brushdesign.physics.brush import section_area, section_fiber_distance, section_second_moment
@@ -46,9 +46,10 @@ def numpy_terms(spec, u):
     terms = design_terms(fixed, brush.length, brush.inclination, fixed.motor.speed, stiffness,
                          mass, section_fiber_distance(brush.section.shape, **size))
     robot = fixed.robot
-    build = buildability_margins(robot.layout, n, bristle_cell_area(brush.section.shape, **size),
-                                 robot.body.length, robot.body.width, robot.track_width,
-                                 robot.brush_sets)
+    build = buildability_margins(robot.layout, n,
+                                 bristle_outer_diameter(brush.section.shape, **size),
+                                 brush.inclination, robot.body.length, robot.body.width,
+                                 robot.track_width, fixed.cad, exact=True)
     margins = np.array([*terms["margins"].values(), *build.values()], dtype=float)
     return float(terms["velocity"]), margins
 

@@ -70,6 +70,14 @@ class OutputError(InputError):
     """An output location that must not be written (foreign files, bad name)."""
 
 
+class NonFiniteOutputError(BrushDesignError, ValueError):
+    """A NaN or infinity about to be written to an output (a tool fault, exit status 1).
+
+    Raised by :func:`brushdesign.io.dumps_json` instead of writing a number that
+    JSON cannot hold; the CLI reports it as one line naming the field.
+    """
+
+
 class InfeasibleError(BrushDesignError, RuntimeError):
     """A valid spec whose targets cannot be met (exit status 3).
 

@@ -18,7 +18,7 @@ import re
 import tempfile
 from pathlib import Path
 
-from brushdesign.errors import OutputError
+from brushdesign.errors import NonFiniteOutputError, OutputError
 
 MANIFEST = ".brushdesign-manifest.json"
 _SAFE = re.compile(r"[^A-Za-z0-9._-]+")
@@ -42,7 +42,9 @@ def safe_name(name: str, default: str = "design") -> str:
 
 def _check_finite(obj: object, path: str = "") -> None:
     if isinstance(obj, float) and not math.isfinite(obj):
-        raise ValueError(f"non-finite number at {path or 'top level'} in JSON output")
+        raise NonFiniteOutputError(
+            f"refusing to write a non-finite number ({obj!r}) at {path or 'top level'} "
+            "in JSON output")
     if isinstance(obj, dict):
         for key, value in obj.items():
             _check_finite(value, f"{path}.{key}" if path else str(key))
@@ -52,7 +54,13 @@ def _check_finite(obj: object, path: str = "") -> None:
 
 
 def dumps_json(obj: object) -> str:
-    """Stable JSON text: fixed key order as given, 2-space indent, no NaN, newline at end."""
+    """Stable JSON text: fixed key order as given, 2-space indent, no NaN, newline at end.
+
+    Raises
+    ------
+    NonFiniteOutputError
+        For a NaN or infinity anywhere in ``obj`` (also a ``ValueError``), naming its path.
+    """
     _check_finite(obj)
     return json.dumps(obj, indent=2, allow_nan=False, ensure_ascii=False) + "\n"
 
@@ -103,8 +111,12 @@ class OutputDir:
         self.force = force
         if self.path.exists() and not self.path.is_dir():
             raise OutputError(f"{self.path}: output path exists and is not a folder")
-        self.owned = self._read_manifest()
-        foreign = self.foreign_files()
+        try:
+            self.owned = self._read_manifest()
+            foreign = self.foreign_files()
+        except OSError as exc:
+            raise OutputError(f"{self.path}: cannot read the output folder: "
+                              f"{exc.strerror or exc}") from None
         if foreign and not force:
             shown = ", ".join(sorted(foreign)[:3]) + (" ..." if len(foreign) > 3 else "")
             raise OutputError(
@@ -146,10 +158,23 @@ class OutputDir:
         return path
 
     def write_bytes(self, name: str, data: bytes) -> Path:
-        """Write one file atomically and record it in the manifest."""
+        """Write one file atomically and record it in the manifest.
+
+        Raises
+        ------
+        OutputError
+            For an unsafe name, a foreign file or a folder in the way, or a write the
+            operating system refuses (permissions, full disk, a file where a folder
+            should be).
+        """
         path = self.file(name)
-        atomic_write_bytes(path, data)
-        self._record(name)
+        if path.is_dir():
+            raise OutputError(f"{path}: is a folder, expected a file to write")
+        try:
+            atomic_write_bytes(path, data)
+            self._record(name)
+        except OSError as exc:
+            raise OutputError(f"{path}: cannot write: {exc.strerror or exc}") from None
         return path
 
     def write_text(self, name: str, text: str) -> Path:
@@ -163,7 +188,10 @@ class OutputDir:
     def subdir(self, name: str) -> OutputDir:
         """A guarded sub-folder, recorded as the tool's own."""
         sub = OutputDir(self.file(name), force=self.force)
-        self._record(name)
+        try:
+            self._record(name)
+        except OSError as exc:
+            raise OutputError(f"{self.path}: cannot write: {exc.strerror or exc}") from None
         return sub
 
     def _record(self, name: str) -> None:

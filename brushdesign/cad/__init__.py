@@ -24,6 +24,7 @@ from brushdesign.cad.solids import Part
 from brushdesign.cad.stewart_parts import holonomic_parts
 from brushdesign.errors import GeometryError
 from brushdesign.io import OutputDir
+from brushdesign.optimize.buildability import mount_footprint
 from brushdesign.spec import Design, Spec
 
 __all__ = ["Part", "PartCheck", "build_parts", "check_parts", "parts_summary", "write_parts"]
@@ -36,7 +37,9 @@ def build_parts(design: Design) -> list[Part]:
     """The parts of a design's layout (unchecked solids, SI, flat on the bed).
 
     ``single``: brush mount + body; ``differential``: body + two brush mounts;
-    ``holonomic``: Stewart platform, three links, three cranks, main body.
+    ``holonomic``: Stewart platform, three links, three cranks, main body.  Each
+    mount's footprint is :func:`brushdesign.optimize.buildability.mount_footprint`
+    (the one the optimizer's margins use).
 
     Raises
     ------
@@ -48,7 +51,8 @@ def build_parts(design: Design) -> list[Part]:
     body = spec.robot.body
     layout = spec.robot.layout
     if layout == "single":
-        return [brush_mount(design, body.length, body.width, min_width=body.width),
+        return [brush_mount(design, *mount_footprint(layout, body.length, body.width),
+                            min_width=body.width),
                 single_body(design)]
     if layout == "differential":
         track = design.track_width
@@ -56,8 +60,8 @@ def build_parts(design: Design) -> list[Part]:
             raise GeometryError("body", "robot.track_width", "the differential layout needs it")
         under_motor = motor_pocket_size(design)[1] + 2.0 * spec.cad.min_wall
         return [differential_body(design),
-                brush_mount(design, body.length, min(track, body.width), quantity=2,
-                            min_width=under_motor)]
+                brush_mount(design, *mount_footprint(layout, body.length, body.width, track),
+                            quantity=2, min_width=under_motor)]
     return holonomic_parts(design)
 
 

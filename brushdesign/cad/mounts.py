@@ -1,23 +1,17 @@
 """Brush mounts: plates holding a brush set in holes drilled at the design inclination.
 
-Layout rule (all SI; the plate lies flat on the bed, ``x`` is the tilt
-direction, ``y`` across it):
+The layout rule (rods or tufts of at most ``TUFT_DIAMETER``, hole = bundle +
+clearance, walls of ``WALL_FACTOR * min_wall``, pitch ``D + w`` across and
+``(D + w) / sin a`` along the tilt, plate thickness, the exact number of holes
+a footprint holds) lives in :mod:`brushdesign.optimize.buildability`, which the
+optimizer's margins use too, so a design it calls buildable builds here.  The
+plate lies flat on the bed, ``x`` is the tilt direction, ``y`` across it:
 
-* **Rods or bundles.**  A bristle of diameter ``>= ROD_DIAMETER`` (or a
-  single bristle) gets a hole of its own.  Thinner bristles are grouped into
-  tufts: at most ``n_max = floor(PACKING (TUFT_DIAMETER / d)^2)`` bristles per
-  tuft (``PACKING = 0.6``, a loosely packed bundle; ``TUFT_DIAMETER = 2 mm``
-  as on toothbrush heads), ``T = ceil(N / n_max)`` tufts of
-  ``n = ceil(N / T)`` bristles, bundle diameter ``d sqrt(n / PACKING)``.
-  A rectangular bristle counts as a circle of its diagonal.
-* **Hole diameter** = bundle (or rod) diameter + the spec's clearance; it must
-  be at least ``2 * nozzle`` to print.
 * **Hole axis** makes the design inclination ``a`` with the bed plane:
   direction ``(cos a, 0, sin a)`` going up.  Holes go through the plate.
 * **Spacing.**  Neighbours across the tilt plane sit ``D + w`` apart, along it
   ``(D + w) / sin a`` apart, so the wall between parallel hole axes, measured
-  perpendicular to them, is ``w = WALL_FACTOR * min_wall``; the outer walls
-  keep ``w`` too.
+  perpendicular to them, is ``w``; the outer walls keep ``w`` too.
 * **Depth.**  The plate is ``max(MIN_PLATE_FACTOR * min_wall,
   ENGAGEMENT * D * sin a)`` thick, so each hole grips ``3 D`` of its bundle.
 """
@@ -29,20 +23,24 @@ from dataclasses import asdict, dataclass
 
 from brushdesign.cad.solids import Hole, Part, box, cylinder, on_bed, union
 from brushdesign.errors import GeometryError
+from brushdesign.optimize.buildability import (
+    ENGAGEMENT,
+    MIN_PLATE_FACTOR,
+    PACKING,
+    ROD_DIAMETER,
+    TUFT_DIAMETER,
+    WALL_FACTOR,
+    Bundle,
+    bristle_outer_diameter,
+    bundle,
+    hole_grid,
+)
 from brushdesign.spec import Design
 
-#: Bristles at least this thick are rods with one hole each [m].
-ROD_DIAMETER = 1.0e-3
-#: Largest bundle diameter of a tuft [m].
-TUFT_DIAMETER = 2.0e-3
-#: Fraction of a tuft's section filled by bristles.
-PACKING = 0.6
-#: Hole grip length in hole diameters.
-ENGAGEMENT = 3.0
-#: Walls between holes and to the edges, in units of the spec's min_wall.
-WALL_FACTOR = 1.25
-#: Thinnest plate, in units of the spec's min_wall.
-MIN_PLATE_FACTOR = 2.5
+__all__ = [
+    "ENGAGEMENT", "MIN_PLATE_FACTOR", "PACKING", "ROD_DIAMETER", "TUFT_DIAMETER", "WALL_FACTOR",
+    "MountLayout", "brush_mount", "hole_centres", "mount_layout",
+]
 
 
 @dataclass(frozen=True)
@@ -90,23 +88,17 @@ class MountLayout:
         return out
 
 
-def _bundle(design: Design, part: str) -> tuple[str, int, float]:
-    """``(kind, bristles per hole, bundle diameter)`` for the design's brush set."""
-    spec = design.spec
-    section = spec.brush.section
+def _bundle(design: Design, part: str) -> Bundle:
+    """The rods or tufts of the design's brush set (``buildability.bundle``)."""
+    section = design.spec.brush.section
     if design.bristle_diameter is not None:
         diameter = design.bristle_diameter
     else:
-        diameter = math.hypot(float(section.width), float(section.thickness))  # type: ignore[arg-type]
-    count = design.bristle_count
-    if count < 1:
+        diameter = bristle_outer_diameter("rectangle", width=float(section.width),  # type: ignore[arg-type]
+                                          thickness=float(section.thickness))  # type: ignore[arg-type]
+    if design.bristle_count < 1:
         raise GeometryError(part, "brush.bristles", "a brush set needs at least one bristle")
-    if diameter >= ROD_DIAMETER or count == 1:
-        return "rods", 1, diameter
-    per_tuft_max = max(1, math.floor(PACKING * (TUFT_DIAMETER / diameter) ** 2))
-    tufts = math.ceil(count / per_tuft_max)
-    per_tuft = math.ceil(count / tufts)
-    return "tufts", per_tuft, diameter * math.sqrt(per_tuft / PACKING)
+    return bundle(diameter, design.bristle_count)
 
 
 def mount_layout(design: Design, max_length: float, max_width: float,
@@ -130,10 +122,10 @@ def mount_layout(design: Design, max_length: float, max_width: float,
         When the holes do not fit, or a hole is too small to print.
     """
     cad = design.spec.cad
-    kind, per_hole, bundle = _bundle(design, part)
+    brush = _bundle(design, part)
+    kind, per_hole, holes = brush.kind, brush.bristles_per_hole, brush.holes
     count = design.bristle_count
-    holes = count if kind == "rods" else math.ceil(count / per_hole)
-    hole = bundle + cad.clearance
+    hole = brush.diameter + cad.clearance
     parameter = "brush.section.diameter" if design.bristle_diameter is not None else "brush.section"
     if hole < 2.0 * cad.nozzle:
         raise GeometryError(part, parameter, f"hole of {hole:.3g} m is below the printable "
@@ -141,29 +133,24 @@ def mount_layout(design: Design, max_length: float, max_width: float,
     a = design.inclination
     if not 0.0 < a < 0.5 * math.pi:
         raise GeometryError(part, "brush.inclination", "must lie strictly between 0 and 90 deg")
-    wall = WALL_FACTOR * cad.min_wall
-    thickness = max(MIN_PLATE_FACTOR * cad.min_wall, ENGAGEMENT * hole * math.sin(a))
-    pitch_across = hole + wall
-    pitch_along = (hole + wall) / math.sin(a)
-    # x-extent of one hole through the plate: its two elliptical openings
-    extent_along = thickness / math.tan(a) + hole / math.sin(a)
-    columns_max = math.floor((max_width - 2 * wall - hole) / pitch_across + 1e-9) + 1
-    rows_max = math.floor((max_length - 2 * wall - extent_along) / pitch_along + 1e-9) + 1
-    if columns_max < 1 or rows_max < 1 or rows_max * columns_max < holes:
-        room = max(columns_max, 0) * max(rows_max, 0)
+    grid = hole_grid(hole, a, cad.min_wall, max_length, max_width)
+    columns_max, rows_max = grid.columns_max, grid.rows_max
+    if columns_max < 1 or rows_max < 1 or grid.capacity < holes:
         raise GeometryError(
             part, "brush.bristles",
             f"{count} bristles need {holes} {kind[:-1]} holes of {hole:.3g} m at "
             f"{math.degrees(a):.1f} deg; a {max_length:.3g} x {max_width:.3g} m footprint "
-            f"holds {room} at printable spacing")
+            f"holds {grid.capacity} at printable spacing")
     columns = min(columns_max, holes)
     rows = math.ceil(holes / columns)
     columns = math.ceil(holes / rows)
-    width = max((columns - 1) * pitch_across + hole + 2 * wall, min(min_width, max_width))
+    width = max((columns - 1) * grid.pitch_across + hole + 2 * grid.wall,
+                min(min_width, max_width))
     return MountLayout(kind=kind, holes=holes, bristles_per_hole=per_hole,
-                       bundle_diameter=bundle, hole_diameter=hole, rows=rows, columns=columns,
-                       pitch_along=pitch_along, pitch_across=pitch_across, wall=wall,
-                       thickness=thickness, length=max_length, width=width, inclination=a)
+                       bundle_diameter=brush.diameter, hole_diameter=hole, rows=rows,
+                       columns=columns, pitch_along=grid.pitch_along,
+                       pitch_across=grid.pitch_across, wall=grid.wall,
+                       thickness=grid.thickness, length=max_length, width=width, inclination=a)
 
 
 def hole_centres(layout: MountLayout) -> list[tuple[float, float]]:

@@ -13,7 +13,7 @@ import sys
 from collections.abc import Sequence
 
 from brushdesign import __version__
-from brushdesign.errors import BrushDesignError, InfeasibleError, InputError
+from brushdesign.errors import BrushDesignError, InfeasibleError, InputError, SpecError
 
 COMMANDS = ("analyze", "optimize", "sweep", "track", "cad", "report", "swarm")
 
@@ -54,6 +54,15 @@ def _one_line(exc: BaseException) -> str:
     return " ".join(part.strip() for part in str(exc).splitlines() if part.strip())
 
 
+def _located(exc: InputError, args: argparse.Namespace) -> InputError:
+    """A spec-field error found past loading (in the physics) names the input file too."""
+    source = getattr(args, "spec", None) or getattr(args, "design", None)
+    if (isinstance(exc, SpecError) and not exc.file and exc.path and source
+            and not exc.path.startswith("-")):
+        return exc.located(str(source))
+    return exc
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status (never raises for user errors)."""
     args_list = list(sys.argv[1:] if argv is None else argv)
@@ -71,7 +80,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"infeasible: {_one_line(exc)}", file=sys.stderr)
         return EXIT_INFEASIBLE
     except InputError as exc:
-        print(f"error: {_one_line(exc)}", file=sys.stderr)
+        print(f"error: {_one_line(_located(exc, args))}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except BrushDesignError as exc:
         print(f"error: {_one_line(exc)}", file=sys.stderr)

@@ -22,6 +22,12 @@ from brushdesign.io import OutputDir, safe_name
 from brushdesign.spec.units import UnitParseError, parse_quantity
 
 
+#: Largest built-in trajectory size [m].
+MAX_SIZE_M = 100.0
+#: Most controller steps one ``track`` run simulates.
+MAX_STEPS = 20000
+
+
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
         "track", help="closed-loop trajectory tracking with the design's controllers",
@@ -62,7 +68,16 @@ def run(args: argparse.Namespace) -> int:
     if not speed > 0.0:
         raise SpecError("must be a positive speed", path="--speed")
     size = _quantity(args.size, "length", "--size")
+    if not 0.0 < size <= MAX_SIZE_M:
+        raise SpecError(f"{args.size!r} is out of range: must be > 0 and <= {MAX_SIZE_M:g} m",
+                        path="--size")
     trajectory = resolve_trajectory(args.trajectory, speed, size)
+    steps = trajectory.duration / spec.control.step
+    if steps > MAX_STEPS:
+        raise SpecError(f"{trajectory.name!r} lasts {trajectory.duration:.4g} s, "
+                        f"{steps:.3g} controller steps of {spec.control.step:g} s (limit "
+                        f"{MAX_STEPS}); use a shorter trajectory, a higher --speed or a "
+                        "smaller --size", path="--trajectory")
     controllers = ("mpc", "point") if args.controller == "both" else (args.controller,)
     result = simulate_tracking(design, trajectory, controllers)
     output = OutputDir(_output_folder(args, spec.name), force=args.force)

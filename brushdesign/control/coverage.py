@@ -208,31 +208,49 @@ def _cells_with_mirrors(points, width, height, band) -> Cells | None:
     augmented = _mirrors(points, width, height, band)
     triangulation = Delaunay(augmented)
     simplices = triangulation.simplices
-    corner_owner = simplices.ravel()
-    if np.unique(corner_owner[corner_owner < n]).size != n:
+    real = simplices < n
+    triangle, _ = np.nonzero(real)
+    owner = simplices[real]
+    counts = np.bincount(owner, minlength=n)
+    if not counts.all():
         return None  # a generator was dropped as a duplicate
-    if (triangulation.convex_hull < n).any():
-        return None  # an open cell: a generator on the hull of the mirrored set
-    centres = _circumcentres(augmented[simplices])
-    keep = corner_owner < n
-    owner = corner_owner[keep]
-    vertices = np.repeat(centres, 3, axis=0)[keep]
+    if _generator_on_hull(simplices, triangulation.neighbors, n):
+        return None  # an open cell
+    vertices = _circumcentres(augmented[simplices])[triangle]
     tolerance = 1e-9 * max(width, height)
     if ((vertices < -tolerance) | (vertices > np.array([width, height]) + tolerance)).any():
         return None
-    relative = vertices - points[owner]
-    order = np.lexsort((np.arctan2(relative[:, 1], relative[:, 0]), owner))
+    # Order each fan by the angle of its triangles' barycentres about the generator:
+    # the fan's sectors are disjoint, so there are no ties even when corners coincide.
+    relative = augmented[simplices[triangle]].mean(axis=1) - points[owner]
+    turn = (np.arctan2(relative[:, 1], relative[:, 0]) + math.pi) / (2.0 * math.pi * (1 + 1e-9))
+    order = np.argsort(owner + turn, kind="stable")
     owner = owner[order]
     vertices = np.clip(vertices[order], 0.0, [width, height])
-    offsets = np.concatenate([[0], np.cumsum(np.bincount(owner, minlength=n))])
+    return _drop_repeated_corners(points, vertices, owner, counts, tolerance)
+
+
+def _generator_on_hull(simplices: np.ndarray, neighbors: np.ndarray, n: int) -> bool:
+    """Whether a generator (index ``< n``) is a corner of a hull edge of the triangulation."""
+    outside = neighbors == -1  # the edge opposite corner j of the triangle is on the hull
+    rows = np.flatnonzero(outside.any(axis=1))
+    outside = outside[rows]
+    on_hull = (outside.sum(axis=1)[:, None] - outside) > 0  # corner j lies on such an edge
+    return bool((simplices[rows][on_hull] < n).any())
+
+
+def _drop_repeated_corners(points, vertices, owner, counts, tolerance) -> Cells:
+    """Cells, after dropping each corner equal to its successor (co-circular generators)."""
+    n = len(points)
+    offsets = np.zeros(n + 1, dtype=np.intp)
+    np.cumsum(counts, out=offsets[1:])
     cells = Cells(points.copy(), vertices, owner, offsets)
-    # Co-circular generators give repeated corners; drop a corner equal to its successor.
     gap = np.abs(vertices - vertices[cells.next_vertex()]).max(axis=1)
     keep = gap > tolerance
     if keep.all():
         return cells
     owner = owner[keep]
-    offsets = np.concatenate([[0], np.cumsum(np.bincount(owner, minlength=n))])
+    np.cumsum(np.bincount(owner, minlength=n), out=offsets[1:])
     return Cells(points.copy(), vertices[keep], owner, offsets)
 
 
@@ -270,13 +288,12 @@ def cell_moments(cells: Cells, density: Density) -> CellMoments:
     >>> np.round(moments.centroids, 12).tolist(), np.round(moments.masses, 12).tolist()
     ([[0.25, 0.4], [0.85, 0.4]], [0.4, 0.56])
     """
-    n = len(cells.generators)
     start = cells.vertices - cells.generators[cells.cell_index]
     end = start[cells.next_vertex()]
     if isinstance(density, GaussianDensity):
         mass, first, second, offsets = _gaussian_moments(start, end, cells, density)
     else:
-        mass, first, second = _uniform_moments(start, end, cells.cell_index, n)
+        mass, first, second = _uniform_moments(start, end, cells.offsets)
         offsets = first / mass[:, None]
     return CellMoments(mass, cells.generators + offsets, second)
 
@@ -285,15 +302,16 @@ def _sum_by_cell(values: np.ndarray, cell_index: np.ndarray, n: int) -> np.ndarr
     return np.bincount(cell_index, weights=values, minlength=n)
 
 
-def _uniform_moments(start, end, cell_index, n):
+def _uniform_moments(start, end, offsets):
     """Shoelace sums: area, first moment and polar second moment about the generator."""
     cross = start[:, 0] * end[:, 1] - start[:, 1] * end[:, 0]
-    mass = 0.5 * _sum_by_cell(cross, cell_index, n)
-    first = np.column_stack([
-        _sum_by_cell(cross * (start[:, k] + end[:, k]), cell_index, n) / 6.0 for k in (0, 1)])
-    squares = np.sum(start**2 + start * end + end**2, axis=1)
-    second = _sum_by_cell(cross * squares, cell_index, n) / 12.0
-    return mass, first, second
+    terms = np.empty((len(cross), 4))
+    terms[:, 0] = cross
+    np.multiply(start[:, :2] + end[:, :2], cross[:, None], out=terms[:, 1:3])
+    squares = start * (start + end) + end * end
+    np.multiply(squares[:, 0] + squares[:, 1], cross, out=terms[:, 3])
+    sums = np.add.reduceat(terms, offsets[:-1], axis=0)  # every cell has >= 3 corners
+    return 0.5 * sums[:, 0], sums[:, 1:3] / 6.0, sums[:, 3] / 12.0
 
 
 def _gaussian_moments(start, end, cells: Cells, density: GaussianDensity):
@@ -419,9 +437,28 @@ def lloyd_step(points: np.ndarray, width: float, height: float,
 
 def polygons_json(cells: Cells, digits: int = 5) -> list[list[list[float]]]:
     """Cells as lists of ``[x, y]`` corners [m], rounded, repeated corners dropped."""
-    out = []
-    for i in range(len(cells.generators)):
-        corners = np.round(cells.polygon(i), digits)
-        keep = np.any(corners != np.roll(corners, 1, axis=0), axis=1)
-        out.append(corners[keep].tolist() if keep.any() else corners[:1].tolist())
-    return out
+    return split_polygons(*rounded_polygons(cells, digits))
+
+
+def rounded_polygons(cells: Cells, digits: int = 5) -> tuple[np.ndarray, np.ndarray]:
+    """The corners of :func:`polygons_json` as arrays: ``(corners (k, 2) [m], ends (n,))``.
+
+    Cell ``i`` is ``corners[ends[i - 1]:ends[i]]`` (from 0 for ``i = 0``).
+    """
+    n = len(cells.generators)
+    corners = np.round(cells.vertices, digits)
+    previous = np.empty(len(corners), dtype=np.intp)
+    previous[cells.next_vertex()] = np.arange(len(corners))
+    keep = np.any(corners != corners[previous], axis=1)
+    counts = np.bincount(cells.cell_index[keep], minlength=n)
+    if not counts.all():  # a cell rounded to one point keeps its first corner
+        keep[cells.offsets[:-1][counts == 0]] = True
+        counts = np.bincount(cells.cell_index[keep], minlength=n)
+    return corners[keep], np.cumsum(counts)
+
+
+def split_polygons(corners: np.ndarray, ends: np.ndarray) -> list[list[list[float]]]:
+    """Lists of ``[x, y]`` corners from :func:`rounded_polygons`' arrays."""
+    flat = corners.tolist()
+    ends = ends.tolist()
+    return [flat[low:high] for low, high in zip([0, *ends[:-1]], ends, strict=True)]

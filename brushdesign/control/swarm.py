@@ -48,9 +48,11 @@ from brushdesign.control.coverage import (
     UniformDensity,
     cell_moments,
     polygons_json,
+    rounded_polygons,
+    split_polygons,
     voronoi_cells,
 )
-from brushdesign.control.diffdrive import DiffDriveLimits, sides_for_point_velocity
+from brushdesign.control.diffdrive import DiffDriveLimits
 from brushdesign.errors import SpecError
 from brushdesign.physics.brush_sets import unicycle_from_sides
 from brushdesign.spec.model import Design
@@ -274,17 +276,64 @@ def coverage_commands(points, headings, centroids, limits: DiffDriveLimits, gain
         target is farther than this; nearer, it waits.
     """
     error = np.asarray(centroids) - points
-    distance = np.hypot(error[:, 0], error[:, 1])
+    ex, ey = error[:, 0], error[:, 1]
+    distance = np.hypot(ex, ey)
+    speed = np.minimum(gain * distance, limits.side_speed_max)
+    scale = speed / np.maximum(distance, 1e-300)
+    cos, sin = np.cos(headings), np.sin(headings)
+    behind = (ex * cos + ey * sin < 0.0) & (distance > turn_distance)
+    side = np.where(ex * -sin + ey * cos >= 0.0, speed, -speed)  # along the left normal
+    wanted_x = np.where(behind, -sin * side, ex * scale)
+    wanted_y = np.where(behind, cos * side, ey * scale)
+    return box_projection(cos, sin, wanted_x, wanted_y, lookahead, limits)
+
+
+def box_projection(cos, sin, wanted_x, wanted_y, lookahead: float,
+                   limits: DiffDriveLimits) -> np.ndarray:
+    """Side speeds in ``[0, v_max]^2`` moving the point ahead closest to ``wanted`` (n, 2).
+
+    The exact box QP of :func:`brushdesign.control.diffdrive.project_sides`
+    for ``J = point_ahead_jacobian(heading, lookahead, W)``, in closed form:
+    ``det J = lookahead / W``, both columns have squared length
+    ``1/4 + (lookahead / W)^2`` and their dot product is ``1/4 - (lookahead / W)^2``.
+    The unconstrained solution when it is in the box, else the best of the
+    four edges (the first of equal costs, in the order of ``project_sides``).
+
+    Parameters
+    ----------
+    cos, sin : array (n,)              of the headings
+    wanted_x, wanted_y : array (n,)    point velocity [m/s]
+    lookahead : float [m]
+    limits : DiffDriveLimits
+
+    Returns
+    -------
+    ndarray (n, 2) [m/s]   ``(v_L, v_R)``
+    """
     cap = limits.side_speed_max
-    speed = np.minimum(gain * distance, cap)
-    wanted = error * (speed / np.maximum(distance, 1e-300))[:, None]
-    forward = np.column_stack([np.cos(headings), np.sin(headings)])
-    left = np.column_stack([-forward[:, 1], forward[:, 0]])
-    behind = (np.sum(error * forward, axis=1) < 0.0) & (distance > turn_distance)
-    side = np.where(np.sum(error * left, axis=1) >= 0.0, 1.0, -1.0)
-    wanted = np.where(behind[:, None], (side * speed)[:, None] * left, wanted)
-    sides, _ = sides_for_point_velocity(headings, wanted, lookahead, limits)
-    return sides
+    k = lookahead / limits.track_width
+    left_x, left_y = 0.5 * cos + k * sin, 0.5 * sin - k * cos  # column of v_L
+    right_x, right_y = 0.5 * cos - k * sin, 0.5 * sin + k * cos  # column of v_R
+    free = np.empty((len(cos), 2))
+    free[:, 0] = (right_y * wanted_x - right_x * wanted_y) / k
+    free[:, 1] = (left_x * wanted_y - left_y * wanted_x) / k
+    inside = ((free >= 0.0) & (free <= cap)).all(axis=1)
+    if inside.all():
+        return free
+    fixed = np.array([0.0, cap, 0.0, cap])[:, None]  # v_L = 0, v_L = cap, v_R = 0, v_R = cap
+    fixed_x = np.stack([left_x, left_x, right_x, right_x])
+    fixed_y = np.stack([left_y, left_y, right_y, right_y])
+    other_x = np.stack([right_x, right_x, left_x, left_x])
+    other_y = np.stack([right_y, right_y, left_y, left_y])
+    residual_x, residual_y = wanted_x - fixed_x * fixed, wanted_y - fixed_y * fixed
+    other = np.clip((other_x * residual_x + other_y * residual_y) / (0.25 + k * k), 0.0, cap)
+    error_x, error_y = other_x * other - residual_x, other_y * other - residual_y
+    best = np.argmin(error_x * error_x + error_y * error_y, axis=0)
+    robots = np.arange(len(cos))
+    fixed_value, other_value = fixed[best, 0], other[best, robots]
+    edge = np.where((best < 2)[:, None], np.column_stack([fixed_value, other_value]),
+                    np.column_stack([other_value, fixed_value]))
+    return np.where(inside[:, None], free, edge)
 
 
 def advance(positions, headings, sides, commands, limits: DiffDriveLimits, dt: float):
@@ -310,42 +359,108 @@ def advance(positions, headings, sides, commands, limits: DiffDriveLimits, dt: f
     return moved, np.mod(headings + turn + math.pi, 2 * math.pi) - math.pi, new_sides
 
 
+class NeighbourList:
+    """Pairs of robots that may be within ``reach`` of each other (a Verlet list).
+
+    The pairs within ``reach + skin`` are found with a KD-tree and kept until
+    some robot has moved more than ``skin / 2`` since; until then every pair
+    nearer than ``reach`` is among them (two robots close in by at most
+    ``skin``), so a query over the list is exact.
+
+    Parameters
+    ----------
+    reach : float [m]     largest distance asked for
+    skin : float [m]      margin, > 0
+    """
+
+    def __init__(self, reach: float, skin: float) -> None:
+        self.reach = reach
+        self.skin = skin
+        self.builds = 0
+        self._anchor: np.ndarray | None = None
+        self._pairs = np.empty((0, 2), dtype=np.intp)
+
+    def candidates(self, positions: np.ndarray) -> np.ndarray:
+        """Pairs ``(i, j)``, ``i < j``, holding every pair nearer than ``reach``; (m, 2)."""
+        anchor = self._anchor
+        if anchor is not None and len(anchor) == len(positions):
+            moved = positions - anchor
+            if np.max(moved[:, 0] ** 2 + moved[:, 1] ** 2) < (0.5 * self.skin) ** 2:
+                return self._pairs
+        self._anchor = positions.copy()
+        self._pairs = cKDTree(positions).query_pairs(self.reach + self.skin,
+                                                     output_type="ndarray").astype(np.intp)
+        self.builds += 1
+        return self._pairs
+
+    def pairs_within(self, positions: np.ndarray, distance: float) -> tuple[np.ndarray, ...]:
+        """Pairs at most ``distance`` (<= ``reach``) apart: ``(pairs (m, 2), offsets (m, 2))``.
+
+        ``offsets`` are ``positions[j] - positions[i]`` [m].
+        """
+        if distance > self.reach:
+            raise ValueError(f"distance {distance!r} m beyond the list's reach {self.reach!r} m")
+        pairs = self.candidates(positions)
+        offset = positions[pairs[:, 1]] - positions[pairs[:, 0]]
+        near = offset[:, 0] ** 2 + offset[:, 1] ** 2 <= distance**2
+        return pairs[near], offset[near]
+
+
+def contact_neighbours(radius: float) -> NeighbourList:
+    """The neighbour list of the contact model for discs of ``radius`` [m] (skin ``2 radius``)."""
+    return NeighbourList(2.0 * radius, 2.0 * radius)
+
+
 def resolve_contacts(positions, radius: float, width: float, height: float,
-                     iterations: int = 50) -> tuple[np.ndarray, int]:
+                     iterations: int = 50,
+                     neighbours: NeighbourList | None = None) -> tuple[np.ndarray, int]:
     """Push overlapping discs apart and inside the walls (projection contact model).
+
+    Each pass moves both discs of every overlapping pair half the overlap
+    apart along their line of centres (coincident centres: along ``+x``),
+    then clips them inside the walls; passes repeat until no pair overlaps
+    or ``iterations`` passes.  ``neighbours`` (a list made by
+    :func:`contact_neighbours`, kept from step to step) only saves work.
 
     Returns the new positions (n, 2) [m] and the number of pairs in contact
     before the projection.
     """
+    neighbours = neighbours or contact_neighbours(radius)
     low = np.array([radius, radius])
     high = np.array([width, height]) - radius
     positions = np.clip(positions, low, high)
+    n = len(positions)
     contacts = -1
     for _ in range(iterations):
-        pairs = cKDTree(positions).query_pairs(2 * radius * (1 - 1e-12), output_type="ndarray")
+        pairs, offset = neighbours.pairs_within(positions, 2 * radius * (1 - 1e-12))
         if contacts < 0:
             contacts = len(pairs)
         if not len(pairs):
             break
-        offset = positions[pairs[:, 1]] - positions[pairs[:, 0]]
         distance = np.hypot(offset[:, 0], offset[:, 1])
-        direction = np.where(distance[:, None] > 0, offset / np.maximum(distance, 1e-300)[:, None],
-                             [1.0, 0.0])
-        push = (0.5 * (2 * radius - distance) * (1 + 1e-9))[:, None] * direction
-        shift = np.zeros_like(positions)
-        np.add.at(shift, pairs[:, 0], -push)
-        np.add.at(shift, pairs[:, 1], push)
+        apart = distance > 0
+        push = 0.5 * (2 * radius - distance) * (1 + 1e-9) / np.where(apart, distance, 1.0)
+        push_x = np.where(apart, offset[:, 0] * push, push)
+        push_y = np.where(apart, offset[:, 1] * push, 0.0)
+        shift = np.empty((n, 2))
+        shift[:, 0] = np.bincount(pairs[:, 1], push_x, n) - np.bincount(pairs[:, 0], push_x, n)
+        shift[:, 1] = np.bincount(pairs[:, 1], push_y, n) - np.bincount(pairs[:, 0], push_y, n)
         positions = np.clip(positions + shift, low, high)
     return positions, max(contacts, 0)
 
 
-def count_overlaps(positions, radius: float, tolerance: float) -> int:
+def count_overlaps(positions, radius: float, tolerance: float,
+                   neighbours: NeighbourList | None = None) -> int:
     """Pairs whose discs overlap by more than ``tolerance`` [m]."""
-    return len(cKDTree(positions).query_pairs(2 * radius - tolerance, output_type="ndarray"))
+    neighbours = neighbours or contact_neighbours(radius)
+    return len(neighbours.pairs_within(positions, 2 * radius - tolerance)[0])
 
 
 class _Frames:
-    """Subsampled paths: every ``stride`` steps, halving the frames when over budget."""
+    """Subsampled paths: every ``stride`` steps, halving the frames when over budget.
+
+    Frames are kept as rounded arrays and turned into lists once, by :meth:`to_json`.
+    """
 
     def __init__(self, budget: int, keep_cells: bool) -> None:
         self.budget = max(budget, 2)
@@ -357,9 +472,8 @@ class _Frames:
         """Keep this step's state when it falls on the stride (or ``force``)."""
         if step % self.stride and not force:
             return
-        polygons = polygons_json(cells) if self.keep_cells else None
-        self.items.append((step, np.round(points, 5).tolist(), np.round(headings, 4).tolist(),
-                           polygons))
+        polygons = rounded_polygons(cells) if self.keep_cells else None
+        self.items.append((step, np.round(points, 5), np.round(headings, 4), polygons))
         if len(self.items) > self.budget:
             self.stride *= 2
             self.items = [item for item in self.items if item[0] % self.stride == 0]
@@ -373,11 +487,55 @@ class _Frames:
         """Frames as parallel lists."""
         out = {"step": [item[0] for item in self.items],
                "time_s": [round(item[0] * dt, 9) for item in self.items],
-               "positions_m": [item[1] for item in self.items],
-               "headings_rad": [item[2] for item in self.items]}
+               "positions_m": [item[1].tolist() for item in self.items],
+               "headings_rad": [item[2].tolist() for item in self.items]}
         if self.keep_cells:
-            out["cells_m"] = [item[3] for item in self.items]
+            out["cells_m"] = [split_polygons(*item[3]) for item in self.items]
         return out
+
+
+class SwarmStepper:
+    """The work of one step of :func:`run_swarm`, and what it keeps from step to step.
+
+    Parameters
+    ----------
+    config : SwarmConfig
+    limits : DiffDriveLimits
+    radius : float [m]       body radius
+    lookahead : float [m]
+    dt : float [s]           sample time
+    """
+
+    def __init__(self, config: SwarmConfig, limits: DiffDriveLimits, radius: float,
+                 lookahead: float, dt: float) -> None:
+        self.config = config
+        self.limits = limits
+        self.radius = radius
+        self.lookahead = lookahead
+        self.dt = dt
+        self.neighbours = contact_neighbours(radius)
+
+    def partition(self, points: np.ndarray) -> tuple[Cells, CellMoments]:
+        """Voronoi cells of the coverage points (n, 2) [m] and their moments."""
+        config = self.config
+        cells = voronoi_cells(points, config.width, config.height)
+        return cells, cell_moments(cells, config.density)
+
+    def move(self, axles, headings, sides, points, centroids) -> tuple:
+        """Coverage law, motor lag, unicycle arc and contacts over one step.
+
+        Returns
+        -------
+        axles (n, 2) [m], headings (n,) [rad], sides (n, 2) [m/s], contacts : int, collisions : int
+        """
+        config, radius = self.config, self.radius
+        commands = coverage_commands(points, headings, centroids, self.limits, config.gain,
+                                     self.lookahead, config.centroid_tolerance)
+        axles, headings, sides = advance(axles, headings, sides, commands, self.limits, self.dt)
+        axles, contacts = resolve_contacts(axles, radius, config.width, config.height,
+                                           neighbours=self.neighbours)
+        collisions = count_overlaps(axles, radius, config.contact_tolerance, self.neighbours)
+        return axles, headings, sides, contacts, collisions
 
 
 def run_swarm(design: Design, config: SwarmConfig | None = None) -> SwarmResult:
@@ -405,6 +563,7 @@ def run_swarm(design: Design, config: SwarmConfig | None = None) -> SwarmResult:
     check_config(config, radius)
     dt = config.step if config.step is not None else float(design.spec.control.step)
     lookahead = _lookahead(config, limits, radius)
+    stepper = SwarmStepper(config, limits, radius, lookahead, dt)
     tolerance = config.centroid_tolerance
     axles, headings = initial_state(config, radius)
     sides = np.zeros((config.robots, 2))
@@ -416,8 +575,7 @@ def run_swarm(design: Design, config: SwarmConfig | None = None) -> SwarmResult:
     step = 0
     while True:
         points = points_ahead(axles, headings, lookahead)
-        cells = voronoi_cells(points, config.width, config.height)
-        moments = cell_moments(cells, config.density)
+        cells, moments = stepper.partition(points)
         costs.append(moments.cost)
         distances.append(float(np.max(moments.centroid_distances(points))))
         frames.offer(step, points, headings, cells)
@@ -427,12 +585,10 @@ def run_swarm(design: Design, config: SwarmConfig | None = None) -> SwarmResult:
         if step >= limit:
             stopped = "steps" if config.steps is not None else "step_limit"
             break
-        commands = coverage_commands(points, headings, moments.centroids, limits, config.gain,
-                                     lookahead, tolerance)
-        axles, headings, sides = advance(axles, headings, sides, commands, limits, dt)
-        axles, touching = resolve_contacts(axles, radius, config.width, config.height)
+        axles, headings, sides, touching, overlapping = stepper.move(
+            axles, headings, sides, points, moments.centroids)
         contacts += touching
-        collisions += count_overlaps(axles, radius, config.contact_tolerance)
+        collisions += overlapping
         step += 1
     wall_time = time.perf_counter() - started
     frames.offer_last(step, points, headings, cells)

@@ -107,21 +107,51 @@ def make_trajectory(shape: str, speed: float, size: float = 0.25, step: float = 
     return Trajectory(shape, times, xy)
 
 
+#: Largest trajectory CSV read [bytes].
+MAX_CSV_BYTES = 8 * 1024 * 1024
+#: Largest time [s] or coordinate [m] accepted in a trajectory CSV.
+MAX_CSV_MAGNITUDE = 1e4
+
+
+def _read_csv_text(path: Path) -> str:
+    """The UTF-8 text of a small trajectory file, with every failure as a SpecError."""
+    try:
+        if path.is_dir():
+            raise SpecError("is a folder, expected a trajectory CSV file", file=str(path))
+        size = path.stat().st_size
+        if size > MAX_CSV_BYTES:
+            raise SpecError(f"file is too large ({size} bytes, limit {MAX_CSV_BYTES})",
+                            file=str(path))
+        data = path.read_bytes()
+    except OSError as exc:
+        raise SpecError(f"cannot read the trajectory file: {exc.strerror}", file=str(path)) from exc
+    if b"\x00" in data:
+        raise SpecError("is a binary file, expected CSV text with columns t,x,y",
+                        file=str(path))
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line = data[: exc.start].count(b"\n") + 1
+        raise SpecError(f"is not valid UTF-8 (byte {exc.start})", file=str(path),
+                        line=line) from None
+
+
 def load_trajectory_csv(path: str | Path) -> Trajectory:
     """Read a trajectory CSV with a header naming ``t, x, y`` [s, m, m].
 
     Raises
     ------
     SpecError
-        Naming the file and line: missing columns, a value that is not a
-        number, fewer than two rows, or times that do not increase.
+        Naming the file and line: a missing, binary, non-UTF-8 or too large file,
+        missing columns, a value that is not a finite number or beyond
+        :data:`MAX_CSV_MAGNITUDE`, fewer than two rows, or times that do not increase.
     """
     path = Path(path)
+    text = _read_csv_text(path)
     try:
-        text = path.read_text("utf-8")
-    except OSError as exc:
-        raise SpecError(f"cannot read the trajectory file: {exc.strerror}", file=str(path)) from exc
-    rows = list(csv.reader(text.splitlines()))
+        rows = list(csv.reader(text.splitlines()))
+    except csv.Error as exc:
+        raise SpecError(f"is not a readable CSV file: {exc}", file=str(path)) from None
     if not rows:
         raise SpecError("is empty; it needs a header 't,x,y' and rows", file=str(path), line=1)
     header = [name.strip().lower() for name in rows[0]]
@@ -141,6 +171,9 @@ def load_trajectory_csv(path: str | Path) -> Trajectory:
                             line=line) from None
         if not all(math.isfinite(v) for v in values[-1]):
             raise SpecError("holds a value that is not finite", file=str(path), line=line)
+        if max(abs(v) for v in values[-1]) > MAX_CSV_MAGNITUDE:
+            raise SpecError(f"holds a value beyond {MAX_CSV_MAGNITUDE:g} (s or m): not a "
+                            "trajectory a brushbot can follow", file=str(path), line=line)
         if len(values) > 1 and values[-1][0] <= values[-2][0]:
             raise SpecError(f"time {values[-1][0]:g} s does not increase (previous "
                             f"{values[-2][0]:g} s)", file=str(path), line=line)

@@ -28,9 +28,10 @@ _MARGIN_WORDS = {
     "bend_dynamic": "dynamic bend amplitude against max_bend_angle",
     "stress": "root bending stress against yield_strength / stress_safety_factor",
     "brush_length": "brush length against max_length_to_body times the body length",
-    "mount_packing": "bristle cells against the mount face",
-    "mount_packing_inner": "bristle cells against a mount as wide as the track width",
-    "mount_packing_outer": "bristle cells against the body width left outside the track",
+    "mount_packing": "tuft or rod holes against those the mount holds at printable spacing",
+    "mount_packing_inner": "tuft or rod holes against a mount no wider than the track width",
+    "mount_packing_outer": "tuft or rod holes against a mount inside the body beside the track",
+    "mount_hole": "mount hole diameter against two nozzle widths",
 }
 
 

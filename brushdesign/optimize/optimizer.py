@@ -2,14 +2,19 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 
 import numpy as np
 
 from brushdesign.optimize import explain, whatif
-from brushdesign.optimize.buildability import bristle_cell_area, buildability_margins
-from brushdesign.optimize.problem import DesignProblem, get_problem
+from brushdesign.optimize.buildability import (
+    bristle_outer_diameter,
+    buildability_margins,
+    exact_margins,
+)
+from brushdesign.optimize.problem import LAYOUT_VARIABLES, DesignProblem, get_problem
 from brushdesign.optimize.result import INFEASIBLE, OPTIMAL, OptimizationResult, SolverStats
 from brushdesign.optimize.solve import (
     DEFAULT_STARTS,
@@ -25,16 +30,35 @@ from brushdesign.physics.evaluate import Performance, evaluate
 from brushdesign.spec.model import Design, Spec
 
 
-def fixed_margins(fixed_spec: Spec, performance: Performance) -> dict[str, float]:
-    """Every margin of a fixed design: the physics ones and the buildability ones."""
+def fixed_margins(fixed_spec: Spec, performance: Performance, ranges: dict | None = None,
+                  exact: bool = True) -> dict[str, float]:
+    """Every margin of a fixed design: the physics ones and the buildability ones.
+
+    The buildability margins are the NLP's: the exact rule, or with ``exact``
+    false its relaxation (``ranges``: the variables' ``(min, max)`` by path, as
+    the NLP saw them), each lowered to the exact rule's value where that fails
+    (see :func:`exact_violations`).
+    """
     design = Design.from_spec(fixed_spec)
     section = fixed_spec.brush.section
     robot = fixed_spec.robot
-    cell = bristle_cell_area(section.shape, diameter=design.bristle_diameter,
-                             width=section.width, thickness=section.thickness)
-    build = buildability_margins(robot.layout, design.bristle_count, cell, robot.body.length,
-                                 robot.body.width, design.track_width, robot.brush_sets)
-    return {**performance.margins, **{k: float(v) for k, v in build.items()}}
+    ranges = ranges or {}
+    diameter = bristle_outer_diameter(section.shape, design.bristle_diameter, section.width,
+                                      section.thickness)
+    build = buildability_margins(robot.layout, design.bristle_count, diameter,
+                                 design.inclination, robot.body.length, robot.body.width,
+                                 design.track_width, fixed_spec.cad,
+                                 ranges.get("brush.section.diameter"),
+                                 ranges.get("brush.bristles"), exact=exact)
+    margins = {**performance.margins, **{k: float(v) for k, v in build.items()}}
+    for name, value in exact_violations(fixed_spec).items():
+        margins[name] = min(margins.get(name, value), value)
+    return margins
+
+
+def exact_violations(fixed_spec: Spec) -> dict[str, float]:
+    """The exact mount margins (integer hole layout) of a fixed design that are below 1."""
+    return {name: value for name, value in exact_margins(fixed_spec).items() if value < 1.0}
 
 
 def optimize_spec(spec: Spec, starts: int = DEFAULT_STARTS, progress: Progress | None = None,
@@ -46,6 +70,12 @@ def optimize_spec(spec: Spec, starts: int = DEFAULT_STARTS, progress: Progress |
     with every margin >= 1, the one with the largest smallest margin; when none
     does, the closest achievable design, marked infeasible, with what binds and
     what would make the targets reachable.
+
+    While the bristle diameter, count or track width is free, the mount margins
+    are the conservative relaxation of the hole rule; a *layout stage* then
+    fixes those at the solution and re-solves the rest with the exact rule
+    (which the relaxation cannot see: whole tufts, rows and columns), keeping
+    the better of the two designs.
 
     Parameters
     ----------
@@ -62,6 +92,55 @@ def optimize_spec(spec: Spec, starts: int = DEFAULT_STARTS, progress: Progress |
     """
     clock = time.perf_counter()
     problem = problem or get_problem(spec)
+    if problem.exact_layout:
+        result = _optimize(spec, problem, starts, progress, explain_infeasible)
+        return dataclasses.replace(result, timing={
+            "build_s": time.perf_counter() - clock - result.timing["solve_s"],
+            "solve_s": result.timing["solve_s"]})
+    first = _optimize(spec, problem, starts, progress, False)
+    fixed = {path: first.values[path] for path in LAYOUT_VARIABLES if path in first.values}
+    layout_spec = spec.with_values(fixed)
+    chosen, stage = first, ""
+    if layout_spec.free_variables():
+        second = _optimize(layout_spec, get_problem(layout_spec), starts, progress, False)
+        if _rank(second) > _rank(first):
+            chosen, stage = second, (
+                "Layout stage: with " + ", ".join(f"{path} = {show(path, value)}" if path !=
+                                                  "brush.bristles" else f"{path} = {value}"
+                                                  for path, value in sorted(fixed.items()))
+                + " fixed, the exact hole layout allows a better design than its relaxation.")
+        solves = first.solver.solves + second.solver.solves
+        iterations = first.solver.iterations + second.solver.iterations
+    else:
+        solves, iterations = first.solver.solves, first.solver.iterations
+    if not chosen.feasible and explain_infeasible:
+        chosen_spec = spec if chosen is first else layout_spec
+        chosen = _optimize(chosen_spec, get_problem(chosen_spec), starts, progress, True)
+        solves += chosen.solver.solves
+        iterations += chosen.solver.iterations
+    values = {path: (fixed[path] if path in fixed else chosen.values[path])
+              for path in spec.free_variables()}
+    stats = dataclasses.replace(chosen.solver, solves=solves, iterations=iterations,
+                                integer_candidates=first.solver.integer_candidates)
+    lines = (*chosen.explanation, stage) if stage else chosen.explanation
+    total = time.perf_counter() - clock
+    solve = first.timing["solve_s"] + (second.timing["solve_s"] if layout_spec.free_variables()
+                                       else 0.0)
+    return dataclasses.replace(chosen, spec=spec, values=values, solver=stats,
+                               explanation=tuple(lines),
+                               timing={"build_s": total - solve, "solve_s": solve})
+
+
+def _rank(result: OptimizationResult) -> tuple:
+    """Sort key, larger is better: feasible, then less target miss, then more margin."""
+    miss = float(result.objective.get("target_miss", 0.0))
+    return (result.feasible, -round(miss, 9), result.min_margin)
+
+
+def _optimize(spec: Spec, problem: DesignProblem, starts: int, progress: Progress | None,
+              explain_infeasible: bool) -> OptimizationResult:
+    """One optimization on one NLP (see :func:`optimize_spec`)."""
+    clock = time.perf_counter()
     built = time.perf_counter()
     p = problem.parameter_values(spec)
     solver = Solver(problem, p, spec.target.resonance, spec.target.resonance_tolerance)
@@ -77,13 +156,18 @@ def optimize_spec(spec: Spec, starts: int = DEFAULT_STARTS, progress: Progress |
     values = _values(problem, p, final.u)
     fixed_spec = spec.with_values(values)
     performance = evaluate(Design.from_spec(fixed_spec))
-    margins = fixed_margins(fixed_spec, performance)
+    ranges = {path: (r.min, r.max) for path, r in spec.free_variables().items()}
+    margins = fixed_margins(fixed_spec, performance, ranges, problem.exact_layout)
+    unbuildable = exact_violations(fixed_spec)
+    solved_met, met = met, met and not unbuildable
     resonance, tolerance = spec.target.resonance, spec.target.resonance_tolerance
     binding = explain.bindings(problem, p, final, met, resonance, tolerance, goal_solution)
     sensitivity = explain.sensitivities(problem, p, goal_solution)
     lines = explain.summary_lines(met, binding, margins)
+    lines += [f"The exact hole layout of the parts fails: {name} = {value:.4g} (below 1)."
+              for name, value in unbuildable.items()]
     reachable: dict = {}
-    if not met and explain_infeasible:
+    if not solved_met and explain_infeasible:
         more, reachable = _what_if(solver, final, points)
         lines += more
     solved = time.perf_counter()

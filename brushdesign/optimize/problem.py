@@ -7,7 +7,8 @@ Decision vector ``w = [u, t, s_v+, s_v-, s_r+, s_r-]``:
   parameters, so a new range needs no new solver;
 * ``t`` is the log of the smallest margin (epigraph: every margin ``m_i``
   satisfies ``m_i exp(-t) >= 1``, a smooth product form that is defined even
-  where a margin is negative);
+  where a margin is negative); the printability limits (``mount_hole``) are
+  plain constraints ``>= 1`` after the targets in ``g``;
 * ``s_v+-`` relax the velocity target ``v / v_target - 1 = 0`` and ``s_r+-``
   the resonance band ``|omega / omega_n - 1| <= tolerance`` (elastic mode for
   "closest achievable" designs; fixed at 0 when the targets are hard).
@@ -17,8 +18,10 @@ body size, target velocity, fixed design variables) is a symbolic parameter, so
 sweeps and what-if searches re-solve the same solver.  The physics is
 :func:`brushdesign.physics.evaluate.design_terms` called with CasADi symbols; the
 brush-set stiffness and mass use the section functions of
-:mod:`brushdesign.physics.brush`; the mount packing comes from
-:mod:`brushdesign.optimize.buildability`.
+:mod:`brushdesign.physics.brush`; the mount margins are the parts' hole/tuft rule
+of :mod:`brushdesign.optimize.buildability`: exact when the bristle diameter,
+count and track width are fixed, else its smooth conservative relaxation (the
+variables' ranges, also parameters, choose its rods or tufts bounds).
 """
 
 from __future__ import annotations
@@ -31,8 +34,9 @@ import numpy as np
 from brushdesign.errors import SpecError
 from brushdesign.optimize.buildability import (
     BUILDABILITY_NAMES,
-    bristle_cell_area,
-    buildability_margins,
+    PRINTABILITY_NAMES,
+    bristle_outer_diameter,
+    mount_margins,
 )
 from brushdesign.physics.brush import section_area, section_fiber_distance, section_second_moment
 from brushdesign.physics.evaluate import MARGIN_NAMES, design_terms
@@ -53,7 +57,14 @@ FIXED_PARAMETER_PATHS = (
     "robot.body.length",
     "robot.body.width",
     "target.velocity",
+    "cad.clearance",
+    "cad.min_wall",
+    "cad.nozzle",
 )
+
+#: Free variables that make the mount rule piecewise constant: while any is free the NLP
+#: uses the rule's smooth conservative relaxation, otherwise the exact integer rule.
+LAYOUT_VARIABLES = frozenset({"brush.section.diameter", "brush.bristles", "robot.track_width"})
 
 #: Objective weights, appended to the spec parameters.
 WEIGHT_NAMES = ("margin", "velocity_slack", "resonance_slack", "velocity", "regularization")
@@ -131,6 +142,11 @@ class DesignProblem:
     free_paths : tuple of str      decision variables, dotted spec paths
     parameter_names : list of str  spec parameters (see :func:`parameter_names`)
     margin_names : tuple of str    physics then buildability margins
+    n_hard : int                   hard constraints after the targets in ``g``
+                                   (printable holes, ``value - 1 >= 0``)
+    exact_layout : bool            the mount margins are the exact integer rule (no
+                                   diameter, count or track width free), else its
+                                   conservative relaxation
     solver : casadi.Function       the IPOPT solver
     terms : casadi.Function        ``(u, p) -> (x, margins, velocity, omega_n, resonance_error)``
     """
@@ -147,9 +163,16 @@ class DesignProblem:
         self.n_free = len(self.free_paths)
         self.bristle_index = (self.free_paths.index("brush.bristles")
                               if "brush.bristles" in self.free_paths else None)
+        self.exact_layout = not LAYOUT_VARIABLES & set(self.free_paths)
         self._build(spec)
 
     # -- construction --------------------------------------------------------------------
+    def _ranges(self, p: casadi.SX) -> dict:
+        """``(min, max)`` parameters of each free variable, by path."""
+        index = {name: i for i, name in enumerate(self.parameter_names)}
+        return {path: (p[index[f"{path}.min"]], p[index[f"{path}.max"]])
+                for path in self.free_paths}
+
     def _symbolic_spec(self, spec: Spec, u: casadi.SX, p: casadi.SX) -> tuple[Spec, casadi.SX]:
         index = {name: i for i, name in enumerate(self.parameter_names)}
         symbolic = spec
@@ -165,7 +188,7 @@ class DesignProblem:
             symbolic = _replace(symbolic, path.split("."), value)
         return symbolic, casadi.vertcat(*x)
 
-    def _expressions(self, symbolic: Spec) -> dict:
+    def _expressions(self, symbolic: Spec, ranges: dict) -> dict:
         brush = symbolic.brush
         section = brush.section
         size = dict(diameter=section.diameter, width=section.width, thickness=section.thickness)
@@ -176,10 +199,14 @@ class DesignProblem:
         terms = design_terms(symbolic, brush.length, brush.inclination, symbolic.motor.speed,
                              stiffness, mass, section_fiber_distance(section.shape, **size))
         body = symbolic.robot.body
-        build = buildability_margins(
-            self.layout, n, bristle_cell_area(section.shape, **size), body.length, body.width,
-            symbolic.robot.track_width, symbolic.robot.brush_sets)
-        terms["margins"] = {**terms["margins"], **build}
+        build = mount_margins(
+            self.layout, n, bristle_outer_diameter(section.shape, **size), brush.inclination,
+            body.length, body.width, symbolic.robot.track_width, symbolic.cad,
+            diameter_range=ranges.get("brush.section.diameter"),
+            bristles_range=ranges.get("brush.bristles"), exact=self.exact_layout)
+        terms["margins"] = {**terms["margins"],
+                            **{name: build[name] for name in BUILDABILITY_NAMES[self.layout]}}
+        terms["hard"] = [build[name] for name in PRINTABILITY_NAMES[self.layout]]
         return terms
 
     def _build(self, spec: Spec) -> None:
@@ -189,13 +216,14 @@ class DesignProblem:
         p = casadi.SX.sym("p", len(self.parameter_names))
         weights = casadi.SX.sym("weights", len(WEIGHT_NAMES))
         symbolic, x = self._symbolic_spec(spec, u, p)
-        terms = self._expressions(symbolic)
+        terms = self._expressions(symbolic, self._ranges(p))
         margins = casadi.vertcat(*[terms["margins"][name] for name in self.margin_names])
         velocity_ratio = terms["velocity"] / symbolic.target.velocity
         g = casadi.vertcat(
             margins * casadi.exp(-t) - 1.0,
             velocity_ratio - 1.0 + slack[0] - slack[1],
             terms["resonance_error"] + slack[2] - slack[3],
+            *[value - 1.0 for value in terms["hard"]],
         )
         w_margin, w_vs, w_rs, w_v, w_reg = (weights[i] for i in range(len(WEIGHT_NAMES)))
         objective = (-w_margin * t + w_vs * (slack[0] + slack[1]) + w_rs * (slack[2] + slack[3])
@@ -204,6 +232,7 @@ class DesignProblem:
         p_all = casadi.vertcat(p, weights)
         self.n_decision = w.numel()
         self.n_margins = len(self.margin_names)
+        self.n_hard = len(terms["hard"])
         self.solver = casadi.nlpsol("brushdesign", "ipopt",
                                     {"x": w, "p": p_all, "f": objective, "g": g}, IPOPT_OPTIONS)
         self.terms = casadi.Function(

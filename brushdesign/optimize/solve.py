@@ -131,8 +131,10 @@ class Solver:
         for index, value in fixed.items():
             lbx[index] = ubx[index] = value
         band = self.tolerance if self.resonance else math.inf
-        lbg = np.concatenate([np.zeros(problem.n_margins), [0.0, -band]])
-        ubg = np.concatenate([np.full(problem.n_margins, math.inf), [0.0, band]])
+        lbg = np.concatenate([np.zeros(problem.n_margins), [0.0, -band],
+                              np.zeros(problem.n_hard)])
+        ubg = np.concatenate([np.full(problem.n_margins, math.inf), [0.0, band],
+                              np.full(problem.n_hard, math.inf)])
         return lbx, ubx, lbg, ubg
 
     def initial(self, u0: np.ndarray, mode: Mode) -> np.ndarray:

@@ -15,7 +15,7 @@ import numpy as np
 from brushdesign.physics import regime1 as r1
 from brushdesign.physics.brush import BrushSet, brush_set
 from brushdesign.physics.mathns import namespace
-from brushdesign.physics.regime2 import HoppingResult, simulate_hopping
+from brushdesign.physics.regime2 import TIP_ANGLE, HoppingResult, simulate_hopping
 from brushdesign.physics.regimes import RegimeClassification, classify
 from brushdesign.spec.model import Design, Spec
 
@@ -169,6 +169,7 @@ def _hopping(design: Design) -> HoppingResult:
         gravity_arm=robot.gravity_arm,  # type: ignore[arg-type]
         pivot_inertia=robot.pivot_inertia,
         pivot_height=robot.pivot_height,  # type: ignore[arg-type]
+        tip_angle=TIP_ANGLE,
     )
 
 
@@ -197,11 +198,16 @@ def _regime2_json(hop: HoppingResult) -> dict:
     return out
 
 
+def _finite_or_none(value: float | None) -> float | None:
+    """JSON holds no infinity: an unbounded ratio (a zero denominator) is written as null."""
+    return value if value is not None and math.isfinite(value) else None
+
+
 def _regime_json(regime: RegimeClassification) -> dict:
     return {
         "liftoff_ratio": regime.liftoff_ratio,
-        "regime1_margin": regime.regime1_margin,
-        "step_ratio": regime.step_ratio,
+        "regime1_margin": _finite_or_none(regime.regime1_margin),
+        "step_ratio": _finite_or_none(regime.step_ratio),
         "reason": regime.reason,
     }
 

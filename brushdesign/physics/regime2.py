@@ -15,10 +15,13 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from brushdesign.errors import SolverError
+from brushdesign.errors import SolverError, SpecError
 from brushdesign.physics.regime1 import GRAVITY
 
 _SAMPLES_PER_REVOLUTION = 48
+#: Body angle about the pivot past which the robot tips over [rad]; the hopping model
+#: (rotation about the rear contact, plastic touch-down) stops applying there.
+TIP_ANGLE = 0.5 * math.pi
 
 
 @dataclass(frozen=True)
@@ -76,13 +79,24 @@ def _next_liftoff(a: float, b: float, omega: float, t: float) -> float:
     return (phase + 2 * math.pi * k) / omega
 
 
-def _first_root(func, start: float, step: float, limit: float) -> float | None:
-    """First sign change of ``func`` from positive after ``start``, refined by brentq."""
+class _TipsOver(Exception):
+    """Internal: a flight's angle passed :data:`TIP_ANGLE` before touch-down."""
+
+
+def _first_root(func, start: float, step: float, limit: float,
+                ceiling: float = math.inf) -> float | None:
+    """First sign change of ``func`` from positive after ``start``, refined by brentq.
+
+    Raises ``_TipsOver`` when ``func`` exceeds ``ceiling`` before its first root.
+    """
     t = start
     while t < limit:
         grid = t + step * np.arange(1, 257)
         values = func(grid)
         below = np.nonzero(values <= 0.0)[0]
+        before = values[: below[0]] if below.size else values
+        if np.any(before > ceiling):
+            raise _TipsOver
         if below.size:
             i = below[0]
             left = grid[i - 1] if i > 0 else t
@@ -104,6 +118,7 @@ def simulate_hopping(
     pivot_height: float,
     revolutions: int = 120,
     settle_revolutions: int = 20,
+    tip_angle: float | None = None,
 ) -> HoppingResult:
     """Hybrid simulation of ``eq:regime2`` from rest, flight by flight.
 
@@ -119,10 +134,20 @@ def simulate_hopping(
     revolutions : int            measuring window, in motor revolutions (extended so
                                  that it holds at least 10 flights)
     settle_revolutions : int     revolutions discarded first
+    tip_angle : float, optional  [rad]
+        Stop with an error once a flight passes this angle (the robot tips over;
+        :func:`brushdesign.physics.evaluate.evaluate` passes :data:`TIP_ANGLE`).  None
+        simulates any angle, however unphysical.
 
     Returns
     -------
     HoppingResult
+
+    Raises
+    ------
+    SpecError
+        (path ``motor.speed``) when a flight would rotate the body past ``tip_angle``:
+        the robot tips over and the model no longer applies.
     """
     a = unbalance * omega**2 * motor_arm / pivot_inertia
     b = mass * GRAVITY * gravity_arm / pivot_inertia
@@ -140,7 +165,16 @@ def simulate_hopping(
     while True:
         flight = _Flight(a, b, omega, t, 0.0, 0.0)
         # th'' = 0 and th' = 0 at lift-off; th > 0 just after (th''' > 0); skip a sliver
-        touch = _first_root(flight.angle, t + 1e-6 * period, dt, t + max_flight)
+        try:
+            touch = _first_root(flight.angle, t + 1e-6 * period, dt, t + max_flight,
+                                ceiling=math.inf if tip_angle is None else tip_angle)
+        except _TipsOver:
+            raise SpecError(
+                f"at {omega:.4g} rad/s the unbalance throws the body past "
+                f"{math.degrees(tip_angle):.3g} deg about its pivot in regime II (drive "
+                f"{a / b:.3g} times what gravity holds): the robot tips over; lower the "
+                "motor speed or the unbalance",
+                path="motor.speed") from None
         if touch is None:  # the bound above makes this impossible; never guess a landing
             raise SolverError(f"regime II: no touch-down within {max_flight:.3g} s of lift-off")
         peak = _flight_peak(flight, t, touch, dt)

@@ -39,7 +39,8 @@ def physics_context(inputs: ReportInputs) -> dict:
     predicted = document["predicted"] if "velocity_m_s" in document["predicted"] else fresh
     detail = fresh["regime_detail"]
     constraints = sections.constraint_rows(document, spec, predicted)
-    smallest = min((float(r["margin"]) for r in constraints if r["margin"]), default=None)
+    smallest = min((r["margin_value"] for r in constraints if r["margin_value"] is not None),
+                   default=None)
     sensitivity_columns, sensitivity_rows = sections.generic_table(document.get("sensitivities"))
     return {
         "name": document["name"],

@@ -156,7 +156,8 @@ def constraint_rows(document: dict, spec: Spec, predicted: dict) -> list[dict]:
         else:
             state = "met"
         rows.append({"name": name, "label": MARGIN_LABELS.get(name, ""), "actual": actual,
-                     "allowed": allowed, "margin": fmt(value, 4), "state": state,
+                     "allowed": allowed, "margin": fmt(value, 4), "margin_value": value,
+                     "state": state,
                      "bar_percent": f"{min(max(value or 0.0, 0.0) / 3.0, 1.0) * 100:.1f}"})
     return rows
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from brushdesign.optimize import get_problem, optimize_spec
-from brushdesign.optimize.buildability import bristle_cell_area, buildability_margins
+from brushdesign.optimize.buildability import bristle_outer_diameter, buildability_margins
 from brushdesign.physics.brush import section_area, section_fiber_distance, section_second_moment
 from brushdesign.physics.evaluate import design_terms, evaluate
 from brushdesign.spec import Design, parse_spec
@@ -26,9 +26,10 @@ def grid_terms(spec, length, inclination, omega):
     terms = design_terms(spec, length, inclination, omega, stiffness, mass,
                          section_fiber_distance(brush.section.shape, **size))
     robot = spec.robot
-    build = buildability_margins(robot.layout, n, bristle_cell_area(brush.section.shape, **size),
-                                 robot.body.length, robot.body.width, robot.track_width,
-                                 robot.brush_sets)
+    build = buildability_margins(robot.layout, n,
+                                 bristle_outer_diameter(brush.section.shape, **size),
+                                 inclination, robot.body.length, robot.body.width,
+                                 robot.track_width, spec.cad, exact=True)
     margins = np.minimum.reduce([np.broadcast_to(m, np.shape(length)) for m in
                                  [*terms["margins"].values(), *build.values()]])
     return terms["velocity"], margins, terms["resonance_error"]
@@ -66,16 +67,18 @@ def test_diffdrive_optimum_matches_brute_force_grid(diffdrive_spec):
 def test_resonant_head_optimum_matches_brute_force_grid(head_spec):
     """Reference: a dense grid over (length, inclination) x the resonance band
     omega = omega_n (1 + s), |s| <= tolerance, with the bristles fixed; grid points within
-    0.3 % of the target velocity and inside the motor range count."""
-    spec = head_spec.with_values({"brush.bristles": 1000, "brush.section.diameter": 0.0002})
+    0.3 % of the target velocity and inside the motor range count.  The fixed bristles
+    (1500 of 0.12 mm, 10 tufts) are ones the exact mount rule can hold; the mount margin
+    moves about 4 % per degree, hence the 1/3 deg inclination grid."""
+    spec = head_spec.with_values({"brush.bristles": 1500, "brush.section.diameter": 0.00012})
     result = optimize_spec(spec)
     assert result.status == "optimal"
     free = spec.free_variables()
     tolerance = spec.target.resonance_tolerance
     length, inclination, band = np.meshgrid(
-        np.linspace(free["brush.length"].min, free["brush.length"].max, 60),
-        np.linspace(free["brush.inclination"].min, free["brush.inclination"].max, 60),
-        np.linspace(-tolerance, tolerance, 801), indexing="ij")
+        np.linspace(free["brush.length"].min, free["brush.length"].max, 33),
+        np.linspace(free["brush.inclination"].min, free["brush.inclination"].max, 181),
+        np.linspace(-tolerance, tolerance, 401), indexing="ij")
     _, _, error = grid_terms(spec, length, inclination, np.ones_like(length))
     omega_n = 1.0 / (error + 1.0)
     omega = omega_n * (1.0 + band)
