@@ -17,20 +17,19 @@ Kilombo's ~1000 robots at ~100x real time.
 from __future__ import annotations
 
 import math
+import os
 import time
 
 import numpy as np
-from scipy.spatial import Delaunay, cKDTree
+from scipy.spatial import Delaunay
 
-from brushdesign.control.coverage import UniformDensity, cell_moments, voronoi_cells
 from brushdesign.control.diffdrive import DiffDriveLimits
 from brushdesign.control.swarm import (
     SwarmConfig,
-    advance,
-    coverage_commands,
+    SwarmStepper,
+    contact_neighbours,
     initial_state,
     points_ahead,
-    resolve_contacts,
 )
 from brushdesign.spec import Design, load_spec
 
@@ -44,51 +43,168 @@ def design() -> Design:
 
 # ---------------------------------------------------------------- vectorized
 def vector_step(state, setup):
-    axles, headings, sides = state
-    limits, radius, width, height, dt, lookahead, tolerance = setup
-    points = points_ahead(axles, headings, lookahead)
-    moments = cell_moments(voronoi_cells(points, width, height), UniformDensity())
-    commands = coverage_commands(points, headings, moments.centroids, limits, 1.0, lookahead,
-                                 tolerance)
-    axles, headings, sides = advance(axles, headings, sides, commands, limits, dt)
-    axles, _ = resolve_contacts(axles, radius, width, height)
-    return axles, headings, sides
+    """One step of run_swarm's loop body (its cost and distance bookkeeping aside)."""
+    axles, headings, sides, collisions = state
+    stepper = setup[-1]
+    points = points_ahead(axles, headings, stepper.lookahead)
+    _, moments = stepper.partition(points)
+    axles, headings, sides, _, overlapping = stepper.move(axles, headings, sides, points,
+                                                          moments.centroids)
+    return axles, headings, sides, collisions + overlapping
 
 
 # ---------------------------------------------------------------- per-robot loop
-def loop_cells(points, width, height):
-    n = len(points)
-    band = 2.5 * math.sqrt(width * height / n)
-    augmented = [tuple(p) for p in points]
-    for x, y in points:
-        for distance, image in ((x, (-x, y)), (width - x, (2 * width - x, y)),
-                                (y, (x, -y)), (height - y, (x, 2 * height - y))):
-            if distance < band:
-                augmented.append(image)
-    triangles = Delaunay(np.array(augmented)).simplices.tolist()
-    corners = [[] for _ in range(n)]
-    for i, j, k in triangles:
-        (ax, ay), (bx, by), (cx, cy) = augmented[i], augmented[j], augmented[k]
-        bx, by, cx, cy = bx - ax, by - ay, cx - ax, cy - ay
-        d = 2.0 * (bx * cy - by * cx)
-        b2, c2 = bx * bx + by * by, cx * cx + cy * cy
-        centre = (ax + (cy * b2 - by * c2) / d, ay + (bx * c2 - cx * b2) / d)
-        for owner in (i, j, k):
-            if owner < n:
-                corners[owner].append(centre)
-    centroids = []
-    for (px, py), cell in zip(points, corners, strict=True):
-        cell = sorted(((min(max(x, 0.0), width), min(max(y, 0.0), height)) for x, y in cell),
-                      key=lambda c, px=px, py=py: math.atan2(c[1] - py, c[0] - px))
-        area = sx = sy = 0.0
-        for (x0, y0), (x1, y1) in zip(cell, cell[1:] + cell[:1], strict=True):
-            x0, y0, x1, y1 = x0 - px, y0 - py, x1 - px, y1 - py
-            cross = x0 * y1 - x1 * y0
-            area += 0.5 * cross
-            sx += (x0 + x1) * cross / 6.0
-            sy += (y0 + y1) * cross / 6.0
-        centroids.append((px + sx / area, py + sy / area))
-    return centroids
+class LoopCells:
+    """CellTracker's algorithm triangle by triangle and edge by edge in Python floats.
+
+    Keeps the triangulation (frame, mirror images, qhull when rebuilt), checks
+    every triangle's orientation, makes every edge locally Delaunay by flips
+    (one at a time, Lawson's stack), orders the fans by barycentre angle after
+    flips, and returns the shoelace centroids of the circumcentre polygons.
+    """
+
+    def __init__(self, width, height):
+        self.width, self.height = width, height
+        self.images = None  # (source, sign x, sign y, shift x, shift y) per point
+
+    def centroids(self, points):
+        if self.images is not None:
+            augmented = self.place(points)
+            flipped = self.flip_all(augmented) if self.valid(augmented) else None
+            if flipped is not None:
+                if flipped:
+                    self.fans = self.build_fans(augmented, points)
+                result = self.polygon_centroids(augmented, points)
+                if result is not None:
+                    return result
+        self.rebuild(points)
+        result = self.polygon_centroids(self.place(points), points)
+        if result is None:
+            raise RuntimeError("a cell leaves the domain: widen the mirror band")
+        return result
+
+    def place(self, points):
+        return [(points[s][0] * gx + hx, points[s][1] * gy + hy)
+                for s, gx, gy, hx, hy in self.images]
+
+    def rebuild(self, points):
+        width, height, n = self.width, self.height, len(points)
+        band = 2.5 * math.sqrt(width * height / n)
+        images = [(i, 1.0, 1.0, 0.0, 0.0) for i in range(n)]
+        for wall, (gx, gy, hx, hy) in enumerate(((-1.0, 1.0, 0.0, 0.0),
+                                                 (-1.0, 1.0, 2 * width, 0.0),
+                                                 (1.0, -1.0, 0.0, 0.0),
+                                                 (1.0, -1.0, 0.0, 2 * height))):
+            for i, (x, y) in enumerate(points):
+                if (x, width - x, y, height - y)[wall] < band:
+                    images.append((i, gx, gy, hx, hy))
+        far = width + height
+        images += [(0, 0.0, 0.0, hx, hy) for hx, hy in (
+            (-far, -far), (width + far, -far), (width + far, height + far), (-far, height + far))]
+        self.images = images
+        augmented = self.place(points)
+        triangulation = Delaunay(np.array(augmented))
+        self.simplices = triangulation.simplices.tolist()
+        self.neighbors = triangulation.neighbors.tolist()
+        for triangle, near in zip(self.simplices, self.neighbors, strict=True):
+            if cross(augmented, *triangle) < 0:
+                triangle[1], triangle[2] = triangle[2], triangle[1]
+                near[1], near[2] = near[2], near[1]
+        self.flat = 1e-13 * (width + height) ** 2
+        self.fans = self.build_fans(augmented, points)
+
+    def valid(self, augmented):
+        return all(cross(augmented, *triangle) > self.flat for triangle in self.simplices)
+
+    def flip_all(self, augmented):
+        """Lawson flips until every edge is locally Delaunay: how many (None: too many)."""
+        simplices, neighbors = self.simplices, self.neighbors
+        stack = [(t, k) for t in range(len(simplices)) for k in range(3)
+                 if neighbors[t][k] > t]
+        limit = 30 * len(stack)
+        flipped = 0
+        while stack:
+            t, k = stack.pop()  # an edge of triangle t, whatever t now is
+            s = neighbors[t][k]
+            if s < 0:
+                continue
+            if flipped > limit:
+                return None
+            a, b, c = simplices[t][k], simplices[t][(k + 1) % 3], simplices[t][(k + 2) % 3]
+            j = neighbors[s].index(t)
+            d = simplices[s][j]
+            if not in_circle(augmented, a, b, c, d):
+                continue
+            ca, ab = neighbors[t][(k + 1) % 3], neighbors[t][(k + 2) % 3]
+            bd, dc = neighbors[s][(j + 1) % 3], neighbors[s][(j + 2) % 3]
+            simplices[t], neighbors[t] = [a, b, d], [bd, s, ab]
+            simplices[s], neighbors[s] = [a, d, c], [dc, ca, t]
+            if bd >= 0:
+                neighbors[bd][neighbors[bd].index(s)] = t
+            if ca >= 0:
+                neighbors[ca][neighbors[ca].index(t)] = s
+            stack += [(t, 0), (t, 2), (s, 0), (s, 1)]
+            flipped += 1
+        return flipped
+
+    def build_fans(self, augmented, points):
+        n = len(points)
+        fans = [[] for _ in range(n)]
+        for index, triangle in enumerate(self.simplices):
+            for owner in triangle:
+                if owner < n:
+                    gx = sum(augmented[v][0] for v in triangle) / 3 - points[owner][0]
+                    gy = sum(augmented[v][1] for v in triangle) / 3 - points[owner][1]
+                    fans[owner].append((math.atan2(gy, gx), index))
+        return [[index for _, index in sorted(fan)] for fan in fans]
+
+    def polygon_centroids(self, augmented, points):
+        width, height = self.width, self.height
+        tolerance = 1e-9 * max(width, height)
+        centres = {}
+        centroids = []
+        for (px, py), fan in zip(points, self.fans, strict=True):
+            cell = []
+            for index in fan:
+                if index not in centres:
+                    centres[index] = circumcentre(augmented, *self.simplices[index])
+                x, y = centres[index]
+                if not (-tolerance <= x <= width + tolerance
+                        and -tolerance <= y <= height + tolerance):
+                    return None
+                cell.append((min(max(x, 0.0), width), min(max(y, 0.0), height)))
+            area = sx = sy = 0.0
+            for (x0, y0), (x1, y1) in zip(cell, cell[1:] + cell[:1], strict=True):
+                x0, y0, x1, y1 = x0 - px, y0 - py, x1 - px, y1 - py
+                product = x0 * y1 - x1 * y0
+                area += 0.5 * product
+                sx += (x0 + x1) * product / 6.0
+                sy += (y0 + y1) * product / 6.0
+            centroids.append((px + sx / area, py + sy / area))
+        return centroids
+
+
+def cross(augmented, i, j, k):
+    (ax, ay), (bx, by), (cx, cy) = augmented[i], augmented[j], augmented[k]
+    return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
+
+
+def in_circle(augmented, a, b, c, d):
+    dx, dy = augmented[d]
+    ux, uy = augmented[a][0] - dx, augmented[a][1] - dy
+    vx, vy = augmented[b][0] - dx, augmented[b][1] - dy
+    wx, wy = augmented[c][0] - dx, augmented[c][1] - dy
+    lu, lv, lw = ux * ux + uy * uy, vx * vx + vy * vy, wx * wx + wy * wy
+    determinant = (ux * (vy * lw - lv * wy) - uy * (vx * lw - lv * wx) + lu * (vx * wy - vy * wx))
+    return determinant > 1e-12 * (lu + lv + lw) ** 2
+
+
+def circumcentre(augmented, i, j, k):
+    (ax, ay), (bx, by), (cx, cy) = augmented[i], augmented[j], augmented[k]
+    bx, by, cx, cy = bx - ax, by - ay, cx - ax, cy - ay
+    d = 2.0 * (bx * cy - by * cx)
+    b2, c2 = bx * bx + by * by, cx * cx + cy * cy
+    return ax + (cy * b2 - by * c2) / d, ay + (bx * c2 - cx * b2) / d
 
 
 def loop_project(h, ux, uy, ell, width, cap):
@@ -117,12 +233,12 @@ def loop_project(h, ux, uy, ell, width, cap):
 
 
 def loop_step(state, setup):
-    axles, headings, sides = state
-    limits, radius, width, height, dt, ell, tolerance = setup
+    axles, headings, sides, collisions = state
+    limits, radius, width, height, dt, ell, tolerance, contact_tolerance, neighbours, cells = setup
     n = len(axles)
     points = [(x + ell * math.cos(h), y + ell * math.sin(h))
               for (x, y), h in zip(axles, headings, strict=True)]
-    centroids = loop_cells(points, width, height)
+    centroids = cells.centroids(points)
     cap, tau, track = limits.side_speed_max, limits.time_constant, limits.track_width
     decay = math.exp(-dt / tau)
     mean_factor = tau / dt * (1 - decay)
@@ -148,31 +264,36 @@ def loop_step(state, setup):
         new_axles.append([axles[i][0] + chord * math.cos(middle),
                           axles[i][1] + chord * math.sin(middle)])
         new_headings.append((h + turn + math.pi) % (2 * math.pi) - math.pi)
-    return loop_contacts(new_axles, radius, width, height), new_headings, new_sides
+    new_axles = loop_contacts(new_axles, radius, width, height, neighbours)
+    limit = (2 * radius - contact_tolerance) ** 2
+    overlapping = sum(1 for i, j in neighbours.candidates(np.array(new_axles)).tolist()
+                      if (new_axles[j][0] - new_axles[i][0]) ** 2
+                      + (new_axles[j][1] - new_axles[i][1]) ** 2 <= limit)
+    return new_axles, new_headings, new_sides, collisions + overlapping
 
 
-def loop_contacts(axles, radius, width, height):
+def loop_contacts(axles, radius, width, height, neighbours):
+    """Contact passes pair by pair over the same neighbour list (a KD-tree when rebuilt)."""
     def clamp(p):
         return [min(max(p[0], radius), width - radius), min(max(p[1], radius), height - radius)]
 
     axles = [clamp(p) for p in axles]
+    limit = (2 * radius * (1 - 1e-12)) ** 2
     for _ in range(50):
-        tree = cKDTree(np.array(axles))
         shift = [[0.0, 0.0] for _ in axles]
         touching = False
-        for i, neighbours in enumerate(tree.query_ball_point(axles, 2 * radius * (1 - 1e-12))):
-            for j in neighbours:
-                if j <= i:
-                    continue
-                dx, dy = axles[j][0] - axles[i][0], axles[j][1] - axles[i][1]
-                distance = math.hypot(dx, dy)
-                ux, uy = (dx / distance, dy / distance) if distance > 0 else (1.0, 0.0)
-                push = 0.5 * (2 * radius - distance) * (1 + 1e-9)
-                shift[i][0] -= push * ux
-                shift[i][1] -= push * uy
-                shift[j][0] += push * ux
-                shift[j][1] += push * uy
-                touching = True
+        for i, j in neighbours.candidates(np.array(axles)).tolist():
+            dx, dy = axles[j][0] - axles[i][0], axles[j][1] - axles[i][1]
+            if dx * dx + dy * dy > limit:
+                continue
+            distance = math.hypot(dx, dy)
+            ux, uy = (dx / distance, dy / distance) if distance > 0 else (1.0, 0.0)
+            push = 0.5 * (2 * radius - distance) * (1 + 1e-9)
+            shift[i][0] -= push * ux
+            shift[i][1] -= push * uy
+            shift[j][0] += push * ux
+            shift[j][1] += push * uy
+            touching = True
         if not touching:
             break
         axles = [clamp([p[0] + s[0], p[1] + s[1]]) for p, s in zip(axles, shift, strict=True)]
@@ -181,44 +302,74 @@ def loop_contacts(axles, radius, width, height):
 
 # ---------------------------------------------------------------- timing
 def timed(step, state, setup, steps):
-    started = time.perf_counter()
+    """CPU time of ``steps`` steps [s] (the wall time on an idle machine) and the end state."""
+    started = time.process_time()
     for _ in range(steps):
         state = step(state, setup)
-    return time.perf_counter() - started, state
+    return time.process_time() - started, state
 
 
-def case(the_design, robots, width, height, vector_steps, loop_steps):
-    limits = DiffDriveLimits.from_design(the_design)
-    radius = the_design.spec.robot.body_radius
-    config = SwarmConfig(robots=robots, width=width, height=height, seed=1)
-    dt = the_design.spec.control.step
-    lookahead = min(0.5 * limits.track_width, 0.75 * radius)
-    setup = (limits, radius, width, height, dt, lookahead, config.centroid_tolerance)
-    axles, headings = initial_state(config, radius)
-    start = (axles, headings, np.zeros((robots, 2)))
+class Case:
+    """Start state and fresh per-run setups (stepper, neighbour list) of one benchmark size."""
+
+    def __init__(self, the_design, robots, width, height):
+        self.limits = DiffDriveLimits.from_design(the_design)
+        self.radius = the_design.spec.robot.body_radius
+        self.config = SwarmConfig(robots=robots, width=width, height=height, seed=1)
+        self.dt = the_design.spec.control.step
+        self.lookahead = min(0.5 * self.limits.track_width, 0.75 * self.radius)
+        self.axles, self.headings = initial_state(self.config, self.radius)
+
+    def vector(self):
+        stepper = SwarmStepper(self.config, self.limits, self.radius, self.lookahead, self.dt)
+        return (self.axles, self.headings, np.zeros((self.config.robots, 2)), 0), (stepper,)
+
+    def loop(self):
+        config = self.config
+        setup = (self.limits, self.radius, config.width, config.height, self.dt,
+                 self.lookahead, config.centroid_tolerance, config.contact_tolerance,
+                 contact_neighbours(self.radius), LoopCells(config.width, config.height))
+        state = (self.axles.tolist(), self.headings.tolist(),
+                 np.zeros((config.robots, 2)).tolist(), 0)
+        return state, setup
+
+
+def best_time(step, fresh, steps, repeats):
+    """Shortest of ``repeats`` runs of ``steps`` steps, each from the start with a fresh setup."""
+    return min(timed(step, *fresh(), steps)[0] for _ in range(repeats))
+
+
+def case(the_design, robots, width, height, steps, loop_steps, repeats=3):
+    """Agreement check, then the speed-up over the same first steps and the run's real time."""
+    run = Case(the_design, robots, width, height)
     check = min(loop_steps, 5)
-    _, vector_state = timed(vector_step, start, setup, check)
-    _, loop_state = timed(loop_step, (axles.tolist(), headings.tolist(),
-                                      np.zeros((robots, 2)).tolist()), setup, check)
+    _, vector_state = timed(vector_step, *run.vector(), check)
+    _, loop_state = timed(loop_step, *run.loop(), check)
     agreement = np.max(np.abs(vector_state[0] - np.array(loop_state[0])))
-    vector_time, _ = timed(vector_step, start, setup, vector_steps)
-    loop_time, _ = timed(loop_step, (axles.tolist(), headings.tolist(),
-                                     np.zeros((robots, 2)).tolist()), setup, loop_steps)
-    vector_rate = robots * vector_steps / vector_time
+    if not agreement < 1e-9 or vector_state[3] != loop_state[3]:
+        raise RuntimeError(f"loop and vectorized runs differ by {agreement:g} m")
+    vector_time = best_time(vector_step, run.vector, loop_steps, repeats)
+    loop_time = best_time(loop_step, run.loop, loop_steps, repeats)
+    run_time = best_time(vector_step, run.vector, steps, repeats)
+    vector_rate = robots * loop_steps / vector_time
     loop_rate = robots * loop_steps / loop_time
-    real_time = vector_steps * dt / vector_time
-    print(f"{robots:5d} robots, {width:g} m x {height:g} m: vectorized "
-          f"{vector_rate:10.4g} robot-steps/s ({vector_time / vector_steps * 1e3:.3g} ms/step), "
-          f"loop {loop_rate:10.4g} robot-steps/s; speed-up {vector_rate / loop_rate:5.1f}x; "
-          f"real time x{real_time:.3g} at dt = {dt:g} s; loop agrees to {agreement:.1e} m "
+    real_time = steps * run.dt / run_time
+    print(f"{robots:5d} robots, {width:g} m x {height:g} m; loop agrees to {agreement:.1e} m "
           f"after {check} steps")
+    print(f"      first {loop_steps} steps: vectorized {vector_rate:10.4g} robot-steps/s "
+          f"({vector_time / loop_steps * 1e3:.3g} ms/step), loop {loop_rate:10.4g} robot-steps/s "
+          f"({loop_time / loop_steps * 1e3:.3g} ms/step); speed-up {vector_rate / loop_rate:.1f}x")
+    print(f"      first {steps} steps: vectorized {run_time / steps * 1e3:.3g} ms/step, "
+          f"real time x{real_time:.3g} at dt = {run.dt:g} s")
     return real_time
 
 
 def main() -> None:
     the_design = design()
-    case(the_design, 26, 1.2, 0.8, vector_steps=2000, loop_steps=200)
-    real_time = case(the_design, 1000, 8.0, 6.0, vector_steps=200, loop_steps=20)
+    print(f"CPU time, best of 3 runs each; {os.cpu_count()} CPUs, load average "
+          f"{os.getloadavg()[0]:.2f}")
+    case(the_design, 26, 1.2, 0.8, steps=2000, loop_steps=200)
+    real_time = case(the_design, 1000, 8.0, 6.0, steps=200, loop_steps=20)
     print(f"Kilombo (Kilobot simulator): ~1000 robots at ~100x real time; here 1000 robots "
           f"run at {real_time:.3g}x real time with a Voronoi partition every 50 ms step "
           f"(Kilombo simulates local messaging, no global geometry).")

@@ -62,6 +62,14 @@ class SpecError(InputError):
         return SpecError(self.message, self.path, self.file or file, self.line or line)
 
 
+class TipOverError(SpecError):
+    """The motor throws the body past 90 deg about its pivot (regime II): the robot tips over.
+
+    A fixed design that does this is refused (exit status 2, field ``motor.speed``);
+    ``optimize`` reports a spec whose closest design does it as out of reach (exit 3).
+    """
+
+
 class DesignFileError(SpecError):
     """A ``design.json`` that cannot be used (other tool version, edited, corrupt)."""
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 from collections.abc import Sequence
 
@@ -57,8 +58,8 @@ def _one_line(exc: BaseException) -> str:
 def _located(exc: InputError, args: argparse.Namespace) -> InputError:
     """A spec-field error found past loading (in the physics) names the input file too."""
     source = getattr(args, "spec", None) or getattr(args, "design", None)
-    if (isinstance(exc, SpecError) and not exc.file and exc.path and source
-            and not exc.path.startswith("-")):
+    if (isinstance(exc, SpecError) and not exc.file and source
+            and not (exc.path or "").startswith("-")):
         return exc.located(str(source))
     return exc
 
@@ -88,6 +89,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("interrupted; outputs written so far are complete files", file=sys.stderr)
         return 130
+    except Exception as exc:  # a bug of the tool, not the user's input
+        if os.environ.get("BRUSHDESIGN_DEBUG"):
+            raise
+        print(f"internal error: {type(exc).__name__}: {_one_line(exc)} (a bug in brushdesign; "
+              "set BRUSHDESIGN_DEBUG=1 for the traceback)", file=sys.stderr)
+        return EXIT_FAILURE
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -11,7 +11,7 @@ from rich.console import Console
 from rich.table import Table
 
 from brushdesign.cli.common import load_input, print_json
-from brushdesign.errors import InfeasibleError
+from brushdesign.errors import InfeasibleError, TipOverError
 from brushdesign.io import OutputDir, safe_name
 from brushdesign.optimize import OptimizationResult, optimize_spec, write_design_file
 from brushdesign.optimize.explain import describe_sensitivity
@@ -57,13 +57,18 @@ def run(args: argparse.Namespace) -> int:
     design_dir, cad_dir = output_folders(spec.name, args.output)
     outdir = OutputDir(design_dir, force=args.force)
     stderr = Console(stderr=True)
-    if args.json:
-        result = optimize_spec(spec, starts=args.starts)
-    else:
-        with stderr.status("multi-start ...") as status:
-            def progress(stage: str, done: int, total: int) -> None:
-                status.update(f"multi-start: stage {stage}, start {done}/{total}")
-            result = optimize_spec(spec, starts=args.starts, progress=progress)
+    try:
+        if args.json:
+            result = optimize_spec(spec, starts=args.starts)
+        else:
+            with stderr.status("multi-start ...") as status:
+                def progress(stage: str, done: int, total: int) -> None:
+                    status.update(f"multi-start: stage {stage}, start {done}/{total}")
+                result = optimize_spec(spec, starts=args.starts, progress=progress)
+    except TipOverError as exc:
+        raise InfeasibleError(f"{spec.source}: the targets are out of reach: the closest design "
+                              f"tips over ({exc.path}: {exc.message}); no design written",
+                              (exc.path or "motor.speed",)) from None
     files = write_outputs(result, outdir, cad_dir, args)
     if args.json:
         print_json(json_summary(result, files))

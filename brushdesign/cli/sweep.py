@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 from pathlib import Path
 
 from rich.console import Console
@@ -13,7 +14,7 @@ from brushdesign.cli.common import load_input, print_json
 from brushdesign.errors import InputError
 from brushdesign.io import OutputDir, safe_name
 from brushdesign.optimize.solve import DEFAULT_STARTS
-from brushdesign.optimize.sweep import parse_axis, run_sweep, sweep_csv, sweep_json
+from brushdesign.optimize.sweep import MAX_POINTS, parse_axis, run_sweep, sweep_csv, sweep_json
 from brushdesign.optimize.units import number, show
 
 
@@ -41,6 +42,14 @@ def run(args: argparse.Namespace) -> int:
     if args.starts < 1:
         raise InputError(f"--starts must be at least 1, got {args.starts}")
     axes = [parse_axis(spec, text) for text in args.vary]
+    for axis in axes:
+        current = spec.get(axis.path)
+        if isinstance(current, (str, bool)):
+            raise InputError(f"--vary {axis.path}: is text "
+                             f"({current!r}), not a number of the spec to sweep")
+    total = math.prod(len(axis.values) for axis in axes)
+    if total > MAX_POINTS:  # before the progress bar: a refusal is one line
+        raise InputError(f"--vary: {total} grid points, more than {MAX_POINTS}")
     folder = Path(args.output) if args.output else Path("reports") / safe_name(spec.name)
     outdir = OutputDir(folder, force=args.force)
     console = Console(stderr=True)
@@ -66,8 +75,10 @@ def run(args: argparse.Namespace) -> int:
     for point in points:
         table.add_row(*(show(a.path, point.settings[a.path]) for a in axes),
                       point.status if point.status == "optimal" else "[red]infeasible[/red]",
-                      show("target.velocity", point.velocity_m_s),
-                      f"{number(point.min_margin, 3)} ({point.min_margin_name})",
+                      ("-" if point.velocity_m_s is None
+                       else show("target.velocity", point.velocity_m_s)),
+                      ("-" if point.min_margin is None else number(point.min_margin, 3))
+                      + f" ({point.min_margin_name})",
                       ", ".join(point.binding[:2]))
     Console().print(table)
     Console().print(f"wrote {csv_path} and {json_path}")

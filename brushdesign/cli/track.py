@@ -21,7 +21,6 @@ from brushdesign.errors import SpecError
 from brushdesign.io import OutputDir, safe_name
 from brushdesign.spec.units import UnitParseError, parse_quantity
 
-
 #: Largest built-in trajectory size [m].
 MAX_SIZE_M = 100.0
 #: Most controller steps one ``track`` run simulates.

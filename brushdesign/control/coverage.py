@@ -40,7 +40,7 @@ their fan triangles instead, whose centroid always lies inside the cell.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.spatial import Delaunay
@@ -104,12 +104,15 @@ class Cells:
         The cell (generator) of each corner; non-decreasing.
     offsets : ndarray of int, shape (n + 1,)
         Corners of cell ``i`` are ``vertices[offsets[i]:offsets[i + 1]]``.
+    following : ndarray of int, shape (k,), optional
+        :meth:`next_vertex`, when already known.
     """
 
     generators: np.ndarray
     vertices: np.ndarray
     cell_index: np.ndarray
     offsets: np.ndarray
+    following: np.ndarray | None = field(default=None, repr=False, compare=False)
 
     def polygon(self, i: int) -> np.ndarray:
         """Corners of cell ``i``, shape ``(m, 2)`` [m]."""
@@ -117,10 +120,16 @@ class Cells:
 
     def next_vertex(self) -> np.ndarray:
         """Index of the next corner of each corner's cell (wrapping), shape ``(k,)``."""
-        following = np.arange(1, len(self.vertices) + 1)
-        last = self.offsets[1:] - 1
-        following[last] = self.offsets[:-1]
-        return following
+        if self.following is not None:
+            return self.following
+        return _following(self.offsets)
+
+
+def _following(offsets: np.ndarray) -> np.ndarray:
+    """Next corner within each cell (wrapping) for cells ``offsets[i]:offsets[i + 1]``."""
+    following = np.arange(1, offsets[-1] + 1)
+    following[offsets[1:] - 1] = offsets[:-1]
+    return following
 
 
 @dataclass(frozen=True)
@@ -148,6 +157,44 @@ class CellMoments:
         return np.hypot(*(self.centroids - generators).T)
 
 
+@dataclass(frozen=True)
+class Triangulation:
+    """The Delaunay triangulation behind a set of cells, for reuse on later steps.
+
+    The triangulated points are ``augmented = points[source] * sign + shift``:
+    the ``n`` generators first, then mirror images of some of them across walls.
+
+    Attributes
+    ----------
+    source : ndarray of int, shape (m,)      generator of each triangulated point
+    sign : ndarray, shape (m, 2)             ``+1`` or ``-1`` per coordinate
+    shift : ndarray, shape (m, 2)  [m]       ``0``, ``2 width`` or ``2 height``
+    simplices : ndarray of int, shape (t, 3) triangles (counter-clockwise after
+                                             :meth:`counter_clockwise`)
+    neighbors : ndarray of int, shape (t, 3) triangle opposite each corner, -1 on the hull
+    """
+
+    source: np.ndarray
+    sign: np.ndarray
+    shift: np.ndarray
+    simplices: np.ndarray
+    neighbors: np.ndarray
+
+    def points(self, generators: np.ndarray) -> np.ndarray:
+        """The triangulated points for ``generators`` (n, 2) [m], shape (m, 2)."""
+        return generators[self.source] * self.sign + self.shift
+
+    def counter_clockwise(self, augmented: np.ndarray) -> Triangulation:
+        """The same triangulation with every triangle's corners counter-clockwise."""
+        corners = augmented[self.simplices]
+        edge_b, edge_c = corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]
+        clockwise = edge_b[:, 0] * edge_c[:, 1] - edge_b[:, 1] * edge_c[:, 0] < 0
+        simplices, neighbors = self.simplices.copy(), self.neighbors.copy()
+        simplices[clockwise] = simplices[clockwise][:, [0, 2, 1]]
+        neighbors[clockwise] = neighbors[clockwise][:, [0, 2, 1]]
+        return Triangulation(self.source, self.sign, self.shift, simplices, neighbors)
+
+
 def voronoi_cells(points: np.ndarray, width: float, height: float) -> Cells:
     """Voronoi cells of ``points`` clipped to ``[0, width] x [0, height]`` (exact).
 
@@ -172,6 +219,12 @@ def voronoi_cells(points: np.ndarray, width: float, height: float) -> Cells:
     >>> polygons_json(cells)[0]
     [[0.0, 0.0], [0.6, 0.0], [0.6, 0.8], [0.0, 0.8]]
     """
+    return triangulated_cells(points, width, height)[0]
+
+
+def triangulated_cells(points: np.ndarray, width: float, height: float,
+                       ) -> tuple[Cells, Triangulation]:
+    """:func:`voronoi_cells` and the triangulation it used (same arguments and errors)."""
     points = np.asarray(points, dtype=float)
     inside = (points > 0) & (points < [width, height])
     if points.ndim != 2 or points.shape[1] != 2 or len(points) == 0 or not inside.all():
@@ -180,57 +233,143 @@ def voronoi_cells(points: np.ndarray, width: float, height: float) -> Cells:
     band = 2.5 * spacing
     while True:
         full = band >= max(width, height)
-        cells = _cells_with_mirrors(points, width, height, None if full else band)
-        if cells is not None:
-            return cells
+        result = _cells_with_mirrors(points, width, height, None if full else band)
+        if result is not None:
+            return result
         if full:
             raise ValueError("generators must be distinct")
         band *= 2.0
 
 
-def _mirrors(points: np.ndarray, width: float, height: float, band: float | None) -> np.ndarray:
-    """Mirror images of the points within ``band`` of each wall (all when ``None``)."""
+def _mirrors(points: np.ndarray, width: float, height: float,
+             band: float | None) -> tuple[np.ndarray, ...]:
+    """``(source, sign, shift)`` of the points, their images across the walls within
+    ``band`` of them (all when ``None``) and a frame, as in :class:`Triangulation`.
+
+    The frame is four fixed points at ``width + height`` (at least the
+    rectangle's diagonal) outside each wall: every point of the rectangle is
+    nearer to every generator than to them, so they cut no cell, and they make
+    the hull of the triangulated points a fixed square.
+    """
+    n = len(points)
     x, y = points[:, 0], points[:, 1]
-    images = []
-    for distance, image in (
-        (x, np.column_stack([-x, y])),
-        (width - x, np.column_stack([2 * width - x, y])),
-        (y, np.column_stack([x, -y])),
-        (height - y, np.column_stack([x, 2 * height - y])),
-    ):
-        images.append(image if band is None else image[distance < band])
-    return np.concatenate([points, *images])
+    walls = ((x, (-1.0, 1.0), (0.0, 0.0)), (width - x, (-1.0, 1.0), (2.0 * width, 0.0)),
+             (y, (1.0, -1.0), (0.0, 0.0)), (height - y, (1.0, -1.0), (0.0, 2.0 * height)))
+    sources, signs, shifts = [np.arange(n)], [np.ones((n, 2))], [np.zeros((n, 2))]
+    for distance, sign, shift in walls:
+        near = np.arange(n) if band is None else np.flatnonzero(distance < band)
+        sources.append(near)
+        signs.append(np.broadcast_to(sign, (len(near), 2)))
+        shifts.append(np.broadcast_to(shift, (len(near), 2)))
+    far = width + height  # the frame: fixed corners (sign 0), far enough to cut no cell
+    sources.append(np.zeros(4, dtype=int))
+    signs.append(np.zeros((4, 2)))
+    shifts.append(np.array([[-far, -far], [width + far, -far], [width + far, height + far],
+                            [-far, height + far]]))
+    return np.concatenate(sources), np.concatenate(signs), np.concatenate(shifts)
 
 
-def _cells_with_mirrors(points, width, height, band) -> Cells | None:
+def _cells_with_mirrors(points, width, height, band) -> tuple[Cells, Triangulation] | None:
     """Cells from one triangulation; ``None`` when a cell is open or leaves the domain."""
     n = len(points)
-    augmented = _mirrors(points, width, height, band)
-    triangulation = Delaunay(augmented)
-    simplices = triangulation.simplices
-    real = simplices < n
-    triangle, _ = np.nonzero(real)
-    owner = simplices[real]
-    counts = np.bincount(owner, minlength=n)
-    if not counts.all():
+    source, sign, shift = _mirrors(points, width, height, band)
+    augmented = points[source] * sign + shift
+    delaunay = Delaunay(augmented)
+    triangulation = Triangulation(source, sign, shift, delaunay.simplices, delaunay.neighbors)
+    fans = Fans.build(triangulation.simplices, augmented, points)
+    if not fans.counts.all():
         return None  # a generator was dropped as a duplicate
-    if _generator_on_hull(simplices, triangulation.neighbors, n):
+    if generator_on_hull(triangulation.simplices, triangulation.neighbors, n):
         return None  # an open cell
-    vertices = _circumcentres(augmented[simplices])[triangle]
-    tolerance = 1e-9 * max(width, height)
-    if ((vertices < -tolerance) | (vertices > np.array([width, height]) + tolerance)).any():
-        return None
-    # Order each fan by the angle of its triangles' barycentres about the generator:
-    # the fan's sectors are disjoint, so there are no ties even when corners coincide.
-    relative = augmented[simplices[triangle]].mean(axis=1) - points[owner]
-    turn = (np.arctan2(relative[:, 1], relative[:, 0]) + math.pi) / (2.0 * math.pi * (1 + 1e-9))
-    order = np.argsort(owner + turn, kind="stable")
-    owner = owner[order]
-    vertices = np.clip(vertices[order], 0.0, [width, height])
-    return _drop_repeated_corners(points, vertices, owner, counts, tolerance)
+    cells = fans.cells(triangulation.simplices, augmented, points, width, height)
+    return None if cells is None else (cells, triangulation)
 
 
-def _generator_on_hull(simplices: np.ndarray, neighbors: np.ndarray, n: int) -> bool:
+@dataclass(frozen=True)
+class Fans:
+    """The triangles around each generator, in counter-clockwise order.
+
+    Attributes
+    ----------
+    triangle : ndarray of int, shape (k,)
+        For each cell corner, cell after cell, its triangle (row of the simplices).
+    owner : ndarray of int, shape (k,)    generator of each corner, non-decreasing
+    counts : ndarray of int, shape (n,)   corners per generator
+    following : ndarray of int, shape (k,)  next corner of the same cell (wrapping)
+    used : ndarray of int, shape (u,)     triangles with a generator as a corner
+    corner_used : ndarray of int, shape (k,)  ``triangle`` as an index into ``used``
+    """
+
+    triangle: np.ndarray
+    owner: np.ndarray
+    counts: np.ndarray
+    following: np.ndarray
+    used: np.ndarray
+    corner_used: np.ndarray
+
+    @classmethod
+    def build(cls, simplices: np.ndarray, augmented: np.ndarray, points: np.ndarray) -> Fans:
+        """Fans of the generators (the first ``n`` triangulated points)."""
+        n = len(points)
+        triangle, corner = np.nonzero(simplices < n)
+        owner = simplices[triangle, corner]
+        order = np.argsort(_fan_keys(simplices, augmented, points, triangle, owner),
+                           kind="stable")
+        return cls._from_corners(simplices, n, triangle[order], owner[order])
+
+    def updated(self, simplices: np.ndarray, augmented: np.ndarray, points: np.ndarray,
+                changed: np.ndarray) -> Fans:
+        """The fans after the triangles around the points ``changed`` (indices) changed."""
+        n = len(points)
+        mark = np.zeros(len(augmented), dtype=bool)
+        mark[changed] = True
+        mark[n:] = False
+        triangle, corner = np.nonzero(mark[simplices])
+        owner = simplices[triangle, corner]
+        order = np.argsort(_fan_keys(simplices, augmented, points, triangle, owner),
+                           kind="stable")
+        keep = ~mark[self.owner]
+        triangle = np.concatenate([self.triangle[keep], triangle[order]])
+        owner = np.concatenate([self.owner[keep], owner[order]])
+        order = np.argsort(owner, kind="stable")  # each fan is wholly old or wholly new
+        return self._from_corners(simplices, n, triangle[order], owner[order])
+
+    @classmethod
+    def _from_corners(cls, simplices, n, triangle, owner) -> Fans:
+        used = np.flatnonzero((simplices < n).any(axis=1))
+        position = np.zeros(len(simplices), dtype=np.intp)
+        position[used] = np.arange(len(used))
+        counts = np.bincount(owner, minlength=n)
+        offsets = np.zeros(n + 1, dtype=np.intp)
+        np.cumsum(counts, out=offsets[1:])
+        return cls(triangle, owner, counts, _following(offsets), used, position[triangle])
+
+    def cells(self, simplices, augmented, points, width: float, height: float) -> Cells | None:
+        """Cells with the fans' circumcentres as corners; ``None`` if one leaves the domain."""
+        corners = simplices[self.used]
+        x, y = augmented[:, 0], augmented[:, 1]
+        vertices = _circumcentres_xy(x[corners], y[corners])[self.corner_used]
+        tolerance = 1e-9 * max(width, height)
+        low, high = vertices.min(axis=0), vertices.max(axis=0)
+        if min(low) < -tolerance or high[0] > width + tolerance or high[1] > height + tolerance:
+            return None
+        np.clip(vertices, 0.0, [width, height], out=vertices)
+        return _drop_repeated_corners(points, vertices, self, tolerance)
+
+
+def _fan_keys(simplices, augmented, points, triangle, owner) -> np.ndarray:
+    """Sort keys ``owner + angle share``: corners by generator, then counter-clockwise.
+
+    The angle is that of the triangle's barycentre about the generator: the
+    fan's sectors are disjoint, so there are no ties even when corners coincide.
+    """
+    corners = augmented[simplices[triangle]]
+    relative = corners[:, 0] + corners[:, 1] + corners[:, 2] - 3.0 * points[owner]
+    turn = np.arctan2(relative[:, 1], relative[:, 0])
+    return owner + (turn + math.pi) / (2.0 * math.pi * (1 + 1e-9))
+
+
+def generator_on_hull(simplices: np.ndarray, neighbors: np.ndarray, n: int) -> bool:
     """Whether a generator (index ``< n``) is a corner of a hull edge of the triangulation."""
     outside = neighbors == -1  # the edge opposite corner j of the triangle is on the hull
     rows = np.flatnonzero(outside.any(axis=1))
@@ -239,32 +378,32 @@ def _generator_on_hull(simplices: np.ndarray, neighbors: np.ndarray, n: int) -> 
     return bool((simplices[rows][on_hull] < n).any())
 
 
-def _drop_repeated_corners(points, vertices, owner, counts, tolerance) -> Cells:
+def _drop_repeated_corners(points, vertices, fans: Fans, tolerance) -> Cells:
     """Cells, after dropping each corner equal to its successor (co-circular generators)."""
     n = len(points)
+    gap = np.abs(vertices - vertices[fans.following])
+    keep = (gap[:, 0] > tolerance) | (gap[:, 1] > tolerance)
     offsets = np.zeros(n + 1, dtype=np.intp)
-    np.cumsum(counts, out=offsets[1:])
-    cells = Cells(points.copy(), vertices, owner, offsets)
-    gap = np.abs(vertices - vertices[cells.next_vertex()]).max(axis=1)
-    keep = gap > tolerance
     if keep.all():
-        return cells
-    owner = owner[keep]
+        np.cumsum(fans.counts, out=offsets[1:])
+        return Cells(points.copy(), vertices, fans.owner, offsets, fans.following)
+    owner = fans.owner[keep]
     np.cumsum(np.bincount(owner, minlength=n), out=offsets[1:])
     return Cells(points.copy(), vertices[keep], owner, offsets)
 
 
-def _circumcentres(triangles: np.ndarray) -> np.ndarray:
-    """Circumcentres of triangles, shape ``(t, 3, 2)`` -> ``(t, 2)``."""
-    a = triangles[:, 0]
-    b = triangles[:, 1] - a
-    c = triangles[:, 2] - a
-    d = 2.0 * (b[:, 0] * c[:, 1] - b[:, 1] * c[:, 0])
-    b2 = np.sum(b**2, axis=1)
-    c2 = np.sum(c**2, axis=1)
-    ux = (c[:, 1] * b2 - b[:, 1] * c2) / d
-    uy = (b[:, 0] * c2 - c[:, 0] * b2) / d
-    return a + np.column_stack([ux, uy])
+def _circumcentres_xy(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Circumcentres of triangles with corner coordinates ``x, y`` (t, 3) -> ``(t, 2)``."""
+    ax, ay = x[:, 0], y[:, 0]
+    bx, by = x[:, 1] - ax, y[:, 1] - ay
+    cx, cy = x[:, 2] - ax, y[:, 2] - ay
+    d = 2.0 * (bx * cy - by * cx)
+    b2 = bx * bx + by * by
+    c2 = cx * cx + cy * cy
+    centre = np.empty((len(x), 2))
+    centre[:, 0] = (cy * b2 - by * c2) / d + ax
+    centre[:, 1] = (bx * c2 - cx * b2) / d + ay
+    return centre
 
 
 def cell_moments(cells: Cells, density: Density) -> CellMoments:

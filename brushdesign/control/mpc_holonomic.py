@@ -14,6 +14,9 @@ with ``r_k`` the reference positions, ``w_k`` the reference velocities and
   (direction change at the operating tilt the servo rate allows, through
   ``eq:servomotorinputs``).
 
+Both polygons have an even number of sides by default, so each is written as
+half as many two-sided rows ``-g <= G_i v <= g`` (the same set, half the rows).
+
 The sparse QP (states and inputs as variables, dynamics as equalities) is set
 up once; each step updates only ``q``, ``l`` and ``u`` and warm-starts from
 the previous solution shifted by one step.  The QP is always feasible
@@ -110,11 +113,32 @@ def change_limit(speed_max: float, step: float, time_constant: float, tilt: floa
     return (lag, "motor_lag") if lag <= servo else (min(servo, 2.0), "servo_rate")
 
 
+def polygon_rows(G: np.ndarray, g: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The polygon ``G v <= g`` as range rows ``lower <= G_rows v <= upper``.
+
+    A regular polygon with an even number of sides has its half-planes in
+    opposite pairs (``G[i + s/2] = -G[i]``, equal ``g``), so ``s/2`` two-sided
+    rows describe the same set as ``s`` one-sided ones; an odd polygon keeps its
+    ``s`` rows with ``lower = -inf``.  Shapes (r, 2), (r,), (r,).
+    """
+    sides = len(g)
+    half = sides // 2
+    if sides % 2 == 0 and np.allclose(G[half:], -G[:half]) and np.allclose(g[half:], g[:half]):
+        return G[:half].copy(), -g[:half].copy(), g[:half].copy()
+    return G.copy(), np.full(sides, -np.inf), g.copy()
+
+
 def build_qp(config: HolonomicMPCConfig) -> dict:
     """The constant matrices of the QP and the index layout.
 
-    Returns a dict with ``P``, ``A`` (CSC), template ``l``, ``u``, and the
-    polygons; variables are ``z = [x_1..x_N, u_0..u_{N-1}]`` (2 each).
+    Variables are ``z = [x_1..x_N, u_0..u_{N-1}]`` (2 each).  Rows of ``A``:
+    the dynamics (``2N`` equalities), then ``r`` speed rows per step, then
+    ``r`` change rows per step (``r`` rows per polygon, see :func:`polygon_rows`).
+    Returns a dict with ``P``, ``A`` (CSC), the template ``l``, ``u`` (for
+    ``x_0 = 0``, ``u_{-1} = 0``), the polygons ``G_speed``, ``g_speed``,
+    ``G_change``, ``g_change`` (all sides), their rows ``G_speed_rows``,
+    ``G_change_rows`` (r, 2), and the counts ``n_eq = 2N``, ``n_poly = r N``,
+    ``rows_per_step = r``.
     """
     N, w = config.horizon, config.weights
     eye2 = sparse.identity(2, format="csc")
@@ -126,15 +150,19 @@ def build_qp(config: HolonomicMPCConfig) -> dict:
                                                                           eye2)])
     G_s, g_s = inscribed_polygon(config.polygon_sides, 1.0)
     G_r, g_r = inscribed_polygon(config.polygon_sides, config.change_max)
-    zeros = sparse.csc_matrix((config.polygon_sides * N, 2 * N))
-    speed_rows = sparse.hstack([zeros, sparse.kron(sparse.identity(N), G_s)])
-    change_rows = sparse.hstack([zeros, sparse.kron(difference, G_r)])
+    rows_s, lower_s, upper_s = polygon_rows(G_s, g_s)
+    rows_r, lower_r, upper_r = polygon_rows(G_r, g_r)
+    r = len(lower_s)
+    zeros = sparse.csc_matrix((r * N, 2 * N))
+    speed_rows = sparse.hstack([zeros, sparse.kron(sparse.identity(N), rows_s)])
+    change_rows = sparse.hstack([zeros, sparse.kron(difference, rows_r)])
     A = sparse.vstack([dynamics, speed_rows, change_rows], format="csc")
-    n_eq, n_poly = 2 * N, config.polygon_sides * N
-    lower = np.concatenate([np.zeros(n_eq), np.full(2 * n_poly, -np.inf)])
-    upper = np.concatenate([np.zeros(n_eq), np.tile(g_s, N), np.tile(g_r, N)])
+    n_eq, n_poly = 2 * N, r * N
+    lower = np.concatenate([np.zeros(n_eq), np.tile(lower_s, N), np.tile(lower_r, N)])
+    upper = np.concatenate([np.zeros(n_eq), np.tile(upper_s, N), np.tile(upper_r, N)])
     return {"P": P, "A": A, "l": lower, "u": upper, "G_speed": G_s, "g_speed": g_s,
-            "G_change": G_r, "g_change": g_r, "n_eq": n_eq, "n_poly": n_poly}
+            "G_change": G_r, "g_change": g_r, "G_speed_rows": rows_s, "G_change_rows": rows_r,
+            "n_eq": n_eq, "n_poly": n_poly, "rows_per_step": r}
 
 
 def condition_reference(position, reference, reference_velocity, horizon: int):
@@ -164,7 +192,10 @@ def condition_reference(position, reference, reference_velocity, horizon: int):
 
 def qp_vectors(config: HolonomicMPCConfig, qp: dict, position, reference, reference_velocity,
                last_input) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``q``, ``l``, ``u`` for one step, all in scaled units.
+    """``q``, ``l``, ``u`` for one step, all in scaled units (plain reference version).
+
+    :meth:`HolonomicMPC.step` fills the same vectors in place; this function
+    is the readable statement of what they hold.
 
     Parameters
     ----------
@@ -179,14 +210,27 @@ def qp_vectors(config: HolonomicMPCConfig, qp: dict, position, reference, refere
     q_u[:2] -= w.change * np.asarray(last_input, dtype=float)
     lower, upper = qp["l"].copy(), qp["u"].copy()
     lower[:2] = upper[:2] = np.asarray(position, dtype=float)
-    start = qp["n_eq"] + qp["n_poly"]
-    upper[start:start + config.polygon_sides] += qp["G_change"] @ np.asarray(last_input)
+    start, r = qp["n_eq"] + qp["n_poly"], qp["rows_per_step"]
+    shift = qp["G_change_rows"] @ np.asarray(last_input, dtype=float)
+    lower[start:start + r] += shift
+    upper[start:start + r] += shift
     return np.concatenate([q_x, q_u]), lower, upper
 
 
-@dataclass
+@dataclass(slots=True)
 class StepResult:
-    """One MPC step: the input applied and the solver's statistics."""
+    """One MPC step: the input applied and the solver's statistics.
+
+    Attributes
+    ----------
+    input : ndarray (2,)  [m/s]   the input applied (side speeds for the differential drive)
+    status : str                  OSQP's status
+    solved : bool                 OSQP returned a usable solution
+    iterations : int              ADMM iterations
+    solver_time : float  [s]      OSQP's own ``update_time + solve_time``
+    wall_time : float  [s]        the whole step, Python included
+    saturated : bool              the input is on its bound
+    """
 
     input: np.ndarray
     status: str
@@ -197,30 +241,144 @@ class StepResult:
     saturated: bool
 
 
+#: OSQP ``status_val`` of a usable solution: solved, solved inaccurate.
+SOLVED_STATUS = (1, 2)
+
+
+class DirectOSQP:
+    """The per-step calls of a set-up ``osqp.OSQP``, without its Python wrapper's extra work.
+
+    ``OSQP.update`` and ``OSQP.solve`` (osqp-python 1.x) clip the bounds into
+    new arrays, look the infinity constant up through ``importlib`` and copy
+    every info field, ``y`` and both certificates into a namespace on each
+    call: more time than the solve of a warm-started MPC step.  When the
+    compiled solver object (``OSQP._solver``) has the calls used here, they
+    are made on it directly; otherwise this falls back to the public methods.
+    Bounds passed in must already lie within ``+-OSQP_INFTY`` (the callers
+    clip their templates once).
+
+    Parameters
+    ----------
+    solver : osqp.OSQP   after ``setup``
+    """
+
+    _CALLS = ("update_data_vec", "update_data_mat", "warm_start", "solve", "info", "solution")
+
+    def __init__(self, solver: osqp.OSQP) -> None:
+        raw = getattr(solver, "_solver", None)
+        self.solver = solver
+        self.direct = raw is not None and all(hasattr(raw, name) for name in self._CALLS)
+        self._raw = raw if self.direct else None
+
+    def update(self, q: np.ndarray, lower: np.ndarray, upper: np.ndarray,
+               matrix_values: np.ndarray | None = None) -> None:
+        """New ``q``, ``l``, ``u`` and, when given, the values ``Ax`` of ``A`` (same pattern)."""
+        if self._raw is None:
+            if matrix_values is None:
+                self.solver.update(q=q, l=lower, u=upper)
+            else:
+                self.solver.update(q=q, l=lower, u=upper, Ax=matrix_values)
+            return
+        self._raw.update_data_vec(q=q, l=lower, u=upper)
+        if matrix_values is not None:
+            self._raw.update_data_mat(P_x=None, P_i=None, A_x=matrix_values, A_i=None)
+
+    def warm_start(self, x: np.ndarray) -> None:
+        """Primal warm start (the duals stay those of the last solve)."""
+        if self._raw is None:
+            self.solver.warm_start(x=x)
+        else:
+            self._raw.warm_start(x, None)
+
+    def solve(self):
+        """Solve; returns ``(info, x)`` with OSQP's info object and a copy of the solution."""
+        if self._raw is None:
+            result = self.solver.solve(raise_error=False)
+            return result.info, result.x
+        self._raw.solve()
+        return self._raw.info, self._raw.solution.x
+
+
+def clip_infinite(values: np.ndarray) -> np.ndarray:
+    """Bounds with infinities replaced by ``+-OSQP_INFTY`` (how OSQP reads them)."""
+    infinity = float(osqp.constant("OSQP_INFTY"))
+    return np.clip(np.asarray(values, dtype=float), -infinity, infinity)
+
+
 class HolonomicMPC:
     """The OSQP-based MPC (see the module docstring).
+
+    Every matrix, scale factor and index is fixed in the constructor; a step
+    writes the new entries of ``q``, ``l`` and ``u`` in place into
+    preallocated arrays (a few numpy operations, no loop over the horizon),
+    makes one ``update`` call, warm-starts from the previous plan shifted in
+    place, and solves.
 
     Parameters
     ----------
     config : HolonomicMPCConfig
-    settings : dict, optional   OSQP settings (defaults: eps 1e-5, polish off)
+    settings : dict, optional   OSQP settings over :attr:`DEFAULT_SETTINGS`
     """
 
+    #: eps 1e-5 in scaled units (1e-5 of the speed limit); no polishing in the loop;
+    #: the termination test every 4 iterations (a warm-started step converges in
+    #: about 8) and a rho update only after 40, so an ordinary step costs no
+    #: refactorization while a hard one still adapts rho.
     DEFAULT_SETTINGS = {"eps_abs": 1e-5, "eps_rel": 1e-5, "max_iter": 4000, "polishing": False,
-                        "verbose": False, "warm_starting": True,
-                        "adaptive_rho_interval": 25}
+                        "verbose": False, "warm_starting": True, "check_termination": 4,
+                        "adaptive_rho_interval": 40}
 
     def __init__(self, config: HolonomicMPCConfig, settings: dict | None = None) -> None:
         self.config = config
-        self.qp = build_qp(config)
+        self.qp = qp = build_qp(config)
         self.settings = {**self.DEFAULT_SETTINGS, **(settings or {})}
         self.solver = osqp.OSQP()
-        self.solver.setup(self.qp["P"], np.zeros(self.qp["P"].shape[0]), self.qp["A"],
-                          self.qp["l"], self.qp["u"], **self.settings)
+        self.solver.setup(qp["P"], np.zeros(qp["P"].shape[0]), qp["A"], qp["l"], qp["u"],
+                          **self.settings)
         self.last_input = np.zeros(2)
         self.plan: np.ndarray | None = None
         self.infeasible_steps = 0
         self.saturated_steps = 0
+        self._prepare()
+
+    def _prepare(self) -> None:
+        """Preallocated vectors, index maps and scale factors of the hot path.
+
+        ``q``, ``l`` and ``u`` are views into one buffer.  The entries that depend
+        on ``x_0``, ``u_{-1}`` and ``w_0`` (the first two of ``q``, ``l`` and ``u``,
+        and the first change rows of ``l`` and ``u``) are ``K @ [x_0 (SI), u_{-1},
+        w_0 (SI), 1]`` written at ``self._targets``; the rest of ``q`` is the
+        reference and its velocity times a constant.
+        """
+        c, w, qp, N = self.config, self.config.weights, self.qp, self.config.horizon
+        n, m, r = 4 * N, len(qp["l"]), qp["rows_per_step"]
+        self._osqp = DirectOSQP(self.solver)
+        data = np.concatenate([np.zeros(n), clip_infinite(qp["l"]), clip_infinite(qp["u"])])
+        self._data, self._q, self._lower, self._upper = data, data[:n], data[n:n + m], data[n + m:]
+        self._q_reference = self._q[:2 * N].reshape(N, 2)
+        self._q_velocity = self._q[2 * N:].reshape(N, 2)
+        first_change = qp["n_eq"] + qp["n_poly"] + np.arange(r)
+        self._targets = np.concatenate([[2 * N, 2 * N + 1], n + np.arange(2), n + first_change,
+                                        n + m + np.arange(2), n + m + first_change])
+        K = np.zeros((len(self._targets), 7))
+        K[:2, 2:4] = -w.change * np.eye(2)
+        K[:2, 4:6] = -w.input / c.speed_max * np.eye(2)
+        for start in (2, 4 + r):  # l then u: x_0 rows, then the first change rows
+            K[start:start + 2, 0:2] = np.eye(2) / c.length_scale
+            K[start + 2:start + 2 + r, 2:4] = qp["G_change_rows"]
+            K[start + 2:start + 2 + r, 6] = data[n + first_change if start == 2 else
+                                                 n + m + first_change]
+        self._K, self._values, self._small = K, np.empty(len(K)), np.ones(7)
+        self._reference_factor = -w.tracking / c.length_scale
+        self._velocity_factor = -w.input / c.speed_max
+        reach = 2.0 * N * c.length_scale
+        self._reach2, self._velocity_to_reach = reach * reach, reach / c.speed_max
+        self._check = np.empty((2 * N, 2))
+        self._plan = np.zeros(n)
+        self._shift_index = np.concatenate([np.arange(2, 2 * N), [2 * N - 2, 2 * N - 1],
+                                            np.arange(2 * N + 2, n), [n - 2, n - 1]])
+        sides = c.polygon_sides
+        self._sector, self._speed_bound = 2.0 * math.pi / sides, math.cos(math.pi / sides)
 
     def reset(self, last_input=(0.0, 0.0)) -> None:
         """Forget the previous plan and set ``u_{-1}`` [m/s]."""
@@ -237,60 +395,71 @@ class HolonomicMPC:
         reference_velocity : (N, 2)  [m/s]  reference velocities at k = 0..N-1
         """
         start = time.perf_counter()
-        c = self.config
-        scale = c.length_scale
-        x0 = np.asarray(position, dtype=float) / scale
-        reference, velocity = condition_reference(
-            x0, np.asarray(reference) / scale, np.asarray(reference_velocity) / c.speed_max,
-            c.horizon)
-        q, lower, upper = qp_vectors(c, self.qp, x0, reference, velocity, self.last_input)
-        self.solver.update(q=q, l=lower, u=upper)
+        position = np.asarray(position, dtype=float)
+        reference = np.asarray(reference, dtype=float)
+        velocity = np.asarray(reference_velocity, dtype=float)
+        N = self.config.horizon
+        check = self._check
+        np.subtract(reference, position, out=check[:N])
+        np.multiply(velocity, self._velocity_to_reach, out=check[N:])
+        if np.einsum("ij,ij->i", check, check).max() > self._reach2:
+            reference, velocity = self._conditioned(position, reference, velocity)
+        np.multiply(reference, self._reference_factor, out=self._q_reference)
+        np.multiply(velocity, self._velocity_factor, out=self._q_velocity)
+        np.concatenate((position, self.last_input, velocity[0]), out=self._small[:6])
+        self._data[self._targets] = np.dot(self._K, self._small, out=self._values)
+        self._osqp.update(self._q, self._lower, self._upper)
         if self.plan is not None:
-            self.solver.warm_start(x=self.plan)
-        result = self.solver.solve(raise_error=False)
-        status = str(result.info.status)
-        solved = result.info.status_val in (1, 2) and result.x is not None and np.all(
-            np.isfinite(result.x))
-        N = c.horizon
+            self._osqp.warm_start(self.plan)
+        info, z = self._osqp.solve()
+        # the sum is finite only when every entry is (an overflow to inf is refused too)
+        solved = info.status_val in SOLVED_STATUS and z is not None and math.isfinite(z.sum())
         if solved:
-            z = np.asarray(result.x, dtype=float)
-            self.plan = _shifted(z, N)
+            np.take(z, self._shift_index, out=self._plan)
+            self._plan[2 * N - 2:2 * N] += z[-2:]  # x_{N+1} = x_N + u_{N-1}
+            self.plan = self._plan
             u0 = z[2 * N:2 * N + 2]
         else:
             self.infeasible_steps += 1
             u0 = self._fallback()
-        u0 = _project_polygon(u0, self.qp["G_speed"], self.qp["g_speed"])
-        saturated = bool(np.max(self.qp["G_speed"] @ u0 - self.qp["g_speed"]) > -1e-4)
-        self.saturated_steps += int(saturated)
+        u0, saturated = self._limit_speed(u0)
+        self.saturated_steps += saturated
         self.last_input = u0
         wall = time.perf_counter() - start
-        return StepResult(u0 * c.speed_max, status, bool(solved), int(result.info.iter),
-                          float(result.info.solve_time + result.info.update_time), wall,
-                          saturated)
+        return StepResult(u0 * self.config.speed_max, info.status, solved, info.iter,
+                          info.solve_time + info.update_time, wall, saturated)
+
+    def _conditioned(self, position: np.ndarray, reference: np.ndarray,
+                     velocity: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """:func:`condition_reference` applied, back in SI."""
+        c = self.config
+        scale = c.length_scale
+        reference, velocity = condition_reference(position / scale, reference / scale,
+                                                  velocity / c.speed_max, c.horizon)
+        return reference * scale, velocity * c.speed_max
 
     def _fallback(self) -> np.ndarray:
-        if self.plan is not None:
-            N = self.config.horizon
-            u0 = self.plan[2 * N:2 * N + 2].copy()
-            self.plan = _shifted(self.plan, N)
-            return u0
-        return self.last_input.copy()
+        """The previous plan's next input (the plan shifted again), else ``u_{-1}``."""
+        if self.plan is None:
+            return self.last_input.copy()
+        N, plan = self.config.horizon, self.plan.copy()
+        np.take(plan, self._shift_index, out=self._plan)
+        self._plan[2 * N - 2:2 * N] += plan[-2:]
+        return plan[2 * N:2 * N + 2]
 
+    def _limit_speed(self, u0: np.ndarray) -> tuple[np.ndarray, bool]:
+        """``u0`` scaled into the speed polygon (solver tolerance), and whether it is on it.
 
-def _shifted(z: np.ndarray, N: int) -> np.ndarray:
-    """The plan moved one step ahead, its last state and input repeated."""
-    out = np.empty_like(z)
-    out[:2 * N - 2] = z[2:2 * N]
-    out[2 * N - 2:2 * N] = z[2 * N - 2:2 * N] + z[-2:]
-    out[2 * N:-2] = z[2 * N + 2:]
-    out[-2:] = z[-2:]
-    return out
-
-
-def _project_polygon(v: np.ndarray, G: np.ndarray, g: np.ndarray) -> np.ndarray:
-    """Scale ``v`` into ``G v <= g`` (removes solver tolerance overshoot)."""
-    excess = np.max((G @ v) / g)
-    return v / excess if excess > 1.0 else v
+        ``max_i G_i u0`` of the regular polygon from the nearest face normal:
+        ``|u0| cos(delta)``, ``delta`` the angle from ``u0`` to that normal.
+        """
+        ux, uy = u0.tolist()
+        offset = (math.atan2(uy, ux) - 0.5 * self._sector) % self._sector
+        largest = math.hypot(ux, uy) * math.cos(min(offset, self._sector - offset))
+        if largest > self._speed_bound:
+            u0 = u0 * (self._speed_bound / largest)
+            largest = self._speed_bound
+        return u0, largest - self._speed_bound > -1e-4
 
 
 def unconstrained_gain(config: HolonomicMPCConfig) -> np.ndarray:

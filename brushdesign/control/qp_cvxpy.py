@@ -67,8 +67,10 @@ class HolonomicQP:
 class DiffDriveQP:
     """The LTV differential-drive MPC QP in cvxpy; :meth:`solve` returns the sides [m/s]."""
 
-    def __init__(self, config: DiffDriveMPCConfig, solver: str = "CLARABEL") -> None:
+    def __init__(self, config: DiffDriveMPCConfig, solver: str = "CLARABEL",
+                 solver_options: dict | None = None) -> None:
         self.config, self.solver = config, solver
+        self.solver_options = dict(solver_options or {})
         N, w = config.horizon, config.weights
         self.start = cp.Parameter(3)      # A_0 e_0 (scaled), so the problem stays DPP
         self.sin_term = cp.Parameter(N)   # v_r sin(psi_r), scaled
@@ -127,5 +129,5 @@ class DiffDriveQP:
                                           speed[0] * math.cos(psi[0]) * e0[2], 0.0])
         self.side_reference.value = sides_ref[:N]
         self.last_sides.value = np.asarray(last_sides, dtype=float) / smax
-        self.problem.solve(solver=self.solver)
+        self.problem.solve(solver=self.solver, **self.solver_options)
         return (np.asarray(self.ds.value[0]) + sides_ref[0]) * smax

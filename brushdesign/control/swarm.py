@@ -41,6 +41,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.spatial import cKDTree
 
+from brushdesign.control.cell_tracking import CellTracker
 from brushdesign.control.coverage import (
     CellMoments,
     Cells,
@@ -50,7 +51,6 @@ from brushdesign.control.coverage import (
     polygons_json,
     rounded_polygons,
     split_polygons,
-    voronoi_cells,
 )
 from brushdesign.control.diffdrive import DiffDriveLimits
 from brushdesign.errors import SpecError
@@ -514,12 +514,16 @@ class SwarmStepper:
         self.lookahead = lookahead
         self.dt = dt
         self.neighbours = contact_neighbours(radius)
+        self.tracker = CellTracker(config.width, config.height)
 
     def partition(self, points: np.ndarray) -> tuple[Cells, CellMoments]:
-        """Voronoi cells of the coverage points (n, 2) [m] and their moments."""
-        config = self.config
-        cells = voronoi_cells(points, config.width, config.height)
-        return cells, cell_moments(cells, config.density)
+        """Voronoi cells of the coverage points (n, 2) [m] and their moments.
+
+        The cells come from :class:`~brushdesign.control.cell_tracking.CellTracker`,
+        which keeps the triangulation from step to step.
+        """
+        cells = self.tracker.cells(points)
+        return cells, cell_moments(cells, self.config.density)
 
     def move(self, axles, headings, sides, points, centroids) -> tuple:
         """Coverage law, motor lag, unicycle arc and contacts over one step.

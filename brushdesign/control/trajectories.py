@@ -18,6 +18,8 @@ import numpy as np
 from brushdesign.errors import SpecError
 
 SHAPES = ("circle", "figure8", "lemniscate")
+#: Most samples of a built-in trajectory.
+MAX_SAMPLES = 1_000_000
 
 
 @dataclass(frozen=True)
@@ -99,6 +101,10 @@ def make_trajectory(shape: str, speed: float, size: float = 0.25, step: float = 
     dense = _shape_points(shape, size, 4001)
     arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(dense, axis=0), axis=1))])
     total = arc[-1] * laps
+    if not total / speed / step <= MAX_SAMPLES:
+        raise SpecError(f"at {speed:.3g} m/s the {shape} of {total:.3g} m takes "
+                        f"{total / speed:.3g} s, more than {MAX_SAMPLES} samples of {step:g} s; "
+                        "give a higher speed or a smaller size", path="--speed")
     times = np.arange(0.0, total / speed + 0.5 * step, step)
     times[-1] = min(times[-1], total / speed)
     distance = np.mod(times * speed, arc[-1])  # closed curves: arc 0 and arc end coincide

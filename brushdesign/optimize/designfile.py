@@ -12,6 +12,7 @@ import hashlib
 import json
 import math
 import os
+import re
 from pathlib import Path
 
 from brushdesign import __version__
@@ -81,14 +82,37 @@ def _version_tuple(text: str) -> tuple[int, ...]:
     return tuple(parts)
 
 
+class _NonFiniteConstant(ValueError):
+    """Internal: ``NaN``, ``Infinity`` or ``-Infinity`` met while parsing JSON."""
+
+
+def _refuse_constant(name: str) -> float:
+    raise _NonFiniteConstant(name)
+
+
+def _constant_line(text: str, name: str) -> int | None:
+    """The 1-based line of the first bare ``name`` (NaN, Infinity) outside strings."""
+    for number, line in enumerate(text.splitlines(), start=1):
+        if re.search(rf'(?<![A-Za-z"]){re.escape(name.lstrip("-"))}(?![A-Za-z"])', line):
+            return number
+    return None
+
+
 def _read(path: str | os.PathLike[str]) -> dict:
     source = str(path)
     text = read_text(path, limit=MAX_DESIGN_BYTES)
     try:
-        data = json.loads(text)
+        data = json.loads(text, parse_constant=_refuse_constant)
     except json.JSONDecodeError as exc:
         raise DesignFileError(f"is not valid JSON: {exc.msg}", file=source,
                               line=exc.lineno) from None
+    except _NonFiniteConstant as exc:
+        line = _constant_line(text, exc.args[0])
+        raise DesignFileError(f"holds {exc.args[0]}, which is not a number JSON allows "
+                              "(brushdesign never writes it: the file was edited or corrupted)",
+                              file=source, line=line) from None
+    except RecursionError:
+        raise DesignFileError("is not valid JSON: nested too deeply", file=source) from None
     if not isinstance(data, dict) or data.get("tool") != "brushdesign":
         raise DesignFileError("is not a brushdesign design.json", path="tool", file=source)
     fmt = data.get("format")

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from brushdesign.errors import InputError, SpecError
+from brushdesign.errors import InputError, SpecError, TipOverError
 from brushdesign.optimize.optimizer import optimize_spec
 from brushdesign.optimize.solve import DEFAULT_STARTS
 from brushdesign.spec import Spec, parse_spec
@@ -72,8 +72,8 @@ class SweepPoint:
     settings: dict
     status: str
     design: dict
-    velocity_m_s: float
-    min_margin: float
+    velocity_m_s: float | None
+    min_margin: float | None
     min_margin_name: str
     binding: tuple[str, ...]
 
@@ -106,7 +106,16 @@ def run_sweep(spec: Spec, axes: list[Axis], starts: int = DEFAULT_STARTS,
             point_spec = spec.with_values(settings)
         except SpecError as exc:
             raise InputError(f"--vary: {exc}") from None
-        result = optimize_spec(point_spec, starts=starts, explain_infeasible=False)
+        try:
+            result = optimize_spec(point_spec, starts=starts, explain_infeasible=False)
+        except TipOverError as exc:
+            # the closest design of this point would throw the body over: no design here
+            points.append(SweepPoint(
+                settings=settings, status="infeasible", design={}, velocity_m_s=None,
+                min_margin=None, min_margin_name="tip_over", binding=(exc.path or "motor.speed",)))
+            if progress is not None:
+                progress(done, total)
+            continue
         smallest = min(result.margins, key=result.margins.get)
         points.append(SweepPoint(
             settings=settings, status=result.status,

@@ -12,6 +12,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from brushdesign.errors import SpecError
 from brushdesign.physics import regime1 as r1
 from brushdesign.physics.brush import BrushSet, brush_set
 from brushdesign.physics.mathns import namespace
@@ -129,11 +130,17 @@ def evaluate(design: Design, hopping: bool = True) -> Performance:
     'II'
     """
     spec = design.spec
-    brush = brush_set(design)
-    terms = design_terms(spec, design.brush_length, design.inclination, design.motor_speed,
-                         brush.bending_stiffness, brush.brush_mass, brush.fiber_distance)
-    omega = design.motor_speed
-    hop = _hopping(design) if hopping and spec.robot.has_regime2_geometry else None
+    try:
+        with np.errstate(all="ignore"):
+            brush = brush_set(design)
+            terms = design_terms(spec, design.brush_length, design.inclination,
+                                 design.motor_speed, brush.bending_stiffness, brush.brush_mass,
+                                 brush.fiber_distance)
+        _check_finite_terms(design, terms)
+        omega = design.motor_speed
+        hop = _hopping(design) if hopping and spec.robot.has_regime2_geometry else None
+    except (OverflowError, ZeroDivisionError):
+        raise _out_of_model(design, "a number too large to compute") from None
     step1 = float(r1.step_length(terms["theta_static"], design.brush_length, design.inclination))
     step2 = None
     if hop is not None:
@@ -157,6 +164,31 @@ def evaluate(design: Design, hopping: bool = True) -> Performance:
         design=design.values(),
         layout=_layout_json(design, float(terms["velocity"])),
     )
+
+
+def _check_finite_terms(design: Design, terms: dict) -> None:
+    """Refuse a design whose numbers overflow the models (never a NaN in an output).
+
+    Raises
+    ------
+    SpecError
+        Naming the first non-finite quantity and the design values that gave it.
+    """
+    named = {key: terms[key] for key in ("theta_static", "theta_dynamic", "omega_n",
+                                         "velocity", "liftoff_ratio", "stress")}
+    named.update({f"{key} margin": value for key, value in terms["margins"].items()})
+    for name, value in named.items():
+        with np.errstate(all="ignore"):
+            finite = bool(np.isfinite(float(value)))
+        if not finite:
+            raise _out_of_model(design, f"a non-finite {name}")
+
+
+def _out_of_model(design: Design, what: str) -> SpecError:
+    shown = ", ".join(f"{key}={value:.4g}" for key, value in design.values().items()
+                      if isinstance(value, (int, float)))
+    return SpecError(f"the design's values ({shown}) give {what}: they are far outside "
+                     "what the models cover")
 
 
 def _hopping(design: Design) -> HoppingResult:

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from brushdesign.errors import SolverError, SpecError
+from brushdesign.errors import SolverError, TipOverError
 from brushdesign.physics.regime1 import GRAVITY
 
 _SAMPLES_PER_REVOLUTION = 48
@@ -145,7 +145,7 @@ def simulate_hopping(
 
     Raises
     ------
-    SpecError
+    TipOverError
         (path ``motor.speed``) when a flight would rotate the body past ``tip_angle``:
         the robot tips over and the model no longer applies.
     """
@@ -169,7 +169,7 @@ def simulate_hopping(
             touch = _first_root(flight.angle, t + 1e-6 * period, dt, t + max_flight,
                                 ceiling=math.inf if tip_angle is None else tip_angle)
         except _TipsOver:
-            raise SpecError(
+            raise TipOverError(
                 f"at {omega:.4g} rad/s the unbalance throws the body past "
                 f"{math.degrees(tip_angle):.3g} deg about its pivot in regime II (drive "
                 f"{a / b:.3g} times what gravity holds): the robot tips over; lower the "

@@ -93,6 +93,16 @@ def _read_json(path: Path, limit: int) -> object:
         return json.loads(text, parse_constant=refuse_constant)
     except ValueError as exc:
         raise DesignFileError(f"is not valid JSON: {exc}", file=source) from exc
+    except RecursionError:
+        raise DesignFileError("is not valid JSON: nested too deeply", file=source) from None
+
+
+def _json_kind(value: object) -> str:
+    """A JSON value's kind in the words of JSON, not of Python."""
+    if isinstance(value, bool):
+        return "true/false"
+    kinds = {dict: "an object", list: "a list", str: "text", type(None): "null"}
+    return kinds.get(type(value), "a number")
 
 
 def _require(document: dict, key: str, kind: type | tuple, source: str) -> object:
@@ -100,7 +110,7 @@ def _require(document: dict, key: str, kind: type | tuple, source: str) -> objec
         raise DesignFileError("is missing", path=key, file=source)
     value = document[key]
     if not isinstance(value, kind) or isinstance(value, bool) and kind is not bool:
-        raise DesignFileError(f"has the wrong type ({type(value).__name__})", path=key,
+        raise DesignFileError(f"has the wrong type ({_json_kind(value)})", path=key,
                               file=source)
     return value
 
@@ -119,7 +129,11 @@ def read_design_document(path: Path) -> dict:
         raise DesignFileError("expected a JSON object", file=source)
     if document.get("tool") != "brushdesign":
         raise DesignFileError("is not a brushdesign design file", path="tool", file=source)
-    if document.get("format") != 1:
+    fmt = document.get("format")
+    if isinstance(fmt, int) and not isinstance(fmt, bool) and fmt > 1:
+        raise DesignFileError(f"format {fmt} is newer than this tool reads (1); update "
+                              "brushdesign", path="format", file=source)
+    if fmt != 1:
         raise DesignFileError(f"format {document.get('format')!r} is not supported (expected 1)",
                               path="format", file=source)
     if _require(document, "status", str, source) not in _STATUSES:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import difflib
 import math
 import os
+import unicodedata
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
@@ -278,6 +279,9 @@ class _Reader:
                 raise self.error(path, f"expected text, got {_kind(raw)}")
             if not str(raw).strip():
                 raise self.error(path, "is empty")
+            if any(unicodedata.category(ch) == "Cc" for ch in str(raw)):
+                raise self.error(path, f"{raw!r} holds a control character (tab, newline, "
+                                 "NUL, ...): write plain text")
             return str(raw)
         if kind == "bool":
             if not isinstance(raw, bool):
@@ -338,9 +342,15 @@ class _Reader:
 
 
 def _kind(value: object) -> str:
+    """A YAML value's kind in plain words (no Python type names)."""
+    if isinstance(value, bool):
+        return f"{str(value).lower()} (true/false)"
+    if isinstance(value, (int, float)):
+        return f"the number {value!r}"
+    if isinstance(value, str):
+        return f"the text {value!r}"
     return {dict: "a mapping", list: "a list", type(None): "nothing"}.get(
-        type(value), f"{type(value).__name__} {value!r}"
-    )
+        type(value), f"a YAML {type(value).__name__} ({value})")
 
 
 def _describe_bounds(spec_field: Field) -> str:

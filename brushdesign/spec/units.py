@@ -104,7 +104,7 @@ def parse_quantity(value: object, dimension: str) -> float:
     0.523599
     """
     if isinstance(value, bool):
-        raise UnitParseError(f"expected a quantity, got {value!r}")
+        raise UnitParseError(f"expected a quantity, got {str(value).lower()}")
     if isinstance(value, (int, float)):
         if dimension != "dimensionless":
             raise UnitParseError(
@@ -127,7 +127,7 @@ def parse_quantity(value: object, dimension: str) -> float:
                 f"e.g. '{value.strip()} {SI_UNITS[dimension]}'"
             )
     else:
-        raise UnitParseError(f"expected a quantity such as '12 mm', got {type(value).__name__}")
+        raise UnitParseError(f"expected a quantity such as '12 mm', got {value!s}")
     if not math.isfinite(number):
         raise UnitParseError(f"{value!r} is not a finite number")
     return number

@@ -10,6 +10,7 @@ import shapely
 from scipy.spatial import cKDTree
 from scipy.stats import norm, truncnorm
 
+from brushdesign.control.cell_tracking import CellTracker
 from brushdesign.control.coverage import (
     GaussianDensity,
     UniformDensity,
@@ -142,3 +143,52 @@ def test_generators_outside_or_repeated_are_rejected():
         voronoi_cells(np.array([[0.0, 0.4], [0.5, 0.5]]), WIDTH, HEIGHT)
     with pytest.raises(ValueError):
         voronoi_cells(np.array([[0.3, 0.4], [0.3, 0.4]]), WIDTH, HEIGHT)
+
+
+def test_tracked_cells_match_fresh_cells_as_generators_move():
+    """CellTracker (kept triangulation + edge flips) against a fresh triangulation each step.
+
+    Reference: :func:`voronoi_cells` on the same positions (a new qhull
+    triangulation, itself checked against GEOS above).  30 generators drift
+    smoothly, bouncing off the walls, so edges flip and mirror images come
+    and go; one jump forces a rebuild.  The test fails if the tracker never
+    reuses its triangulation or never flips an edge.
+    """
+    rng = np.random.default_rng(4)
+    grid = np.stack(np.meshgrid(np.linspace(0.1, 1.1, 6), np.linspace(0.1, 0.7, 5)), -1)
+    points = grid.reshape(-1, 2) + rng.uniform(-0.03, 0.03, (30, 2))
+    velocity = rng.normal(0.0, 0.003, (30, 2))
+    tracker = CellTracker(WIDTH, HEIGHT)
+    box = np.array([WIDTH, HEIGHT])
+    for step in range(150):
+        if step == 100:
+            points = _random_points(9, 30)  # a jump: the kept triangulation cannot serve
+        points = points + velocity
+        bounce = (points < 0.005) | (points > box - 0.005)
+        velocity = np.where(bounce, -velocity, velocity)
+        points = np.clip(points, 0.005, box - 0.005)
+        tracked = cell_moments(tracker.cells(points), UniformDensity())
+        fresh = cell_moments(voronoi_cells(points, WIDTH, HEIGHT), UniformDensity())
+        np.testing.assert_allclose(tracked.masses, fresh.masses, rtol=0, atol=1e-14)
+        np.testing.assert_allclose(tracked.centroids, fresh.centroids, rtol=0, atol=1e-13)
+        np.testing.assert_allclose(tracked.costs, fresh.costs, rtol=0, atol=1e-15)
+    assert tracker.reuses > 100 and tracker.flips > 10 and tracker.rebuilds >= 2
+
+
+def test_tracked_cells_are_geos_polygons_after_flips():
+    """After many flips the tracked polygons still equal GEOS's clipped Voronoi cells."""
+    rng = np.random.default_rng(8)
+    points = _random_points(5, 40)
+    tracker = CellTracker(WIDTH, HEIGHT)
+    box = shapely.box(0, 0, WIDTH, HEIGHT)
+    for _ in range(60):
+        points = np.clip(points + rng.normal(0.0, 0.002, points.shape), 0.01,
+                         [WIDTH - 0.01, HEIGHT - 0.01])
+        cells = tracker.cells(points)
+    assert tracker.flips > 0
+    reference = shapely.voronoi_polygons(shapely.MultiPoint(points), extend_to=box)
+    for geometry in reference.geoms:
+        (i,) = np.flatnonzero(shapely.contains_xy(geometry, points[:, 0], points[:, 1]))
+        ours = shapely.Polygon(cells.polygon(i))
+        assert ours.is_valid
+        assert ours.symmetric_difference(geometry.intersection(box)).area < 1e-12

@@ -6,13 +6,16 @@ import math
 
 import numpy as np
 import pytest
+from scipy.spatial import cKDTree
 from scipy.spatial.distance import pdist
 
 from brushdesign.control.coverage import GaussianDensity, cell_moments, voronoi_cells
-from brushdesign.control.diffdrive import DiffDriveLimits
+from brushdesign.control.diffdrive import DiffDriveLimits, point_ahead_jacobian, project_sides
 from brushdesign.control.swarm import (
+    NeighbourList,
     SwarmConfig,
     advance,
+    box_projection,
     check_config,
     coverage_commands,
     initial_state,
@@ -163,3 +166,39 @@ def test_bad_settings_name_the_option(paper_design):
         check_config(SwarmConfig(width=0.05), 0.032)
     with pytest.raises(SpecError, match="robot.layout"):
         run_swarm(paper_design, SwarmConfig(robots=2, steps=1))
+
+
+def test_closed_form_projection_matches_project_sides(limits):
+    """box_projection against diffdrive.project_sides on random headings and targets.
+
+    Reference: project_sides solves the same box QP with a general 2 x 2
+    solve and edge search (``np.linalg.solve`` on ``point_ahead_jacobian``).
+    """
+    rng = np.random.default_rng(2)
+    n = 4000
+    headings = rng.uniform(-math.pi, math.pi, n)
+    wanted = rng.normal(0.0, 0.08, (n, 2))
+    for lookahead in (0.002, 0.02):
+        jacobian = point_ahead_jacobian(headings, lookahead, limits.track_width)
+        reference, clipped = project_sides(jacobian, wanted, limits.side_speed_max)
+        ours = box_projection(np.cos(headings), np.sin(headings), wanted[:, 0], wanted[:, 1],
+                              lookahead, limits)
+        np.testing.assert_allclose(ours, reference, rtol=0, atol=1e-12)
+        assert 0.1 < clipped.mean() < 0.9  # both the free and the edge solutions are tested
+
+
+def test_neighbour_list_finds_every_near_pair():
+    """Pairs from the kept list against a new KD-tree query (scipy cKDTree) at every step."""
+    rng = np.random.default_rng(6)
+    positions = rng.uniform(0.0, 2.0, (300, 2))
+    neighbours = NeighbourList(0.064, 0.064)
+    for _ in range(40):
+        positions = positions + rng.normal(0.0, 0.006, positions.shape)
+        for distance in (0.064, 0.05):
+            pairs, offsets = neighbours.pairs_within(positions, distance)
+            reference = cKDTree(positions).query_pairs(distance)
+            assert set(map(tuple, pairs.tolist())) == reference
+            np.testing.assert_allclose(offsets, positions[pairs[:, 1]] - positions[pairs[:, 0]])
+    assert 1 < neighbours.builds < 40  # rebuilt as robots move, but not at every step
+    with pytest.raises(ValueError):
+        neighbours.pairs_within(positions, 0.2)
