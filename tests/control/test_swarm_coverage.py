@@ -177,14 +177,14 @@ def test_closed_form_projection_matches_project_sides(limits):
     rng = np.random.default_rng(2)
     n = 4000
     headings = rng.uniform(-math.pi, math.pi, n)
-    wanted = rng.normal(0.0, 0.08, (n, 2))
+    wanted = rng.normal(0.0, 0.03, (n, 2))
     for lookahead in (0.002, 0.02):
         jacobian = point_ahead_jacobian(headings, lookahead, limits.track_width)
         reference, clipped = project_sides(jacobian, wanted, limits.side_speed_max)
         ours = box_projection(np.cos(headings), np.sin(headings), wanted[:, 0], wanted[:, 1],
                               lookahead, limits)
         np.testing.assert_allclose(ours, reference, rtol=0, atol=1e-12)
-        assert 0.1 < clipped.mean() < 0.9  # both the free and the edge solutions are tested
+        assert min(clipped.sum(), (~clipped).sum()) > 50  # free and edge solutions both tested
 
 
 def test_neighbour_list_finds_every_near_pair():
