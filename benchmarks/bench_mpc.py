@@ -1,35 +1,46 @@
-"""Per-step solve time of the MPCs: OSQP direct vs cvxpy vs CasADi/IPOPT, interleaved.
+"""Per-step solve time of the MPCs: OSQP direct vs cvxpy vs CasADi/IPOPT, in the same run.
 
 Holonomic: a closed-loop run of the paper's fully-actuated robot (horizon 20)
-on a circle it can reach (70 % of its regime-I-valid speed).  The OSQP
-controller drives the plant; at every step the same QP (same state, reference
-and last input) is solved by every baseline in the same loop iteration, in an
-order rotated from step to step, so that machine load and cache state fall on
-all of them alike:
+on a circle it can reach (70 % of its regime-I-valid speed), with these solvers
+of the same QP:
 
+* OSQP driven directly (:class:`~brushdesign.control.mpc_holonomic.HolonomicMPC`);
 * cvxpy with ``Parameter`` objects (DPP, compiled once), warm-started, on OSQP
   with the controller's own OSQP settings, and on Clarabel;
 * CasADi's IPOPT, the function built once: with IPOPT's default options, and
   told what a QP allows (constant Hessian and Jacobians) and warm-started
   from the previous primal and dual solution.
 
+Two phases, both with every solver in the same loop so that machine load falls
+on all of them alike:
+
+1. interleaved: the OSQP controller drives the plant; at every step every
+   solver solves the same QP (same state, reference and last input), in an
+   order rotated from step to step.  Each solver then runs right after the
+   others and the plant, with its code and data out of the CPU caches.
+2. replay: fresh solvers over the recorded states, a chunk of consecutive
+   steps per solver in turn (order rotated), each keeping its own warm start:
+   the caches stay warm within a chunk, as in a loop that does little else
+   (the first step of each chunk, cold, is solved but not timed).
+
 Differential drive: the LTV MPC of the toothbrush robot (its matrix is
-re-linearized each step) against its cvxpy twin on OSQP, the same way.
+re-linearized each step) against its cvxpy twin on OSQP, the same two ways.
 
 For each solver: wall-clock median and p95, thread CPU time median and p95
 (CPU time leaves out the time the scheduler gave other processes), the ratio
-of medians to OSQP, and the largest disagreement with OSQP.  For OSQP: where
-the step's time goes (OSQP's own ``update_time + solve_time`` against the
+of medians to OSQP, and the largest disagreement with OSQP's input.  For OSQP:
+where the step's time goes (OSQP's own ``update_time + solve_time`` against the
 wall time), its iterations, garbage collections during its steps, and the
-steps in which the thread was preempted.
+steps in which the thread was preempted (involuntary context switches).
 
-Run: /work/venv/bin/python benchmarks/bench_mpc.py [--steps 400]
+Run: /work/venv/bin/python benchmarks/bench_mpc.py [--steps 400] [--chunk 25]
 """
 
 from __future__ import annotations
 
 import argparse
 import gc
+import math
 import os
 import resource
 import time
@@ -123,7 +134,9 @@ class Timer:
     def close(self) -> None:
         gc.callbacks.remove(self._on_gc)
 
-    def __call__(self, name: str, function, *args):
+    def __call__(self, name: str, function, *args, record: bool = True):
+        if not record:
+            return function(*args)
         collections = self._collecting
         switches = _involuntary_switches()
         cpu, wall = time.thread_time(), time.perf_counter()
@@ -146,105 +159,167 @@ def _rotated(names: list, k: int) -> list:
     return names[k:] + names[:k]
 
 
-def run_holonomic(steps: int) -> None:
+class OSQPRunner:
+    """The OSQP controller as a solver of one case; keeps its step results."""
+
+    def __init__(self, mpc) -> None:
+        self.mpc, self.results = mpc, []
+
+    def __call__(self, case) -> np.ndarray:
+        result = self.mpc.step(*case[:-1])  # the controller keeps its own last input
+        self.results.append(result)
+        return result.input
+
+
+def _twin(twin):
+    return lambda case: twin.solve(*case)
+
+
+def closed_loop(solvers: dict, cases, advance, steps: int, scale: float):
+    """Phase 1: the OSQP controller drives the plant; every solver, rotated, at each step.
+
+    ``cases()`` gives the current case ``(state, references..., last input)``,
+    ``advance(u)`` steps the plant with OSQP's input.  Returns the timer, the
+    recorded cases and the largest disagreement with OSQP (in units of ``scale``).
+    """
+    names, timer, recorded = list(solvers), Timer(solvers), []
+    disagreement = dict.fromkeys(names, 0.0)
+    for k in range(steps):
+        case = cases()
+        inputs = {name: timer(name, solvers[name], case) for name in _rotated(names, k)}
+        for name, value in inputs.items():
+            disagreement[name] = max(disagreement[name],
+                                     float(np.max(np.abs(value - inputs["OSQP"]))) / scale)
+        recorded.append(case)
+        advance(inputs["OSQP"])
+    timer.close()
+    return timer, recorded, disagreement
+
+
+def replay(solvers: dict, recorded: list, chunk: int, reference: list, scale: float):
+    """Phase 2: fresh solvers over the recorded cases, ``chunk`` steps at a time each.
+
+    Each solver keeps its own warm start from chunk to chunk; the order of the
+    solvers rotates from chunk to chunk.  The first step of a chunk runs with
+    the caches of the solver before it (phase 1 measures that case), so it is
+    solved but not timed.  Disagreement is against OSQP's inputs of phase 1
+    (zero for OSQP itself when the controller is deterministic).
+    """
+    names, timer = list(solvers), Timer(solvers)
+    disagreement = dict.fromkeys(names, 0.0)
+    for index, first in enumerate(range(0, len(recorded), chunk)):
+        for name in _rotated(names, index):
+            for k in range(first, min(first + chunk, len(recorded))):
+                value = timer(name, solvers[name], recorded[k], record=k > first)
+                disagreement[name] = max(disagreement[name],
+                                         float(np.max(np.abs(value - reference[k]))) / scale)
+    timer.close()
+    return timer, disagreement
+
+
+def holonomic_solvers(setup) -> dict:
+    c = setup.config
+    mpc = setup.mpc()
+    osqp_settings = {k: v for k, v in mpc.settings.items() if k != "verbose"}
+    return {"OSQP": OSQPRunner(mpc),
+            "cvxpy+OSQP": _twin(HolonomicQP(c, solver="OSQP", solver_options=osqp_settings)),
+            "cvxpy+Clarabel": _twin(HolonomicQP(c, solver="CLARABEL")),
+            "IPOPT defaults": _twin(IpoptQP(c)),
+            "IPOPT QP+warm": _twin(IpoptQP(c, IPOPT_QP_WARM, warm=True))}
+
+
+def run_holonomic(steps: int, chunk: int) -> None:
     design = tracking_design(load_spec(ROOT / "specs/paper-fully-actuated.yaml"))
     setup = holonomic_setup(design)
     c = setup.config
     vmax, dt, N = c.speed_max, c.step, c.horizon
     trajectory = make_trajectory("circle", 0.7 * vmax, size=vmax * 8.0)
-    mpc = setup.mpc()
-    osqp_settings = {k: v for k, v in mpc.settings.items() if k != "verbose"}
-    twins = {"cvxpy+OSQP": HolonomicQP(c, solver="OSQP", solver_options=osqp_settings),
-             "cvxpy+Clarabel": HolonomicQP(c, solver="CLARABEL"),
-             "IPOPT defaults": IpoptQP(c),
-             "IPOPT QP+warm": IpoptQP(c, IPOPT_QP_WARM, warm=True)}
     plant = HolonomicPlant(setup.geometry, setup.speed_map, design.spec.motor.time_constant)
-    names = ["OSQP", *twins]
-    timer = Timer(names)
-    solver_time, iterations, rho_updates = [], [], 0
-    disagreement = dict.fromkeys(names, 0.0)
-    direction = 0.0
-    for k in range(steps):
-        t = k * dt
-        ref = trajectory.position(t + dt * np.arange(1, N + 1))
-        vel = trajectory.velocity(t + dt * np.arange(N))
-        last = mpc.last_input * vmax
-        inputs = {}
-        for name in _rotated(names, k):
-            if name == "OSQP":
-                result = timer(name, mpc.step, plant.position, ref, vel)
-                inputs[name] = result.input
-            else:
-                inputs[name] = timer(name, twins[name].solve, plant.position, ref, vel, last)
-        solver_time.append(result.solver_time)
-        iterations.append(result.iterations)
-        rho_updates += int(result.iterations > mpc.settings["adaptive_rho_interval"])
-        for name, u0 in inputs.items():
-            disagreement[name] = max(disagreement[name],
-                                     float(np.max(np.abs(u0 - result.input))) / vmax)
-        omega, _, cranks, direction, _ = setup.actuation.command(result.input, plant.heading,
-                                                                 direction)
+    solvers = holonomic_solvers(setup)
+    mpc, clock, direction = solvers["OSQP"].mpc, [0], [0.0]
+
+    def case():
+        t = clock[0] * dt
+        return (plant.position.copy(), trajectory.position(t + dt * np.arange(1, N + 1)),
+                trajectory.velocity(t + dt * np.arange(N)), mpc.last_input * vmax)
+
+    def advance(u):
+        omega, _, cranks, direction[0], _ = setup.actuation.command(u, plant.heading,
+                                                                    direction[0])
         plant.step(omega, cranks, dt)
-    timer.close()
+        clock[0] += 1
+
     print(f"holonomic MPC, horizon {N}, {steps} closed-loop steps (paper robot, circle at "
-          f"{0.7 * vmax:.3g} m/s); solvers interleaved per step, order rotated")
-    _table(timer, disagreement)
-    osqp_wall = np.median(timer.wall["OSQP"])
-    for name, goal in (("cvxpy+OSQP", 10.0), ("IPOPT defaults", 40.0),
-                       ("IPOPT QP+warm", 40.0)):
-        ratio = np.median(timer.wall[name]) / osqp_wall
-        print(f"ratio {name} / OSQP: {ratio:.1f} (goal >= {goal:g}: "
-              f"{'met' if ratio >= goal else 'not met'})")
-    _steadiness(timer, "OSQP")
-    _breakdown(timer, "OSQP", solver_time, iterations)
-    print(f"  steps longer than the rho-update interval ({mpc.settings['adaptive_rho_interval']}"
-          f" iterations, a refactorization): {rho_updates}; fallback steps: "
-          f"{mpc.infeasible_steps}")
+          f"{0.7 * vmax:.3g} m/s)")
+    timer, recorded, disagreement = closed_loop(solvers, case, advance, steps, vmax)
+    goals = (("cvxpy+OSQP", 10.0), ("IPOPT defaults", 40.0), ("IPOPT QP+warm", 40.0))
+    _report("1. interleaved: every solver at every step, order rotated (caches cold: each "
+            "solver runs right after the others or the plant)", timer, disagreement,
+            solvers["OSQP"], goals)
+    fresh = holonomic_solvers(setup)
+    reference = [result.input for result in solvers["OSQP"].results]
+    timer, disagreement = replay(fresh, recorded, chunk, reference, vmax)
+    _report(f"2. replay of the recorded states, {chunk} steps per solver in turn, order rotated "
+            "(caches warm; the first step of each chunk is not timed)", timer, disagreement,
+            fresh["OSQP"], goals)
 
 
-def run_diffdrive(steps: int) -> None:
-    design = tracking_design(load_spec(ROOT / "specs/toothbrush-diffdrive.yaml"))
+def run_diffdrive(steps: int, chunk: int) -> None:
+    spec = load_spec(ROOT / "specs/toothbrush-diffdrive.yaml").with_values(
+        {"brush.inclination": math.radians(45.0), "brush.length": 0.006})  # as tests/conftest.py
+    design = tracking_design(spec)
     spec, limits = design.spec, DiffDriveLimits.from_design(design)
     dt, N = spec.control.step, spec.control.horizon
     config = DiffDriveMPCConfig(N, dt, limits.side_speed_max, limits.track_width)
-    trajectory = make_trajectory("circle", 0.35 * limits.side_speed_max,
-                                 size=40.0 * limits.track_width)
+    speed = 0.35 * limits.side_speed_max
+    trajectory = make_trajectory("circle", speed, size=40.0 * limits.track_width)
     states, sides = unicycle_reference(trajectory, dt * np.arange(steps + N + 1),
                                        limits.track_width)
-    mpc = DiffDriveMPC(config)
-    osqp_settings = {k: v for k, v in mpc.settings.items() if k != "verbose"}
-    twin = DiffDriveQP(config, solver="OSQP", solver_options=osqp_settings)
     plant = DiffDrivePlant(limits, states[:1])
-    names = ["OSQP", "cvxpy+OSQP"]
-    timer = Timer(names)
-    solver_time, iterations = [], []
-    disagreement = dict.fromkeys(names, 0.0)
-    for k in range(steps):
-        pose = plant.poses[0].copy()
-        last = mpc.last_sides * config.side_speed_max
-        window = (states[k:k + N + 1], sides[k:k + N + 1])
-        inputs = {}
-        for name in _rotated(names, k):
-            if name == "OSQP":
-                result = timer(name, mpc.step, pose, *window)
-                inputs[name] = result.input
-            else:
-                inputs[name] = timer(name, twin.solve, pose, *window, last)
-        solver_time.append(result.solver_time)
-        iterations.append(result.iterations)
-        for name, value in inputs.items():
-            disagreement[name] = max(disagreement[name], float(
-                np.max(np.abs(value - result.input))) / config.side_speed_max)
-        omegas, _ = limits.motor_speeds(result.input)
+
+    def solvers_of():
+        mpc = DiffDriveMPC(config)
+        settings = {k: v for k, v in mpc.settings.items() if k != "verbose"}
+        return {"OSQP": OSQPRunner(mpc),
+                "cvxpy+OSQP": _twin(DiffDriveQP(config, "OSQP", solver_options=settings))}
+
+    solvers, clock = solvers_of(), [0]
+    mpc = solvers["OSQP"].mpc
+
+    def case():
+        k = clock[0]
+        return (plant.poses[0].copy(), states[k:k + N + 1], sides[k:k + N + 1],
+                mpc.last_sides * config.side_speed_max)
+
+    def advance(u):
+        omegas, _ = limits.motor_speeds(u)
         plant.step(omegas[None, :], dt)
-    timer.close()
+        clock[0] += 1
+
     print(f"\ndifferential-drive LTV MPC, horizon {N}, {steps} closed-loop steps (toothbrush "
-          f"robot, circle at {0.35 * limits.side_speed_max:.3g} m/s); interleaved, rotated")
+          f"robot, circle at {speed:.3g} m/s; the matrix is re-linearized every step)")
+    timer, recorded, disagreement = closed_loop(solvers, case, advance, steps,
+                                                config.side_speed_max)
+    goals = (("cvxpy+OSQP", 10.0),)
+    _report("1. interleaved, order rotated", timer, disagreement, solvers["OSQP"], goals)
+    fresh = solvers_of()
+    reference = [result.input for result in solvers["OSQP"].results]
+    timer, disagreement = replay(fresh, recorded, chunk, reference, config.side_speed_max)
+    _report(f"2. replay, {chunk} steps per solver in turn (first of each chunk not timed)", timer,
+            disagreement, fresh["OSQP"], goals)
+
+
+def _report(title: str, timer: Timer, disagreement: dict, runner: OSQPRunner,
+            goals) -> None:
+    print(title)
     _table(timer, disagreement)
-    ratio = np.median(timer.wall["cvxpy+OSQP"]) / np.median(timer.wall["OSQP"])
-    print(f"ratio cvxpy+OSQP / OSQP: {ratio:.1f}")
+    osqp_wall = np.median(timer.wall["OSQP"])
+    for name, goal in goals:
+        ratio = np.median(timer.wall[name]) / osqp_wall
+        print(f"  ratio {name} / OSQP: {ratio:.1f} (goal >= {goal:g}: "
+              f"{'met' if ratio >= goal else 'not met'})")
     _steadiness(timer, "OSQP")
-    _breakdown(timer, "OSQP", solver_time, iterations)
+    _breakdown(timer, runner)
 
 
 def _table(timer: Timer, disagreement: dict) -> None:
@@ -263,38 +338,46 @@ def _steadiness(timer: Timer, name: str) -> None:
     wall, cpu = np.array(timer.wall[name]), np.array(timer.cpu[name])
     preempted = np.array(timer.preempted[name])
     wall_ratio = np.percentile(wall, 95) / np.median(wall)
-    print(f"{name} p95 / median: wall {wall_ratio:.2f} (goal < 3: "
+    print(f"  {name} p95 / median: wall {wall_ratio:.2f} (goal < 3: "
           f"{'met' if wall_ratio < 3 else 'not met'}), thread CPU "
           f"{np.percentile(cpu, 95) / np.median(cpu):.2f}")
     if np.any(~preempted):
         calm = wall[~preempted]
-        print(f"  {int(preempted.sum())} of {len(wall)} steps were preempted (involuntary "
+        print(f"    {int(preempted.sum())} of {len(wall)} steps were preempted (involuntary "
               f"context switch); the other steps: p95 / median "
               f"{np.percentile(calm, 95) / np.median(calm):.2f}")
 
 
-def _breakdown(timer: Timer, name: str, solver_time: list, iterations: list) -> None:
-    wall, inner = np.median(timer.wall[name]), np.median(solver_time)
-    its = np.array(iterations)
-    print(f"where {name}'s step goes (medians): {wall * 1e6:.1f} us wall = {inner * 1e6:.1f} us "
-          f"in OSQP's update+solve ({inner / wall:.0%}) + {(wall - inner) * 1e6:.1f} us of Python "
-          f"(vectors, calls, result); OSQP p95 {np.percentile(solver_time, 95) * 1e6:.1f} us")
+def _breakdown(timer: Timer, runner: OSQPRunner) -> None:
+    results = runner.results
+    wall = np.median(timer.wall["OSQP"])
+    inner = np.array([result.solver_time for result in results])
+    its = np.array([result.iterations for result in results])
+    interval = runner.mpc.settings.get("adaptive_rho_interval", 0)
+    print(f"  where OSQP's step goes (medians): {wall * 1e6:.1f} us wall = "
+          f"{np.median(inner) * 1e6:.1f} us in OSQP's update+solve ({np.median(inner) / wall:.0%})"
+          f" + {(wall - np.median(inner)) * 1e6:.1f} us of Python (vectors, calls, result); "
+          f"OSQP's own p95 {np.percentile(inner, 95) * 1e6:.1f} us")
     print(f"  iterations: median {np.median(its):.0f}, p95 {np.percentile(its, 95):.0f}, max "
-          f"{its.max()}; garbage collections during these steps: {timer.collections[name]} "
-          f"(all solvers: {sum(timer.collections.values())})")
+          f"{its.max()}; steps past the rho-update interval ({interval}): "
+          f"{int(np.sum(its > interval)) if interval else 'n/a'}; fallback steps: "
+          f"{runner.mpc.infeasible_steps}; garbage collections during OSQP steps: "
+          f"{timer.collections['OSQP']} (during all solvers: {sum(timer.collections.values())})")
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=400)
-    parser.add_argument("--diffdrive-steps", type=int, default=None,
-                        help="steps of the differential-drive run (default: --steps; 0 skips)")
+    parser.add_argument("--layout", choices=("both", "holonomic", "differential"),
+                        default="both")
+    parser.add_argument("--chunk", type=int, default=25,
+                        help="steps per solver in turn in the replay phase")
     args = parser.parse_args()
     load = os.getloadavg()[0]
-    run_holonomic(args.steps)
-    diffdrive_steps = args.steps if args.diffdrive_steps is None else args.diffdrive_steps
-    if diffdrive_steps > 0:
-        run_diffdrive(diffdrive_steps)
+    if args.layout in ("both", "holonomic"):
+        run_holonomic(args.steps, args.chunk)
+    if args.layout in ("both", "differential"):
+        run_diffdrive(args.steps, args.chunk)
     print(f"\nload average (1 min) {load:.2f} at the start, {os.getloadavg()[0]:.2f} at the end, "
           f"on {os.cpu_count()} cores")
 

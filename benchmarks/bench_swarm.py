@@ -1,17 +1,24 @@
 """Swarm coverage: vectorized steps against a plain per-robot Python loop, same run.
 
-Both versions do the same work per step with the uniform density: mirror the
-robots near the walls, one Delaunay triangulation (qhull, shared), every
-robot's Voronoi cell from the circumcentres around it, shoelace centroid,
-coverage law with the forward-only box projection, motor lag, unicycle arc,
-and contact projection (one KD-tree per contact pass).  The loop version
-does everything after the library calls robot by robot in Python floats.
+Both versions do the same work per step with the uniform density: keep the
+triangulation of the robots, their mirror images near the walls and a fixed
+frame (qhull, shared, only when it must be rebuilt), check every triangle's
+orientation, flip the edges that are no longer locally Delaunay, reorder the
+fans that changed, every robot's Voronoi cell from the circumcentres around
+it, shoelace centroid, coverage law with the forward-only box projection,
+motor lag, unicycle arc, contact projection and overlap count over a Verlet
+neighbour list (a KD-tree when rebuilt, shared).  The vectorized version is
+:class:`brushdesign.control.swarm.SwarmStepper`, the body of ``run_swarm``;
+the loop version does everything after the library calls triangle by
+triangle, edge by edge, robot by robot and pair by pair in Python floats.
 The loop is first checked to reproduce the vectorized run over a few steps.
 
 Run: ``python benchmarks/bench_swarm.py`` from the repository root (about 20 s).  Prints
-robot-steps per second, the speed-up, and the real-time factor (simulated
-seconds per wall second at the controller step) at 26 and 1000 robots, beside
-Kilombo's ~1000 robots at ~100x real time.
+CPU time per step (best of 3; the wall time on an idle machine), robot-steps
+per second and the speed-up over the same first steps, and the real-time
+factor (simulated seconds per CPU second at the controller step) over a
+longer run, at 26 and 1000 robots, beside Kilombo's ~1000 robots at ~100x
+real time.
 """
 
 from __future__ import annotations
@@ -70,10 +77,10 @@ class LoopCells:
     def centroids(self, points):
         if self.images is not None:
             augmented = self.place(points)
-            flipped = self.flip_all(augmented) if self.valid(augmented) else None
-            if flipped is not None:
-                if flipped:
-                    self.fans = self.build_fans(augmented, points)
+            changed = self.flip_all(augmented) if self.valid(augmented) else None
+            if changed is not None:
+                if changed:
+                    self.update_fans(augmented, points, changed)
                 result = self.polygon_centroids(augmented, points)
                 if result is not None:
                     return result
@@ -117,12 +124,16 @@ class LoopCells:
         return all(cross(augmented, *triangle) > self.flat for triangle in self.simplices)
 
     def flip_all(self, augmented):
-        """Lawson flips until every edge is locally Delaunay: how many (None: too many)."""
+        """Lawson flips until every edge is locally Delaunay: corners of flipped edges.
+
+        None when there are too many flips.
+        """
         simplices, neighbors = self.simplices, self.neighbors
         stack = [(t, k) for t in range(len(simplices)) for k in range(3)
                  if neighbors[t][k] > t]
         limit = 30 * len(stack)
         flipped = 0
+        changed = set()
         while stack:
             t, k = stack.pop()  # an edge of triangle t, whatever t now is
             s = neighbors[t][k]
@@ -145,18 +156,26 @@ class LoopCells:
                 neighbors[ca][neighbors[ca].index(t)] = s
             stack += [(t, 0), (t, 2), (s, 0), (s, 1)]
             flipped += 1
-        return flipped
+            changed.update((a, b, c, d))
+        return changed
 
-    def build_fans(self, augmented, points):
+    def build_fans(self, augmented, points, owners=None):
+        """Each robot's triangles by barycentre angle (only for ``owners`` when given)."""
         n = len(points)
         fans = [[] for _ in range(n)]
         for index, triangle in enumerate(self.simplices):
             for owner in triangle:
-                if owner < n:
+                if owner < n and (owners is None or owner in owners):
                     gx = sum(augmented[v][0] for v in triangle) / 3 - points[owner][0]
                     gy = sum(augmented[v][1] for v in triangle) / 3 - points[owner][1]
                     fans[owner].append((math.atan2(gy, gx), index))
         return [[index for _, index in sorted(fan)] for fan in fans]
+
+    def update_fans(self, augmented, points, changed):
+        fresh = self.build_fans(augmented, points, changed)
+        for owner in changed:
+            if owner < len(points):
+                self.fans[owner] = fresh[owner]
 
     def polygon_centroids(self, augmented, points):
         width, height = self.width, self.height
@@ -342,8 +361,10 @@ def best_time(step, fresh, steps, repeats):
 def case(the_design, robots, width, height, steps, loop_steps, repeats=3):
     """Agreement check, then the speed-up over the same first steps and the run's real time."""
     run = Case(the_design, robots, width, height)
-    check = min(loop_steps, 5)
-    _, vector_state = timed(vector_step, *run.vector(), check)
+    check = min(loop_steps, 20)
+    vector_start, vector_setup = run.vector()
+    _, vector_state = timed(vector_step, vector_start, vector_setup, check)
+    tracker = vector_setup[0].tracker
     _, loop_state = timed(loop_step, *run.loop(), check)
     agreement = np.max(np.abs(vector_state[0] - np.array(loop_state[0])))
     if not agreement < 1e-9 or vector_state[3] != loop_state[3]:
@@ -355,7 +376,7 @@ def case(the_design, robots, width, height, steps, loop_steps, repeats=3):
     loop_rate = robots * loop_steps / loop_time
     real_time = steps * run.dt / run_time
     print(f"{robots:5d} robots, {width:g} m x {height:g} m; loop agrees to {agreement:.1e} m "
-          f"after {check} steps")
+          f"after {check} steps ({tracker.rebuilds} triangulation, {tracker.flips} flips)")
     print(f"      first {loop_steps} steps: vectorized {vector_rate:10.4g} robot-steps/s "
           f"({vector_time / loop_steps * 1e3:.3g} ms/step), loop {loop_rate:10.4g} robot-steps/s "
           f"({loop_time / loop_steps * 1e3:.3g} ms/step); speed-up {vector_rate / loop_rate:.1f}x")

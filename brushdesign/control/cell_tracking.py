@@ -2,14 +2,14 @@
 
 Between two steps of a swarm the generators move a few millimetres, so the
 Delaunay triangulation of the generators and their mirror images (see
-:mod:`brushdesign.control.coverage`) changes by a few edge flips, or not at
+:mod:`brushdesign.control.voronoi`) changes by a few edge flips, or not at
 all.  :class:`CellTracker` keeps the last triangulation and, for the new
 positions of the same points (the same mirror images of the same
 generators):
 
 1. checks that it is still a triangulation of their convex hull: every
    triangle counter-clockwise with a non-negligible area.  The hull is the
-   fixed square of the four frame points (see ``coverage._mirrors``), so the
+   fixed square of the four frame points (see ``voronoi._mirrors``), so the
    triangles then cover it exactly once (the covering number of a point is
    the winding number of the boundary, 1);
 2. flips every edge that is not locally Delaunay (Lawson's algorithm, in
@@ -21,8 +21,8 @@ generators):
    checks, as the fresh computation does, that they lie in the rectangle
    (which makes the cells those of the generators clipped to the rectangle).
 
-If a check fails it triangulates afresh (:func:`coverage.triangulated_cells`).
-The cells are then those of :func:`coverage.voronoi_cells` up to rounding
+If a check fails it triangulates afresh (:func:`voronoi.triangulated_cells`).
+The cells are then those of :func:`voronoi.voronoi_cells` up to rounding
 and to the tie tolerance of step 2: an edge counts as locally Delaunay when
 the in-circle determinant is at most ``1e-12 (|a-d|^2 + |b-d|^2 + |c-d|^2)^2``
 (mirror images make co-circular quadruples exactly, and either diagonal of
@@ -35,7 +35,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from brushdesign.control.coverage import Cells, Fans, Triangulation, triangulated_cells
+from brushdesign.control.voronoi import Cells, Fans, Triangulation, triangulated_cells
 
 #: In-circle determinants below this share of their scale count as co-circular.
 INCIRCLE_TOLERANCE = 1e-12
@@ -65,12 +65,12 @@ class CellTracker:
         self._mesh: _Mesh | None = None
 
     def cells(self, points: np.ndarray) -> Cells:
-        """The cells of ``points`` (n, 2) [m], as :func:`coverage.voronoi_cells`.
+        """The cells of ``points`` (n, 2) [m], as :func:`voronoi.voronoi_cells`.
 
         Raises
         ------
         ValueError
-            As :func:`coverage.voronoi_cells`.
+            As :func:`voronoi.voronoi_cells`.
         """
         points = np.asarray(points, dtype=float)
         mesh = self._mesh
@@ -88,7 +88,7 @@ class CellTracker:
 
     def _repaired(self, mesh: _Mesh, points: np.ndarray) -> Cells | None:
         augmented = mesh.triangulation.points(points)
-        if not mesh.covers_hull(augmented):
+        if not mesh.positively_oriented(augmented):
             return None
         for _ in range(self.max_rounds):
             flipped = mesh.flip_round(augmented)
@@ -134,7 +134,7 @@ class _Mesh:
                    simplices[s, j])
         self.edge = (t, k, s, j, *corners)
 
-    def covers_hull(self, augmented: np.ndarray) -> bool:
+    def positively_oriented(self, augmented: np.ndarray) -> bool:
         """Whether every triangle is counter-clockwise (and not flat) at these positions.
 
         The hull is the fixed frame square, convex whatever the generators do.

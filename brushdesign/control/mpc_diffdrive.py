@@ -25,7 +25,12 @@ import numpy as np
 import osqp
 from scipy import sparse
 
-from brushdesign.control.mpc_holonomic import MPCWeights, StepResult
+from brushdesign.control.mpc_holonomic import (
+    SOLVED_STATUS,
+    DirectOSQP,
+    MPCWeights,
+    StepResult,
+)
 from brushdesign.control.trajectories import Trajectory
 from brushdesign.physics.brush_sets import sides_from_unicycle
 
@@ -87,11 +92,23 @@ def unicycle_reference(trajectory: Trajectory, times, track_width: float):
 
 
 class DiffDriveMPC:
-    """The LTV MPC (see the module docstring)."""
+    """The LTV MPC (see the module docstring).
 
+    Every index map is fixed in the constructor.  A step evaluates the
+    reference's headings once into a small basis (``cos psi``, ``sin psi``,
+    ``v sin psi``, ``v cos psi``, 1); the values of ``A`` are that basis taken
+    at a fixed index map times fixed coefficients, and ``q``, ``l``, ``u`` are
+    written in place into preallocated arrays; then one update (vectors and
+    matrix values) and a warm-started solve.
+    """
+
+    #: As :attr:`HolonomicMPC.DEFAULT_SETTINGS`: eps 1e-5 in scaled units, no
+    #: polishing, no over-relaxation (about 8 iterations a step, against 30 with
+    #: ``alpha`` 1.6), the termination test every 4 iterations and a rho update only
+    #: after 40 (each step refactorizes for its new matrix anyway).
     DEFAULT_SETTINGS = {"eps_abs": 1e-5, "eps_rel": 1e-5, "max_iter": 4000, "polishing": False,
-                        "verbose": False, "warm_starting": True,
-                        "adaptive_rho_interval": 25}
+                        "verbose": False, "warm_starting": True, "alpha": 1.0,
+                        "check_termination": 4, "adaptive_rho_interval": 40}
 
     def __init__(self, config: DiffDriveMPCConfig, settings: dict | None = None) -> None:
         self.config = config
@@ -105,14 +122,38 @@ class DiffDriveMPC:
         self._order = marked.data.astype(int) - 1  # CSC position -> COO entry
         self._pattern = marked
         self.P = self._hessian()
+        kinds, steps, coefficients = _value_map(N, config.turn_scale)
+        self._value_index = (kinds * N + steps)[self._order]
+        self._value_coefficient = coefficients[self._order]
         difference = sparse.identity(N) - sparse.eye(N, k=-1)
-        self._difference = sparse.kron(difference, sparse.identity(2), format="csr")
-        self._difference_t = self._difference.T.tocsr()
+        change = sparse.kron(difference.T @ difference, sparse.identity(2)).toarray()
+        self._change_hessian = config.weights.change * change  # S D^T D, dense (2N, 2N)
         self.solver: osqp.OSQP | None = None
+        self._osqp: DirectOSQP | None = None
         self.last_sides = np.zeros(2)
         self.plan: np.ndarray | None = None
         self.infeasible_steps = 0
         self.saturated_steps = 0
+        self._prepare()
+
+    def _prepare(self) -> None:
+        """Preallocated buffers and views of the hot path."""
+        N, n = self.config.horizon, 5 * self.config.horizon
+        self._basis = np.ones((5, N))  # cos, sin, v sin, v cos, 1 (the last row stays 1)
+        self._speed = np.empty(N)
+        self._matrix_values = np.empty(len(self._value_index))
+        self._data = np.zeros(3 * n)
+        self._q, self._lower, self._upper = self._data[:n], self._data[n:2 * n], self._data[2 * n:]
+        self._q_input = self._q[3 * N:]
+        self._equality = self._lower[:3 * N].reshape(N, 3)
+        self._lower_box = self._lower[3 * N:].reshape(N, 2)
+        self._upper_box = self._upper[3 * N:]
+        self._side_reference = np.empty((N, 2))
+        self._plan = np.zeros(n)
+        self._shift_index = np.concatenate([np.arange(3, 3 * N), np.arange(3 * N - 3, 3 * N),
+                                            np.arange(3 * N + 2, n), [n - 2, n - 1]])
+        c = self.config
+        self._column_scale = np.array([1.0 / c.length_scale, 1.0 / c.length_scale, 1.0])
 
     def _hessian(self) -> sparse.csc_matrix:
         c, w, N = self.config, self.config.weights, self.config.horizon
@@ -123,24 +164,31 @@ class DiffDriveMPC:
                           sparse.identity(2))
         return sparse.block_diag([sparse.diags(state_weight), P_u], format="csc")
 
+    def _fill_basis(self, reference_states: np.ndarray, reference_sides: np.ndarray) -> None:
+        """The basis rows from the headings and speeds (SI) of the first N reference steps."""
+        N, basis, speed = self.config.horizon, self._basis, self._speed
+        psi = reference_states[:N, 2]
+        np.add(reference_sides[:N, 0], reference_sides[:N, 1], out=speed)
+        speed *= 0.5 / self.config.side_speed_max
+        np.cos(psi, out=basis[0])
+        np.sin(psi, out=basis[1])
+        np.multiply(speed, basis[1], out=basis[2])
+        np.multiply(speed, basis[0], out=basis[3])
+
+    def _fill_matrix(self) -> np.ndarray:
+        values = np.take(self._basis, self._value_index, out=self._matrix_values)
+        values *= self._value_coefficient
+        return values
+
     def matrices(self, reference_states, reference_sides):
         """Values of the constraint matrix in CSC order, scaled.
 
         ``reference_states`` (N+1, 3) and ``reference_sides`` (N+1, 2) in SI; the
         order follows :func:`_constraint_pattern`.
         """
-        c, N = self.config, self.config.horizon
-        psi = reference_states[:N, 2]
-        speed = 0.5 * (reference_sides[:N, 0] + reference_sides[:N, 1]) / c.side_speed_max
-        cos_half, sin_half = 0.5 * np.cos(psi), 0.5 * np.sin(psi)
-        ones = np.ones(N)
-        input_block = np.stack([-cos_half, -cos_half, -sin_half, -sin_half,
-                                c.turn_scale * ones, -c.turn_scale * ones], 1)
-        coupling = np.stack([-ones, -ones, -ones, speed * np.sin(psi), -speed * np.cos(psi)], 1)
-        first = np.concatenate([np.ones(3), input_block[0]])
-        rest = np.concatenate([coupling[1:], np.ones((N - 1, 3)), input_block[1:]], 1)
-        values = np.concatenate([first, rest.ravel(), np.ones(2 * N)])
-        return values[self._order]
+        self._fill_basis(np.asarray(reference_states, dtype=float),
+                         np.asarray(reference_sides, dtype=float))
+        return self._fill_matrix().copy()
 
     def step(self, pose, reference_states, reference_sides) -> StepResult:
         """One MPC step; returns the side speeds to apply [m/s].
@@ -151,50 +199,92 @@ class DiffDriveMPC:
         reference_states : (N+1, 3), reference_sides : (N+1, 2)   at ``t + k dt``
         """
         start = time.perf_counter()
-        c, N, w = self.config, self.config.horizon, self.config.weights
-        L, smax = c.length_scale, c.side_speed_max
-        ref = np.array(reference_states, dtype=float)
-        sides_ref = np.asarray(reference_sides, dtype=float) / smax
-        Ax = self.matrices(ref, np.asarray(reference_sides, dtype=float))
-        residual = _reference_residual(ref, sides_ref, c)
-        error0 = np.array([(pose[0] - ref[0, 0]) / L, (pose[1] - ref[0, 1]) / L,
-                           _wrap(pose[2] - ref[0, 2])])
-        A0 = _state_jacobian(ref[0, 2], 0.5 * (sides_ref[0, 0] + sides_ref[0, 1]))
-        equality = residual.copy()
-        equality[:3] += A0 @ error0
-        s_ref = sides_ref[:N].ravel()
-        lower = np.concatenate([equality, -s_ref])
-        upper = np.concatenate([equality, 1.0 - s_ref])
-        b = np.zeros(2 * N)
-        b[:2] = self.last_sides
-        q_u = w.change * (self._difference_t @ (self._difference @ s_ref - b))
-        q = np.concatenate([np.zeros(3 * N), q_u])
+        c, N = self.config, self.config.horizon
+        ref = np.asarray(reference_states, dtype=float)
+        sides = np.asarray(reference_sides, dtype=float)
+        self._fill_basis(ref, sides)
+        matrix_values = self._fill_matrix()
+        self._fill_vectors(np.asarray(pose, dtype=float), ref, sides)
         if self.solver is None:
-            A = sparse.csc_matrix((Ax, self._pattern.indices, self._pattern.indptr),
-                                  shape=self._pattern.shape)
-            self.solver = osqp.OSQP()
-            self.solver.setup(self.P, q, A, lower, upper, **self.settings)
+            self._setup(matrix_values)
         else:
-            self.solver.update(q=q, l=lower, u=upper, Ax=Ax)
+            self._osqp.update(self._q, self._lower, self._upper, matrix_values)
             if self.plan is not None:
-                self.solver.warm_start(x=self.plan)
-        result = self.solver.solve(raise_error=False)
-        solved = result.info.status_val in (1, 2) and result.x is not None and bool(
-            np.all(np.isfinite(result.x)))
+                self._osqp.warm_start(self.plan)
+        info, z = self._osqp.solve()
+        solved = info.status_val in SOLVED_STATUS and z is not None and math.isfinite(z.sum())
+        left, right = self._side_reference[0].tolist()
         if solved:
-            z = np.asarray(result.x, dtype=float)
-            sides = np.clip(z[3 * N:3 * N + 2] + s_ref[:2], 0.0, 1.0)
-            self.plan = _shift_plan(z, N)
+            delta_left, delta_right = z[3 * N:3 * N + 2].tolist()
+            left, right = left + delta_left, right + delta_right
+            np.take(z, self._shift_index, out=self._plan)
+            self.plan = self._plan
         else:
             self.infeasible_steps += 1
-            sides = np.clip(s_ref[:2], 0.0, 1.0)
-        saturated = bool(np.any(sides <= 1e-4) or np.any(sides >= 1.0 - 1e-4))
-        self.saturated_steps += int(saturated)
-        self.last_sides = sides
-        return StepResult(sides * smax, str(result.info.status), bool(solved),
-                          int(result.info.iter),
-                          float(result.info.solve_time + result.info.update_time),
-                          time.perf_counter() - start, saturated)
+        left, right = min(max(left, 0.0), 1.0), min(max(right, 0.0), 1.0)
+        saturated = min(left, right) <= 1e-4 or max(left, right) >= 1.0 - 1e-4
+        self.saturated_steps += saturated
+        self.last_sides = np.array([left, right])
+        wall = time.perf_counter() - start
+        return StepResult(self.last_sides * c.side_speed_max, info.status, solved, info.iter,
+                          info.solve_time + info.update_time, wall, saturated)
+
+    def _fill_vectors(self, pose: np.ndarray, ref: np.ndarray, sides: np.ndarray) -> None:
+        """``q``, ``l``, ``u`` in place (scaled); the basis is already filled."""
+        c, N, w = self.config, self.config.horizon, self.config.weights
+        equality, side_reference = self._equality, self._side_reference
+        # d_k = x^r_k + f(x^r_k, s^r_k) - x^r_{k+1}, scaled (see _reference_residual)
+        np.subtract(ref[:N], ref[1:N + 1], out=equality)
+        equality *= self._column_scale
+        equality[:, 0] += self._basis[3]
+        equality[:, 1] += self._basis[2]
+        np.multiply(sides[:N], 1.0 / c.side_speed_max, out=side_reference)
+        equality[:, 2] += c.turn_scale * (side_reference[:, 1] - side_reference[:, 0])
+        # the first row also carries A_0 e_0
+        error_x, error_y, error_psi = (pose - ref[0]).tolist()
+        error_psi = _wrap(error_psi)
+        v_sin, v_cos = float(self._basis[2, 0]), float(self._basis[3, 0])
+        first = equality[0]
+        first += (error_x / c.length_scale - v_sin * error_psi,
+                  error_y / c.length_scale + v_cos * error_psi, error_psi)
+        self._upper[:3 * N] = self._lower[:3 * N]
+        np.negative(side_reference, out=self._lower_box)
+        np.subtract(1.0, side_reference.ravel(), out=self._upper_box)
+        np.dot(self._change_hessian, side_reference.ravel(), out=self._q_input)
+        self._q_input[:2] -= w.change * self.last_sides
+
+    def _setup(self, matrix_values: np.ndarray) -> None:
+        A = sparse.csc_matrix((matrix_values.copy(), self._pattern.indices, self._pattern.indptr),
+                              shape=self._pattern.shape)
+        self.solver = osqp.OSQP()
+        self.solver.setup(self.P, self._q.copy(), A, self._lower.copy(), self._upper.copy(),
+                          **self.settings)
+        self._osqp = DirectOSQP(self.solver)
+
+
+def _value_map(N: int, turn_scale: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Each entry of ``A`` (COO order of :func:`_constraint_pattern`) as coefficient x basis.
+
+    Returns the basis row (0 ``cos psi_k``, 1 ``sin psi_k``, 2 ``v_k sin psi_k``,
+    3 ``v_k cos psi_k``, 4 one), the step ``k`` and the coefficient of every entry.
+    """
+    kinds, steps, coefficients = [], [], []
+
+    def add(k: int, entries) -> None:
+        for kind, coefficient in entries:
+            kinds.append(kind)
+            steps.append(k)
+            coefficients.append(coefficient)
+
+    for k in range(N):
+        if k > 0:  # -A_k on e_{k-1}
+            add(k, [(4, -1.0), (4, -1.0), (4, -1.0), (2, 1.0), (3, -1.0)])
+        add(k, [(4, 1.0)] * 3)  # e_k
+        add(k, [(0, -0.5), (0, -0.5), (1, -0.5), (1, -0.5), (4, turn_scale),
+                (4, -turn_scale)])  # -B_k
+    for k in range(N):
+        add(k, [(4, 1.0), (4, 1.0)])  # the side-speed box
+    return np.asarray(kinds), np.asarray(steps), np.asarray(coefficients)
 
 
 def _constraint_pattern(N: int) -> tuple[np.ndarray, np.ndarray]:
@@ -218,14 +308,8 @@ def _constraint_pattern(N: int) -> tuple[np.ndarray, np.ndarray]:
     return np.asarray(rows), np.asarray(cols)
 
 
-def _state_jacobian(psi: float, speed: float) -> np.ndarray:
-    """``A_k`` in scaled units (speed in units of ``s_max``)."""
-    return np.array([[1.0, 0.0, -speed * math.sin(psi)], [0.0, 1.0, speed * math.cos(psi)],
-                     [0.0, 0.0, 1.0]])
-
-
 def _reference_residual(ref: np.ndarray, sides_ref: np.ndarray, c: DiffDriveMPCConfig):
-    """``d_k`` for k = 0..N-1 (scaled), stacked."""
+    """``d_k`` for k = 0..N-1 (scaled), stacked: the plain statement of what the step fills."""
     N, L = c.horizon, c.length_scale
     speed = 0.5 * (sides_ref[:N, 0] + sides_ref[:N, 1])
     turn = (sides_ref[:N, 1] - sides_ref[:N, 0]) * c.turn_scale
@@ -234,11 +318,6 @@ def _reference_residual(ref: np.ndarray, sides_ref: np.ndarray, c: DiffDriveMPCC
                                  ref[:N, 2] + turn])
     actual = np.column_stack([ref[1:, 0] / L, ref[1:, 1] / L, ref[1:, 2]])
     return (predicted - actual).ravel()
-
-
-def _shift_plan(z: np.ndarray, N: int) -> np.ndarray:
-    e, u = z[:3 * N].reshape(N, 3), z[3 * N:].reshape(N, 2)
-    return np.concatenate([np.vstack([e[1:], e[-1:]]).ravel(), np.vstack([u[1:], u[-1:]]).ravel()])
 
 
 def _wrap(angle: float) -> float:

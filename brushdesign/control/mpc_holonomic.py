@@ -279,7 +279,7 @@ class DirectOSQP:
             else:
                 self.solver.update(q=q, l=lower, u=upper, Ax=matrix_values)
             return
-        self._raw.update_data_vec(q=q, l=lower, u=upper)
+        self._raw.update_data_vec(q, lower, upper)
         if matrix_values is not None:
             self._raw.update_data_mat(P_x=None, P_i=None, A_x=matrix_values, A_i=None)
 
@@ -321,12 +321,13 @@ class HolonomicMPC:
     """
 
     #: eps 1e-5 in scaled units (1e-5 of the speed limit); no polishing in the loop;
-    #: the termination test every 4 iterations (a warm-started step converges in
-    #: about 8) and a rho update only after 40, so an ordinary step costs no
-    #: refactorization while a hard one still adapts rho.
+    #: no over-relaxation (``alpha`` 1: warm-started from the shifted plan, ADMM then
+    #: meets the tolerance in about 4 iterations, against about 8 with OSQP's 1.6);
+    #: the termination test every 4 iterations and a rho update only after 40, so an
+    #: ordinary step costs no refactorization while a hard one still adapts rho.
     DEFAULT_SETTINGS = {"eps_abs": 1e-5, "eps_rel": 1e-5, "max_iter": 4000, "polishing": False,
-                        "verbose": False, "warm_starting": True, "check_termination": 4,
-                        "adaptive_rho_interval": 40}
+                        "verbose": False, "warm_starting": True, "alpha": 1.0,
+                        "check_termination": 4, "adaptive_rho_interval": 40}
 
     def __init__(self, config: HolonomicMPCConfig, settings: dict | None = None) -> None:
         self.config = config

@@ -4,14 +4,17 @@ Each step (sample time ``dt``, the spec's ``control.step``):
 
 1. the Voronoi cells of all robots inside the rectangle and their centroids
    with the density (:mod:`brushdesign.control.coverage`, one triangulation
-   for the whole swarm);
+   for the whole swarm, kept from step to step and repaired by edge flips by
+   :class:`brushdesign.control.cell_tracking.CellTracker`: the same cells as
+   a fresh triangulation up to rounding);
 2. the coverage point of each robot is the point ``p_i`` a distance
    ``lookahead`` ahead of its axle (near-identity diffeomorphism, Olfati-Saber
    2002); it is the Voronoi generator and is steered as a single integrator
    with the coverage law ``u = k (C_i - p_i)`` (Cortes et al. 2004),
    saturated at the design's side speed, turned into forward-only side
    speeds ``0 <= v_L, v_R <= v_max`` by the exact box projection of
-   :func:`brushdesign.control.diffdrive.sides_for_point_velocity`.  A target
+   :func:`brushdesign.control.diffdrive.sides_for_point_velocity` (solved in
+   closed form by :func:`box_projection`).  A target
    behind the robot makes that projection stop both sides (a forward-only
    robot cannot back up), so while the target is farther than the centroidal
    tolerance such a ``u`` is replaced by one of the same size pointing
@@ -25,7 +28,9 @@ Each step (sample time ``dt``, the spec's ``control.step``):
    pushed apart along the line of centres and robots are kept inside the
    walls (a projection contact model: brushbots bump and slide).  Pairs that
    still overlap by more than ``contact_tolerance`` afterwards are counted as
-   collisions.
+   collisions.  Near pairs come from a Verlet list (:class:`NeighbourList`),
+   rebuilt with a KD-tree only after a robot has moved a body radius
+   (:mod:`brushdesign.control.contacts`).
 
 The run stops after ``steps`` steps when given, else when every robot is
 within ``tolerance`` of its cell's centroid ("centroidal") or after
@@ -39,9 +44,14 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from brushdesign.control.cell_tracking import CellTracker
+from brushdesign.control.contacts import (
+    NeighbourList,
+    contact_neighbours,
+    count_overlaps,
+    resolve_contacts,
+)
 from brushdesign.control.coverage import (
     CellMoments,
     Cells,
@@ -56,6 +66,24 @@ from brushdesign.control.diffdrive import DiffDriveLimits
 from brushdesign.errors import SpecError
 from brushdesign.physics.brush_sets import unicycle_from_sides
 from brushdesign.spec.model import Design
+
+__all__ = [
+    "MAX_PACKING",
+    "NeighbourList",
+    "SwarmConfig",
+    "SwarmResult",
+    "SwarmStepper",
+    "advance",
+    "box_projection",
+    "check_config",
+    "contact_neighbours",
+    "count_overlaps",
+    "coverage_commands",
+    "initial_state",
+    "points_ahead",
+    "resolve_contacts",
+    "run_swarm",
+]
 
 #: Largest share of the domain the robots' discs may cover at the start.
 MAX_PACKING = 0.5
@@ -357,103 +385,6 @@ def advance(positions, headings, sides, commands, limits: DiffDriveLimits, dt: f
     middle = headings + 0.5 * turn
     moved = positions + chord[:, None] * np.column_stack([np.cos(middle), np.sin(middle)])
     return moved, np.mod(headings + turn + math.pi, 2 * math.pi) - math.pi, new_sides
-
-
-class NeighbourList:
-    """Pairs of robots that may be within ``reach`` of each other (a Verlet list).
-
-    The pairs within ``reach + skin`` are found with a KD-tree and kept until
-    some robot has moved more than ``skin / 2`` since; until then every pair
-    nearer than ``reach`` is among them (two robots close in by at most
-    ``skin``), so a query over the list is exact.
-
-    Parameters
-    ----------
-    reach : float [m]     largest distance asked for
-    skin : float [m]      margin, > 0
-    """
-
-    def __init__(self, reach: float, skin: float) -> None:
-        self.reach = reach
-        self.skin = skin
-        self.builds = 0
-        self._anchor: np.ndarray | None = None
-        self._pairs = np.empty((0, 2), dtype=np.intp)
-
-    def candidates(self, positions: np.ndarray) -> np.ndarray:
-        """Pairs ``(i, j)``, ``i < j``, holding every pair nearer than ``reach``; (m, 2)."""
-        anchor = self._anchor
-        if anchor is not None and len(anchor) == len(positions):
-            moved = positions - anchor
-            if np.max(moved[:, 0] ** 2 + moved[:, 1] ** 2) < (0.5 * self.skin) ** 2:
-                return self._pairs
-        self._anchor = positions.copy()
-        self._pairs = cKDTree(positions).query_pairs(self.reach + self.skin,
-                                                     output_type="ndarray").astype(np.intp)
-        self.builds += 1
-        return self._pairs
-
-    def pairs_within(self, positions: np.ndarray, distance: float) -> tuple[np.ndarray, ...]:
-        """Pairs at most ``distance`` (<= ``reach``) apart: ``(pairs (m, 2), offsets (m, 2))``.
-
-        ``offsets`` are ``positions[j] - positions[i]`` [m].
-        """
-        if distance > self.reach:
-            raise ValueError(f"distance {distance!r} m beyond the list's reach {self.reach!r} m")
-        pairs = self.candidates(positions)
-        offset = positions[pairs[:, 1]] - positions[pairs[:, 0]]
-        near = offset[:, 0] ** 2 + offset[:, 1] ** 2 <= distance**2
-        return pairs[near], offset[near]
-
-
-def contact_neighbours(radius: float) -> NeighbourList:
-    """The neighbour list of the contact model for discs of ``radius`` [m] (skin ``2 radius``)."""
-    return NeighbourList(2.0 * radius, 2.0 * radius)
-
-
-def resolve_contacts(positions, radius: float, width: float, height: float,
-                     iterations: int = 50,
-                     neighbours: NeighbourList | None = None) -> tuple[np.ndarray, int]:
-    """Push overlapping discs apart and inside the walls (projection contact model).
-
-    Each pass moves both discs of every overlapping pair half the overlap
-    apart along their line of centres (coincident centres: along ``+x``),
-    then clips them inside the walls; passes repeat until no pair overlaps
-    or ``iterations`` passes.  ``neighbours`` (a list made by
-    :func:`contact_neighbours`, kept from step to step) only saves work.
-
-    Returns the new positions (n, 2) [m] and the number of pairs in contact
-    before the projection.
-    """
-    neighbours = neighbours or contact_neighbours(radius)
-    low = np.array([radius, radius])
-    high = np.array([width, height]) - radius
-    positions = np.clip(positions, low, high)
-    n = len(positions)
-    contacts = -1
-    for _ in range(iterations):
-        pairs, offset = neighbours.pairs_within(positions, 2 * radius * (1 - 1e-12))
-        if contacts < 0:
-            contacts = len(pairs)
-        if not len(pairs):
-            break
-        distance = np.hypot(offset[:, 0], offset[:, 1])
-        apart = distance > 0
-        push = 0.5 * (2 * radius - distance) * (1 + 1e-9) / np.where(apart, distance, 1.0)
-        push_x = np.where(apart, offset[:, 0] * push, push)
-        push_y = np.where(apart, offset[:, 1] * push, 0.0)
-        shift = np.empty((n, 2))
-        shift[:, 0] = np.bincount(pairs[:, 1], push_x, n) - np.bincount(pairs[:, 0], push_x, n)
-        shift[:, 1] = np.bincount(pairs[:, 1], push_y, n) - np.bincount(pairs[:, 0], push_y, n)
-        positions = np.clip(positions + shift, low, high)
-    return positions, max(contacts, 0)
-
-
-def count_overlaps(positions, radius: float, tolerance: float,
-                   neighbours: NeighbourList | None = None) -> int:
-    """Pairs whose discs overlap by more than ``tolerance`` [m]."""
-    neighbours = neighbours or contact_neighbours(radius)
-    return len(neighbours.pairs_within(positions, 2 * radius - tolerance)[0])
 
 
 class _Frames:
