@@ -15,11 +15,12 @@ Two phases, both with every solver in the same loop so that machine load falls
 on all of them alike:
 
 1. interleaved: the OSQP controller drives the plant; at every step every
-   solver solves the same QP (same state, reference and last input), in an
-   order rotated from step to step.  Each solver then runs right after the
-   others and the plant, with its code and data out of the CPU caches.
+   solver solves the same QP (same state, reference and last input), in a
+   random order drawn at each step (so each solver follows each other one and
+   the plant equally often).  Each solver then runs right after another one
+   or the plant, with its code and data out of the CPU caches.
 2. replay: fresh solvers over the recorded states, a chunk of consecutive
-   steps per solver in turn (order rotated), each keeping its own warm start:
+   steps per solver in turn (random order), each keeping its own warm start:
    the caches stay warm within a chunk, as in a loop that does little else
    (the first step of each chunk, cold, is solved but not timed).
 
@@ -154,9 +155,9 @@ def _involuntary_switches() -> int:
     return resource.getrusage(who).ru_nivcsw
 
 
-def _rotated(names: list, k: int) -> list:
-    k %= len(names)
-    return names[k:] + names[:k]
+def _shuffled(names: list, rng: np.random.Generator) -> list:
+    """A random order: each solver follows each other one (and the plant) equally often."""
+    return [names[i] for i in rng.permutation(len(names))]
 
 
 class OSQPRunner:
@@ -176,7 +177,7 @@ def _twin(twin):
 
 
 def closed_loop(solvers: dict, cases, advance, steps: int, scale: float):
-    """Phase 1: the OSQP controller drives the plant; every solver, rotated, at each step.
+    """Phase 1: the OSQP controller drives the plant; every solver, shuffled, at each step.
 
     ``cases()`` gives the current case ``(state, references..., last input)``,
     ``advance(u)`` steps the plant with OSQP's input.  Returns the timer, the
@@ -184,9 +185,10 @@ def closed_loop(solvers: dict, cases, advance, steps: int, scale: float):
     """
     names, timer, recorded = list(solvers), Timer(solvers), []
     disagreement = dict.fromkeys(names, 0.0)
-    for k in range(steps):
+    rng = np.random.default_rng(0)
+    for _ in range(steps):
         case = cases()
-        inputs = {name: timer(name, solvers[name], case) for name in _rotated(names, k)}
+        inputs = {name: timer(name, solvers[name], case) for name in _shuffled(names, rng)}
         for name, value in inputs.items():
             disagreement[name] = max(disagreement[name],
                                      float(np.max(np.abs(value - inputs["OSQP"]))) / scale)
@@ -200,15 +202,16 @@ def replay(solvers: dict, recorded: list, chunk: int, reference: list, scale: fl
     """Phase 2: fresh solvers over the recorded cases, ``chunk`` steps at a time each.
 
     Each solver keeps its own warm start from chunk to chunk; the order of the
-    solvers rotates from chunk to chunk.  The first step of a chunk runs with
+    solvers is shuffled from chunk to chunk.  The first step of a chunk runs with
     the caches of the solver before it (phase 1 measures that case), so it is
     solved but not timed.  Disagreement is against OSQP's inputs of phase 1
     (zero for OSQP itself when the controller is deterministic).
     """
     names, timer = list(solvers), Timer(solvers)
     disagreement = dict.fromkeys(names, 0.0)
-    for index, first in enumerate(range(0, len(recorded), chunk)):
-        for name in _rotated(names, index):
+    rng = np.random.default_rng(1)
+    for first in range(0, len(recorded), chunk):
+        for name in _shuffled(names, rng):
             for k in range(first, min(first + chunk, len(recorded))):
                 value = timer(name, solvers[name], recorded[k], record=k > first)
                 disagreement[name] = max(disagreement[name],
@@ -253,13 +256,13 @@ def run_holonomic(steps: int, chunk: int) -> None:
           f"{0.7 * vmax:.3g} m/s)")
     timer, recorded, disagreement = closed_loop(solvers, case, advance, steps, vmax)
     goals = (("cvxpy+OSQP", 10.0), ("IPOPT defaults", 40.0), ("IPOPT QP+warm", 40.0))
-    _report("1. interleaved: every solver at every step, order rotated (caches cold: each "
-            "solver runs right after the others or the plant)", timer, disagreement,
+    _report("1. interleaved: every solver at every step, in a random order (caches cold: "
+            "each solver runs right after another one or the plant)", timer, disagreement,
             solvers["OSQP"], goals)
     fresh = holonomic_solvers(setup)
     reference = [result.input for result in solvers["OSQP"].results]
     timer, disagreement = replay(fresh, recorded, chunk, reference, vmax)
-    _report(f"2. replay of the recorded states, {chunk} steps per solver in turn, order rotated "
+    _report(f"2. replay of the recorded states, {chunk} steps per solver in turn, random order "
             "(caches warm; the first step of each chunk is not timed)", timer, disagreement,
             fresh["OSQP"], goals)
 
@@ -301,7 +304,7 @@ def run_diffdrive(steps: int, chunk: int) -> None:
     timer, recorded, disagreement = closed_loop(solvers, case, advance, steps,
                                                 config.side_speed_max)
     goals = (("cvxpy+OSQP", 10.0),)
-    _report("1. interleaved, order rotated", timer, disagreement, solvers["OSQP"], goals)
+    _report("1. interleaved, random order", timer, disagreement, solvers["OSQP"], goals)
     fresh = solvers_of()
     reference = [result.input for result in solvers["OSQP"].results]
     timer, disagreement = replay(fresh, recorded, chunk, reference, config.side_speed_max)

@@ -62,10 +62,12 @@ def holonomic_controller_json(setup: HolonomicSetup) -> dict:
         "updates": {
             "q": "[-Q r_1..r_N, -R w_0..w_{N-1}] with -S u_prev added to the u_0 entries",
             "l[0:2], u[0:2]": "x_0 (current position, scaled)",
-            "u[2N+sN : 2N+sN+s]": "g_change + G_change u_prev (s = polygon sides)",
+            "l, u[2N+rN : 2N+rN+r]": "-+g_change + G_change_rows u_prev (r = rows per polygon: "
+                                     "s/2 two-sided rows for even s)",
         },
         "speed_polygon": {"G": qp["G_speed"].tolist(), "g": _vector(qp["g_speed"])},
         "change_polygon": {"G": qp["G_change"].tolist(), "g": _vector(qp["g_change"]),
+                           "rows": qp["G_change_rows"].tolist(),
                            "limit": setup.change_source},
         "actuation": {
             "inclination_rad": setup.actuation.inclination,

@@ -346,10 +346,10 @@ class HolonomicMPC:
         """Preallocated vectors, index maps and scale factors of the hot path.
 
         ``q``, ``l`` and ``u`` are views into one buffer.  The entries that depend
-        on ``x_0``, ``u_{-1}`` and ``w_0`` (the first two of ``q``, ``l`` and ``u``,
-        and the first change rows of ``l`` and ``u``) are ``K @ [x_0 (SI), u_{-1},
-        w_0 (SI), 1]`` written at ``self._targets``; the rest of ``q`` is the
-        reference and its velocity times a constant.
+        on ``x_0``, ``u_{-1}`` and ``w_0`` (the ``u_0`` entries of ``q``, the first
+        two rows of ``l`` and ``u`` and their first change rows) are
+        ``K @ [x_0 (SI), u_{-1}, w_0 (SI), 1]``, written at ``self._targets`` after
+        the rest of ``q`` (the reference and its velocity times a constant).
         """
         c, w, qp, N = self.config, self.config.weights, self.qp, self.config.horizon
         n, m, r = 4 * N, len(qp["l"]), qp["rows_per_step"]
@@ -374,7 +374,8 @@ class HolonomicMPC:
         self._velocity_factor = -w.input / c.speed_max
         reach = 2.0 * N * c.length_scale
         self._reach2, self._velocity_to_reach = reach * reach, reach / c.speed_max
-        self._check = np.empty((2 * N, 2))
+        # rows: offsets of the reference and its velocity scaled to the same reach
+        self._check, self._row_norms, self._ones = np.empty((2 * N, 2)), np.empty(2 * N), np.ones(2)
         self._plan = np.zeros(n)
         self._shift_index = np.concatenate([np.arange(2, 2 * N), [2 * N - 2, 2 * N - 1],
                                             np.arange(2 * N + 2, n), [n - 2, n - 1]])
@@ -403,7 +404,8 @@ class HolonomicMPC:
         check = self._check
         np.subtract(reference, position, out=check[:N])
         np.multiply(velocity, self._velocity_to_reach, out=check[N:])
-        if np.einsum("ij,ij->i", check, check).max() > self._reach2:
+        np.multiply(check, check, out=check)
+        if np.dot(check, self._ones, out=self._row_norms).max() > self._reach2:
             reference, velocity = self._conditioned(position, reference, velocity)
         np.multiply(reference, self._reference_factor, out=self._q_reference)
         np.multiply(velocity, self._velocity_factor, out=self._q_velocity)
