@@ -21,7 +21,7 @@ from brushdesign.optimize import optimize_spec
 from brushdesign.optimize.buildability import bristle_outer_diameter, buildability_margins
 from brushdesign.optimize.problem import DesignProblem
 from brushdesign.optimize.solve import DEFAULT_STARTS, starting_points
-from brushdesign.physics.brush import section_area, section_fiber_distance, section_second_moment
+from brushdesign.physics.brush import brush_properties
 from brushdesign.physics.evaluate import design_terms
 from brushdesign.spec import load_spec
 
@@ -40,11 +40,10 @@ def numpy_terms(spec, u):
     size = dict(diameter=brush.section.diameter, width=brush.section.width,
                 thickness=brush.section.thickness)
     n = brush.bristles
-    material = brush.material
-    stiffness = n * material.youngs_modulus * section_second_moment(brush.section.shape, **size)
-    mass = n * material.density * section_area(brush.section.shape, **size) * brush.length
+    stiffness, mass, fiber = brush_properties(brush.section.shape, brush.material, n, brush.length,
+                                              **size)
     terms = design_terms(fixed, brush.length, brush.inclination, fixed.motor.speed, stiffness,
-                         mass, section_fiber_distance(brush.section.shape, **size))
+                         mass, fiber)
     robot = fixed.robot
     build = buildability_margins(robot.layout, n,
                                  bristle_outer_diameter(brush.section.shape, **size),

@@ -140,7 +140,7 @@ class OutputDir:
         if not self.path.is_dir():
             return set()
         out = set()
-        for entry in self.path.iterdir():
+        for entry in sorted(self.path.iterdir()):
             if entry.name == MANIFEST or entry.name in self.owned:
                 continue
             if entry.name.startswith(".") and entry.name.endswith(".tmp"):

@@ -6,7 +6,7 @@
 # and a battery), the regime II geometry and the Stewart platform dimensions (chosen so
 # the platform tilts the rods up to ~17 deg from vertical: inclinations down to ~73 deg).
 name: paper-fully-actuated
-model: quasi-static
+model: resonant   # target.resonance needs it; far below resonance it equals the paper's model
 robot:
   layout: holonomic
   mass: 250 g

@@ -48,7 +48,8 @@ def print_table(p: Performance, console: Console | None = None) -> None:
         ("inclination", f"{math.degrees(d['inclination_rad']):.3g} deg"),
         ("motor speed", f"{d['motor_speed_rad_s'] * 60 / (2 * math.pi):.5g} rpm"),
         ("bristles per set", f"{d['bristle_count']}"),
-        ("velocity (" + p.model + ")", f"{p.velocity_m_s * 100:.4g} cm/s"),
+        ("velocity (" + p.model + ")", f"{p.velocity_m_s * 100:.4g} cm/s"
+         + ("" if p.regime1["within_model"] else "  (outside the model)")),
         ("  quasi-static", f"{p.regime1['velocity_quasi_static_m_s'] * 100:.4g} cm/s"),
         ("  resonant", f"{p.regime1['velocity_resonant_m_s'] * 100:.4g} cm/s"),
         ("natural frequency", f"{p.natural_frequency_rad_s * 60 / (2 * math.pi):.5g} rpm"),
@@ -65,6 +66,8 @@ def print_table(p: Performance, console: Console | None = None) -> None:
             ("regime II velocity", f"{p.regime2['velocity_m_s'] * 100:.4g} cm/s"),
         ]
     rows.append(("regime", f"{p.regime}: {p.regime_detail['reason']}"))
+    if not p.regime1["within_model"]:
+        rows.append(("regime I model", p.regime1["model_note"]))
     for name, value in rows:
         table.add_row(name, value)
     console.print(table)

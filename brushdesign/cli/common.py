@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import json
 import sys
 from pathlib import Path
@@ -45,6 +46,24 @@ def load_input(path: str, overrides: dict[str, str] | None = None) -> Spec:
 
         return load_design_file(path, overrides=overrides)
     return load_spec(path, overrides=overrides)
+
+
+def output_folder(args: argparse.Namespace, name: str) -> Path:
+    """Where ``track`` and ``swarm`` write: ``-o DIR``, else the folder of a given
+    ``design.json``, else ``reports/<safe name>``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace   with ``output`` (str or None) and ``spec`` (the input path)
+    name : str                  the spec's name
+    """
+    from brushdesign.io import safe_name
+
+    if args.output:
+        return Path(args.output)
+    if Path(args.spec).suffix.lower() == ".json":
+        return Path(args.spec).resolve().parent
+    return Path("reports") / safe_name(name)
 
 
 def print_json(obj: object) -> None:

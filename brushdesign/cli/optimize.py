@@ -147,7 +147,6 @@ def print_summary(result: OptimizationResult, files: dict[str, Path],
         mark = "" if value >= 1.0 else " [red](not met)[/red]"
         table.add_row(f"margin {name}", number(value, 4) + mark)
     console.print(table)
-    console.print(result.objective["statement"].capitalize() + ".")
     for line in result.explanation:
         console.print(line)
     if result.sensitivities:

@@ -17,11 +17,11 @@ import argparse
 import re
 from pathlib import Path
 
-from brushdesign.cli.common import load_input, parse_sets, print_json
+from brushdesign.cli.common import load_input, output_folder, parse_sets, print_json
 from brushdesign.control.coverage import Density, GaussianDensity, UniformDensity
 from brushdesign.control.swarm import SwarmConfig, SwarmResult, run_swarm
 from brushdesign.errors import SpecError
-from brushdesign.io import OutputDir, safe_name
+from brushdesign.io import OutputDir
 from brushdesign.spec import Design
 from brushdesign.spec.units import UnitParseError, parse_quantity
 
@@ -118,15 +118,6 @@ def parse_density(text: str) -> Density:
     if not values["sigma"] > 0:
         raise SpecError("sigma must be positive", file="--density")
     return GaussianDensity((values["x"], values["y"]), values["sigma"])
-
-
-def output_folder(args: argparse.Namespace, name: str) -> Path:
-    """``-o DIR``, else the folder of a given design.json, else ``reports/<safe name>``."""
-    if args.output:
-        return Path(args.output)
-    if Path(args.spec).suffix.lower() == ".json":
-        return Path(args.spec).resolve().parent
-    return Path("reports") / safe_name(name)
 
 
 def run(args: argparse.Namespace) -> int:

@@ -58,7 +58,19 @@ class ControllerRun:
     """One closed-loop run (SI).
 
     ``solve_times`` are wall-clock times per step (not deterministic: they are
-    reported, never saved); everything else is reproducible.
+    printed, saved only on request); everything else is reproducible.
+
+    Attributes
+    ----------
+    t : ndarray, shape (n,) [s]
+    positions : ndarray, shape (n, 2) [m]
+    errors : ndarray, shape (n,) [m]           distance to the reference
+    motor_speeds : ndarray, shape (n,) [rad/s]
+    solve_times : ndarray, shape (n - 1,) [s]  wall-clock time of each controller step
+    solver_times : ndarray, shape (n - 1,) [s] OSQP's own solve time (zeros without a QP)
+    iterations : ndarray of int, shape (n - 1,), or None
+        OSQP (ADMM) iterations of each step; None for a controller that solves
+        no QP (the point tracking law).
     """
 
     name: str
@@ -69,7 +81,7 @@ class ControllerRun:
     motor_speeds: np.ndarray
     solve_times: np.ndarray
     solver_times: np.ndarray
-    iterations: np.ndarray
+    iterations: np.ndarray | None
     infeasible_steps: int = 0
     saturated_steps: int = 0
     outside_validity_substeps: int = 0
@@ -178,8 +190,9 @@ def _run_holonomic(design: Design, trajectory: Trajectory, name: str, times):
         plant.step(omega, cranks, dt)
     errors = np.linalg.norm(positions - trajectory.position(times), axis=1)
     run = ControllerRun(name, setup.describe(name), times, positions, errors, motor, wall,
-                        solver_time, iterations, infeasible_steps=mpc.infeasible_steps if mpc
-                        else 0, saturated_steps=mpc.saturated_steps if mpc else saturated,
+                        solver_time, iterations if mpc else None,
+                        infeasible_steps=mpc.infeasible_steps if mpc else 0,
+                        saturated_steps=mpc.saturated_steps if mpc else saturated,
                         outside_validity_substeps=plant.invalid_substeps)
     return run, setup.limits_json(trajectory)
 
@@ -228,7 +241,8 @@ def _run_diffdrive(design: Design, trajectory: Trajectory, name: str, times):
     description = ("LTV MPC about the reference (OSQP)" if mpc else
                    f"point {ell:.3g} m ahead of the axle (near-identity diffeomorphism)")
     run = ControllerRun(name, description, times, positions, errors, motor, wall, solver_time,
-                        iterations, infeasible_steps=mpc.infeasible_steps if mpc else 0,
+                        iterations if mpc else None,
+                        infeasible_steps=mpc.infeasible_steps if mpc else 0,
                         saturated_steps=mpc.saturated_steps if mpc else saturated,
                         outside_validity_substeps=plant.invalid_substeps)
     sides_needed = ref_sides[: n]

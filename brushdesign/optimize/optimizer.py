@@ -166,10 +166,10 @@ def _optimize(spec: Spec, problem: DesignProblem, starts: int, progress: Progres
     lines = explain.summary_lines(met, binding, margins)
     lines += [f"The exact hole layout of the parts fails: {name} = {value:.4g} (below 1)."
               for name, value in unbuildable.items()]
-    if successful == 0:
-        lines.insert(0, f"IPOPT converged from none of the {count} starting points (last status "
-                        f"{final.return_status}): the solver stopped, so this design is the best "
-                        "point it reached, not a proof that the targets are out of reach.")
+    if not final.success:
+        lines.insert(0, f"IPOPT did not converge at the kept design (status "
+                        f"{final.return_status}): this is the best point the solver reached, "
+                        "not a proof that the targets are out of reach.")
     reachable: dict = {}
     if not solved_met and explain_infeasible:
         more, reachable = _what_if(solver, final, points)

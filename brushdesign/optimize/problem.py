@@ -38,7 +38,7 @@ from brushdesign.optimize.buildability import (
     bristle_outer_diameter,
     mount_margins,
 )
-from brushdesign.physics.brush import section_area, section_fiber_distance, section_second_moment
+from brushdesign.physics.brush import brush_properties
 from brushdesign.physics.evaluate import MARGIN_NAMES, design_terms
 from brushdesign.spec.model import VARIABLE_PATHS, Spec
 
@@ -64,7 +64,7 @@ FIXED_PARAMETER_PATHS = (
 
 #: Free variables that make the mount rule piecewise constant: while any is free the NLP
 #: uses the rule's smooth conservative relaxation, otherwise the exact integer rule.
-LAYOUT_VARIABLES = frozenset({"brush.section.diameter", "brush.bristles", "robot.track_width"})
+LAYOUT_VARIABLES = ("brush.section.diameter", "brush.bristles", "robot.track_width")
 
 #: Objective weights, appended to the spec parameters.
 WEIGHT_NAMES = ("margin", "velocity_slack", "resonance_slack", "velocity", "regularization")
@@ -163,7 +163,7 @@ class DesignProblem:
         self.n_free = len(self.free_paths)
         self.bristle_index = (self.free_paths.index("brush.bristles")
                               if "brush.bristles" in self.free_paths else None)
-        self.exact_layout = not LAYOUT_VARIABLES & set(self.free_paths)
+        self.exact_layout = not set(LAYOUT_VARIABLES) & set(self.free_paths)
         self._build(spec)
 
     # -- construction --------------------------------------------------------------------
@@ -192,12 +192,11 @@ class DesignProblem:
         brush = symbolic.brush
         section = brush.section
         size = dict(diameter=section.diameter, width=section.width, thickness=section.thickness)
-        material = brush.material
         n = brush.bristles
-        stiffness = n * material.youngs_modulus * section_second_moment(section.shape, **size)
-        mass = n * material.density * section_area(section.shape, **size) * brush.length
+        stiffness, mass, fiber = brush_properties(section.shape, brush.material, n,
+                                                  brush.length, **size)
         terms = design_terms(symbolic, brush.length, brush.inclination, symbolic.motor.speed,
-                             stiffness, mass, section_fiber_distance(section.shape, **size))
+                             stiffness, mass, fiber)
         body = symbolic.robot.body
         build = mount_margins(
             self.layout, n, bristle_outer_diameter(section.shape, **size), brush.inclination,

@@ -55,21 +55,48 @@ class BrushSet:
     damping_ratio: float
 
 
+def brush_properties(shape: str, material, count, length, diameter=None, width=None,
+                     thickness=None):
+    """Bending stiffness, mass and fibre distance of a brush set (floats or CasADi).
+
+    Parameters
+    ----------
+    shape : {"circle", "rectangle"}
+    material : Material          ``youngs_modulus`` [Pa] and ``density`` [kg/m^3]
+    count : float  [-]           bristles in parallel
+    length : float  [m]          free length
+    diameter, width, thickness : float  [m]  the section's size
+
+    Returns
+    -------
+    (bending_stiffness [N m^2], brush_mass [kg], fiber_distance [m])
+
+    Examples
+    --------
+    >>> from brushdesign.spec import Material
+    >>> steel = Material("steel", 2.1e11, 7850.0, 2.5e8, 0.005)
+    >>> EI, mass, c = brush_properties("circle", steel, 1, 0.01, diameter=2.4e-3)
+    >>> round(EI, 4), round(mass * 1e3, 4), c
+    (0.342, 0.3551, 0.0012)
+    """
+    size = dict(diameter=diameter, width=width, thickness=thickness)
+    stiffness = count * material.youngs_modulus * section_second_moment(shape, **size)
+    mass = count * material.density * section_area(shape, **size) * length
+    return stiffness, mass, section_fiber_distance(shape, **size)
+
+
 def brush_set(design: Design) -> BrushSet:
     """The :class:`BrushSet` of a design."""
     brush = design.spec.brush
     section = brush.section
-    kwargs = dict(
-        diameter=design.bristle_diameter, width=section.width, thickness=section.thickness
-    )
     material = brush.material
-    n = design.bristle_count
+    stiffness, mass, fiber = brush_properties(
+        section.shape, material, design.bristle_count, design.brush_length,
+        diameter=design.bristle_diameter, width=section.width, thickness=section.thickness)
     return BrushSet(
-        bending_stiffness=n * material.youngs_modulus * section_second_moment(section.shape,
-                                                                              **kwargs),
-        brush_mass=n * material.density * section_area(section.shape, **kwargs)
-        * design.brush_length,
-        fiber_distance=section_fiber_distance(section.shape, **kwargs),
+        bending_stiffness=stiffness,
+        brush_mass=mass,
+        fiber_distance=fiber,
         youngs_modulus=material.youngs_modulus,
         yield_strength=material.yield_strength,
         damping_ratio=material.damping_ratio,

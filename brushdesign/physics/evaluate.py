@@ -220,7 +220,29 @@ def _regime1_json(design: Design, brush: BrushSet, terms: dict) -> dict:
         "bending_stiffness_n_m2": brush.bending_stiffness,
         "brush_mass_kg": brush.brush_mass,
         "root_stress_pa": float(terms["stress"]),
+        **_model_validity(design, terms),
     }
+
+
+def _model_validity(design: Design, terms: dict) -> dict:
+    """Whether the regime I step formula is inside its geometric validity.
+
+    ``delta = l cos(a - theta) - l cos(a)`` grows with ``theta`` only up to
+    ``theta = a`` (the bent brush vertical); past it the formula gives shrinking and
+    then negative steps that mean nothing.  The bend-angle limit of the spec keeps a
+    valid design far from this; the flag tells when a fixed design is beyond it.
+    """
+    model_angle = terms["theta_dynamic"] if design.spec.model == "resonant" else terms[
+        "theta_static"]
+    angle = max(float(terms["theta_static"]), float(model_angle))
+    if angle >= design.inclination:
+        return {"within_model": False,
+                "model_note": "the bend angle passes the brush inclination: the step formula "
+                              "is outside its validity and the speed is meaningless"}
+    if min(float(terms["margins"]["bend_static"]), float(terms["margins"]["bend_dynamic"])) < 1:
+        return {"within_model": False,
+                "model_note": "the bend angle exceeds the spec's small-angle limit"}
+    return {"within_model": True, "model_note": ""}
 
 
 def _regime2_json(hop: HoppingResult) -> dict:
@@ -248,7 +270,7 @@ def _layout_json(design: Design, velocity: float) -> dict:
     robot = design.spec.robot
     out: dict = {"layout": robot.layout, "brush_sets": robot.brush_sets}
     if robot.layout == "differential" and design.track_width:
-        out["max_forward_speed_m_s"] = velocity
+        out["forward_speed_m_s"] = velocity
         out["max_turn_rate_rad_s"] = velocity / design.track_width
     return out
 

@@ -380,6 +380,10 @@ def _build(v: dict, source: str, text: str) -> Spec:
             f"max bend angle ({math.degrees(v['limits']['max_bend_angle']):g} deg) must be below "
             f"the smallest brush inclination ({math.degrees(smallest):g} deg): past it the "
             "bent brush would cross the vertical", path="limits.max_bend_angle")
+    if v["target"]["resonance"] and v["model"] == "quasi-static":
+        raise SpecError(
+            "target.resonance needs model: resonant (the quasi-static model ignores the brush "
+            "dynamics, so the speed it predicts at resonance would be wrong)", path="model")
     motor_defaults = {"cylinder": (0.007, 0.020), "coin": (0.010, 0.0034)}[motor_raw["shape"]]
     motor = Motor(
         unbalance=motor_raw["unbalance"],

@@ -14,7 +14,7 @@ pytestmark = [
 ]
 
 
-@pytest.mark.parametrize("fixture", ["head_design", "paper_design"])
+@pytest.mark.parametrize("fixture", ["head_design", "diffdrive_design", "paper_design"])
 def test_slicer_accepts_every_part(fixture, request, tmp_path):
     design = request.getfixturevalue(fixture)
     summary = write_parts(design.spec, OutputDir(tmp_path), slice_with_slicer=True)

@@ -10,7 +10,7 @@ from brushdesign.errors import DesignFileError
 from brushdesign.io import OutputDir
 from brushdesign.optimize import load_design_file, optimize_spec, write_design_file
 from brushdesign.physics.evaluate import evaluate
-from brushdesign.spec import Design
+from brushdesign.spec import Design, parse_spec
 
 
 @pytest.fixture(scope="module")
@@ -34,7 +34,9 @@ def test_round_trip_reproduces_predictions(design_path):
     spec = load_design_file(design_path)
     assert evaluate(Design.from_spec(spec)).to_json() == data["predicted"]
     assert data["format"] == 1 and data["status"] == "optimal"
-    assert set(data["values"]) == set(spec.free_variables()) | set(data["values"])
+    assert spec.is_fixed
+    original = parse_spec(data["spec"]["text"])
+    assert set(data["values"]) == set(original.free_variables())
 
 
 def test_overrides_win_over_stored_values(design_path):

@@ -9,7 +9,7 @@ import pytest
 
 from brushdesign.optimize import get_problem, optimize_spec
 from brushdesign.optimize.buildability import bristle_outer_diameter, buildability_margins
-from brushdesign.physics.brush import section_area, section_fiber_distance, section_second_moment
+from brushdesign.physics.brush import brush_properties
 from brushdesign.physics.evaluate import design_terms, evaluate
 from brushdesign.spec import Design, parse_spec
 
@@ -20,11 +20,10 @@ def grid_terms(spec, length, inclination, omega):
     size = dict(diameter=brush.section.diameter, width=brush.section.width,
                 thickness=brush.section.thickness)
     n = brush.bristles
-    material = brush.material
-    stiffness = n * material.youngs_modulus * section_second_moment(brush.section.shape, **size)
-    mass = n * material.density * section_area(brush.section.shape, **size) * length
+    stiffness, mass, fiber = brush_properties(brush.section.shape, brush.material, n, length,
+                                              **size)
     terms = design_terms(spec, length, inclination, omega, stiffness, mass,
-                         section_fiber_distance(brush.section.shape, **size))
+                         fiber)
     robot = spec.robot
     build = buildability_margins(robot.layout, n,
                                  bristle_outer_diameter(brush.section.shape, **size),

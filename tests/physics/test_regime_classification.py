@@ -85,3 +85,16 @@ def test_speed_curve_agrees_with_evaluate(diffdrive_design):
             spec = diffdrive_design.spec.with_values({"motor.speed": omega})
             expected = evaluate(Design.from_spec(spec), hopping=False).regime1[key]
             assert value == pytest.approx(expected, rel=1e-12)
+
+
+def test_bend_past_the_inclination_is_flagged_outside_the_model(diffdrive_design):
+    """Closed form: ``l (cos(a - theta) - cos a)`` turns negative for ``theta > 2a``; at
+    60000 rpm the 6 mm nylon brush's static angle (``F l^2 cos a / 3EI``) passes 2a, so the
+    speed is negative and must be flagged, not reported as a valid prediction."""
+    design = Design.from_spec(diffdrive_design.spec.with_values({"motor.speed": 6283.0}))
+    performance = evaluate(design)
+    assert performance.regime1["bend_angle_rad"] > 2 * design.inclination
+    assert performance.velocity_m_s < 0
+    assert performance.regime1["within_model"] is False
+    assert "inclination" in performance.regime1["model_note"]
+    assert evaluate(diffdrive_design).regime1["within_model"] is True

@@ -110,3 +110,13 @@ def test_deep_nesting_is_refused_without_recursion_error():
     """Reference: a 5000-level flow list would exhaust Python's recursion limit."""
     with pytest.raises(SpecError, match="nested deeper"):
         parse_spec("name: " + "[" * 5000 + "]" * 5000, source="deep.yaml")
+
+
+def test_resonance_target_needs_the_resonant_model(tmp_path, specs_dir):
+    """Reference: the quasi-static model has no brush dynamics, so a resonance target with it
+    would promise a speed the model cannot predict; the loader refuses the pair."""
+    text = (specs_dir / "toothbrush-head.yaml").read_text().replace(
+        "model: resonant", "model: quasi-static")
+    with pytest.raises(SpecError, match="model: resonant") as info:
+        parse_spec(text, source="head.yaml")
+    assert info.value.path == "model"
