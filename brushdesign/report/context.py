@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import plotly.graph_objects as go
 
 from brushdesign import __version__
+from brushdesign.errors import DesignFileError
 from brushdesign.physics.evaluate import evaluate
 from brushdesign.report import figures, figures_runs, parts3d, sections
 from brushdesign.report.bom import UNIT_PRICES, bill_of_materials
@@ -89,56 +91,98 @@ def physics_context(inputs: ReportInputs) -> dict:
     }
 
 
+def _spread(values: list[float] | None, factor: float = 1.0, digits: int = 3) -> str:
+    """'median / p95' of a per-step series, '' when absent."""
+    if not values:
+        return ""
+    ordered = np.asarray(values) * factor
+    return (f"{sections.fmt(float(np.median(ordered)), digits)} / "
+            f"{sections.fmt(float(np.percentile(ordered, 95)), digits)}")
+
+
+def _tracking_row(run: dict, name: str, ctrl: dict) -> list[str]:
+    stats = ctrl["stats"]
+    if "solve_time_median_s" in stats:
+        timing = (f"{sections.fmt(stats['solve_time_median_s'] * 1e3, 3)} / "
+                  f"{sections.fmt(stats['solve_time_p95_s'] * 1e3, 3)}")
+    else:
+        timing = "not saved"
+    steps = int(stats["steps"])
+    return [sections.fmt(run["speed_m_s"] * 100, 3), name,
+            sections.fmt(stats["rms_error_m"] * 100, 3),
+            sections.fmt(stats["max_error_m"] * 100, 3),
+            f"{int(stats['saturated_steps'])} / {steps}",
+            f"{int(stats['infeasible_steps'])}",
+            _spread(ctrl["iterations"], digits=3) or "no QP", timing]
+
+
+def _tracking_notes(runs: list[dict]) -> list[str]:
+    notes = []
+    if not figures_runs.has_solve_times(runs):
+        notes.append("wall-clock solve times per step (median and p95) are printed by "
+                     "'brushdesign track' and not saved, so that tracking.json and this report "
+                     "are the same on every run; the histogram counts OSQP iterations per "
+                     "step instead ('track --save-timings' saves the times too)")
+    else:
+        notes.append("tracking.json holds wall-clock solve times (saved with --save-timings): "
+                     "they are of the machine and run that wrote it")
+    for run in runs:
+        limits = run["limits"]
+        if limits.get("reference_exceeds_reachable") is True:
+            reach = limits.get("speed_max_m_s", limits.get("side_speed_max_m_s"))
+            where = (f" (valid speed limit {reach * 100:.3g} cm/s, set by {limits.get('limit')})"
+                     if isinstance(reach, (int, float)) else "")
+            notes.append(f"at {run['speed_m_s'] * 100:.3g} cm/s the reference exceeds what the "
+                         f"design reaches inside regime I{where}: the controllers run saturated")
+    if len(runs) < 2:
+        notes.append("one reference speed only; the paper's experiment compares 3.5 and 7 cm/s")
+    return notes
+
+
 def tracking_context(inputs: ReportInputs) -> dict:
     """The tracking section: summary rows and figures, or why it is absent."""
     if inputs.tracking.data is None:
         return {"reason": inputs.tracking.reason, "figures": [], "rows": []}
-    runs = tracking_runs(inputs.tracking.data)  # type: ignore[arg-type]
-    if not runs:
-        return {"reason": "tracking.json holds no run with controllers", "figures": [],
-                "rows": []}
-    rows = []
-    for run in runs:
-        for name, ctrl in run["controllers"].items():
-            stats = ctrl["stats"]
-            rows.append([
-                "" if run["speed_m_s"] is None else sections.fmt(run["speed_m_s"] * 100, 3),
-                name,
-                *(sections.fmt(stats[key] * factor, 3) if key in stats else ""
-                  for key, factor in (("rms_error_m", 100), ("max_error_m", 100),
-                                      ("solve_time_median_s", 1e3),
-                                      ("solve_time_p95_s", 1e3))),
-                sections.fmt(stats.get("infeasible_steps")),
-            ])
-    shown = []
-    if figures_runs.has_paths(runs):
-        shown.append(_figure("fig-tracking-paths", figures_runs.tracking_paths_figure(runs)))
-    if figures_runs.has_errors(runs):
-        shown.append(_figure("fig-tracking-error", figures_runs.tracking_error_figure(runs)))
+    try:
+        runs = tracking_runs(inputs.tracking.data)  # type: ignore[arg-type]
+    except DesignFileError as exc:
+        return {"reason": f"{exc}", "figures": [], "rows": []}
+    rows = [_tracking_row(run, name, ctrl) for run in runs
+            for name, ctrl in run["controllers"].items()]
+    shown = [_figure("fig-tracking-paths", figures_runs.tracking_paths_figure(runs)),
+             _figure("fig-tracking-error", figures_runs.tracking_error_figure(runs))]
+    if figures_runs.has_iterations(runs):
+        shown.append(_figure(
+            "fig-solver-iterations", figures_runs.iterations_figure(runs),
+            "How many ADMM iterations OSQP took in each controller step, counted over the run "
+            "(log scale); the point tracking law solves no QP. Iteration counts do not change "
+            "from run to run, unlike wall-clock times."))
     if figures_runs.has_solve_times(runs):
         shown.append(_figure("fig-solve-times", figures_runs.solve_time_figure(runs)))
-    notes = []
-    if not figures_runs.has_solve_times(runs):
-        notes.append("tracking.json holds no per-step solve times (they are wall-clock and "
-                     "differ from run to run); the table shows any the file records")
-    if len(runs) < 2:
-        notes.append("one reference speed only; the paper's experiment compares 3.5 and 7 cm/s")
-    return {"reason": "", "figures": shown, "rows": rows, "notes": notes,
-            "trajectory": runs[0]["trajectory"]}
+    return {"reason": "", "figures": shown, "rows": rows, "notes": _tracking_notes(runs),
+            "trajectory": runs[0]["trajectory"],
+            "speeds": _speeds_text([run["speed_m_s"] for run in runs])}
+
+
+def _speeds_text(speeds: list[float]) -> str:
+    """'reference speed 3.5 cm/s' or 'reference speeds 3.5 and 7 cm/s' [m/s in]."""
+    labels = [f"{speed * 100:.3g}" for speed in speeds]
+    if len(labels) == 1:
+        return f"reference speed {labels[0]} cm/s"
+    return f"reference speeds {', '.join(labels[:-1])} and {labels[-1]} cm/s"
 
 
 def swarm_context(inputs: ReportInputs) -> dict:
     """The swarm section."""
     if inputs.swarm.data is None:
         return {"reason": inputs.swarm.reason, "figures": [], "rows": []}
-    run = swarm_run(inputs.swarm.data)  # type: ignore[arg-type]
-    shown = []
-    if run["cells"] or run["paths"] or run["final"]:
-        shown.append(_figure("fig-swarm", figures_runs.swarm_figure(run)))
-    if run["cost"]:
-        shown.append(_figure("fig-coverage-cost", figures_runs.coverage_cost_figure(run["cost"])))
-    reason = "" if shown else "swarm.json holds no cells, paths or costs to draw"
-    return {"reason": reason, "figures": shown, "rows": sections.flat_rows(run["stats"])}
+    try:
+        run = swarm_run(inputs.swarm.data)  # type: ignore[arg-type]
+    except DesignFileError as exc:
+        return {"reason": f"{exc}", "figures": [], "rows": []}
+    shown = [_figure("fig-swarm", figures_runs.swarm_figure(run)),
+             _figure("fig-coverage-cost", figures_runs.coverage_cost_figure(run["cost"]))]
+    return {"reason": "", "figures": shown, "rows": sections.flat_rows(run["stats"])}
 
 
 def parts_context(inputs: ReportInputs, brush_mass_kg: float) -> dict:

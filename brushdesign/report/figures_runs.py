@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import math
+from collections import Counter
+
 import plotly.graph_objects as go
 from plotly.subplots import make_subplots
 
@@ -16,102 +19,138 @@ def _color(name: str, index: int) -> str:
 
 
 def _cm(values: list) -> list:
-    return [None if v is None else v * 100.0 for v in thin(values, MAX_POINTS // 8)]
+    """Metres to centimetres, thinned to a drawable number of points."""
+    return [v * 100.0 for v in thin(values, MAX_POINTS // 8)]
 
 
 def _speed_label(run: dict) -> str:
-    speed = run["speed_m_s"]
-    return f"{speed * 100:.3g} cm/s" if speed is not None else "speed not given"
+    return f"{run['speed_m_s'] * 100:.3g} cm/s"
+
+
+def _panels(count: int) -> tuple[int, int]:
+    """(rows, columns) for one panel per reference speed: up to three a row."""
+    columns = min(count, 3)
+    return math.ceil(count / columns), columns
+
+
+def _place(index: int, columns: int) -> dict:
+    return {"row": index // columns + 1, "col": index % columns + 1}
 
 
 def tracking_paths_figure(runs: list[dict]) -> go.Figure:
-    """Reference and controller paths in the plane, one panel per reference speed."""
-    shown = runs[:2]
-    fig = make_subplots(rows=1, cols=len(shown), horizontal_spacing=0.08,
-                        subplot_titles=[f"reference speed {_speed_label(r)}" for r in shown])
-    for col, run in enumerate(shown, start=1):
-        if run["reference"] is not None:
-            xs, ys = run["reference"]["xy"]
-            fig.add_trace(go.Scatter(x=_cm(xs), y=_cm(ys), name="reference", mode="lines",
-                                     legendgroup="reference", showlegend=col == 1,
-                                     line=dict(color=INK, dash="dash", width=1.5)),
-                          row=1, col=col)
+    """Reference and controller paths in the plane [cm], one panel per reference speed."""
+    rows, columns = _panels(len(runs))
+    fig = make_subplots(rows=rows, cols=columns, horizontal_spacing=0.08, vertical_spacing=0.14,
+                        subplot_titles=[f"reference speed {_speed_label(r)}" for r in runs])
+    for panel, run in enumerate(runs):
+        at = _place(panel, columns)
+        xs, ys = run["reference"]
+        fig.add_trace(go.Scatter(x=_cm(xs), y=_cm(ys), name="reference", mode="lines",
+                                 legendgroup="reference", showlegend=panel == 0,
+                                 line=dict(color=INK, dash="dash", width=1.5)), **at)
         for index, (name, ctrl) in enumerate(run["controllers"].items()):
-            if ctrl["xy"] is None:
-                continue
             xs, ys = ctrl["xy"]
             fig.add_trace(go.Scatter(x=_cm(xs), y=_cm(ys), name=name, mode="lines",
-                                     legendgroup=name, showlegend=col == 1,
-                                     line=dict(color=_color(name, index), width=2)),
-                          row=1, col=col)
-        axis = "" if col == 1 else str(col)
-        fig.update_yaxes(scaleanchor=f"x{axis}", scaleratio=1.0, row=1, col=col)
-    fig.update_layout(template=TEMPLATE, height=470,
+                                     legendgroup=name, showlegend=panel == 0,
+                                     line=dict(color=_color(name, index), width=2)), **at)
+        axis = "" if panel == 0 else str(panel + 1)
+        fig.update_yaxes(scaleanchor=f"x{axis}", scaleratio=1.0, **at)
+        fig.update_xaxes(title_text="x [cm]", **at)
+        fig.update_yaxes(title_text="y [cm]" if at["col"] == 1 else None, **at)
+    fig.update_layout(template=TEMPLATE, height=140 + 360 * rows, margin=dict(t=96),
                       title=dict(text="Tracking: reference and controllers", x=0.0))
-    fig.update_xaxes(title_text="x [cm]")
-    fig.update_yaxes(title_text="y [cm]", col=1)
     return fig
 
 
 def tracking_error_figure(runs: list[dict]) -> go.Figure:
-    """Tracking error against time for every controller and speed."""
-    fig = new_figure("Tracking error against time", height=400)
-    for run_index, run in enumerate(runs[:2]):
+    """Distance to the reference against time [cm], one panel per reference speed."""
+    rows, columns = _panels(len(runs))
+    fig = make_subplots(rows=rows, cols=columns, horizontal_spacing=0.06, vertical_spacing=0.14,
+                        shared_yaxes=True,
+                        subplot_titles=[f"reference speed {_speed_label(r)}" for r in runs])
+    for panel, run in enumerate(runs):
+        at = _place(panel, columns)
+        t = thin(run["t"], MAX_POINTS // 8)
         for index, (name, ctrl) in enumerate(run["controllers"].items()):
-            if ctrl["error"] is None:
-                continue
-            t = ctrl["t"] if ctrl["t"] is not None and len(ctrl["t"]) == len(ctrl["error"]) \
-                else list(range(len(ctrl["error"])))
-            fig.add_trace(go.Scatter(
-                x=thin(t, MAX_POINTS // 8), y=_cm(ctrl["error"]), mode="lines",
-                name=f"{name}, {_speed_label(run)}",
-                line=dict(color=_color(name, index), dash="solid" if run_index == 0 else "dot")))
-    fig.update_xaxes(title_text="time [s]")
-    fig.update_yaxes(title_text="position error [cm]", rangemode="tozero")
+            fig.add_trace(go.Scatter(x=t, y=_cm(ctrl["error"]), mode="lines", name=name,
+                                     legendgroup=name, showlegend=panel == 0,
+                                     line=dict(color=_color(name, index), width=1.5)), **at)
+        fig.update_xaxes(title_text="time [s]", **at)
+    fig.update_yaxes(title_text="position error [cm]", rangemode="tozero", col=1)
+    fig.update_layout(template=TEMPLATE, height=100 + 320 * rows, margin=dict(t=96),
+                      title=dict(text="Tracking error against time", x=0.0))
+    return fig
+
+
+def _by_controller(runs: list[dict], key: str) -> dict[str, list[tuple[str, list]]]:
+    """``{controller: [(speed label, values)]}`` for the controllers that saved ``key``."""
+    out: dict[str, list[tuple[str, list]]] = {}
+    for run in runs:
+        for name, ctrl in run["controllers"].items():
+            if ctrl[key] is not None:
+                out.setdefault(name, []).append((_speed_label(run), ctrl[key]))
+    return out
+
+
+def iterations_figure(runs: list[dict]) -> go.Figure:
+    """Steps against OSQP iterations per step, one panel per QP controller, a bar per speed."""
+    series = _by_controller(runs, "iterations")
+    names = list(series)
+    fig = make_subplots(rows=1, cols=max(len(names), 1), horizontal_spacing=0.08,
+                        subplot_titles=[f"{name}: OSQP iterations per step" for name in names])
+    for col, name in enumerate(names, start=1):
+        for index, (label, values) in enumerate(series[name]):
+            counts = Counter(int(v) for v in values)
+            iterations = sorted(counts)
+            fig.add_trace(go.Bar(x=iterations, y=[counts[i] for i in iterations],
+                                 name=label, legendgroup=label, showlegend=col == 1,
+                                 marker_color=SERIES[(index + 2) % len(SERIES)],
+                                 hovertemplate="%{x} iterations: %{y} steps"),
+                          row=1, col=col)
+        fig.update_xaxes(title_text="iterations in the step", row=1, col=col)
+    fig.update_yaxes(title_text="steps (log scale)", col=1)
+    fig.update_yaxes(type="log", dtick=1)
+    fig.update_layout(template=TEMPLATE, height=400, barmode="group", margin=dict(t=96),
+                      title=dict(text="Solver effort per step (deterministic)", x=0.0))
     return fig
 
 
 def solve_time_figure(runs: list[dict]) -> go.Figure:
-    """Histogram of per-step solve times [ms], one panel per controller (own scale)."""
-    names = sorted({n for r in runs for n in r["controllers"]
-                    if r["controllers"][n]["solve_times"]})
+    """Histogram of the saved wall-clock solve times per step [ms], one panel per controller."""
+    series = _by_controller(runs, "solve_times")
+    names = list(series)
     fig = make_subplots(rows=1, cols=max(len(names), 1), horizontal_spacing=0.08,
-                        subplot_titles=names)
-    for index, name in enumerate(names):
-        values = [v * 1e3 for r in runs for v in (r["controllers"].get(name, {}).get(
-            "solve_times") or []) if v is not None]
-        fig.add_trace(go.Histogram(x=values, name=name, nbinsx=40, showlegend=False,
-                                   marker_color=_color(name, index)), row=1, col=index + 1)
-    fig.update_layout(template=TEMPLATE, height=360,
-                      title=dict(text="Controller solve time per step", x=0.0))
-    fig.update_xaxes(title_text="solve time [ms]")
+                        subplot_titles=[f"{name}: wall-clock time per step" for name in names])
+    for col, name in enumerate(names, start=1):
+        for index, (label, values) in enumerate(series[name]):
+            fig.add_trace(go.Histogram(x=[v * 1e3 for v in values], name=label, nbinsx=40,
+                                       legendgroup=label, showlegend=col == 1, opacity=0.7,
+                                       marker_color=SERIES[(index + 2) % len(SERIES)]),
+                          row=1, col=col)
+        fig.update_xaxes(title_text="solve time [ms]", row=1, col=col)
     fig.update_yaxes(title_text="steps", col=1)
+    fig.update_layout(template=TEMPLATE, height=380, barmode="overlay", margin=dict(t=96),
+                      title=dict(text="Controller solve time per step (wall clock, this run "
+                                 "only)", x=0.0))
     return fig
 
 
+def has_iterations(runs: list[dict]) -> bool:
+    """Whether any controller saved its OSQP iterations per step."""
+    return any(c["iterations"] is not None for r in runs for c in r["controllers"].values())
+
+
 def has_solve_times(runs: list[dict]) -> bool:
-    """Whether any controller recorded per-step solve times."""
-    return any(c["solve_times"] for r in runs for c in r["controllers"].values())
-
-
-def has_errors(runs: list[dict]) -> bool:
-    """Whether any controller recorded its error over time."""
-    return any(c["error"] for r in runs for c in r["controllers"].values())
-
-
-def has_paths(runs: list[dict]) -> bool:
-    """Whether any run has a path to draw."""
-    return any(c["xy"] for r in runs for c in r["controllers"].values())
+    """Whether any controller saved wall-clock solve times (``track --save-timings``)."""
+    return any(c["solve_times"] is not None for r in runs for c in r["controllers"].values())
 
 
 def swarm_figure(run: dict) -> go.Figure:
     """Final Voronoi cells, robot paths and positions in the domain [cm]."""
     fig = new_figure("Swarm coverage: cells and paths", height=520)
-    domain = run["domain"]
-    if domain is not None:
-        width, height = domain
-        fig.add_shape(type="rect", x0=0, y0=0, x1=width * 100, y1=height * 100,
-                      line=dict(color=INK, width=1.5))
+    width, height = run["domain"]
+    fig.add_shape(type="rect", x0=0, y0=0, x1=width * 100, y1=height * 100,
+                  line=dict(color=INK, width=1.5))
     for index, (xs, ys) in enumerate(run["cells"]):
         fig.add_trace(go.Scatter(x=_cm([*xs, xs[0]]), y=_cm([*ys, ys[0]]), mode="lines",
                                  fill="toself", fillcolor="rgba(11,107,203,0.05)",
@@ -122,19 +161,11 @@ def swarm_figure(run: dict) -> go.Figure:
                                  legendgroup="paths", showlegend=index == 0,
                                  line=dict(color=SERIES[1], width=1), opacity=0.8,
                                  hoverinfo="skip"))
-    start = run["start"] or (
-        ([p[0][0] for p in run["paths"]], [p[1][0] for p in run["paths"]]) if run["paths"]
-        else None)
-    final = run["final"] or (
-        ([p[0][-1] for p in run["paths"]], [p[1][-1] for p in run["paths"]]) if run["paths"]
-        else None)
-    if start is not None:
-        fig.add_trace(go.Scatter(x=_cm(start[0]), y=_cm(start[1]), mode="markers",
-                                 name="start", marker=dict(symbol="circle-open", size=7,
-                                                           color=MUTED)))
-    if final is not None:
-        fig.add_trace(go.Scatter(x=_cm(final[0]), y=_cm(final[1]), mode="markers",
-                                 name="final", marker=dict(size=8, color=INK)))
+    start, final = run["start"], run["final"]
+    fig.add_trace(go.Scatter(x=_cm(start[0]), y=_cm(start[1]), mode="markers", name="start",
+                             marker=dict(symbol="circle-open", size=7, color=MUTED)))
+    fig.add_trace(go.Scatter(x=_cm(final[0]), y=_cm(final[1]), mode="markers", name="final",
+                             marker=dict(size=8, color=INK)))
     fig.update_xaxes(title_text="x [cm]", constrain="domain")
     fig.update_yaxes(title_text="y [cm]", scaleanchor="x", scaleratio=1.0)
     return fig

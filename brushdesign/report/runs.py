@@ -1,9 +1,11 @@
-"""Readers for the tracking and swarm results, tolerant of their exact shape.
+"""Readers for the tracking and swarm results, exactly as their commands write them.
 
-``tracking.json`` and ``swarm.json`` are written by ``brushdesign track`` and
-``brushdesign swarm``.  These readers accept the shapes those commands write
-(and a few close variants), keep only finite numbers, and return None for a
-part they cannot find, so a section can say what is missing.
+``tracking.json`` is :func:`brushdesign.cli.track.tracking_json` (format 2) and
+``swarm.json`` is :meth:`brushdesign.control.swarm.SwarmResult.to_json`.  The
+readers take the keys those functions write and no others: a missing or
+malformed key raises :class:`~brushdesign.errors.DesignFileError` naming it,
+so a change of either writer that the report does not follow fails loudly
+(and its test) instead of leaving a section quietly empty.
 """
 
 from __future__ import annotations
@@ -11,64 +13,93 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
+from brushdesign.errors import DesignFileError
+
 #: Most points drawn per figure (longer series are thinned evenly).
 MAX_POINTS = 60_000
+#: The tracking.json layout these readers take.
+TRACKING_FORMAT = 2
+#: Controller figures every saved run carries.
+CONTROLLER_STATS = ("rms_error_m", "max_error_m", "final_error_m", "steps", "infeasible_steps",
+                    "saturated_steps", "outside_validity_substeps")
+#: Wall-clock figures saved only by ``track --save-timings``.
+TIMING_STATS = ("solve_time_median_s", "solve_time_p95_s")
+#: Scalars of swarm.json shown as the section's table.
+SWARM_STATS = ("robots", "steps", "stopped", "simulated_time_s", "step_s",
+               "max_centroid_distance_m", "centroid_tolerance_m", "collisions", "contacts",
+               "seed")
+
+
+class _Reader:
+    """Strict access to one JSON file; errors name the file and the key path."""
+
+    def __init__(self, file: str) -> None:
+        self.file = file
+
+    def fail(self, where: str, message: str) -> DesignFileError:
+        return DesignFileError(message, path=where, file=self.file)
+
+    def get(self, obj: dict, key: str, where: str, kind: type | tuple = object) -> object:
+        if not isinstance(obj, dict) or key not in obj:
+            raise self.fail(where, "is missing")
+        value = obj[key]
+        if not isinstance(value, kind):
+            raise self.fail(where, f"has the wrong type ({type(value).__name__})")
+        return value
+
+    def number(self, obj: dict, key: str, where: str) -> float:
+        value = self.get(obj, key, where)
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(
+                value):
+            raise self.fail(where, f"is not a finite number ({value!r})")
+        return value
+
+    def numbers(self, obj: dict, key: str, where: str, length: int | None = None) -> list:
+        values = self.get(obj, key, where, list)
+        if not values or (length is not None and len(values) != length):
+            raise self.fail(where, f"has {len(values)} values, expected "
+                            f"{length if length is not None else 'at least one'}")
+        for value in values:
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(
+                    value):
+                raise self.fail(where, f"holds {value!r}, not a finite number")
+        return [float(v) for v in values]
+
+    def polygons(self, value: object, where: str) -> list[tuple[list[float], list[float]]]:
+        """``[[[x, y], ...], ...]`` as a list of ``(xs, ys)``."""
+        if not isinstance(value, list):
+            raise self.fail(where, "is not a list of polygons")
+        out = []
+        for index, polygon in enumerate(value):
+            out.append(self.pairs(polygon, f"{where}[{index}]"))
+        return out
+
+    def pairs(self, value: object, where: str) -> tuple[list[float], list[float]]:
+        """``[[x, y], ...]`` as ``(xs, ys)``."""
+        if not isinstance(value, list) or not all(
+                isinstance(p, list) and len(p) == 2 for p in value):
+            raise self.fail(where, "is not a list of [x, y] pairs")
+        xs = self.numbers({"x": [p[0] for p in value]}, "x", where) if value else []
+        ys = self.numbers({"y": [p[1] for p in value]}, "y", where) if value else []
+        return xs, ys
 
 
 def number(value: object) -> float | None:
-    """A finite float, or None."""
+    """A finite float, or None (for :mod:`brushdesign.report.parts3d`)."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         return None
     value = float(value)
     return value if math.isfinite(value) else None
 
 
-def numbers(value: object) -> list[float] | None:
-    """A list of finite floats (non-finite entries become None), or None if not a list."""
-    if not isinstance(value, list) or not value:
-        return None
-    out = [number(v) for v in value]
-    return out if any(v is not None for v in out) else None
-
-
 def first(obj: object, names: Sequence[str]) -> object:
-    """The value of the first of ``names`` present in a dict (None otherwise)."""
+    """The value of the first of ``names`` in a dict, else None (for ``parts3d``)."""
     if not isinstance(obj, dict):
         return None
     for name in names:
         if name in obj:
             return obj[name]
     return None
-
-
-def points(value: object) -> tuple[list[float], list[float]] | None:
-    """``[[x, y, ...], ...]`` as ``(xs, ys)``, or None."""
-    if not isinstance(value, list) or not value:
-        return None
-    xs, ys = [], []
-    for item in value:
-        if not isinstance(item, (list, tuple)) or len(item) < 2:
-            return None
-        xs.append(number(item[0]))
-        ys.append(number(item[1]))
-    return xs, ys
-
-
-def xy(obj: object) -> tuple[list[float], list[float]] | None:
-    """Planar positions of a trajectory dict: ``x``/``y`` lists or a list of pairs."""
-    if isinstance(obj, list):
-        return points(obj)
-    xs = numbers(first(obj, ("x", "x_m")))
-    ys = numbers(first(obj, ("y", "y_m")))
-    if xs is not None and ys is not None and len(xs) == len(ys):
-        return xs, ys
-    return points(first(obj, ("positions_m", "position_m", "positions", "path", "xy", "pose",
-                               "poses", "states")))
-
-
-def times(obj: object) -> list[float] | None:
-    """The time stamps of a trajectory dict [s]."""
-    return numbers(first(obj, ("t", "t_s", "time_s", "time", "times")))
 
 
 def thin(values: list, limit: int) -> list:
@@ -81,113 +112,99 @@ def thin(values: list, limit: int) -> list:
 
 
 def tracking_runs(data: dict) -> list[dict]:
-    """Normalize tracking.json into a list of runs.
+    """tracking.json as a list of runs, one per reference speed.
 
-    Each run is ``{"speed_m_s", "trajectory", "reference": {"t","x","y"} or None,
-    "controllers": {name: {"t","x","y","error","solve_times", "stats": {...}}}}``.
+    Returns
+    -------
+    list of dict
+        ``{"speed_m_s", "trajectory", "limits", "t", "reference": (xs, ys),
+        "controllers": {name: {"xy": (xs, ys), "error", "iterations",
+        "solve_times", "stats"}}}``; ``iterations`` (OSQP iterations per step)
+        and ``solve_times`` [s] are None where the file has none; ``stats``
+        holds :data:`CONTROLLER_STATS` and any of :data:`TIMING_STATS` saved.
+
+    Raises
+    ------
+    DesignFileError
+        Another format, or a key missing or malformed (named by its path).
     """
-    raw = first(data, ("runs", "experiments", "speeds"))
-    if isinstance(raw, dict):
-        raw = list(raw.values())
-    if not isinstance(raw, list):
-        raw = [data]
+    read = _Reader("tracking.json")
+    version = data.get("format") if isinstance(data, dict) else None
+    if version != TRACKING_FORMAT:
+        raise read.fail("format", f"is {version!r}, this report reads format "
+                        f"{TRACKING_FORMAT}: re-run 'brushdesign track'")
+    trajectory = read.get(data, "trajectory", "trajectory", str)
     runs = []
-    for item in raw:
-        if isinstance(item, dict) and isinstance(item.get("controllers"), dict):
-            runs.append(_run(item, data))
+    for index, item in enumerate(read.get(data, "runs", "runs", list)):
+        runs.append(_tracking_run(read, item, f"runs[{index}]", trajectory))
+    if not runs:
+        raise read.fail("runs", "is empty")
     return runs
 
 
-def _reference(item: dict, top: dict) -> dict | None:
-    """The reference as ``{"t", "xy"}``: a nested dict or ``reference_x_m``/``_y_m`` lists."""
-    for holder in (item, top):
-        nested = first(holder, ("reference", "ref"))
-        if nested is not None and xy(nested) is not None:
-            return {"t": times(nested) or times(holder), "xy": xy(nested)}
-        xs, ys = numbers(holder.get("reference_x_m")), numbers(holder.get("reference_y_m"))
-        if xs is not None and ys is not None and len(xs) == len(ys):
-            return {"t": times(holder), "xy": (xs, ys)}
-    return None
-
-
-def _run(item: dict, top: dict) -> dict:
-    shared_t = times(item) or times(top)
+def _tracking_run(read: _Reader, item: dict, where: str, trajectory: str) -> dict:
+    t = read.numbers(item, "t_s", f"{where}.t_s")
+    n = len(t)
+    reference = (read.numbers(item, "reference_x_m", f"{where}.reference_x_m", n),
+                 read.numbers(item, "reference_y_m", f"{where}.reference_y_m", n))
     controllers = {}
-    for name, ctrl in item["controllers"].items():
-        if not isinstance(ctrl, dict):
-            continue
-        path = xy(first(ctrl, ("trajectory", "path", "states")) or ctrl)
+    for name, ctrl in read.get(item, "controllers", f"{where}.controllers", dict).items():
+        at = f"{where}.controllers.{name}"
+        stats = {key: read.number(ctrl, key, f"{at}.{key}") for key in CONTROLLER_STATS}
+        steps = int(stats["steps"])
+        stats.update({key: read.number(ctrl, key, f"{at}.{key}") for key in TIMING_STATS
+                      if key in ctrl})
         controllers[str(name)] = {
-            "t": times(ctrl) or times(first(ctrl, ("trajectory",))) or shared_t,
-            "xy": path,
-            "error": numbers(first(ctrl, ("error", "error_m", "tracking_error_m", "errors"))),
-            "solve_times": numbers(first(ctrl, ("solve_times", "solve_times_s", "solve_time_s",
-                                                "step_times_s"))),
-            "stats": {key: value for key, value in ctrl.items()
-                      if number(value) is not None},
+            "xy": (read.numbers(ctrl, "x_m", f"{at}.x_m", n),
+                   read.numbers(ctrl, "y_m", f"{at}.y_m", n)),
+            "error": read.numbers(ctrl, "error_m", f"{at}.error_m", n),
+            "iterations": (read.numbers(ctrl, "solver_iterations", f"{at}.solver_iterations",
+                                        steps) if "solver_iterations" in ctrl else None),
+            "solve_times": (read.numbers(ctrl, "solve_times_s", f"{at}.solve_times_s", steps)
+                            if "solve_times_s" in ctrl else None),
+            "stats": stats,
         }
-    return {
-        "speed_m_s": number(first(item, ("speed_m_s", "speed"))) or number(top.get("speed_m_s")),
-        "trajectory": _text(first(item, ("trajectory", "shape"))) or _text(top.get("trajectory")),
-        "reference": _reference(item, top),
-        "controllers": controllers,
-    }
-
-
-def _text(value: object) -> str:
-    return value if isinstance(value, str) else ""
+    if not controllers:
+        raise read.fail(f"{where}.controllers", "is empty")
+    return {"speed_m_s": read.number(item, "speed_m_s", f"{where}.speed_m_s"),
+            "trajectory": trajectory,
+            "limits": read.get(item, "limits", f"{where}.limits", dict),
+            "t": t, "reference": reference, "controllers": controllers}
 
 
 def swarm_run(data: dict) -> dict:
-    """Normalize swarm.json: cells, paths, start/final positions, cost, domain."""
-    cells = []
-    for cell in first(data, ("cells", "cells_m", "final_cells", "voronoi")) or []:
-        polygon = points(first(cell, ("polygon", "vertices")) if isinstance(cell, dict) else cell)
-        if polygon is not None:
-            cells.append(polygon)
-    paths = []
-    raw_paths = first(data, ("paths", "paths_m", "trajectories"))
-    if isinstance(raw_paths, list):
-        for path in raw_paths:
-            pair = points(path) if isinstance(path, list) else xy(path)
-            if pair is not None:
-                paths.append(pair)
-    frames = data.get("frames") if isinstance(data.get("frames"), dict) else {}
-    history = first(frames, ("positions_m",)) or first(
-        data, ("positions_history_m", "history", "positions_over_time"))
-    if not paths and isinstance(history, list) and history and isinstance(history[0], list):
-        steps = [points(step) for step in history]
-        steps = [s for s in steps if s is not None]
-        if steps:
-            robots = min(len(s[0]) for s in steps)
-            paths = [([s[0][r] for s in steps], [s[1][r] for s in steps]) for r in range(robots)]
-    budget = max(MAX_POINTS // max(len(paths), 1), 2)
-    paths = [(thin(xs, budget), thin(ys, budget)) for xs, ys in paths]
+    """swarm.json: final cells, robot paths, start and final positions, cost, domain.
+
+    Returns
+    -------
+    dict
+        ``{"cells": [(xs, ys)], "paths": [(xs, ys)] (one per robot, thinned),
+        "start": (xs, ys), "final": (xs, ys), "cost": list, "domain": (width,
+        height) [m], "stats": {key: value for SWARM_STATS}}``.
+
+    Raises
+    ------
+    DesignFileError
+        A key missing or malformed (named by its path).
+    """
+    read = _Reader("swarm.json")
+    robots = int(read.number(data, "robots", "robots"))
+    cells = read.polygons(read.get(data, "cells_m", "cells_m", list), "cells_m")
+    frames = read.get(data, "frames", "frames", dict)
+    history = read.get(frames, "positions_m", "frames.positions_m", list)
+    steps = [read.pairs(frame, f"frames.positions_m[{k}]") for k, frame in enumerate(history)]
+    if not steps or any(len(xs) != robots for xs, _ in steps):
+        raise read.fail("frames.positions_m", f"needs frames of {robots} positions each")
+    budget = max(MAX_POINTS // max(robots, 1), 2)
+    paths = [(thin([s[0][r] for s in steps], budget), thin([s[1][r] for s in steps], budget))
+             for r in range(robots)]
+    width, height = read.numbers(data, "domain_m", "domain_m", 2)
     return {
-        "robots": number(data.get("robots")),
-        "steps": number(data.get("steps")),
         "cells": cells,
         "paths": paths,
-        "final": points(first(data, ("positions_m", "final_positions_m"))),
-        "start": points(first(data, ("start_positions_m", "initial_positions_m"))),
-        "cost": numbers(first(data, ("coverage_cost", "locational_cost", "cost"))),
-        "domain": _domain(first(data, ("domain_m", "domain"))),
-        "stats": {k: v for k, v in data.items()
-                  if number(v) is not None or isinstance(v, (bool, str))},
+        "start": (steps[0][0], steps[0][1]),
+        "final": read.pairs(read.get(data, "positions_m", "positions_m"), "positions_m"),
+        "cost": read.numbers(data, "coverage_cost", "coverage_cost"),
+        "domain": (width, height),
+        "stats": {key: read.get(data, key, key, (int, float, str)) for key in SWARM_STATS},
     }
-
-
-def _domain(value: object) -> tuple[float, float] | None:
-    """``(width, height)`` [m] of the rectangle (lower-left corner at the origin)."""
-    if isinstance(value, dict):
-        width, height = number(first(value, ("width", "width_m"))), number(
-            first(value, ("height", "height_m")))
-    elif isinstance(value, list) and len(value) == 2 and not isinstance(value[0], list):
-        width, height = number(value[0]), number(value[1])
-    else:
-        pair = points(value)
-        if pair is None:
-            return None
-        width = max((v for v in pair[0] if v is not None), default=None)
-        height = max((v for v in pair[1] if v is not None), default=None)
-    return (width, height) if width and height else None

@@ -40,4 +40,4 @@ def test_console_script_analyze_json(specs_dir):
     assert run.returncode == 0, run.stderr
     data = json.loads(run.stdout)
     assert data["name"] == "paper-fully-actuated"
-    assert data["velocity_m_s"] == data["regime1"]["velocity_quasi_static_m_s"]
+    assert data["velocity_m_s"] == data["regime1"]["velocity_resonant_m_s"]  # model: resonant

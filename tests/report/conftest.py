@@ -1,5 +1,6 @@
 """Report fixtures: a realistic design.json built from a fixed spec, and the
-tracking, swarm and parts files the report reads beside it."""
+tracking, swarm and parts files the report reads beside it (tracking.json and
+swarm.json written by the real ``track`` and ``swarm`` commands)."""
 
 from __future__ import annotations
 
@@ -8,11 +9,11 @@ import json
 import math
 from pathlib import Path
 
-import numpy as np
 import pytest
 import trimesh
 
 from brushdesign import __version__
+from brushdesign.cli import main
 from brushdesign.io import OutputDir
 from brushdesign.physics.evaluate import evaluate
 from brushdesign.spec import Design, parse_spec
@@ -58,50 +59,34 @@ def design_document(spec_text: str, values: dict, status: str = "optimal",
     }
 
 
-def tracking_document() -> dict:
-    """Two synthetic runs on a circle (the shape ``brushdesign track`` saves)."""
-    runs = []
-    for speed in (0.035, 0.07):
-        t = np.linspace(0.0, 20.0, 401)
-        radius = 0.2
-        phase = speed / radius * t
-        ref_x, ref_y = radius * np.cos(phase), radius * np.sin(phase)
-        controllers = {}
-        for name, lag in (("mpc", 0.004), ("point", 0.015)):
-            wobble = lag * (1 + speed * 10) * np.sin(3 * phase)
-            x, y = (radius + wobble) * np.cos(phase - lag), (radius + wobble) * np.sin(phase - lag)
-            error = np.hypot(x - ref_x, y - ref_y)
-            solve = 0.0004 + 0.0001 * np.abs(np.sin(7 * t)) if name == "mpc" else 2e-6 + 0 * t
-            controllers[name] = {
-                "t": t.tolist(), "x": x.tolist(), "y": y.tolist(), "error": error.tolist(),
-                "solve_times_s": solve.tolist(), "rms_error_m": float(np.sqrt(np.mean(error**2))),
-                "max_error_m": float(error.max()), "solve_time_median_s": float(np.median(solve)),
-                "solve_time_p95_s": float(np.percentile(solve, 95)), "infeasible_steps": 0,
-            }
-        runs.append({"speed_m_s": speed, "trajectory": "circle",
-                     "reference": {"t": t.tolist(), "x": ref_x.tolist(), "y": ref_y.tolist()},
-                     "controllers": controllers})
-    return {"runs": runs}
+#: The small tracking experiment the report fixtures run through ``brushdesign track``:
+#: the paper's two speeds (the default) on a 5 cm circle.
+TRACK_OPTIONS = ("--size", "5cm")
+#: The small swarm run of the fixtures, through ``brushdesign swarm``.
+SWARM_OPTIONS = ("--robots", "5", "--steps", "40", "--seed", "1")
 
 
-def swarm_document() -> dict:
-    """Two robots in a 1.2 m x 0.8 m rectangle ending at the centres of its halves."""
-    steps = 60
-    s = np.linspace(0.0, 1.0, steps)[:, None]
-    starts = np.array([[0.1, 0.1], [0.2, 0.7]])
-    ends = np.array([[0.3, 0.4], [0.9, 0.4]])
-    paths = [(starts[i] + (ends[i] - starts[i]) * s).tolist() for i in range(2)]
-    return {
-        "robots": 2, "steps": steps,
-        "domain_m": [1.2, 0.8],
-        "positions_m": ends.tolist(),
-        "start_positions_m": starts.tolist(),
-        "cells": [[[0, 0], [0.6, 0], [0.6, 0.8], [0, 0.8]],
-                  [[0.6, 0], [1.2, 0], [1.2, 0.8], [0.6, 0.8]]],
-        "paths": paths,
-        "coverage_cost": (0.2 * np.exp(-np.arange(steps) / 15.0) + 0.05).tolist(),
-        "max_centroid_distance_m": 0.001, "collisions": 0,
-    }
+def run_companions(folder: Path, *track_options: str) -> tuple[dict, dict]:
+    """tracking.json and swarm.json as ``brushdesign track`` and ``swarm`` write them.
+
+    Writes the fixture's design.json into ``folder``, runs both commands on it
+    through ``main(argv)`` and returns the two files' contents.
+    """
+    text = (ROOT / "specs" / "toothbrush-diffdrive.yaml").read_text("utf-8")
+    design = OutputDir(folder).write_json("design.json",
+                                          design_document(text, DIFFDRIVE_VALUES))
+    for argv in (["track", str(design), *TRACK_OPTIONS, *track_options],
+                 ["swarm", str(design), *SWARM_OPTIONS]):
+        if main(argv) != 0:
+            raise RuntimeError(f"brushdesign {' '.join(argv)} failed")
+    return (json.loads((folder / "tracking.json").read_text("utf-8")),
+            json.loads((folder / "swarm.json").read_text("utf-8")))
+
+
+@pytest.fixture(scope="session")
+def companions(tmp_path_factory) -> tuple[dict, dict]:
+    """``(tracking.json, swarm.json)`` of the fixture design, from the real commands."""
+    return run_companions(tmp_path_factory.mktemp("companions"))
 
 
 def write_parts(folder: Path) -> None:
@@ -123,7 +108,7 @@ def write_parts(folder: Path) -> None:
 
 
 @pytest.fixture
-def make_design(tmp_path):
+def make_design(tmp_path, companions):
     """Factory: ``make_design(name=None, status="optimal", extras=True) -> design.json path``."""
 
     def make(name: str | None = None, status: str = "optimal", extras: bool = True,
@@ -135,8 +120,9 @@ def make_design(tmp_path):
         document = design_document(text, DIFFDRIVE_VALUES, status=status)
         path = out.write_json("design.json", document)
         if extras:
-            out.write_json("tracking.json", tracking_document())
-            out.write_json("swarm.json", swarm_document())
+            tracking, swarm = companions
+            out.write_json("tracking.json", tracking)
+            out.write_json("swarm.json", swarm)
             out.subdir("cad")
             write_parts(out.path / "cad")
         return path

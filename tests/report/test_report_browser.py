@@ -38,7 +38,7 @@ def test_report_renders_offline_without_errors(browser, make_design, artifacts_d
     assert page["requests"] == [report.resolve().as_uri()]
     ids = [plot["id"] for plot in page["plots"]]
     assert ids == ["fig-speed", "fig-resonance", "fig-regime", "fig-tracking-paths",
-                   "fig-tracking-error", "fig-solve-times", "fig-swarm", "fig-coverage-cost",
+                   "fig-tracking-error", "fig-solver-iterations", "fig-swarm", "fig-coverage-cost",
                    "fig-parts"]
     for plot in page["plots"]:
         assert plot["svg"] >= 1 and plot["traces"] >= 1, plot

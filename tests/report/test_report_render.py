@@ -19,11 +19,10 @@ from brushdesign.report.bom import UNIT_PRICES, bill_of_materials
 from brushdesign.report.figures import speed_figure
 from brushdesign.report.parts3d import decimate
 from brushdesign.report.render import script_json
-from brushdesign.report.runs import tracking_runs
 from brushdesign.spec import Design
 
 FIGURE_IDS = ("fig-speed", "fig-resonance", "fig-regime", "fig-tracking-paths",
-              "fig-tracking-error", "fig-solve-times", "fig-swarm", "fig-coverage-cost",
+              "fig-tracking-error", "fig-solver-iterations", "fig-swarm", "fig-coverage-cost",
               "fig-parts")
 
 
@@ -170,17 +169,6 @@ def test_bill_of_materials_adds_up(paper_design):
     assert notes == ["wires, glue and fasteners are not included"]
 
 
-def test_tracking_reader_accepts_a_single_run():
-    data = {"speed_m_s": 0.035, "reference": {"t": [0, 1], "x": [0, 1], "y": [0, 0]},
-            "controllers": {"mpc": {"t": [0, 1], "x": [0, 1.0], "y": [0, 0.01],
-                                    "rms_error_m": 0.01, "solve_times_s": [1e-4, float("nan")]}}}
-    (run,) = tracking_runs(data)
-    assert run["speed_m_s"] == 0.035
-    assert run["controllers"]["mpc"]["xy"] == ([0.0, 1.0], [0.0, 0.01])
-    assert run["controllers"]["mpc"]["solve_times"] == [1e-4, None]
-    assert run["controllers"]["mpc"]["stats"]["rms_error_m"] == 0.01
-
-
 def test_fixed_variables_are_shown_at_their_bounds(make_design):
     html = render_report(make_design(extras=False))
     rows = re.findall(r'<tr class="(at-bound)?">\s*<th scope="row">([a-z ]+) <code>', html)
@@ -188,25 +176,3 @@ def test_fixed_variables_are_shown_at_their_bounds(make_design):
     assert Design  # the public dataclass the fixture builds on
 
 
-def test_readers_accept_the_files_track_and_swarm_write():
-    """The shapes of brushdesign.cli.track.tracking_json and SwarmResult.to_json."""
-    from brushdesign.report.runs import swarm_run
-
-    tracking = {"speed_m_s": 0.03, "trajectory": "circle", "t_s": [0.0, 0.05, 0.1],
-                "reference_x_m": [0.0, 0.1, 0.2], "reference_y_m": [0.0, 0.0, 0.1],
-                "controllers": {"mpc": {"x_m": [0.0, 0.1, 0.19], "y_m": [0.0, 0.0, 0.1],
-                                        "error_m": [0.0, 0.0, 0.01], "rms_error_m": 0.005}}}
-    (run,) = tracking_runs(tracking)
-    assert run["reference"]["xy"] == ([0.0, 0.1, 0.2], [0.0, 0.0, 0.1])
-    assert run["controllers"]["mpc"]["t"] == [0.0, 0.05, 0.1]
-    assert run["controllers"]["mpc"]["error"] == [0.0, 0.0, 0.01]
-    assert run["trajectory"] == "circle"
-    swarm = {"robots": 2, "positions_m": [[0.3, 0.4], [0.9, 0.4]], "domain_m": [1.2, 0.8],
-             "cells_m": [[[0, 0], [0.6, 0], [0.6, 0.8]], [[0.6, 0], [1.2, 0], [1.2, 0.8]]],
-             "coverage_cost": [0.2, 0.1], "stopped": "centroidal",
-             "frames": {"step": [0, 10], "positions_m": [[[0.1, 0.1], [0.2, 0.7]],
-                                                         [[0.3, 0.4], [0.9, 0.4]]]}}
-    result = swarm_run(swarm)
-    assert result["paths"] == [([0.1, 0.3], [0.1, 0.4]), ([0.2, 0.9], [0.7, 0.4])]
-    assert len(result["cells"]) == 2 and result["domain"] == (1.2, 0.8)
-    assert result["stats"]["stopped"] == "centroidal"
