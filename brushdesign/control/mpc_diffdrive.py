@@ -25,12 +25,8 @@ import numpy as np
 import osqp
 from scipy import sparse
 
-from brushdesign.control.mpc_holonomic import (
-    SOLVED_STATUS,
-    DirectOSQP,
-    MPCWeights,
-    StepResult,
-)
+from brushdesign.control.mpc_holonomic import MPCWeights
+from brushdesign.control.osqp_direct import SOLVED_STATUS, DirectOSQP, StepResult
 from brushdesign.control.trajectories import Trajectory
 from brushdesign.physics.brush_sets import sides_from_unicycle
 
