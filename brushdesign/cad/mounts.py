@@ -199,6 +199,7 @@ def brush_mount(design: Design, max_length: float, max_width: float, name: str =
                   for i, c in enumerate(cutters))
     return Part(
         name=name, solid=solid, quantity=quantity,
-        description=f"brush mount: {layout.holes} {layout.kind} holes at "
-                    f"{math.degrees(a):.1f} deg for {design.bristle_count} bristles",
+        description=f"brush mount: {layout.holes} {layout.kind[:-1]} "
+                    f"hole{'s' if layout.holes != 1 else ''} at {math.degrees(a):.1f} deg "
+                    f"for {design.bristle_count} bristle{'s' if design.bristle_count != 1 else ''}",
         holes=holes, layout=layout.to_json())
