@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import sys
 from pathlib import Path
 
 from rich.console import Console
@@ -97,7 +98,12 @@ def write_outputs(result: OptimizationResult, outdir: OutputDir, cad_dir: Path,
 
         parts = OutputDir(cad_dir, force=args.force) if args.output is None else outdir.subdir(
             "cad")
-        write_parts(result.fixed_spec, parts)
+        summary = write_parts(result.fixed_spec, parts)
+        printed = float(summary.get("total_mass_kg") or 0.0)
+        if printed > result.fixed_spec.robot.mass:
+            print(f"warning: the printed parts alone weigh {printed * 1e3:.3g} g, more than the "
+                  f"spec's robot.mass ({result.fixed_spec.robot.mass * 1e3:.3g} g); the design "
+                  "assumes the lighter robot", file=sys.stderr)
         written["cad"] = parts.path
         listed["cad"] = os.path.relpath(parts.path, outdir.path).replace(os.sep, "/")
     if not args.no_report:

@@ -68,3 +68,21 @@ def test_default_output_folder_uses_the_safe_name(tmp_path, specs_dir, monkeypat
     monkeypatch.chdir(tmp_path)
     assert main(["optimize", str(specs_dir / "toothbrush-diffdrive.yaml"), *FLAGS]) == 0
     assert (tmp_path / "reports" / "toothbrush-diffdrive" / "design.json").is_file()
+
+
+def test_printed_parts_heavier_than_the_robot_are_reported(tmp_path, specs_dir, capsys,
+                                                          monkeypatch):
+    """Reference: ``parts.json`` ``total_mass_kg`` (volume x PLA density of the checked
+    meshes) against the spec's ``robot.mass``; a 4 g toothbrush head cannot carry its own
+    5.8 g of printed parts, and the tool says so."""
+    import brushdesign.cad.slicer as slicer
+
+    monkeypatch.setattr(slicer, "find_slicer", lambda: None)
+    spec = tmp_path / "light.yaml"
+    spec.write_text((specs_dir / "toothbrush-head.yaml").read_text().replace(
+        "mass: 12 g", "mass: 4 g"))
+    code = main(["optimize", str(spec), "-o", str(tmp_path / "out"), "--no-report", "--json"])
+    assert code == 0
+    parts = json.loads((tmp_path / "out" / "cad" / "parts.json").read_text())
+    assert parts["total_mass_kg"] > 0.004
+    assert "printed parts alone weigh" in capsys.readouterr().err
