@@ -113,12 +113,14 @@ def write_outputs(result: OptimizationResult, outdir: OutputDir, cad_dir: Path,
     if not args.no_report:
         from brushdesign.report import write_report
 
+        reported = False
         try:
             written["report"] = write_report(design_path, "report.html", output_dir=outdir)
-        except BaseException:
-            listed.pop("report")
-            write_design_file(result, outdir, listed)
-            raise
+            reported = True
+        finally:
+            if not reported:  # design.json must not list a report that was not written
+                listed.pop("report")
+                write_design_file(result, outdir, listed)
     return written
 
 
