@@ -185,14 +185,21 @@ class Solver:
     def best(self, mode: Mode, starts: np.ndarray, fixed: dict[int, float] | None = None,
              progress: Progress | None = None):
         """The best successful solve over ``starts`` (lowest objective), or None."""
-        best = None
+        return self._best_and_count(mode, starts, fixed, progress)[0]
+
+    def _best_and_count(self, mode: Mode, starts: np.ndarray, fixed: dict[int, float] | None,
+                        progress: Progress | None) -> tuple:
+        """``(best successful solve or None, number of successful starts)``."""
+        best, count = None, 0
         for i, u0 in enumerate(starts):
             solution = self.solve(mode, u0, fixed)
-            if solution.success and (best is None or solution.objective < best.objective - 1e-12):
-                best = solution
+            if solution.success:
+                count += 1
+                if best is None or solution.objective < best.objective - 1e-12:
+                    best = solution
             if progress is not None:
                 progress(mode.name, i + 1, len(starts))
-        return best
+        return best, count
 
     # -- the stages ----------------------------------------------------------------------
     def is_met(self, solution) -> bool:
@@ -206,16 +213,7 @@ class Solver:
     def robust(self, starts: np.ndarray, fixed: dict[int, float] | None = None,
                progress: Progress | None = None) -> tuple:
         """Stage 1 over all starts; returns ``(best or None, met, successful starts)``."""
-        count = 0
-        best = None
-        for i, u0 in enumerate(starts):
-            solution = self.solve(ROBUST, u0, fixed)
-            if solution.success:
-                count += 1
-                if best is None or solution.objective < best.objective - 1e-12:
-                    best = solution
-            if progress is not None:
-                progress("robust", i + 1, len(starts))
+        best, count = self._best_and_count(ROBUST, starts, fixed, progress)
         return best, self.is_met(best), count
 
     def pipeline(self, starts: np.ndarray, fixed: dict[int, float] | None = None,

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 
+from brushdesign.optimize.explain import margin_words
 from brushdesign.spec import Range, Spec
 
 #: Display unit of each design variable: (label, unit, factor from SI).
@@ -18,15 +19,6 @@ VARIABLE_DISPLAY: dict[str, tuple[str, str, float]] = {
     "brush.section.diameter": ("bristle diameter", "mm", 1e3),
     "brush.bristles": ("bristles per set", "", 1.0),
     "robot.track_width": ("track width", "mm", 1e3),
-}
-
-#: Plain-words meaning of each margin.
-MARGIN_LABELS: dict[str, str] = {
-    "liftoff": "body stays on the ground (lift-off ratio against the margin)",
-    "bend_static": "static bend angle within the limit",
-    "bend_dynamic": "dynamic bend amplitude within the limit",
-    "stress": "root stress within yield over the safety factor",
-    "brush_length": "brush length against the body length",
 }
 
 _BINDING_TOLERANCE = 1e-3
@@ -155,7 +147,7 @@ def constraint_rows(document: dict, spec: Spec, predicted: dict) -> list[dict]:
             state = "binding"
         else:
             state = "met"
-        rows.append({"name": name, "label": MARGIN_LABELS.get(name, ""), "actual": actual,
+        rows.append({"name": name, "label": margin_words(name), "actual": actual,
                      "allowed": allowed, "margin": fmt(value, 4), "margin_value": value,
                      "state": state,
                      "bar_percent": f"{min(max(value or 0.0, 0.0) / 3.0, 1.0) * 100:.1f}"})

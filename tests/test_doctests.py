@@ -1,4 +1,4 @@
-"""Run the Examples in the docstrings of brushdesign.spec as tests."""
+"""Run the Examples in the docstrings of the spec and physics packages as tests."""
 
 from __future__ import annotations
 
@@ -6,15 +6,16 @@ import doctest
 import importlib
 import pkgutil
 
-import brushdesign.spec
+import pytest
 
 
-def test_docstring_examples(monkeypatch, specs_dir):
+@pytest.mark.parametrize("package", ["brushdesign.spec", "brushdesign.physics"])
+def test_docstring_examples(package, monkeypatch, specs_dir):
     """Reference: the hand-computed values written in each docstring's Examples."""
     monkeypatch.chdir(specs_dir.parent)  # examples load specs/*.yaml
     failed, attempted = 0, 0
-    for info in pkgutil.iter_modules(brushdesign.spec.__path__):
-        module = importlib.import_module(f"brushdesign.spec.{info.name}")
+    for info in pkgutil.iter_modules(importlib.import_module(package).__path__):
+        module = importlib.import_module(f"{package}.{info.name}")
         result = doctest.testmod(module, optionflags=doctest.ELLIPSIS)
         failed += result.failed
         attempted += result.attempted
