@@ -14,7 +14,7 @@ import plotly.graph_objects as go
 import trimesh
 
 from brushdesign.report.inputs import safe_member
-from brushdesign.report.runs import first, number
+from brushdesign.report.runs import number
 from brushdesign.report.style import SERIES, new_figure
 
 #: Most triangles drawn per part.
@@ -22,56 +22,43 @@ MAX_FACES = 12_000
 
 
 def part_rows(data: dict, folder: Path) -> list[dict]:
-    """One row per part of parts.json: name, file, mass, print time, thinnest wall, size."""
+    """One row per part of parts.json: name, file, mass, print time, thinnest wall, size.
+
+    Reads the keys :func:`brushdesign.cad.write_parts` writes (SI); a value it left
+    out or set to null (``print_time_s`` without a slicer) shows as empty.
+    """
     rows = []
     entries = data.get("parts")
     for entry in entries if isinstance(entries, list) else []:
         if not isinstance(entry, dict):
             continue
-        name = first(entry, ("name", "part"))
-        file_name = first(entry, ("file", "stl", "path"))
+        name, file_name = entry.get("name"), entry.get("file")
         rows.append({
             "name": str(name) if name is not None else "(unnamed)",
             "file": str(file_name) if file_name is not None else "",
             "path": safe_member(folder, file_name),
             "quantity": int(number(entry.get("quantity")) or 1),
             "description": str(entry.get("description") or ""),
-            "mass_g": _scaled(entry, ("mass_kg",), 1e3, ("mass_g",)),
-            "print_time_min": _scaled(entry, ("print_time_s", "estimated_print_time_s"),
-                                      1 / 60, ("print_time_min",)),
-            "thinnest_wall_mm": _scaled(entry, ("thinnest_wall_m",), 1e3, ("thinnest_wall_mm",)),
-            "volume_cm3": _scaled(entry, ("volume_m3",), 1e6, ("volume_cm3",)),
-            "size_mm": _size(entry),
+            "mass_g": _scaled(entry.get("mass_kg"), 1e3),
+            "print_time_min": _scaled(entry.get("print_time_s"), 1 / 60),
+            "thinnest_wall_mm": _scaled(entry.get("thinnest_wall_m"), 1e3),
+            "volume_cm3": _scaled(entry.get("volume_m3"), 1e6),
+            "size_mm": _size(entry.get("bounding_box_m")),
         })
     return rows
 
 
-def _scaled(entry: dict, si_names: tuple, factor: float, other_names: tuple) -> float | None:
-    value = number(first(entry, si_names))
-    if value is not None:
-        return value * factor
-    return number(first(entry, other_names))
+def _scaled(value: object, factor: float) -> float | None:
+    value = number(value)
+    return None if value is None else value * factor
 
 
-def _size(entry: dict) -> str:
-    """The bounding box as 'a x b x c mm' ('' when absent).
-
-    Accepts a size ``[a, b, c]``, corners ``[[x0, y0, z0], [x1, y1, z1]]`` or a
-    dict with ``min``/``max`` corners, in mm (``*_mm``) or metres (``*_m``).
-    """
-    scale = 1.0
-    box = first(entry, ("bounding_box_mm", "size_mm", "extents_mm"))
-    if box is None:
-        box, scale = first(entry, ("bounding_box_m", "size_m", "extents_m", "bounding_box")), 1e3
-    if isinstance(box, dict):
-        box = [box.get("min"), box.get("max")]
-    if isinstance(box, list) and len(box) == 2 and all(isinstance(c, list) for c in box):
-        lows, highs = box
-        box = [number(b) - number(a) if number(a) is not None and number(b) is not None
-               else None for a, b in zip(lows, highs, strict=False)]
-    if not isinstance(box, list) or len(box) != 3 or any(number(v) is None for v in box):
+def _size(box: object) -> str:
+    """``bounding_box_m["size"]`` as 'a x b x c mm' ('' when absent)."""
+    size = box.get("size") if isinstance(box, dict) else None
+    if not isinstance(size, list) or len(size) != 3 or any(number(v) is None for v in size):
         return ""
-    return " x ".join(f"{abs(v) * scale:.3g}" for v in box) + " mm"
+    return " x ".join(f"{abs(v) * 1e3:.3g}" for v in size) + " mm"
 
 
 def decimate(vertices: np.ndarray, faces: np.ndarray, max_faces: int = MAX_FACES

@@ -11,7 +11,6 @@ so a change of either writer that the report does not follow fails loudly
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 
 from brushdesign.errors import DesignFileError
 
@@ -85,21 +84,11 @@ class _Reader:
 
 
 def number(value: object) -> float | None:
-    """A finite float, or None (for :mod:`brushdesign.report.parts3d`)."""
+    """A finite float, or None."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         return None
     value = float(value)
     return value if math.isfinite(value) else None
-
-
-def first(obj: object, names: Sequence[str]) -> object:
-    """The value of the first of ``names`` in a dict, else None (for ``parts3d``)."""
-    if not isinstance(obj, dict):
-        return None
-    for name in names:
-        if name in obj:
-            return obj[name]
-    return None
 
 
 def thin(values: list, limit: int) -> list:
