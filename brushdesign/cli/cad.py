@@ -24,13 +24,16 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("spec", help="design.json or spec YAML")
     parser.add_argument("-o", "--output", metavar="DIR",
-                        help="output folder (default cad/<name>/)")
+                        help="output folder (default cad/<name>/; optimize -o DIR puts the "
+                        "parts in DIR/cad/)")
     parser.add_argument("--force", action="store_true",
                         help="write into a folder holding other files (they are kept)")
     parser.add_argument("--set", action="append", metavar="KEY=VALUE", dest="sets",
                         help="fix a field, e.g. --set brush.inclination=40deg (repeatable)")
     parser.add_argument("--no-slice", action="store_true",
                         help="skip the PrusaSlicer check and printing-time estimate")
+    parser.add_argument("--json", action="store_true",
+                        help="print the parts summary (parts.json content) on stdout")
     parser.set_defaults(run=run)
 
 
@@ -38,7 +41,14 @@ def run(args: argparse.Namespace) -> int:
     spec = load_input(args.spec, overrides=parse_sets(args.sets))
     folder = Path(args.output) if args.output else Path("cad") / safe_name(spec.name)
     outdir = OutputDir(folder, force=args.force)
-    summary = write_parts(spec, outdir, slice_with_slicer=False if args.no_slice else None)
+    if getattr(args, "json", False):
+        summary = write_parts(spec, outdir, slice_with_slicer=False if args.no_slice else None)
+        from brushdesign.cli.common import print_json
+
+        print_json({**summary, "folder": str(folder)})
+        return 0
+    with Console(stderr=True).status(f"building and checking the parts of {spec.name} ..."):
+        summary = write_parts(spec, outdir, slice_with_slicer=False if args.no_slice else None)
     print_summary(summary, folder)
     return 0
 

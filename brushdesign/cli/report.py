@@ -1,4 +1,4 @@
-"""``brushdesign report DESIGN.json [-o FILE] [--force]``."""
+"""``brushdesign report DESIGN.json [-o FILE] [--force] [--parts DIR] [--json]``."""
 
 from __future__ import annotations
 
@@ -20,6 +20,11 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--force", action="store_true",
                         help="write into a folder that holds files brushdesign did not write "
                         "(those files are never replaced)")
+    parser.add_argument("--parts", metavar="DIR",
+                        help="folder of the parts (parts.json, STL); default the folder named "
+                        "in design.json, else cad/ beside it or cad/<name>/ beside reports/")
+    parser.add_argument("--json", action="store_true",
+                        help="print one JSON object (the file written) on stdout")
     parser.set_defaults(run=run)
 
 
@@ -30,6 +35,12 @@ def run(args: argparse.Namespace) -> int:
     if design.suffix.lower() != ".json":
         raise InputError(f"{design}: expected a design.json (run 'brushdesign optimize' on a "
                          "spec first)")
-    path = write_report(design, Path(args.output) if args.output else None, force=args.force)
-    print(f"report written: {path}")
+    path = write_report(design, Path(args.output) if args.output else None, force=args.force,
+                        parts_dir=args.parts)
+    if getattr(args, "json", False):
+        from brushdesign.cli.common import print_json
+
+        print_json({"report": str(path), "design": str(design)})
+    else:
+        print(f"report written: {path}")
     return 0

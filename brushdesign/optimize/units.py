@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import math
 
+from brushdesign.spec import display
+
 #: Dimension of each spec parameter the optimizer names (the rest are plain numbers).
 DIMENSION_OF = {
     "robot.mass": "mass",
@@ -43,7 +45,7 @@ def base_path(parameter: str) -> str:
 
 
 def show(parameter: str, value: float, digits: int = 4) -> str:
-    """An SI value of a named parameter in a readable unit.
+    """An SI value of a named parameter in a readable unit (see :mod:`brushdesign.spec.display`).
 
     Examples
     --------
@@ -52,11 +54,7 @@ def show(parameter: str, value: float, digits: int = 4) -> str:
     >>> show("brush.length", 0.012)
     '12 mm'
     """
-    dimension = DIMENSION_OF.get(base_path(parameter))
-    if dimension is None:
-        return number(value, digits)
-    scale, unit = _SHOW[dimension]
-    return f"{number(value / scale, digits)} {unit}"
+    return display.show(base_path(parameter), value, digits)
 
 
 def number(value: float, digits: int = 4) -> str:

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+import os
+from pathlib import Path
 
 import numpy as np
 import plotly.graph_objects as go
@@ -10,7 +12,7 @@ import plotly.graph_objects as go
 from brushdesign import __version__
 from brushdesign.errors import DesignFileError
 from brushdesign.physics.evaluate import evaluate
-from brushdesign.report import figures, figures_runs, parts3d, sections
+from brushdesign.report import figures, figures_runs, parts3d, provenance, sections, sweep_section
 from brushdesign.report.bom import UNIT_PRICES, bill_of_materials
 from brushdesign.report.inputs import ReportInputs
 from brushdesign.report.runs import swarm_run, tracking_runs
@@ -33,6 +35,16 @@ def _consistency(document: dict, fresh: dict) -> str:
     return ""
 
 
+def _shown_elsewhere(line: str, reachable: dict) -> bool:
+    """An explanation line the page already shows: a binding constraint (listed above it)
+    or a what-if result (in the 'What would make the targets reachable' table)."""
+    if line.startswith("binding: "):
+        return True
+    if not (reachable["lines"] or reachable["changes"]):
+        return False
+    return line.startswith(("For ", "The largest velocity reachable", "Closest to resonance"))
+
+
 def physics_context(inputs: ReportInputs) -> dict:
     """Header, tables and physics figures."""
     document, spec, original = inputs.document, inputs.spec, inputs.original
@@ -43,7 +55,8 @@ def physics_context(inputs: ReportInputs) -> dict:
     constraints = sections.constraint_rows(document, spec, predicted)
     smallest = min((r["margin_value"] for r in constraints if r["margin_value"] is not None),
                    default=None)
-    sensitivity_columns, sensitivity_rows = sections.generic_table(document.get("sensitivities"))
+    sensitivity_columns, sensitivity_rows = sections.sensitivity_view(document)
+    reachable = sections.reachable_view(document, spec)
     return {
         "name": document["name"],
         "status": document["status"],
@@ -68,12 +81,16 @@ def physics_context(inputs: ReportInputs) -> dict:
         "binding": sorted(sections.binding_names(document)),
         "binding_messages": sections.binding_messages(document),
         "explanation": [str(line) for line in document.get("explanation") or []
-                        if isinstance(line, str)],
-        "reachable_rows": sections.flat_rows(document.get("reachable") or None),
+                        if isinstance(line, str) and not _shown_elsewhere(line, reachable)],
+        "reachable_rows": [(f"{c['label']}, for {c['targets']}", c["needed"])
+                           for c in reachable["changes"]],
+        "reachable": reachable,
         "sensitivity_columns": sensitivity_columns,
         "sensitivity_rows": sensitivity_rows,
-        "solver_rows": sections.flat_rows(document.get("solver")),
-        "objective_rows": sections.flat_rows(document.get("objective")),
+        "solver_rows": sections.labelled_rows(document.get("solver"), sections.SOLVER_LABELS),
+        "objective_rows": sections.labelled_rows(document.get("objective"),
+                                                 sections.OBJECTIVE_LABELS),
+        "provenance_rows": provenance.rows(inputs),
         "physics_figures": [
             _figure("fig-speed", figures.speed_figure(design, original, fresh["velocity_m_s"]),
                     "Solid: the model holds with the spec's margins; dotted: it does not (bend "
@@ -109,8 +126,8 @@ def _tracking_row(run: dict, name: str, ctrl: dict) -> list[str]:
         timing = "not saved"
     steps = int(stats["steps"])
     return [sections.fmt(run["speed_m_s"] * 100, 3), name,
-            sections.fmt(stats["rms_error_m"] * 100, 3),
-            sections.fmt(stats["max_error_m"] * 100, 3),
+            sections.fmt(stats["rms_error_m"] * 1e3, 3),
+            sections.fmt(stats["max_error_m"] * 1e3, 3),
             f"{int(stats['saturated_steps'])} / {steps}",
             f"{int(stats['infeasible_steps'])}",
             _spread(ctrl["iterations"], digits=3) or "no QP", timing]
@@ -199,9 +216,27 @@ def parts_context(inputs: ReportInputs, brush_mass_kg: float) -> dict:
     masses = [r["mass_g"] * r["quantity"] for r in rows if r["mass_g"] is not None]
     printed = sum(masses) / 1e3 if rows and len(masses) == len(rows) else None
     lines, total, notes = bill_of_materials(inputs.spec, brush_mass_kg, printed)
+    mass_warning = ""
+    if printed is not None and printed > inputs.spec.robot.mass:
+        mass_warning = (f"The printed parts alone weigh {printed * 1e3:.3g} g, more than the "
+                        f"spec's robot.mass ({inputs.spec.robot.mass * 1e3:.3g} g): the design "
+                        "assumes the lighter robot, so its predicted speed and margins do not "
+                        "hold for the robot these parts make.")
     return {"reason": reason, "rows": rows, "figures": shown, "unreadable": unreadable,
             "bom": lines, "bom_total": f"{total:.2f}", "bom_notes": notes,
-            "prices": UNIT_PRICES}
+            "prices": UNIT_PRICES, "mass_warning": mass_warning,
+            "folder": _relative(inputs.cad_dir, inputs.design_path.parent)}
+
+
+def _relative(folder: Path | None, start: Path) -> str:
+    """A folder relative to the design's folder ('' for None), so the page does not depend
+    on where the design folder sits."""
+    if folder is None:
+        return ""
+    try:
+        return os.path.relpath(folder.resolve(), start.resolve()).replace(os.sep, "/")
+    except ValueError:  # another drive
+        return str(folder)
 
 
 def build_context(inputs: ReportInputs) -> dict:
@@ -210,4 +245,5 @@ def build_context(inputs: ReportInputs) -> dict:
     context["tracking"] = tracking_context(inputs)
     context["swarm"] = swarm_context(inputs)
     context["parts"] = parts_context(inputs, context["brush_mass_kg"])
+    context["sweep"] = sweep_section.sweep_context(inputs)
     return context

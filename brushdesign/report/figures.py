@@ -15,7 +15,17 @@ from plotly.subplots import make_subplots
 from brushdesign.physics import regime1 as r1
 from brushdesign.physics.brush import brush_set
 from brushdesign.physics.evaluate import design_terms, speed_curve
-from brushdesign.report.style import BAD, INK, MUTED, RPM, SERIES, TEMPLATE, WARN, new_figure
+from brushdesign.report.style import (
+    BAD,
+    INK,
+    MUTED,
+    RPM,
+    SERIES,
+    TEMPLATE,
+    WARN,
+    log_ticks,
+    new_figure,
+)
 from brushdesign.spec import Design, Range, Spec
 
 _POINTS = 240
@@ -93,7 +103,7 @@ def speed_figure(design: Design, original: Spec | None, velocity: float) -> go.F
     omegas = np.linspace(low, high, _POINTS)
     models = ("quasi-static", "resonant")
     fig = make_subplots(rows=1, cols=2, shared_yaxes=True, horizontal_spacing=0.06,
-                        subplot_titles=("quasi-static model (paper eq. motorrobotspeeds)",
+                        subplot_titles=("quasi-static model (step length over the brush return time)",
                                         "resonant model (damped lumped brush)"))
     top = 0.0
     for index, alpha in enumerate(plot_inclinations(design, original)):
@@ -186,11 +196,12 @@ def resonance_figure(design: Design, original: Spec | None) -> go.Figure:
     bottom = max(min(float(static.min()), current / 10.0), 1e-6)
     fig.update_layout(template=TEMPLATE, height=560, title=dict(
         text="Brush resonance: amplitude against motor speed", x=0.0))
-    fig.update_xaxes(type="log")
+    fig.update_xaxes(type="log", **log_ticks(float(rpm.min()), float(rpm.max())))
     fig.update_xaxes(title_text="motor speed [rpm]", row=2, col=1)
-    fig.update_yaxes(type="log", title_text="amplification [-]", row=1, col=1)
+    fig.update_yaxes(type="log", title_text="amplification [-]", row=1, col=1,
+                     **log_ticks(float(np.min(gain)), float(np.max(gain))))
     fig.update_yaxes(type="log", title_text="brush angle [deg]", row=2, col=1,
-                     range=[math.log10(bottom), math.log10(top)])
+                     range=[math.log10(bottom), math.log10(top)], **log_ticks(bottom, top))
     return fig
 
 
@@ -236,9 +247,11 @@ def regime_map_figure(design: Design, original: Spec | None, step_ratio: float |
         name=f"design (regime {regime})", text=[f"design: {regime}"], textposition="top center",
         marker=dict(symbol="star", size=18, color=INK, line=dict(color="white", width=1)),
         hovertemplate=f"%{{x:.3g}} g, %{{y:.0f}} rpm, {ratio}<extra></extra>"))
-    fig.update_xaxes(type="log", title_text="robot mass [g]")
+    fig.update_xaxes(type="log", title_text="robot mass [g]",
+                     **log_ticks(float(grams.min()), float(grams.max())))
     fig.update_yaxes(type="log", title_text="motor speed [rpm]", range=[math.log10(y_low),
-                                                                         math.log10(y_high)])
+                                                                         math.log10(y_high)],
+                     **log_ticks(y_low, y_high))
     fig.update_layout(legend=dict(orientation="h", y=-0.2))
     return fig
 

@@ -18,6 +18,11 @@ def _color(name: str, index: int) -> str:
     return _CONTROLLER_COLORS.get(name, SERIES[(index + 2) % len(SERIES)])
 
 
+def _mm(values: list) -> list:
+    """Metres to millimetres, thinned (tracking errors are in mm, as the CLI prints them)."""
+    return [v * 1e3 for v in thin(values, MAX_POINTS // 8)]
+
+
 def _cm(values: list) -> list:
     """Metres to centimetres, thinned to a drawable number of points."""
     return [v * 100.0 for v in thin(values, MAX_POINTS // 8)]
@@ -63,7 +68,7 @@ def tracking_paths_figure(runs: list[dict]) -> go.Figure:
 
 
 def tracking_error_figure(runs: list[dict]) -> go.Figure:
-    """Distance to the reference against time [cm], one panel per reference speed."""
+    """Distance to the reference against time [mm], one panel per reference speed."""
     rows, columns = _panels(len(runs))
     fig = make_subplots(rows=rows, cols=columns, horizontal_spacing=0.06, vertical_spacing=0.14,
                         shared_yaxes=True,
@@ -72,11 +77,11 @@ def tracking_error_figure(runs: list[dict]) -> go.Figure:
         at = _place(panel, columns)
         t = thin(run["t"], MAX_POINTS // 8)
         for index, (name, ctrl) in enumerate(run["controllers"].items()):
-            fig.add_trace(go.Scatter(x=t, y=_cm(ctrl["error"]), mode="lines", name=name,
+            fig.add_trace(go.Scatter(x=t, y=_mm(ctrl["error"]), mode="lines", name=name,
                                      legendgroup=name, showlegend=panel == 0,
                                      line=dict(color=_color(name, index), width=1.5)), **at)
         fig.update_xaxes(title_text="time [s]", **at)
-    fig.update_yaxes(title_text="position error [cm]", rangemode="tozero", col=1)
+    fig.update_yaxes(title_text="position error [mm]", rangemode="tozero", col=1)
     fig.update_layout(template=TEMPLATE, height=100 + 320 * rows, margin=dict(t=96),
                       title=dict(text="Tracking error against time", x=0.0))
     return fig

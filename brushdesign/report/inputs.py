@@ -216,16 +216,61 @@ def cad_folder(design_path: Path, document: dict) -> tuple[Path | None, str]:
     return folder, ""
 
 
-def gather(design_path: str | Path) -> ReportInputs:
-    """Read a design file and every optional input beside it."""
+def default_cad_folders(design_path: Path, name: str) -> list[Path]:
+    """Where the parts of a design are by default: ``DIR/cad/`` beside a design in ``DIR``
+    (``-o DIR``) and ``cad/<name>/`` beside ``reports/<name>/design.json``."""
+    from brushdesign.io import safe_name
+
+    folder = design_path.resolve().parent
+    found = [folder / "cad"]
+    if folder.parent.name == "reports":
+        found.append(folder.parent.parent / "cad" / safe_name(name))
+    return found
+
+
+def find_cad_folder(design_path: Path, document: dict,
+                    parts_dir: str | Path | None = None) -> tuple[Path | None, str]:
+    """The parts folder: ``parts_dir`` when given, else ``files.cad``, else a default
+    ``brushdesign cad`` folder that holds a ``parts.json``; or why there is none."""
+    if parts_dir is not None:
+        folder = Path(parts_dir)
+        if not folder.is_dir():
+            return None, f"the parts folder {folder} given with --parts was not found"
+        return folder, ""
+    folder, reason = cad_folder(design_path, document)
+    if folder is not None:
+        return folder, ""
+    name = str(document.get("name", ""))
+    for candidate in default_cad_folders(design_path, name):
+        if (candidate / "parts.json").is_file():
+            return candidate, ""
+    files = document.get("files")
+    if isinstance(files, dict) and files.get("cad"):
+        return None, reason
+    return None, (f"no parts found: the design file names no parts folder and none of "
+                  f"{', '.join(str(c) for c in default_cad_folders(design_path, name))} holds "
+                  "a parts.json (run 'brushdesign cad DESIGN.json', or pass "
+                  "'brushdesign report --parts DIR')")
+
+
+def gather(design_path: str | Path, *, parts_dir: str | Path | None = None) -> ReportInputs:
+    """Read a design file and every optional input beside it.
+
+    ``parts_dir`` names the parts folder; without it the folder named in the design
+    file is used, else the default folder ``brushdesign cad`` writes to.
+    """
     path = Path(design_path)
     document = read_design_document(path)
     spec, original = load_spec_from_document(path, document)
     folder = path.parent
     tracking = read_optional_json(folder / "tracking.json", "tracking experiment",
                                   "brushdesign track")
+    if spec.robot.layout == "single" and tracking.data is None:
+        tracking = Companion(None, "no tracking experiment: a single brush set cannot steer, "
+                             "so 'brushdesign track' needs a differential or holonomic layout",
+                             tracking.path)
     swarm = read_optional_json(folder / "swarm.json", "swarm run", "brushdesign swarm")
-    cad_dir, reason = cad_folder(path, document)
+    cad_dir, reason = find_cad_folder(path, document, parts_dir)
     if cad_dir is None:
         parts = Companion(None, reason, None)
     else:

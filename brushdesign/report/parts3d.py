@@ -137,9 +137,12 @@ def parts_figure(rows: list[dict]) -> tuple[go.Figure | None, list[str]]:
         visible = [i == index for i in range(count)]
         buttons.append(dict(label=row["name"], method="restyle", args=[{"visible": visible}]))
     fig.update_layout(
+        # the camera stands back far enough that a long row of parts stays in view
         scene=dict(aspectmode="data", xaxis_title="x [mm]", yaxis_title="y [mm]",
-                   zaxis_title="z [mm]", camera=dict(eye=dict(x=1.5, y=-1.9, z=1.3))),
-        updatemenus=[dict(type="dropdown", buttons=buttons, x=0.0, xanchor="left", y=1.0,
+                   zaxis_title="z [mm]", camera=dict(eye=dict(x=1.9, y=-2.4, z=1.7)),
+                   domain=dict(x=[0.0, 1.0], y=[0.0, 0.92])),
+        # the menu sits at the right, clear of the title on the left
+        updatemenus=[dict(type="dropdown", buttons=buttons, x=1.0, xanchor="right", y=1.0,
                           yanchor="top", showactive=True)],
-        margin=dict(l=0, r=0, t=56, b=0))
+        margin=dict(l=10, r=10, t=64, b=10))
     return fig, unreadable

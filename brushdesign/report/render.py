@@ -68,14 +68,15 @@ def _asset(name: str) -> str:
 
 def _embed_figures(context: dict) -> None:
     groups = [context["physics_figures"], context["tracking"]["figures"],
-              context["swarm"]["figures"], context["parts"]["figures"]]
+              context["swarm"]["figures"], context["parts"]["figures"],
+              context.get("sweep", {}).get("figures", [])]
     for group in groups:
         for item in group:
             text = pio.to_json(item.pop("figure"), validate=False, pretty=False, engine="json")
             item["json"] = script_json(text)
 
 
-def render_report(design_path: str | Path) -> str:
+def render_report(design_path: str | Path, *, parts_dir: str | Path | None = None) -> str:
     """The report of a ``design.json`` as one self-contained HTML page.
 
     Parameters
@@ -83,6 +84,9 @@ def render_report(design_path: str | Path) -> str:
     design_path : path-like
         A ``design.json`` written by ``brushdesign optimize``; ``tracking.json``,
         ``swarm.json`` and the parts folder beside it are used when present.
+    parts_dir : path-like, optional
+        The folder of the parts (``parts.json``); default the folder named in the
+        design file, else where ``brushdesign cad`` writes by default.
 
     Returns
     -------
@@ -94,7 +98,7 @@ def render_report(design_path: str | Path) -> str:
     DesignFileError
         When the design file is missing, malformed or inconsistent.
     """
-    context = build_context(gather(design_path))
+    context = build_context(gather(design_path, parts_dir=parts_dir))
     _embed_figures(context)
     context.update(
         css=Markup(_asset("report.css").replace("</", "<\\/")),
@@ -107,7 +111,8 @@ def render_report(design_path: str | Path) -> str:
 
 
 def write_report(design_path: str | Path, out_path: str | Path | None = None, *,
-                 force: bool = False, output_dir: OutputDir | None = None) -> Path:
+                 force: bool = False, output_dir: OutputDir | None = None,
+                 parts_dir: str | Path | None = None) -> Path:
     """Render the report and write it atomically through :class:`~brushdesign.io.OutputDir`.
 
     Parameters
@@ -120,6 +125,8 @@ def write_report(design_path: str | Path, out_path: str | Path | None = None, *,
     output_dir : OutputDir, optional
         Write through this guarded folder (``optimize`` passes its own); ``out_path``
         then only names the file.
+    parts_dir : path-like, optional
+        The folder of the parts (see :func:`render_report`).
 
     Returns
     -------
@@ -127,7 +134,7 @@ def write_report(design_path: str | Path, out_path: str | Path | None = None, *,
         The file written.
     """
     design_path = Path(design_path)
-    html = render_report(design_path)
+    html = render_report(design_path, parts_dir=parts_dir)
     if output_dir is not None:
         name = Path(out_path).name if out_path is not None else "report.html"
         return output_dir.write_text(name, html)

@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 
 from brushdesign.optimize.explain import margin_words
-from brushdesign.spec import Range, Spec
+from brushdesign.spec import Range, Spec, display
 
 #: Display unit of each design variable: (label, unit, factor from SI).
 VARIABLE_DISPLAY: dict[str, tuple[str, str, float]] = {
@@ -225,7 +225,8 @@ def performance_rows(predicted: dict) -> list[tuple[str, str]]:
          scaled(predicted.get("velocity_m_s"), 100.0, "cm/s")),
         ("  quasi-static model", scaled(r1.get("velocity_quasi_static_m_s"), 100.0, "cm/s")),
         ("  resonant model", scaled(r1.get("velocity_resonant_m_s"), 100.0, "cm/s")),
-        ("brush natural frequency", scaled(predicted.get("natural_frequency_rad_s"), rpm, "rpm")),
+        ("brush natural frequency", scaled(predicted.get("natural_frequency_rad_s"),
+                                           1.0 / (2.0 * math.pi), "Hz")),
         ("motor speed / natural frequency", scaled(predicted.get("resonance_ratio"), 1.0, "")),
         ("static bend angle", scaled(r1.get("bend_angle_rad"), degrees, "deg", 3)),
         ("dynamic bend amplitude", scaled(r1.get("bend_amplitude_rad"), degrees, "deg", 3)),
@@ -233,14 +234,142 @@ def performance_rows(predicted: dict) -> list[tuple[str, str]]:
         ("lift-off motor speed", scaled(predicted.get("liftoff_speed_rad_s"), rpm, "rpm")),
         ("stress safety factor", scaled(predicted.get("stress_safety_factor"), 1.0, "", 3)),
     ]
-    r2 = predicted.get("regime2")
-    if isinstance(r2, dict):
-        rows += [
-            ("regime II body speed", scaled(r2.get("velocity_m_s"), 100.0, "cm/s")),
-            ("regime II steps per second", scaled(r2.get("steps_per_second"), 1.0, "")),
-        ]
+    rows += regime2_rows(predicted)
     layout = predicted.get("layout") if isinstance(predicted.get("layout"), dict) else {}
     if "max_turn_rate_rad_s" in layout:
         rows.append(("largest turn rate", scaled(layout["max_turn_rate_rad_s"], degrees,
                                                  "deg/s", 3)))
     return rows
+
+
+def _show(path: str, value: object) -> str:
+    """A spec value in its display unit ('not given' when absent or not a number)."""
+    if not isinstance(value, (int, float)) or isinstance(value, bool):
+        return "not given"
+    return display.show(path, float(value))
+
+
+def reachable_view(document: dict, spec: Spec) -> dict:
+    """'What would make the targets reachable' as sentences and a table, in user units.
+
+    Returns ``{"lines": [str], "changes": [{"targets", "label", "path", "current",
+    "needed"}]}``; both empty when the design file holds no such search.
+    """
+    raw = document.get("reachable")
+    if not isinstance(raw, dict) or not raw:
+        return {"lines": [], "changes": []}
+    lines = []
+    best = raw.get("max_velocity_m_s")
+    if isinstance(best, (int, float)) and not isinstance(best, bool):
+        lines.append(f"The largest body speed reachable under the limits is "
+                     f"{display.show('target.velocity', best)}, against the target of "
+                     f"{display.show('target.velocity', spec.target.velocity)}.")
+    ratio = raw.get("closest_resonance_ratio")
+    natural = raw.get("natural_frequency_rad_s")
+    if isinstance(ratio, (int, float)) and isinstance(natural, (int, float)):
+        lines.append(f"Closest to resonance under the limits, the motor runs at "
+                     f"{fmt(float(ratio), 3)} times the brush natural frequency of "
+                     f"{display.show('natural_frequency', natural / (2 * math.pi))}; the "
+                     f"target band is 1 ± {fmt(spec.target.resonance_tolerance, 3)}.")
+    changes = []
+    for item in raw.get("single_changes") or []:
+        if not isinstance(item, dict) or not isinstance(item.get("parameter"), str):
+            continue
+        path = item["parameter"]
+        base = path[:-4] if path.endswith((".min", ".max")) else path
+        needed = item.get("needed")
+        changes.append({
+            "targets": str(item.get("targets", "the targets")),
+            "label": display.label(base) + (" (upper bound)" if path.endswith(".max") else
+                                            " (lower bound)" if path.endswith(".min") else ""),
+            "path": path,
+            "current": _show(base, item.get("current")),
+            "needed": (_show(base, needed) if isinstance(needed, (int, float))
+                       else "not reachable by this change alone within its admissible "
+                            "values (searched up to 1000 times the present value)"),
+        })
+    return {"lines": lines, "changes": changes}
+
+
+def sensitivity_view(document: dict) -> tuple[list[str], list[list[str]]]:
+    """The sensitivities as ``(columns, rows)`` with units and plain words."""
+    raw = document.get("sensitivities")
+    if not isinstance(raw, list) or not raw:
+        return [], []
+    feasible = document.get("status") != "infeasible"
+    effect_column = ("smallest margin changes by" if feasible
+                     else "target miss changes by")
+    columns = ["parameter", "present value", "better", f"a 1 % change: {effect_column}"]
+    rows = []
+    for item in raw:
+        if not isinstance(item, dict) or not isinstance(item.get("parameter"), str):
+            continue
+        path = item["parameter"]
+        base = path[:-4] if path.endswith((".min", ".max")) else path
+        elasticity = item.get("elasticity")
+        if isinstance(elasticity, (int, float)) and not isinstance(elasticity, bool):
+            effect = (f"+{fmt(abs(elasticity), 3)} %" if feasible
+                      else f"-{fmt(abs(elasticity), 3)} percentage points")
+        else:
+            effect = "not given"
+        bound = " (upper bound)" if path.endswith(".max") else (
+            " (lower bound)" if path.endswith(".min") else "")
+        rows.append([f"{display.label(base)}{bound} ({path})", _show(base, item.get("value")),
+                     str(item.get("better", "")), effect])
+    return columns, rows
+
+
+#: Plain words of the optimizer's statistics in design.json ``solver``.
+SOLVER_LABELS: dict[str, str] = {
+    "solver": "nonlinear solver",
+    "starts": "multi-start points",
+    "successful_starts": "starts that met the targets",
+    "solves": "solves (all stages)",
+    "iterations": "solver iterations (all solves)",
+    "final_stage": "stage that gave the design",
+    "return_status": "solver status of that stage",
+    "integer_candidates": "integer candidates tried",
+}
+
+#: Plain words of the design.json ``objective`` entries.
+OBJECTIVE_LABELS: dict[str, str] = {
+    "kind": "what was optimized",
+    "statement": "in words",
+    "min_margin": "smallest margin (allowed over actual)",
+    "min_margin_name": "smallest margin is",
+    "target_miss": "target miss (sum of relative misses)",
+}
+
+_STAGE_WORDS = {"max_min_margin": "largest smallest margin",
+                "closest_to_target": "closest to the targets"}
+
+
+def labelled_rows(value: object, labels: dict[str, str]) -> list[tuple[str, str]]:
+    """A flat dict as ``(plain-words label, text)`` rows; unknown keys keep their name
+    with underscores as spaces, empty lists read 'none'."""
+    if not isinstance(value, dict):
+        return []
+    rows = []
+    for key, item in value.items():
+        if isinstance(item, (list, tuple)) and not item:
+            text = "none"
+        elif isinstance(item, str):
+            text = _STAGE_WORDS.get(item, item)  # the solver's own status names stay
+        else:
+            text = _cell(item)
+        rows.append((labels.get(str(key), str(key).replace("_", " ")), text))
+    return rows
+
+
+def regime2_rows(predicted: dict) -> list[tuple[str, str]]:
+    """Regime II speed and steps, or 'not in regime II' when the body stays down."""
+    r2 = predicted.get("regime2")
+    if not isinstance(r2, dict):
+        return []
+    lifts = r2.get("lifts_off")
+    steps = r2.get("steps_per_second")
+    if lifts is False or not isinstance(steps, (int, float)) or steps <= 0:
+        return [("regime II body speed", "not in regime II (the body does not lift off)"),
+                ("regime II steps per second", "not in regime II")]
+    return [("regime II body speed", _show("target.velocity", r2.get("velocity_m_s"))),
+            ("regime II steps per second", f"{fmt(float(steps), 4)} steps/s")]
