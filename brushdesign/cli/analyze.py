@@ -1,4 +1,4 @@
-"""``brushdesign analyze SPEC [--set KEY=VALUE ...] [--json]``."""
+"""``brushdesign analyze SPEC [--set KEY=VALUE ...] [--json] [--check]``."""
 
 from __future__ import annotations
 
@@ -23,17 +23,54 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--set", action="append", metavar="KEY=VALUE", dest="sets",
                         help="fix a field, e.g. --set brush.length=12mm (repeatable)")
     parser.add_argument("--json", action="store_true", help="print one JSON object in SI")
+    parser.add_argument("--check", action="store_true",
+                        help="exit 3 when any margin fails (default: exit 0 with the numbers)")
     parser.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
     spec = load_input(args.spec, overrides=parse_sets(args.sets))
     performance = evaluate(Design.from_spec(spec))
+    failures = margin_failures(performance, spec)
     if args.json:
         print_json(performance.to_json())
     else:
         print_table(performance)
+        for line in failures:
+            Console(highlight=False).print(f"[red]FAILS:[/red] {line}")
+    if failures and getattr(args, "check", False):
+        import sys
+
+        print(f"check: {len(failures)} margin{'s' if len(failures) > 1 else ''} "
+              f"not met ({', '.join(line.split(' ', 1)[0] for line in failures)})",
+              file=sys.stderr)
+        return 3
     return 0
+
+
+def margin_failures(p: Performance, spec: object) -> list[str]:
+    """One line per margin below 1: ``stress (safety factor 0.38 < 2)``."""
+    limits = spec.limits  # type: ignore[attr-defined]
+    r1 = p.regime1
+    lines = []
+    for name, value in p.margins.items():
+        if not value < 1.0:
+            continue
+        if name == "stress":
+            why = (f"safety factor {p.stress_safety_factor:.3g} < "
+                   f"{limits.stress_safety_factor:.3g}")
+        elif name == "liftoff":
+            why = (f"lift-off ratio m r w^2 / (M g) {p.liftoff_ratio:.3g} > 1 / "
+                   f"{limits.liftoff_margin:.3g} = {1 / limits.liftoff_margin:.3g}")
+        elif name in ("bend_static", "bend_dynamic"):
+            angle = r1["bend_angle_rad" if name == "bend_static" else "bend_amplitude_rad"]
+            words = "static bend angle" if name == "bend_static" else "dynamic bend amplitude"
+            why = (f"{words} {math.degrees(angle):.3g} deg > "
+                   f"{math.degrees(limits.max_bend_angle):.3g} deg")
+        else:
+            why = f"margin {value:.3g} < 1"
+        lines.append(f"{name} ({why})")
+    return lines
 
 
 def print_table(p: Performance, console: Console | None = None) -> None:

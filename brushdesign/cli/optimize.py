@@ -58,6 +58,8 @@ def run(args: argparse.Namespace) -> int:
     design_dir, cad_dir = output_folders(spec.name, args.output)
     outdir = OutputDir(design_dir, force=args.force)
     stderr = Console(stderr=True)
+    if not args.json:
+        print_defaults(spec, stderr)
     try:
         if args.json:
             result = optimize_spec(spec, starts=args.starts)
@@ -169,3 +171,14 @@ def print_summary(result: OptimizationResult, files: dict[str, Path],
         console.print(f"wrote {name}: {path}")
     if not math.isfinite(result.min_margin):
         console.print("[yellow]a margin is not finite[/yellow]")
+
+
+def print_defaults(spec: object, console: Console) -> None:
+    """One line naming every value the spec left out and the tool filled in."""
+    from brushdesign.spec.reference import defaults_filled
+
+    filled = defaults_filled(spec)
+    if filled:
+        console.print("defaults used (not in the spec): "
+                      + ", ".join(f"{path} = {value}" for path, value in filled),
+                      soft_wrap=True, highlight=False)

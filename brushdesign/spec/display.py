@@ -147,10 +147,31 @@ def example(path: str) -> str:
     '10 mm'
     """
     found = field_of(path)
-    if found is not None and isinstance(found.default, str):
+    if found is None:
+        dimension = dimension_of(path)
+        return f"{_TYPICAL.get(dimension, 1)} {UNITS.get(dimension, ('', 1.0))[0]}".strip()
+    return example_for(found)
+
+
+def example_for(found: Field) -> str:
+    """A typical value of a schema field with its unit (its default when it has one)."""
+    if isinstance(found.default, str):
         return found.default
-    dimension = dimension_of(path)
+    dimension = found.dimension if found.kind == "quantity" else "dimensionless"
     return f"{_TYPICAL.get(dimension, 1)} {UNITS.get(dimension, ('', 1.0))[0]}".strip()
+
+
+def hint(number_text: str, dimension: str) -> str:
+    """A unit hint for a bare number: the user's number in the usual unit of the dimension
+    (``'6 mm'`` for a length, not ``'6 m'``).
+
+    Examples
+    --------
+    >>> hint("6", "length"), hint("12000", "angular_velocity")
+    ("'6 mm'", "'12000 rpm'")
+    """
+    unit = UNITS.get(dimension, ("", 1.0))[0]
+    return f"'{number_text} {unit}'" if unit else f"'{number_text}'"
 
 
 #: A round typical size of each dimension in its display unit (for hints).

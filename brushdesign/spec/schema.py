@@ -78,29 +78,38 @@ SCHEMA: dict[str, Field] = {
         "choice", choices=("quasi-static", "resonant"), default="quasi-static",
         doc="regime I speed model reported as velocity_m_s",
     ),
-    "robot": Field("group", required=True, children={
-        "layout": Field("choice", required=True, choices=("single", "differential", "holonomic")),
+    "robot": Field("group", required=True, doc="the robot body and its layout", children={
+        "layout": Field("choice", required=True, choices=("single", "differential", "holonomic"),
+                        doc="brush sets and drive: one set (no steering), two sets driven "
+                            "apart by their motors, or three sets on a Stewart platform"),
         "mass": _positive("mass", "robot mass M", required=True),
         "track_width": _positive("length", "W between the two brush sets", variable=True),
         "pivot_height": _positive("length", "h, regime II"),
         "motor_arm": _positive("length", "w, regime II lever arm of the vibration force"),
         "gravity_arm": _positive("length", "w_G, regime II lever arm of the weight"),
         "inertia_about_pivot": _positive("inertia", "I_P, regime II"),
-        "body": Field("group", children=BODY, doc="outer body size"),
-        "body_radius": _positive("length", "collision radius in swarms"),
-        "stewart": Field("group", children=STEWART, doc="Stewart platform (holonomic)"),
+        "body": Field("group", children=BODY, doc="outer body size; when left out it is "
+                      "derived from the motor length and the track width (holonomic: "
+                      "60 x 60 x 30 mm), and optimize lists the values it took"),
+        "body_radius": _positive("length", "collision radius in swarms (default: half the "
+                                 "body diagonal)"),
+        "stewart": Field("group", children=STEWART, doc="Stewart platform that tilts the "
+                         "brush sets (holonomic layout only)"),
     }),
-    "motor": Field("group", required=True, children={
+    "motor": Field("group", required=True, doc="the vibration motor (eccentric rotating "
+                   "mass), one per brush set", children={
         "unbalance": _positive("unbalance", "m r of the eccentric mass", required=True),
         "speed": _positive("angular_velocity", "motor speed omega", required=True, variable=True),
         "time_constant": _positive("time", "first-order spin-up lag", default="30 ms"),
-        "shape": Field("choice", choices=("cylinder", "coin"), default="cylinder"),
-        "diameter": _positive("length", "motor can diameter"),
-        "length": _positive("length", "motor can length (coin: thickness)"),
+        "shape": Field("choice", choices=("cylinder", "coin"), default="cylinder",
+                       doc="motor can: a pager cylinder or a flat coin"),
+        "diameter": _positive("length", "motor can diameter (default by shape)"),
+        "length": _positive("length", "motor can length (coin: thickness; default by shape)"),
     }),
-    "brush": Field("group", required=True, children={
-        "material": Field("material", required=True),
-        "section": Field("section", required=True),
+    "brush": Field("group", required=True, doc="one brush set (all sets are alike)", children={
+        "material": Field("material", required=True, doc="bristle material: a bundled name or "
+                          "its properties"),
+        "section": Field("section", required=True, doc="bristle cross-section"),
         "bristles": Field(
             "integer", required=True, variable=True, lower=1.0, lower_open=False, upper=1e5,
             doc="bristles (or rods) per brush set, in parallel",
@@ -111,38 +120,45 @@ SCHEMA: dict[str, Field] = {
             lower_open=True, upper_open=True, doc="angle from the ground, inside (0, 90 deg)",
         ),
     }),
-    "target": Field("group", required=True, children={
+    "target": Field("group", required=True, doc="what the design should achieve", children={
         "velocity": _positive("velocity", "target body speed", required=True),
-        "resonance": Field("bool", default=False),
+        "resonance": Field("bool", default=False,
+                           doc="also run the motor at the brush natural frequency"),
         "resonance_tolerance": Field(
             "number", default=0.05, lower=0.0, upper=1.0, doc="relative |omega/omega_n - 1|"
         ),
     }),
-    "limits": Field("group", children={
-        "liftoff_margin": Field("number", default=1.5, lower=1.0, lower_open=False, upper=1e3),
+    "limits": Field("group", doc="where the model holds and the brush survives", children={
+        "liftoff_margin": Field("number", default=1.5, lower=1.0, lower_open=False, upper=1e3,
+                                doc="weight M g at least this times the motor force m r w^2 "
+                                    "(regime I: the body stays on the ground)"),
         "max_bend_angle": Field(
-            "quantity", "angle", default="8 deg", lower=0.0, upper=math.pi / 4, upper_open=False
+            "quantity", "angle", default="8 deg", lower=0.0, upper=math.pi / 4, upper_open=False,
+            doc="largest brush bend angle (static and dynamic) of the small-angle model"
         ),
         "stress_safety_factor": Field(
-            "number", default=2.0, lower=1.0, lower_open=False, upper=1e3
+            "number", default=2.0, lower=1.0, lower_open=False, upper=1e3,
+            doc="material strength over the root bending stress, at least"
         ),
         "max_length_to_body": Field(
             "number", default=1.0, lower=0.0, upper=10.0,
             doc="brush length at most this times the body length",
         ),
     }),
-    "control": Field("group", children={
-        "horizon": Field("integer", default=20, lower=1.0, lower_open=False, upper=500.0),
+    "control": Field("group", doc="tracking controllers (brushdesign track)", children={
+        "horizon": Field("integer", default=20, lower=1.0, lower_open=False, upper=500.0,
+                         doc="MPC prediction horizon, in controller steps"),
         "step": _positive("time", "controller sample time", default="50 ms"),
         "position_noise": Field(
             "quantity", "length", default="0 mm", lower=0.0, lower_open=False,
             doc="standard deviation of the measured position",
         ),
     }),
-    "cad": Field("group", children={
+    "cad": Field("group", doc="printing of the parts (brushdesign cad)", children={
         "nozzle": _positive("length", "printer nozzle", default="0.4 mm"),
         "min_wall": _positive("length", "thinnest printable wall", default="0.8 mm"),
-        "clearance": Field("quantity", "length", default="0.2 mm", lower=0.0, lower_open=False),
+        "clearance": Field("quantity", "length", default="0.2 mm", lower=0.0, lower_open=False,
+                           doc="gap left between fitting parts"),
         "density": _positive("density", "print material density", default="1240 kg/m^3"),
     }),
 }
@@ -151,7 +167,8 @@ MATERIAL_FIELDS: dict[str, Field] = {
     "youngs_modulus": _positive("pressure", "Young's modulus E", required=True),
     "density": _positive("density", "density", required=True),
     "yield_strength": _positive("pressure", "strength used for the root stress", required=True),
-    "damping_ratio": Field("number", required=True, lower=0.0, upper=1.0, upper_open=True),
+    "damping_ratio": Field("number", required=True, lower=0.0, upper=1.0, upper_open=True,
+                           doc="modal damping ratio zeta of the bristle"),
 }
 
 SECTION_FIELDS: dict[str, dict[str, Field]] = {

@@ -109,7 +109,7 @@ def parse_quantity(value: object, dimension: str) -> float:
         if dimension != "dimensionless":
             raise UnitParseError(
                 f"{value!r} has no unit; write it with a unit of {dimension}, "
-                f"e.g. '{value} {SI_UNITS[dimension]}'"
+                f"e.g. {display_hint(str(value), dimension)}"
             )
         number = float(value)
     elif isinstance(value, str):
@@ -124,7 +124,7 @@ def parse_quantity(value: object, dimension: str) -> float:
         elif dimension != "dimensionless":
             raise UnitParseError(
                 f"{value!r} has no unit; write it with a unit of {dimension}, "
-                f"e.g. '{value.strip()} {SI_UNITS[dimension]}'"
+                f"e.g. {display_hint(value.strip(), dimension)}"
             )
     else:
         raise UnitParseError(f"expected a quantity such as '12 mm', got {value!s}")
@@ -185,3 +185,11 @@ def format_quantity(value: float, unit: str, digits: int = 4) -> str:
     base = ureg.Quantity(1.0, ureg.parse_units(unit.replace("^", "**"))).to_base_units()
     shown = value / float(base.magnitude) if unit not in ("rad",) else value
     return f"{shown:.{digits}g} {unit}"
+
+
+def display_hint(number_text: str, dimension: str) -> str:
+    """The user's number written in the usual unit of ``dimension`` (see
+    :func:`brushdesign.spec.display.hint`)."""
+    from brushdesign.spec.display import hint
+
+    return hint(number_text, dimension)
