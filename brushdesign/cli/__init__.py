@@ -47,7 +47,22 @@ def build_parser() -> argparse.ArgumentParser:
                 continue
             raise
         module.add_parser(subparsers)
+    _add_verbosity(parser, subparsers)
     return parser
+
+
+def _add_verbosity(parser: argparse.ArgumentParser,
+                   subparsers: argparse._SubParsersAction) -> None:
+    """``-q/--quiet`` and ``-v/--verbose``, before or after the sub-command."""
+    for target, default in [(parser, 0)] + [(sub, argparse.SUPPRESS)
+                                             for sub in subparsers.choices.values()]:
+        group = target.add_mutually_exclusive_group()
+        group.add_argument("-q", "--quiet", dest="verbosity", action="store_const", const=-1,
+                           default=default,
+                           help="no progress or notes on stderr (results and errors stay)")
+        group.add_argument("-v", "--verbose", dest="verbosity", action="store_const", const=1,
+                           default=default,
+                           help="also timings, solver details and tracebacks of internal errors")
 
 
 def _one_line(exc: BaseException) -> str:
@@ -75,6 +90,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_BAD_INPUT
     except SystemExit as exc:  # --help and --version
         return int(exc.code or 0)
+    from brushdesign.cli.common import set_verbosity
+
+    set_verbosity(int(getattr(args, "verbosity", 0) or 0))
+    restore_columns = _wide_when_piped()
     try:
         return int(args.run(args))
     except InfeasibleError as exc:
@@ -90,11 +109,29 @@ def main(argv: Sequence[str] | None = None) -> int:
         print("interrupted; outputs written so far are complete files", file=sys.stderr)
         return 130
     except Exception as exc:  # a bug of the tool, not the user's input
-        if os.environ.get("BRUSHDESIGN_DEBUG"):
+        if os.environ.get("BRUSHDESIGN_DEBUG") or int(getattr(args, "verbosity", 0) or 0) > 0:
             raise
         print(f"internal error: {type(exc).__name__}: {_one_line(exc)} (a bug in brushdesign; "
               "set BRUSHDESIGN_DEBUG=1 for the traceback)", file=sys.stderr)
         return EXIT_FAILURE
+    finally:
+        restore_columns()
+        set_verbosity(0)
+
+
+def _wide_when_piped():
+    """Tables are not cut at 80 columns when stdout is a pipe or file: rich reads COLUMNS.
+
+    Returns the function that puts COLUMNS back.
+    """
+    if os.environ.get("COLUMNS") or sys.stdout.isatty():
+        return lambda: None
+    os.environ["COLUMNS"] = "160"
+
+    def restore() -> None:
+        os.environ.pop("COLUMNS", None)
+
+    return restore
 
 
 if __name__ == "__main__":  # pragma: no cover

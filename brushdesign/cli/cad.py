@@ -47,7 +47,9 @@ def run(args: argparse.Namespace) -> int:
 
         print_json({**summary, "folder": str(folder)})
         return 0
-    with Console(stderr=True).status(f"building and checking the parts of {spec.name} ..."):
+    from brushdesign.cli.common import status_console
+
+    with status_console().status(f"building and checking the parts of {spec.name} ..."):
         summary = write_parts(spec, outdir, slice_with_slicer=False if args.no_slice else None)
     print_summary(summary, folder)
     return 0

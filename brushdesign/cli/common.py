@@ -76,3 +76,29 @@ def print_json(obj: object) -> None:
 def dumps(obj: object) -> str:
     """Compact JSON for messages."""
     return json.dumps(obj, allow_nan=False)
+
+
+#: How chatty the command line is: -1 with --quiet, 0 by default, 1 with --verbose.
+VERBOSITY = {"level": 0}
+
+
+def set_verbosity(level: int) -> None:
+    """Set by :func:`brushdesign.cli.main` from ``--quiet`` / ``--verbose``."""
+    VERBOSITY["level"] = level
+
+
+def quiet() -> bool:
+    """Whether ``--quiet`` was given: no progress, no notes on stderr (results and errors stay)."""
+    return VERBOSITY["level"] < 0
+
+
+def verbose() -> bool:
+    """Whether ``--verbose`` was given: timings, solver details, tracebacks of internal errors."""
+    return VERBOSITY["level"] > 0
+
+
+def status_console():  # -> rich.console.Console
+    """The stderr console for progress and notes; silent under ``--quiet``."""
+    from rich.console import Console
+
+    return Console(stderr=True, quiet=quiet())

@@ -30,7 +30,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("spec", help="spec YAML")
     parser.add_argument("-o", "--output", metavar="DIR",
-                        help="write everything under DIR (default reports/<name>/, cad/<name>/)")
+                        help="write everything under DIR: DIR/design.json, DIR/report.html "
+                        "and the parts in DIR/cad/ (default: reports/<name>/ and cad/<name>/ "
+                        "in the current folder)")
     parser.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     parser.add_argument("--no-report", action="store_true", help="do not build report.html")
     parser.add_argument("--no-cad", action="store_true", help="do not build the parts")
@@ -57,7 +59,9 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"--starts must be at least 1, got {args.starts}")
     design_dir, cad_dir = output_folders(spec.name, args.output)
     outdir = OutputDir(design_dir, force=args.force)
-    stderr = Console(stderr=True)
+    from brushdesign.cli.common import status_console, verbose
+
+    stderr = status_console()
     if not args.json:
         print_defaults(spec, stderr)
     try:
@@ -66,19 +70,26 @@ def run(args: argparse.Namespace) -> int:
         else:
             with stderr.status("multi-start ...") as status:
                 def progress(stage: str, done: int, total: int) -> None:
-                    status.update(f"multi-start: stage {stage}, start {done}/{total}")
+                    status.update(f"multi-start: stage {stage}, start {done}/{total}"
+                                  if done < total else f"multi-start: stage {stage} done; "
+                                  "explaining and checking the result ...")
                 result = optimize_spec(spec, starts=args.starts, progress=progress)
     except TipOverError as exc:
         raise InfeasibleError(f"{spec.source}: the targets are out of reach: the closest design "
                               f"tips over ({exc.path}: {exc.message}); no design written",
                               (exc.path or "motor.speed",)) from None
+    if not args.json:  # before the table, so it does not land after it
+        stderr.print(f"solver built in {result.timing['build_s'] * 1e3:.1f} ms, solved in "
+                     f"{result.timing['solve_s'] * 1e3:.0f} ms ({result.solver.solves} solves"
+                     + (f", {result.solver.iterations} iterations, final stage "
+                        f"{result.solver.final_stage}" if verbose() else "") + ")")
     files = write_outputs(result, outdir, cad_dir, args)
     if args.json:
         print_json(json_summary(result, files))
     else:
         print_summary(result, files)
-        stderr.print(f"solver built in {result.timing['build_s'] * 1e3:.1f} ms, solved in "
-                     f"{result.timing['solve_s'] * 1e3:.0f} ms ({result.solver.solves} solves)")
+        if "report" in files:
+            Console(highlight=False).print(f"open {files['report']}")
     if not result.feasible:
         if args.json:
             for line in result.explanation:

@@ -45,7 +45,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--set", action="append", metavar="KEY=VALUE", dest="sets",
                         help="fix a spec field, e.g. --set brush.length=6mm (repeatable)")
     parser.add_argument("--json", action="store_true", help="print one JSON object in SI")
-    parser.add_argument("-o", "--output", metavar="DIR", help="folder for swarm.json")
+    parser.add_argument("-o", "--output", metavar="DIR",
+                        help="folder for swarm.json (default: beside a given design.json, "
+                        "else reports/<name>/)")
     parser.add_argument("--force", action="store_true",
                         help="write into a folder holding files brushdesign did not write")
     parser.set_defaults(run=run)

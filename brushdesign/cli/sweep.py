@@ -28,7 +28,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("spec", help="spec YAML")
     parser.add_argument("--vary", action="append", metavar="PATH=START:STOP:COUNT",
                         required=True, help="e.g. target.velocity=1cm/s:8cm/s:15 (repeatable)")
-    parser.add_argument("-o", "--output", metavar="DIR", help="folder (default reports/<name>/)")
+    parser.add_argument("-o", "--output", metavar="DIR",
+                        help="folder for sweep.csv and sweep.json (default reports/<name>/, "
+                        "where the report of the design finds them)")
     parser.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     parser.add_argument("--force", action="store_true",
                         help="write into a folder holding files brushdesign did not write")
@@ -52,7 +54,9 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"--vary: {total} grid points, more than {MAX_POINTS}")
     folder = Path(args.output) if args.output else Path("reports") / safe_name(spec.name)
     outdir = OutputDir(folder, force=args.force)
-    console = Console(stderr=True)
+    from brushdesign.cli.common import status_console
+
+    console = status_console()
     columns = (TextColumn("sweep"), BarColumn(), MofNCompleteColumn())
     with Progress(*columns, console=console, disable=args.json) as bar:
         task = bar.add_task("sweep", total=None)

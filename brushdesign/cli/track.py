@@ -68,7 +68,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                         help="also save the wall-clock solve time of every step in "
                         "tracking.json (the file then differs from run to run)")
     parser.add_argument("--json", action="store_true", help="print one JSON object in SI")
-    parser.add_argument("-o", "--output", metavar="DIR", help="output folder")
+    parser.add_argument("-o", "--output", metavar="DIR",
+                        help="output folder (default: beside a given design.json, else "
+                        "reports/<name>/)")
     parser.add_argument("--force", action="store_true",
                         help="write into a folder that holds files brushdesign did not write")
     parser.set_defaults(run=run)
@@ -141,7 +143,7 @@ def run(args: argparse.Namespace) -> int:
     design = tracking_design(spec)
     trajectories = _trajectories(args, spec)
     controllers = ("mpc", "point") if args.controller == "both" else (args.controller,)
-    results = [simulate_tracking(design, trajectory, controllers) for trajectory in trajectories]
+    results = _simulate_with_progress(design, trajectories, controllers, quiet=args.json)
     output = OutputDir(output_folder(args, spec.name), force=args.force)
     output.write_json("tracking.json", tracking_json(results, timings=args.save_timings))
     if spec.robot.layout == "holonomic":
@@ -162,6 +164,22 @@ def run(args: argparse.Namespace) -> int:
             print_summary(result, console)
         console.print(f"saved tracking.json and controller.json in {output.path}")
     return 0
+
+
+def _simulate_with_progress(design, trajectories: list, controllers: tuple,
+                            quiet: bool) -> list[TrackingResult]:
+    """One closed-loop run per reference speed, with a status line on stderr."""
+    from brushdesign.cli.common import status_console
+
+    console = status_console()
+    console.quiet = console.quiet or quiet
+    results = []
+    with console.status("tracking ...") as status:
+        for index, trajectory in enumerate(trajectories, start=1):
+            status.update(f"tracking: reference {index} of {len(trajectories)} "
+                          f"({' and '.join(controllers)}) ...")
+            results.append(simulate_tracking(design, trajectory, controllers))
+    return results
 
 
 def _run_summary(result: TrackingResult) -> dict:
