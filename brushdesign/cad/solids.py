@@ -124,6 +124,22 @@ class Part:
         Intended number of separate bodies in the mesh.
     """
 
+    def __repr__(self) -> str:
+        from brushdesign.notebook import short_repr
+
+        return short_repr(self)
+
+    def _repr_html_(self) -> str:
+        from brushdesign.notebook import html_table
+
+        return html_table(self)
+
+    def summary(self) -> str:
+        """The main numbers in display units, one per line."""
+        from brushdesign.notebook import summary_text
+
+        return summary_text(self)
+
     name: str
     solid: Manifold
     quantity: int

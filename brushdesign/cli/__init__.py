@@ -16,7 +16,8 @@ from collections.abc import Sequence
 from brushdesign import __version__
 from brushdesign.errors import BrushDesignError, InfeasibleError, InputError, SpecError
 
-COMMANDS = ("analyze", "optimize", "sweep", "track", "cad", "report", "swarm", "spec")
+COMMANDS = ("analyze", "optimize", "sweep", "track", "cad", "report", "swarm", "spec",
+            "completion")
 
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT, EXIT_INFEASIBLE = 0, 1, 2, 3
 

@@ -113,6 +113,22 @@ class ControllerRun:
 class TrackingResult:
     """A tracking experiment: the reference and each controller's run."""
 
+    def __repr__(self) -> str:
+        from brushdesign.notebook import short_repr
+
+        return short_repr(self)
+
+    def _repr_html_(self) -> str:
+        from brushdesign.notebook import html_table
+
+        return html_table(self)
+
+    def summary(self) -> str:
+        """The main numbers in display units, one per line."""
+        from brushdesign.notebook import summary_text
+
+        return summary_text(self)
+
     name: str
     layout: str
     speed: float

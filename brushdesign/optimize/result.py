@@ -165,6 +165,22 @@ class OptimizationResult:
     timing : dict               wall-clock seconds (printed only, never written to files)
     """
 
+    def __repr__(self) -> str:
+        from brushdesign.notebook import short_repr
+
+        return short_repr(self)
+
+    def _repr_html_(self) -> str:
+        from brushdesign.notebook import html_table
+
+        return html_table(self)
+
+    def summary(self) -> str:
+        """The main numbers in display units, one per line."""
+        from brushdesign.notebook import summary_text
+
+        return summary_text(self)
+
     status: str
     spec: Spec
     fixed_spec: Spec

@@ -255,6 +255,22 @@ class Spec:
         The YAML text as written.
     """
 
+    def __repr__(self) -> str:
+        from brushdesign.notebook import short_repr
+
+        return short_repr(self)
+
+    def _repr_html_(self) -> str:
+        from brushdesign.notebook import html_table
+
+        return html_table(self)
+
+    def summary(self) -> str:
+        """The main numbers in display units, one per line."""
+        from brushdesign.notebook import summary_text
+
+        return summary_text(self)
+
     name: str
     robot: Robot
     motor: Motor
@@ -328,6 +344,22 @@ class Design:
     bristle_diameter : float or None  [m]  (circle sections)
     track_width : float or None  [m]
     """
+
+    def __repr__(self) -> str:
+        from brushdesign.notebook import short_repr
+
+        return short_repr(self)
+
+    def _repr_html_(self) -> str:
+        from brushdesign.notebook import html_table
+
+        return html_table(self)
+
+    def summary(self) -> str:
+        """The main numbers in display units, one per line."""
+        from brushdesign.notebook import summary_text
+
+        return summary_text(self)
 
     spec: Spec
     brush_length: float

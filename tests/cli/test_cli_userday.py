@@ -101,3 +101,27 @@ def test_unit_hint_uses_the_usual_unit_of_the_field(field, hint):
     with pytest.raises(SpecError) as caught:
         parse_spec(text, source="hint.yaml")
     assert hint in str(caught.value)
+
+
+def test_completion_script_is_valid_bash_and_names_every_command(capsys):
+    """Reference: ``bash -n`` (the shell's own parser) and the parser's command list."""
+    import shutil
+
+    from brushdesign.cli import COMMANDS
+
+    assert main(["completion", "bash"]) == 0
+    script = capsys.readouterr().out
+    for name in COMMANDS:
+        assert name in script
+    assert "--no-cad" in script and "--check" in script
+    if shutil.which("bash"):
+        done = subprocess.run(["bash", "-n"], input=script, text=True, capture_output=True)
+        assert done.returncode == 0, done.stderr
+
+
+def test_quiet_and_verbose_are_accepted_before_and_after_the_command(spec_file, capsys):
+    sound = ["--set", "brush.length=8mm", "--set", "brush.inclination=45deg",
+             "--set", "motor.speed=6000rpm"]
+    assert main(["-q", "analyze", str(spec_file), *sound]) == 0
+    assert main(["analyze", "--verbose", str(spec_file), *sound]) == 0
+    assert main(["analyze", "-q", "-v", str(spec_file)]) == 2  # one or the other
