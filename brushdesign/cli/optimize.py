@@ -62,8 +62,6 @@ def run(args: argparse.Namespace) -> int:
     from brushdesign.cli.common import status_console, verbose
 
     stderr = status_console()
-    if not args.json:
-        print_defaults(spec, stderr)
     try:
         if args.json:
             result = optimize_spec(spec, starts=args.starts)
@@ -79,6 +77,7 @@ def run(args: argparse.Namespace) -> int:
                               f"tips over ({exc.path}: {exc.message}); no design written",
                               (exc.path or "motor.speed",)) from None
     if not args.json:  # before the table, so it does not land after it
+        print_defaults(spec, stderr)
         stderr.print(f"solver built in {result.timing['build_s'] * 1e3:.1f} ms, solved in "
                      f"{result.timing['solve_s'] * 1e3:.0f} ms ({result.solver.solves} solves"
                      + (f", {result.solver.iterations} iterations, final stage "

@@ -93,6 +93,8 @@ def physics_context(inputs: ReportInputs) -> dict:
         "provenance_rows": provenance.rows(inputs),
         "physics_figures": [
             _figure("fig-speed", figures.speed_figure(design, original, fresh["velocity_m_s"]),
+                    "Left: the quasi-static model (step length over the brush return time); "
+                    "right: the resonant model (damped lumped brush). "
                     "Solid: the model holds with the spec's margins; dotted: it does not (bend "
                     "angle over the limit). Shaded: the lift-off margin is not met (amber) and "
                     "the body lifts off (red). Star: the design (filled on its own model)."),

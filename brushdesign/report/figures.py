@@ -103,8 +103,8 @@ def speed_figure(design: Design, original: Spec | None, velocity: float) -> go.F
     omegas = np.linspace(low, high, _POINTS)
     models = ("quasi-static", "resonant")
     fig = make_subplots(rows=1, cols=2, shared_yaxes=True, horizontal_spacing=0.06,
-                        subplot_titles=("quasi-static model (step length over return time)",
-                                        "resonant model (damped lumped brush)"))
+                        # short titles: two long ones run into each other on a printed page
+                        subplot_titles=("quasi-static model", "resonant model"))
     top = 0.0
     for index, alpha in enumerate(plot_inclinations(design, original)):
         own = abs(alpha - design.inclination) < 1e-12

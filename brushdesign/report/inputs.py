@@ -247,9 +247,9 @@ def find_cad_folder(design_path: Path, document: dict,
     files = document.get("files")
     if isinstance(files, dict) and files.get("cad"):
         return None, reason
-    return None, (f"no parts found: the design file names no parts folder and none of "
-                  f"{', '.join(str(c) for c in default_cad_folders(design_path, name))} holds "
-                  "a parts.json (run 'brushdesign cad DESIGN.json', or pass "
+    return None, ("no parts found: the design file names no parts folder, and neither cad/ "
+                  "beside the design nor cad/<name>/ beside its reports/ folder holds a "
+                  "parts.json (run 'brushdesign cad DESIGN.json', or pass "
                   "'brushdesign report --parts DIR')")
 
 

@@ -74,3 +74,37 @@ def test_infeasible_report_has_no_raw_mapping_and_units(infeasible_report, artif
                     f"number {match.group(0)!r} without a unit in: {line!r}")
     assert "cm/s" in reachable and "Hz" in reachable
     assert "eq." not in text and "motorrobotspeeds" not in text
+
+
+@pytest.mark.slow
+def test_parts_written_later_are_found(tmp_path, monkeypatch, capsys):
+    """``optimize --no-cad``, then ``cad``: the report finds the parts in the default folder,
+    or where ``--parts`` points. Reference: the part names in the parts.json ``cad`` wrote."""
+    import json
+    import shutil
+
+    monkeypatch.chdir(tmp_path)
+    spec = ROOT / "specs" / "toothbrush-diffdrive.yaml"
+    assert main(["optimize", str(spec), "--no-cad", "--json"]) in (0, 3)
+    capsys.readouterr()
+    (design,) = list((tmp_path / "reports").glob("*/design.json"))
+    report = design.parent / "report.html"
+    assert "no parts found" in report.read_text("utf-8")
+    assert main(["cad", str(design), "--no-slice", "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    names = [part["file"] for part in summary["parts"]]
+    assert names
+    assert main(["report", str(design), "-q"]) == 0
+    page = report.read_text("utf-8")
+    assert all(name in page for name in names)
+    moved = tmp_path / "elsewhere"
+    shutil.move(str(tmp_path / "cad"), moved)
+    assert main(["report", str(design)]) == 0
+    assert "no parts found" in report.read_text("utf-8")
+    (folder,) = list(moved.iterdir())
+    capsys.readouterr()
+    assert main(["report", str(design), "--parts", str(folder), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["report"] == str(report)
+    assert all(name in report.read_text("utf-8") for name in names)
+    assert main(["report", str(design), "--parts", str(tmp_path / "nowhere")]) == 0
+    assert "given with --parts was not found" in report.read_text("utf-8")
