@@ -201,7 +201,7 @@ def swarm_context(inputs: ReportInputs) -> dict:
         return {"reason": f"{exc}", "figures": [], "rows": []}
     shown = [_figure("fig-swarm", figures_runs.swarm_figure(run)),
              _figure("fig-coverage-cost", figures_runs.coverage_cost_figure(run["cost"]))]
-    return {"reason": "", "figures": shown, "rows": sections.flat_rows(run["stats"])}
+    return {"reason": "", "figures": shown, "rows": sections.swarm_rows(run["stats"])}
 
 
 def parts_context(inputs: ReportInputs, brush_mass_kg: float) -> dict:

@@ -373,3 +373,34 @@ def regime2_rows(predicted: dict) -> list[tuple[str, str]]:
                 ("regime II steps per second", "not in regime II")]
     return [("regime II body speed", _show("target.velocity", r2.get("velocity_m_s"))),
             ("regime II steps per second", f"{fmt(float(steps), 4)} steps/s")]
+
+
+#: Plain words and display units of the swarm statistics: key -> (label, unit, factor).
+SWARM_LABELS: dict[str, tuple[str, str, float]] = {
+    "robots": ("robots", "", 1.0),
+    "steps": ("coverage steps run", "", 1.0),
+    "stopped": ("why the run stopped", "", 1.0),
+    "simulated_time_s": ("simulated time", "s", 1.0),
+    "step_s": ("time step", "ms", 1e3),
+    "max_centroid_distance_m": ("largest distance of a robot to its cell centroid", "mm", 1e3),
+    "centroid_tolerance_m": ("converged when every robot is this close to its centroid",
+                             "mm", 1e3),
+    "collisions": ("collisions (bodies overlapping)", "", 1.0),
+    "contacts": ("contacts (bodies touching)", "", 1.0),
+    "seed": ("random seed of the start positions", "", 1.0),
+}
+
+
+def swarm_rows(stats: dict) -> list[tuple[str, str]]:
+    """The swarm statistics in plain words with units (unknown keys keep their name)."""
+    rows = []
+    for key, value in stats.items():
+        label, unit, factor = SWARM_LABELS.get(key, (key.replace("_", " "), "", 1.0))
+        if isinstance(value, (int, float)) and not isinstance(value, bool) and unit:
+            text = f"{fmt(float(value) * factor, 4)} {unit}"
+        elif isinstance(value, str):
+            text = value.replace("_", " ")
+        else:
+            text = _cell(value)
+        rows.append((label, text))
+    return rows
