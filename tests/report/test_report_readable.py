@@ -108,3 +108,55 @@ def test_parts_written_later_are_found(tmp_path, monkeypatch, capsys):
     assert all(name in report.read_text("utf-8") for name in names)
     assert main(["report", str(design), "--parts", str(tmp_path / "nowhere")]) == 0
     assert "given with --parts was not found" in report.read_text("utf-8")
+
+
+def test_heavy_parts_raise_the_mass_warning_in_the_report(make_design):
+    """Reference: the masses written into parts.json, summed by hand."""
+    import json
+
+    from brushdesign.report import render_report
+
+    design = make_design()
+    assert "The printed parts alone weigh" not in render_report(design)
+    parts_file = design.parent / "cad" / "parts.json"
+    data = json.loads(parts_file.read_text())
+    for part in data["parts"]:
+        part["mass_kg"] = 0.05
+    parts_file.write_text(json.dumps(data))
+    html = render_report(design)
+    total = 0.05 * len(data["parts"]) * 1e3
+    assert f"The printed parts alone weigh {total:.3g} g" in html
+    assert 'role="status"><strong>Mass:</strong>' in html
+
+
+def test_single_layout_report_does_not_send_the_user_to_track(tmp_path):
+    """Reference: ``track`` refuses a single brush set (SpecError from the controller)."""
+    import pytest as _pytest
+
+    from brushdesign.control.simulate import tracking_design
+    from brushdesign.errors import SpecError
+    from brushdesign.report import render_report
+    from brushdesign.spec import parse_spec
+
+    text = """\
+name: single-set
+robot: {layout: single, mass: 40 g}
+motor: {unbalance: 1e-7 kg*m, speed: {min: 2000 rpm, max: 14000 rpm}}
+brush:
+  material: nylon-6
+  section: {shape: circle, diameter: 0.2 mm}
+  bristles: 40
+  length: {min: 4 mm, max: 25 mm}
+  inclination: {min: 15 deg, max: 75 deg}
+target: {velocity: 2 cm/s}
+"""
+    with _pytest.raises(SpecError):
+        tracking_design(parse_spec(text, source="single.yaml"))
+    spec_path = tmp_path / "single.yaml"
+    spec_path.write_text(text)
+    code = main(["optimize", str(spec_path), "-o", str(tmp_path / "out"), "--no-cad",
+                 "--json"])
+    assert code in (0, 3)
+    html = render_report(tmp_path / "out" / "design.json")
+    assert "a single brush set cannot steer" in html
+    assert "run &#39;brushdesign track&#39;" not in html and "run 'brushdesign track'" not in html
