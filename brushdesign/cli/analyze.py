@@ -10,7 +10,7 @@ from rich.table import Table
 
 from brushdesign.cli.common import load_input, parse_sets, print_json
 from brushdesign.physics.evaluate import Performance, evaluate
-from brushdesign.spec import Design
+from brushdesign.spec import Design, display
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -89,7 +89,9 @@ def print_table(p: Performance, console: Console | None = None) -> None:
          + ("" if p.regime1["within_model"] else "  (outside the model)")),
         ("  quasi-static", f"{p.regime1['velocity_quasi_static_m_s'] * 100:.4g} cm/s"),
         ("  resonant", f"{p.regime1['velocity_resonant_m_s'] * 100:.4g} cm/s"),
-        ("natural frequency", f"{p.natural_frequency_rad_s * 60 / (2 * math.pi):.5g} rpm"),
+        ("natural frequency", display.show("natural_frequency",
+                                           p.natural_frequency_rad_s / (2 * math.pi))
+         + f" ({display.show('motor.speed', p.natural_frequency_rad_s)})"),
         ("motor / natural frequency", f"{p.resonance_ratio:.3g}"),
         ("static bend angle", f"{math.degrees(p.regime1['bend_angle_rad']):.3g} deg"),
         ("dynamic bend amplitude", f"{math.degrees(p.regime1['bend_amplitude_rad']):.3g} deg"),

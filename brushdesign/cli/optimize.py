@@ -18,7 +18,7 @@ from brushdesign.optimize import OptimizationResult, optimize_spec, write_design
 from brushdesign.optimize.explain import describe_sensitivity
 from brushdesign.optimize.solve import DEFAULT_STARTS
 from brushdesign.optimize.units import number, show
-from brushdesign.spec import Design
+from brushdesign.spec import Design, display
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -160,7 +160,9 @@ def print_summary(result: OptimizationResult, files: dict[str, Path],
     p = result.predicted
     table.add_row(f"velocity ({p['model']})", show("target.velocity", p["velocity_m_s"]))
     table.add_row("target velocity", show("target.velocity", result.spec.target.velocity))
-    table.add_row("natural frequency", show("motor.speed", p["natural_frequency_rad_s"]))
+    table.add_row("natural frequency", display.show(
+        "natural_frequency", p["natural_frequency_rad_s"] / (2 * math.pi))
+        + f" ({show('motor.speed', p['natural_frequency_rad_s'])})")
     table.add_row("motor / natural frequency", number(p["resonance_ratio"], 4))
     table.add_row("regime", p["regime"])
     for name, value in result.margins.items():

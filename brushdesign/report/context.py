@@ -79,6 +79,8 @@ def physics_context(inputs: ReportInputs) -> dict:
         "variables": sections.variable_rows(original, spec),
         "constraints": constraints,
         "binding": sorted(sections.binding_names(document)),
+        "binding_labels": [sections.binding_label(name)
+                           for name in sorted(sections.binding_names(document))],
         "binding_messages": sections.binding_messages(document),
         "explanation": [str(line) for line in document.get("explanation") or []
                         if isinstance(line, str) and not _shown_elsewhere(line, reachable)],

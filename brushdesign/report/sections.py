@@ -404,3 +404,17 @@ def swarm_rows(stats: dict) -> list[tuple[str, str]]:
             text = _cell(value)
         rows.append((label, text))
     return rows
+
+
+def binding_label(name: str) -> str:
+    """Short plain words for a binding constraint name (``brush.inclination.min`` ->
+    'brush inclination (lower bound)', ``liftoff`` -> 'liftoff margin')."""
+    if name == "target.resonance":
+        return "the resonance target"
+    if name == "target.velocity":
+        return "the speed target"
+    if "." not in name:
+        return f"{name.replace('_', ' ')} margin"
+    bound = (" (lower bound)" if name.endswith(".min") else
+             " (upper bound)" if name.endswith(".max") else "")
+    return display.label(name) + bound

@@ -190,8 +190,10 @@ def _value_schema(f: Field) -> dict:
             one["minimum"] = f.lower
         if f.upper is not None:
             one["maximum"] = f.upper
-    else:  # number: a plain number (a numeric string is also read)
+    elif f.kind == "number":  # a plain number (a numeric string is also read)
         one = {"type": ["number", "string"]}
+    else:  # a kind this module does not know yet: documented, checked by the loader only
+        return doc
     if f.variable:
         ranged = {"type": "object", "properties": {"min": one, "max": one},
                   "required": ["min", "max"], "additionalProperties": False}
@@ -261,7 +263,7 @@ def defaults_filled(spec: object) -> list[tuple[str, str]]:
                 value = spec.get(path)  # type: ignore[attr-defined]
             except (AttributeError, TypeError):
                 continue
-            if value is None or isinstance(value, (dict, list)):
+            if not isinstance(value, (bool, int, float, str)):  # ranges, groups, lists
                 continue
             if isinstance(value, bool):
                 shown = "true" if value else "false"
