@@ -23,6 +23,7 @@ from brushdesign.spec.model import (
     Brush,
     Cad,
     Control,
+    Floor,
     Limits,
     Material,
     Motor,
@@ -438,6 +439,7 @@ def _build(v: dict, source: str, text: str) -> Spec:
         limits=Limits(**v["limits"]),
         control=Control(**v["control"]),
         cad=Cad(**v["cad"]),
+        floor=Floor(**v["floor"]),
         source=source,
         text=text,
     )

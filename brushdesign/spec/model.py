@@ -208,6 +208,13 @@ class Limits:
 
 
 @dataclass(frozen=True)
+class Floor:
+    """The floor the robot runs on (``friction``: Coulomb coefficient of the tips) [-]."""
+
+    friction: float = 0.6
+
+
+@dataclass(frozen=True)
 class Control:
     """Controller settings (defaults when the spec is silent)."""
 
@@ -263,6 +270,7 @@ class Spec:
     limits: Limits = field(default_factory=Limits)
     control: Control = field(default_factory=Control)
     cad: Cad = field(default_factory=Cad)
+    floor: Floor = field(default_factory=Floor)
     model: Literal["quasi-static", "resonant"] = "quasi-static"
     source: str = ""
     text: str = ""

@@ -131,6 +131,7 @@ SCHEMA: dict[str, Field] = {
             doc="brush length at most this times the body length",
         ),
     }),
+    "floor": Field("group", children={"friction": Field("number", default=0.6, lower=0.0, lower_open=False, upper=5.0, doc="Coulomb friction coefficient of the brush tips on the floor")}),
     "control": Field("group", children={
         "horizon": Field("integer", default=20, lower=1.0, lower_open=False, upper=500.0),
         "step": _positive("time", "controller sample time", default="50 ms"),
