@@ -17,6 +17,7 @@ from brushdesign import __version__
 from brushdesign.errors import BrushDesignError, InfeasibleError, InputError, SpecError
 
 COMMANDS = ("analyze", "optimize", "sweep", "track", "cad", "report", "swarm")
+COMMANDS += ("mjcf", "simulate")
 
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT, EXIT_INFEASIBLE = 0, 1, 2, 3
 
