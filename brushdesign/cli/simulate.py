@@ -76,7 +76,7 @@ def parse_duration(text: str) -> float:
     return value
 
 
-def design_of(spec, stream=sys.stderr):
+def design_of(spec, stream=None):
     """The design to simulate: the spec itself when fixed, else the optimizer's choice."""
     from brushdesign.spec import Design
 
@@ -86,7 +86,7 @@ def design_of(spec, stream=sys.stderr):
 
     result = optimize_spec(spec)
     print(f"{spec.name}: the spec has ranges; simulating the design optimize chooses "
-          f"({result.status})", file=stream)
+          f"({result.status})", file=stream or sys.stderr)
     return Design.from_spec(result.fixed_spec)
 
 

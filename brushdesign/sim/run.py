@@ -468,10 +468,15 @@ def simulate(design: Design, duration: float = 2.0, friction: float | None = Non
     band = (min(speeds + [extrapolated]), max(speeds + [extrapolated]))
     contact = []
     if contact_study:
+        # Half and twice the time constant; the step shrinks with it so that the contact
+        # keeps as many steps per time constant (fewer make the tips chatter numerically).
         for factor in (0.5, 2.0):
             tc = model.contact_time_constant * factor
-            r = run_model(model, keyframe, duration, settle_s, contact_time_constant=tc)
-            contact.append({"time_constant_s": tc, "velocity_m_s": r.velocity_m_s})
+            dt = model.timestep * min(factor, 1.0)
+            r = run_model(model, keyframe, duration, settle_s, timestep=dt,
+                          contact_time_constant=tc)
+            contact.append({"time_constant_s": tc, "timestep_s": dt,
+                            "velocity_m_s": r.velocity_m_s})
     fast = fast_prediction(design)
     ratio, verdict = compare(fast.velocity_m_s, main.velocity_m_s, band)
     return SimulationResult(
