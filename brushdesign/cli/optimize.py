@@ -34,6 +34,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     parser.add_argument("--no-report", action="store_true", help="do not build report.html")
     parser.add_argument("--no-cad", action="store_true", help="do not build the parts")
+    parser.add_argument("--no-mjcf", action="store_true", help="do not write robot.xml (MuJoCo)")
+    parser.add_argument("--no-simulate", action="store_true",
+                        help="do not run the short MuJoCo simulation (simulation.json)")
     parser.add_argument("--force", action="store_true",
                         help="write into a folder holding files brushdesign did not write")
     parser.add_argument("--starts", type=int, default=DEFAULT_STARTS, metavar="N",
@@ -106,6 +109,11 @@ def write_outputs(result: OptimizationResult, outdir: OutputDir, cad_dir: Path,
                   "assumes the lighter robot", file=sys.stderr)
         written["cad"] = parts.path
         listed["cad"] = os.path.relpath(parts.path, outdir.path).replace(os.sep, "/")
+    if not (getattr(args, "no_mjcf", True) and getattr(args, "no_simulate", True)):
+        from brushdesign.cli.simulate import write_beside_design
+
+        listed.update(write_beside_design(result.fixed_spec, outdir, mjcf=not args.no_mjcf,
+                                          run=not args.no_simulate))
     if not args.no_report:
         listed["report"] = "report.html"
     design_path = write_design_file(result, outdir, listed)

@@ -183,3 +183,43 @@ def print_map(points) -> None:
                       f"{p['airborne_fraction']:.0%}", f"{p['bounce_m'] * 1e6:.3g} um")
     Console().print(table)
 
+
+
+#: The short run ``optimize`` makes of its design: simulated time [s] and study divisors.
+OPTIMIZE_DURATION = 0.4
+OPTIMIZE_STUDY = (1, 2)
+
+
+def write_beside_design(spec, outdir, mjcf: bool = True, run: bool = True) -> dict[str, str]:
+    """The MJCF and one short simulation of a fixed spec, written into ``outdir``.
+
+    Used by ``optimize`` (a fraction of a simulated second, the file's step and its half,
+    no contact study: a few seconds of wall time).  A run MuJoCo flags as unstable is
+    reported on stderr and leaves no ``simulation.json``.
+
+    Returns
+    -------
+    dict
+        File names written, by kind (``mjcf``, ``simulation``), for ``design.json``.
+    """
+    from brushdesign.errors import SolverError
+    from brushdesign.sim.run import settled_mjcf, simulate
+    from brushdesign.spec import Design
+
+    listed: dict[str, str] = {}
+    design = Design.from_spec(spec)
+    try:
+        model, keyframe, xml = settled_mjcf(design)
+        path = ""
+        if mjcf:
+            path = str(outdir.write_text(MJCF_NAME, xml))
+            listed["mjcf"] = MJCF_NAME
+        if run:
+            result = simulate(design, duration=OPTIMIZE_DURATION, study=OPTIMIZE_STUDY,
+                              contact_study=False, mjcf_path=path, model=model,
+                              keyframe=keyframe)
+            outdir.write_json(RESULT_NAME, result.to_json())
+            listed["simulation"] = RESULT_NAME
+    except SolverError as exc:
+        print(f"warning: no MuJoCo second opinion: {exc}", file=sys.stderr)
+    return listed

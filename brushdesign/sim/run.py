@@ -30,6 +30,7 @@ import mujoco
 import numpy as np
 
 from brushdesign.errors import SolverError, SpecError
+from brushdesign.sim.compare import compare
 from brushdesign.sim.mjcf import Keyframe, RobotModel, mjcf_xml, robot_model
 from brushdesign.spec.model import Design
 
@@ -390,35 +391,6 @@ class SimulationResult:
         }
 
 
-#: Below this mean speed [m/s] the robot counts as not travelling.
-STANDSTILL = 1e-5
-
-
-def compare(fast: float | None, simulated: float, band: tuple[float, float]) -> tuple[
-        float | None, str]:
-    """``(ratio simulated / fast, verdict)``; inside the band is never a disagreement.
-
-    Examples
-    --------
-    >>> compare(0.01, 0.012, (0.011, 0.013))
-    (1.2, 'agree')
-    >>> compare(0.01, -0.002, (-0.003, -0.001))[1]
-    'disagree: opposite direction'
-    """
-    ratio = simulated / fast if fast not in (None, 0.0) else None
-    if fast is None:
-        return None, "no fast prediction (the design is outside the fast model)"
-    if band[0] <= fast <= band[1]:
-        return ratio, "agree"
-    if max(abs(band[0]), abs(band[1])) < STANDSTILL and abs(fast) >= STANDSTILL:
-        return ratio, "disagree: the engine's robot does not travel"
-    if fast * simulated < 0.0:
-        return ratio, "disagree: opposite direction"
-    if ratio is not None and (ratio > 2.0 or ratio < 0.5):
-        return ratio, "disagree: more than a factor of 2 apart"
-    return ratio, "agree"
-
-
 def default_settle(duration: float) -> float:
     """Start-up time discarded from a run of ``duration`` [s]: a quarter of it."""
     return duration / 4.0
@@ -478,7 +450,7 @@ def simulate(design: Design, duration: float = 2.0, friction: float | None = Non
             contact.append({"time_constant_s": tc, "timestep_s": dt,
                             "velocity_m_s": r.velocity_m_s})
     fast = fast_prediction(design)
-    ratio, verdict = compare(fast.velocity_m_s, main.velocity_m_s, band)
+    ratio, verdict, _ = compare(fast.velocity_m_s, main.velocity_m_s, band)
     return SimulationResult(
         name=model.name, engine_version=engine_version(), duration_s=float(duration),
         settle_s=float(settle_s), timestep_s=main.timestep_s, friction=model.friction,
