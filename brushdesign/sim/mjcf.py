@@ -48,8 +48,9 @@ STEPS_PER_PERIOD = 20
 MODE_SEPARATION = 10.0
 #: Contact time constant [s] (MuJoCo ``solref``): stiff against the micrograms of a tip.
 CONTACT_TIME_CONSTANT = 1e-4
-#: MuJoCo ``solimp``: (d0, dwidth, width [m], midpoint, power).
-CONTACT_SOLIMP = (0.99, 0.999, 0.0005, 0.5, 2.0)
+#: MuJoCo ``solimp``: (d0, dwidth, width [m], midpoint, power); MuJoCo's default, under
+#: which the speed converges in the step (an impedance near 1 does not).
+CONTACT_SOLIMP = (0.9, 0.95, 0.001, 0.5, 2.0)
 #: Time constant of the motor speed loop [s] (velocity actuator gain over inertia).
 MOTOR_TIME_CONSTANT = 1e-4
 #: Rotor armature [kg m^2]: keeps the velocity-driven rotor well conditioned.
@@ -356,13 +357,16 @@ def mjcf_xml(model: RobotModel, keyframe: Keyframe | None = None) -> str:
   <!-- Written by brushdesign: a vibration-driven brushbot, SI units, +x forward.
        Settings and why:{notes}
      - implicitfast integrator: the brush and motor dampers are integrated implicitly.
-     - contact solref time constant {tc:g} s with damping ratio 1 and solimp {solimp}:
-       the tip's effective mass is micrograms, and MuJoCo's default (0.02 s) makes such a
-       contact so soft that the stick-slip cycle (micrometres at hundreds of hertz) is
-       lost or even reverses; the time constant stays above 2 steps (else MuJoCo clamps it).
+     - contact solref time constant {tc:g} s, damping ratio 1: the tip's effective mass
+       is micrograms, and MuJoCo's default (0.02 s) makes such a contact so soft that the
+       stick-slip cycle (micrometres at hundreds of hertz) is lost or even reverses; the
+       time constant spans at least 10 steps (fewer make the tips chatter numerically).
+     - solimp {solimp} (MuJoCo's default impedance): an impedance close to 1 makes
+       the contact nearly rigid, and the speed then falls as the step shrinks (it halved
+       from 10 to 2.5 us in a test); with this impedance it converges in the step.
      - elliptic friction cone, impratio 1, Newton solver: Coulomb stick and slip.
      - noslip iterations off: they inject drift into a robot that should stand still.
-     The speed is not converged in the step: brushdesign runs a study over three steps. -->
+     brushdesign checks the step with a study over three steps. -->
   <compiler angle="radian" inertiafromgeom="false" autolimits="true"/>
   <option timestep="{_num(model.timestep)}" gravity="0 0 {_num(-GRAVITY)}"
           integrator="implicitfast" cone="elliptic" impratio="1" solver="Newton"
