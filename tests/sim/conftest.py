@@ -8,7 +8,7 @@ from brushdesign.spec import Design
 from brushdesign.spec.loader import parse_spec
 
 #: Bristles: custom nylon, E = 2.5 GPa, 1140 kg/m^3; 40 per set, 0.2 mm, 5.7 mm, 75 deg.
-#: Motor: ten times the unbalance of a pager motor, so the tips slip every revolution.
+#: Motor: five times the unbalance of a pager motor, so the tips slip every revolution.
 STRONG = """
 name: strong-shaker
 robot:
@@ -17,7 +17,7 @@ robot:
   track_width: 40 mm
   body: {length: 45 mm, width: 50 mm, height: 18 mm}
   body_radius: 32 mm
-motor: {unbalance: 1e-6 kg*m, speed: 1000 rad/s, diameter: 7 mm, length: 20 mm}
+motor: {unbalance: 5e-7 kg*m, speed: 1000 rad/s, diameter: 7 mm, length: 20 mm}
 brush:
   material: {youngs_modulus: 2.5 GPa, density: 1140 kg/m^3, yield_strength: 70 MPa,
              damping_ratio: 0.02}

@@ -56,13 +56,16 @@ def test_motor_stopped_no_travel(settled, moving):
     assert still.stick_fraction == pytest.approx(1.0)
 
 
-def test_doubling_the_duration_keeps_the_mean_speed(strong_design, settled, moving):
+@pytest.mark.slow
+def test_doubling_the_duration_keeps_the_mean_speed(strong_design, settled):
     """Reference: a steady gait has a mean speed independent of the averaging time
-    (within 10 %)."""
+    (within 10 %); the body rocks slowly on its brushes, so both runs average several
+    rocking periods after the same start-up time."""
     model, keyframe = settled
-    longer = simulate(strong_design, duration=2 * DURATION, study=(1,), contact_study=False,
-                      model=model, keyframe=keyframe)
-    assert longer.velocity_m_s == pytest.approx(moving.velocity_m_s, rel=0.1)
+    runs = [simulate(strong_design, duration=duration, settle_s=0.1, study=(1,),
+                     contact_study=False, model=model, keyframe=keyframe)
+            for duration in (0.5, 1.0)]
+    assert runs[1].velocity_m_s == pytest.approx(runs[0].velocity_m_s, rel=0.1)
 
 
 def test_keyframe_reproduces_the_run(settled, moving, tmp_path):
