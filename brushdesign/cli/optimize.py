@@ -109,14 +109,17 @@ def write_outputs(result: OptimizationResult, outdir: OutputDir, cad_dir: Path,
                   "assumes the lighter robot", file=sys.stderr)
         written["cad"] = parts.path
         listed["cad"] = os.path.relpath(parts.path, outdir.path).replace(os.sep, "/")
+    second: dict[str, tuple[str, str]] = {}
     if not (getattr(args, "no_mjcf", True) and getattr(args, "no_simulate", True)):
-        from brushdesign.cli.simulate import write_beside_design
+        from brushdesign.cli.simulate import second_opinion_files
 
-        listed.update(write_beside_design(result.fixed_spec, outdir, mjcf=not args.no_mjcf,
-                                          run=not args.no_simulate))
+        second = second_opinion_files(result.fixed_spec, not args.no_mjcf, not args.no_simulate)
+        listed.update({kind: name for kind, (name, _) in second.items()})
     if not args.no_report:
         listed["report"] = "report.html"
     design_path = write_design_file(result, outdir, listed)
+    for kind, (name, text) in second.items():
+        written[kind] = outdir.write_text(name, text)
     written["design"] = design_path
     if not args.no_report:
         from brushdesign.report import write_report

@@ -190,36 +190,37 @@ OPTIMIZE_DURATION = 0.4
 OPTIMIZE_STUDY = (1, 2)
 
 
-def write_beside_design(spec, outdir, mjcf: bool = True, run: bool = True) -> dict[str, str]:
-    """The MJCF and one short simulation of a fixed spec, written into ``outdir``.
+def second_opinion_files(spec, mjcf: bool = True, run: bool = True) -> dict[str, tuple[
+        str, str]]:
+    """The MJCF and one short simulation of a fixed spec, as file texts by name.
 
     Used by ``optimize`` (a fraction of a simulated second, the file's step and its half,
-    no contact study: a few seconds of wall time).  A run MuJoCo flags as unstable is
-    reported on stderr and leaves no ``simulation.json``.
+    no contact study: a few seconds of wall time), which writes them after
+    ``design.json``.  A run MuJoCo flags as unstable is reported on stderr and gives no
+    ``simulation.json``.
 
     Returns
     -------
     dict
-        File names written, by kind (``mjcf``, ``simulation``), for ``design.json``.
+        ``{kind: (file name, text)}`` for ``mjcf`` (robot.xml) and ``simulation``
+        (simulation.json, which names the MJCF relative to its folder).
     """
     from brushdesign.errors import SolverError
+    from brushdesign.io import dumps_json
     from brushdesign.sim.run import settled_mjcf, simulate
     from brushdesign.spec import Design
 
-    listed: dict[str, str] = {}
+    files: dict[str, tuple[str, str]] = {}
     design = Design.from_spec(spec)
     try:
         model, keyframe, xml = settled_mjcf(design)
-        path = ""
         if mjcf:
-            path = str(outdir.write_text(MJCF_NAME, xml))
-            listed["mjcf"] = MJCF_NAME
+            files["mjcf"] = (MJCF_NAME, xml)
         if run:
             result = simulate(design, duration=OPTIMIZE_DURATION, study=OPTIMIZE_STUDY,
-                              contact_study=False, mjcf_path=path, model=model,
-                              keyframe=keyframe)
-            outdir.write_json(RESULT_NAME, result.to_json())
-            listed["simulation"] = RESULT_NAME
+                              contact_study=False, mjcf_path=MJCF_NAME if mjcf else "",
+                              model=model, keyframe=keyframe)
+            files["simulation"] = (RESULT_NAME, dumps_json(result.to_json()))
     except SolverError as exc:
         print(f"warning: no MuJoCo second opinion: {exc}", file=sys.stderr)
-    return listed
+    return files

@@ -226,6 +226,9 @@ def robot_model(design: Design, friction: float | None = None,
     armature = 0.0
     notes = [f"brush mode {natural:.4g} rad/s, body mode {body_mode:.4g} rad/s, motor "
              f"{omega:.4g} rad/s"]
+    if sets > 1:
+        notes.append(f"the {sets} motors start in phase and run at one speed, so their forces "
+                     "add (the strongest case for lift-off)")
     if natural > cap:
         armature = link_k / cap**2 - link_inertia
         notes.append(f"brush mode lowered to {cap:.4g} rad/s with joint armature {armature:.3g} "
