@@ -26,7 +26,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--set", action="append", metavar="KEY=VALUE", dest="sets",
                         help="fix a field, e.g. --set motor.speed=9000rpm (repeatable)")
     parser.add_argument("--duration", default="2 s", metavar="TIME",
-                        help="simulated time after settling, with unit (default 2 s)")
+                        help="simulated time from the settled keyframe, with unit; the "
+                        "first quarter is discarded as start-up (default 2 s)")
     parser.add_argument("--friction", type=float, default=None, metavar="MU",
                         help="floor friction coefficient (default: the spec's floor.friction)")
     parser.add_argument("--no-study", action="store_true",
