@@ -77,7 +77,7 @@ def test_settings_are_explained_and_keyframe_reads_back(loaded):
     assert m.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
     key = ET.fromstring(xml).find("keyframe/key")
     qpos = [float(x) for x in key.get("qpos").split()]
-    assert qpos == list(m.key_qpos[0])
+    assert qpos == pytest.approx(list(m.key_qpos[0]), rel=1e-12, abs=1e-15)  # quaternion normalised
     assert m.key_ctrl[0] == pytest.approx([1000.0, 1000.0])
 
 

@@ -89,3 +89,22 @@ def test_validity_map_over_motor_speed(tmp_path, capsys):
     assert [p["motor_speed_rad_s"] for p in out["points"]] == pytest.approx([300.0, 1000.0])
     assert all(p["velocity_m_s"] == p["velocity_m_s"] for p in out["points"])
     assert (tmp_path / "map" / "validity_map.json").is_file()
+
+
+@pytest.mark.slow
+def test_optimize_writes_mjcf_and_simulation_unless_told_not_to(tmp_path, specs_dir, capsys):
+    """Reference: the files on disk and design.json's own file list."""
+    spec = str(specs_dir / "toothbrush-diffdrive.yaml")
+    quick = ["--no-cad", "--no-report", "--starts", "1", "--json"]
+    assert main(["optimize", spec, "-o", str(tmp_path / "with"), *quick]) == 0
+    document = json.loads((tmp_path / "with" / "design.json").read_text())
+    assert document["files"]["mjcf"] == "robot.xml"
+    assert document["files"]["simulation"] == "simulation.json"
+    simulated = json.loads((tmp_path / "with" / "simulation.json").read_text())
+    assert simulated["mjcf"] == "robot.xml" and len(simulated["timestep_study"]) == 2
+    mujoco.MjModel.from_xml_path(str(tmp_path / "with" / "robot.xml"))
+    assert main(["optimize", spec, "-o", str(tmp_path / "without"), "--no-mjcf",
+                 "--no-simulate", *quick]) == 0
+    assert not (tmp_path / "without" / "robot.xml").exists()
+    assert not (tmp_path / "without" / "simulation.json").exists()
+    capsys.readouterr()
