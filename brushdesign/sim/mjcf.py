@@ -365,8 +365,8 @@ def mjcf_xml(model: RobotModel, keyframe: Keyframe | None = None) -> str:
        stick-slip cycle (micrometres at hundreds of hertz) is lost or even reverses; the
        time constant spans at least 10 steps (fewer make the tips chatter numerically).
      - solimp {solimp} (MuJoCo's default impedance): an impedance close to 1 makes
-       the contact nearly rigid, and the speed then falls as the step shrinks (it halved
-       from 10 to 2.5 us in a test); with this impedance it converges in the step.
+       the contact nearly rigid, and the speed then falls as the step shrinks (by a third
+       to a half from 10 to 2.5 us in tests); with this impedance it converges in the step.
      - elliptic friction cone, impratio 1, Newton solver: Coulomb stick and slip.
      - noslip iterations off: they inject drift into a robot that should stand still.
      brushdesign checks the step with a study over three steps. -->
