@@ -209,7 +209,7 @@ class Limits:
 
 @dataclass(frozen=True)
 class Floor:
-    """The floor the robot runs on (``friction``: Coulomb coefficient of the tips) [-]."""
+    """The floor the robot runs on."""
 
     friction: float = 0.6
 
