@@ -16,6 +16,7 @@ from brushdesign.report import figures, figures_runs, parts3d, provenance, secti
 from brushdesign.report.bom import UNIT_PRICES, bill_of_materials
 from brushdesign.report.inputs import ReportInputs
 from brushdesign.report.runs import swarm_run, tracking_runs
+from brushdesign.report.simulation import simulation_context
 from brushdesign.spec import Design
 
 
@@ -250,4 +251,5 @@ def build_context(inputs: ReportInputs) -> dict:
     context["swarm"] = swarm_context(inputs)
     context["parts"] = parts_context(inputs, context["brush_mass_kg"])
     context["sweep"] = sweep_section.sweep_context(inputs)
+    context["simulation"] = simulation_context(inputs.design_path)
     return context
