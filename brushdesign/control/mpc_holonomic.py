@@ -437,6 +437,9 @@ class HolonomicSetup:
         if name == "mpc":
             return (f"MPC (OSQP), horizon {self.config.horizon}, step {self.config.step:g} s, "
                     f"{self.config.polygon_sides}-gon speed and change limits")
+        if name == "offset-free":
+            return (f"offset-free MPC (OSQP), horizon {self.config.horizon}, Kalman filter of "
+                    "the set's gain and a velocity disturbance")
         return "point tracking of the paper (eq:pointtracking) with the servo map"
 
     def limits_json(self, trajectory) -> dict:

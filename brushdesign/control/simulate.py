@@ -19,13 +19,30 @@ import numpy as np
 from brushdesign.control.diffdrive import DiffDriveLimits
 from brushdesign.control.mpc_diffdrive import DiffDriveMPC, DiffDriveMPCConfig, unicycle_reference
 from brushdesign.control.mpc_holonomic import holonomic_setup
-from brushdesign.control.plant import DiffDrivePlant, HolonomicPlant
+from brushdesign.control.offset_free import (
+    DiffDriveEstimator,
+    HolonomicEstimator,
+    OffsetFreeDiffDriveMPC,
+    OffsetFreeHolonomicMPC,
+)
+from brushdesign.control.plant_perturbed import (
+    PlantSettings,
+    PoseSensor,
+    make_diffdrive_plant,
+    make_holonomic_plant,
+)
 from brushdesign.control.point_tracking import PointAheadTracker
 from brushdesign.control.trajectories import Trajectory
 from brushdesign.errors import SpecError
 from brushdesign.spec.model import Design, Range, Spec
 
-CONTROLLERS = ("mpc", "point")
+#: The controllers a tracking experiment runs: name -> (label, colour of its curves).
+CONTROLLER_TABLE = {
+    "mpc": ("MPC (model only)", "#0b6bcb"),
+    "offset-free": ("offset-free MPC (estimates gain error and disturbance)", "#1a7f37"),
+    "point": ("point tracking (the paper's baseline)", "#c2410c"),
+}
+CONTROLLERS = tuple(CONTROLLER_TABLE)
 
 
 def tracking_design(spec: Spec) -> Design:
@@ -88,9 +105,14 @@ class ControllerRun:
     extra: dict = field(default_factory=dict)
 
     def metrics(self) -> dict:
-        """Deterministic figures of merit."""
+        """Deterministic figures of merit.
+
+        ``steady_state_error_m`` is the mean error over the last quarter of the run.
+        """
+        tail = self.errors[-max(len(self.errors) // 4, 1):]
         return {
             "rms_error_m": float(np.sqrt(np.mean(self.errors**2))),
+            "steady_state_error_m": float(np.mean(tail)),
             "max_error_m": float(np.max(self.errors)),
             "final_error_m": float(self.errors[-1]),
             "steps": int(len(self.solve_times)),
@@ -121,6 +143,7 @@ class TrackingResult:
     reference: np.ndarray
     runs: dict[str, ControllerRun]
     limits: dict
+    plant: dict = field(default_factory=dict)
 
 
 def noise_generator(spec: Spec, controller: str) -> np.random.Generator:
@@ -129,59 +152,93 @@ def noise_generator(spec: Spec, controller: str) -> np.random.Generator:
     return np.random.default_rng(int.from_bytes(digest[:8], "little"))
 
 
+def default_plant(spec: Spec) -> PlantSettings:
+    """The perturbed plant with its defaults; the spec's position noise when it is larger."""
+    from brushdesign.control.plant_perturbed import DEFAULT_POSE_NOISE
+
+    return PlantSettings(pose_noise=max(DEFAULT_POSE_NOISE, spec.control.position_noise))
+
+
+def _streams(plant: PlantSettings) -> tuple[np.random.Generator, np.random.Generator]:
+    """Speed-noise and measurement-noise generators: the same for every controller."""
+    return np.random.default_rng([plant.seed, 0]), np.random.default_rng([plant.seed, 1])
+
+
 def simulate_tracking(design: Design, trajectory: Trajectory,
-                      controllers=CONTROLLERS) -> TrackingResult:
-    """Run each controller in closed loop on the physics plant.
+                      controllers=CONTROLLERS, plant: PlantSettings | None = None
+                      ) -> TrackingResult:
+    """Run each controller in closed loop on the simulated robot.
 
     Parameters
     ----------
     design : Design           from :func:`tracking_design`
     trajectory : Trajectory
-    controllers : sequence of {"mpc", "point"}
+    controllers : sequence of names of :data:`CONTROLLER_TABLE`
+    plant : PlantSettings, optional   default :func:`default_plant`
     """
     spec = design.spec
+    plant = plant or default_plant(spec)
     dt = spec.control.step
     steps = max(int(math.ceil(trajectory.duration / dt - 1e-9)), 1)
     times = dt * np.arange(steps + 1)
     reference = trajectory.position(times)
     runner = _run_holonomic if spec.robot.layout == "holonomic" else _run_diffdrive
-    runs, limits = {}, {}
+    runs, limits, quantization = {}, {}, 0.0
     for name in controllers:
-        runs[name], limits = runner(design, trajectory, name, times)
+        if name not in CONTROLLER_TABLE:
+            raise SpecError(f"unknown controller {name!r}; one of {', '.join(CONTROLLER_TABLE)}",
+                            path="--controller")
+        runs[name], limits, step = runner(design, trajectory, name, times, plant)
+        quantization = max(quantization, step)
     speed = trajectory.mean_speed()
     return TrackingResult(spec.name, spec.robot.layout, speed, dt, trajectory, reference, runs,
-                          limits)
+                          limits, plant.to_json(dt, quantization))
 
 
 def _noisy(position, sigma: float, rng: np.random.Generator) -> np.ndarray:
     return np.asarray(position, dtype=float) + (rng.normal(0.0, sigma, 2) if sigma > 0 else 0.0)
 
 
-def _run_holonomic(design: Design, trajectory: Trajectory, name: str, times):
+def _run_holonomic(design: Design, trajectory: Trajectory, name: str, times,
+                   settings: PlantSettings):
     spec = design.spec
     setup = holonomic_setup(design)
-    dt, N, sigma = spec.control.step, spec.control.horizon, spec.control.position_noise
-    rng = noise_generator(spec, name)
-    plant = HolonomicPlant(setup.geometry, setup.speed_map, spec.motor.time_constant,
-                           position=trajectory.position(0.0))
+    dt, N = spec.control.step, spec.control.horizon
+    speed_rng, sensor_rng = _streams(settings)
+    plant = make_holonomic_plant(setup.geometry, setup.speed_map, spec.motor.time_constant,
+                                 settings, speed_rng, trajectory.position(0.0))
+    sensor = PoseSensor(settings, sensor_rng)
     n = len(times)
     positions, motor = np.zeros((n, 2)), np.zeros(n)
     wall, solver_time, iterations = np.zeros(n - 1), np.zeros(n - 1), np.zeros(n - 1, int)
     saturated, direction = 0, 0.0
-    mpc = setup.mpc() if name == "mpc" else None
+    mpc, estimator = None, None
+    if name == "mpc":
+        mpc = setup.mpc()
+    elif name == "offset-free":
+        mpc = OffsetFreeHolonomicMPC(setup.config)
+        estimator = HolonomicEstimator(dt, spec.motor.time_constant, settings.latency_steps,
+                                       setup.config.speed_max, settings.pose_noise,
+                                       settings.speed_noise)
     for k, t in enumerate(times):
         positions[k], motor[k] = plant.position, plant.omega
         if k == n - 1:
             break
-        measured = _noisy(plant.position, sigma, rng)
+        measured = sensor.measure(plant.position)
         start = time.perf_counter()
         if mpc is not None:
-            result = mpc.step(measured, trajectory.position(t + dt * np.arange(1, N + 1)),
-                              trajectory.velocity(t + dt * np.arange(N)))
+            goals = trajectory.position(t + dt * np.arange(1, N + 1))
+            velocities = trajectory.velocity(t + dt * np.arange(N))
+            if estimator is None:
+                result = mpc.step(measured, goals, velocities)
+            else:
+                state = estimator.update(measured)
+                result = mpc.step_estimated(state[:2], goals, velocities, state[2], state[3:5])
+                estimator.applied(result.input)
             omega, _, cranks, direction, _ = setup.actuation.command(result.input,
                                                                      plant.heading, direction)
             solver_time[k], iterations[k] = result.solver_time, result.iterations
-            wall[k] = result.wall_time
+            wall[k] = result.wall_time if estimator is None else time.perf_counter() - start
         else:
             omega, _, cranks, limited = setup.point.command(measured, plant.heading,
                                                             trajectory.position(t))
@@ -194,19 +251,29 @@ def _run_holonomic(design: Design, trajectory: Trajectory, name: str, times):
                         infeasible_steps=mpc.infeasible_steps if mpc else 0,
                         saturated_steps=mpc.saturated_steps if mpc else saturated,
                         outside_validity_substeps=plant.invalid_substeps)
-    return run, setup.limits_json(trajectory)
+    return run, setup.limits_json(trajectory), getattr(plant, "largest_step", 0.0)
 
 
-def _run_diffdrive(design: Design, trajectory: Trajectory, name: str, times):
+def _run_diffdrive(design: Design, trajectory: Trajectory, name: str, times,
+                   settings: PlantSettings):
     spec = design.spec
     limits = DiffDriveLimits.from_design(design)
-    dt, N, sigma = spec.control.step, spec.control.horizon, spec.control.position_noise
-    rng = noise_generator(spec, name)
+    dt, N = spec.control.step, spec.control.horizon
+    speed_rng, sensor_rng = _streams(settings)
     horizon_times = dt * np.arange(len(times) + N)
     ref_states, ref_sides = unicycle_reference(trajectory, horizon_times, limits.track_width)
-    plant = DiffDrivePlant(limits, ref_states[:1])
+    plant = make_diffdrive_plant(limits, ref_states[:1], settings, speed_rng)
+    heading_noise = settings.pose_noise / (0.5 * limits.track_width)
+    sensor = PoseSensor(settings, sensor_rng, heading_noise)
     config = DiffDriveMPCConfig(N, dt, limits.side_speed_max, limits.track_width)
-    mpc = DiffDriveMPC(config) if name == "mpc" else None
+    mpc, estimator = None, None
+    if name == "mpc":
+        mpc = DiffDriveMPC(config)
+    elif name == "offset-free":
+        mpc = OffsetFreeDiffDriveMPC(config)
+        estimator = DiffDriveEstimator(dt, limits.time_constant, settings.latency_steps,
+                                       limits.track_width, limits.side_speed_max,
+                                       settings.pose_noise, heading_noise, settings.speed_noise)
     ell = 0.5 * limits.track_width
     point = PointAheadTracker(limits, ell, gain=1.0 / (0.25 * N * dt))
     n = len(times)
@@ -218,13 +285,19 @@ def _run_diffdrive(design: Design, trajectory: Trajectory, name: str, times):
         positions[k], motor[k] = pose[:2], float(np.max(plant.omegas[0]))
         if k == n - 1:
             break
-        measured = np.concatenate([_noisy(pose[:2], sigma, rng), pose[2:]])
+        measured = sensor.measure(pose)
         start = time.perf_counter()
         if mpc is not None:
-            result = mpc.step(measured, ref_states[k:k + N + 1], ref_sides[k:k + N + 1])
+            if estimator is None:
+                result = mpc.step(measured, ref_states[k:k + N + 1], ref_sides[k:k + N + 1])
+            else:
+                state = estimator.update(measured)
+                result = mpc.step_estimated(state[:3], ref_states[k:k + N + 1],
+                                            ref_sides[k:k + N + 1], state[3:5], state[5:7])
+                estimator.applied(result.input)
             sides = result.input
             solver_time[k], iterations[k] = result.solver_time, result.iterations
-            wall[k] = result.wall_time
+            wall[k] = result.wall_time if estimator is None else time.perf_counter() - start
         else:
             psi, sides_ref = ref_states[k, 2], ref_sides[k]
             v, w = 0.5 * (sides_ref[0] + sides_ref[1]), (sides_ref[1] - sides_ref[0]) / (
@@ -238,10 +311,12 @@ def _run_diffdrive(design: Design, trajectory: Trajectory, name: str, times):
         omegas, _ = limits.motor_speeds(sides)
         plant.step(omegas[None, :], dt)
     errors = np.linalg.norm(positions - trajectory.position(times), axis=1)
-    description = ("LTV MPC about the reference (OSQP)" if mpc else
-                   f"point {ell:.3g} m ahead of the axle (near-identity diffeomorphism)")
-    run = ControllerRun(name, description, times, positions, errors, motor, wall, solver_time,
-                        iterations if mpc else None,
+    descriptions = {
+        "mpc": "LTV MPC about the reference (OSQP)",
+        "offset-free": "LTV MPC with an EKF of the side gains and disturbance (OSQP)",
+        "point": f"point {ell:.3g} m ahead of the axle (near-identity diffeomorphism)"}
+    run = ControllerRun(name, descriptions[name], times, positions, errors, motor, wall,
+                        solver_time, iterations if mpc else None,
                         infeasible_steps=mpc.infeasible_steps if mpc else 0,
                         saturated_steps=mpc.saturated_steps if mpc else saturated,
                         outside_validity_substeps=plant.invalid_substeps)
@@ -255,4 +330,4 @@ def _run_diffdrive(design: Design, trajectory: Trajectory, name: str, times):
         "reference_exceeds_reachable": bool(np.max(sides_needed) > limits.side_speed_max
                                             or np.min(sides_needed) < 0.0),
     }
-    return run, info
+    return run, info, getattr(plant, "largest_step", 0.0)
