@@ -1,14 +1,25 @@
 """``brushdesign track SPEC_OR_DESIGN [--trajectory ...] [--speed ...] [--controller ...]``.
 
-One run per reference speed (the paper's pair 3.5 and 7 cm/s by default).
-``tracking.json`` (format 2) holds every run and is byte-identical from run to
-run: per-step OSQP iteration counts are saved, wall-clock solve times are
-printed and saved only with ``--save-timings``.
+One run per reference speed (by default the design's target speed and twice
+it, capped at what the design reaches along the trajectory) on a simulated
+robot that is not the controllers' model (``--plant perturbed``, the default;
+see :mod:`brushdesign.control.plant_perturbed`).  ``tracking.json`` (format 2)
+holds every run and is byte-identical from run to run: per-step OSQP iteration
+counts are saved, wall-clock solve times are printed and saved only with
+``--save-timings``.  It carries the sha256 of the ``design.json`` it ran on
+(null for a spec), so that a report of another design refuses it.
+
+Exit status 3 (tracking.json still written) when the reference cannot be
+followed: it needs more speed than the design reaches inside its model, or
+no controller's RMS error is within ``control.tracking_tolerance`` times the
+trajectory size.
 """
 
 from __future__ import annotations
 
 import argparse
+import hashlib
+from pathlib import Path
 
 from rich.console import Console
 from rich.table import Table
@@ -17,12 +28,22 @@ from brushdesign.cli.common import load_input, output_folder, parse_sets, print_
 from brushdesign.control.export import (
     diffdrive_controller_json,
     holonomic_controller_json,
-    write_c_code,
 )
 from brushdesign.control.mpc_holonomic import holonomic_setup
+from brushdesign.control.plant_perturbed import (
+    DEFAULT_POSE_NOISE,
+    DEFAULT_SIDE_GAIN_ERROR,
+    DEFAULT_SPEED_NOISE,
+    PLANTS,
+    PlantSettings,
+    check_plant_kind,
+    ideal_settings,
+)
 from brushdesign.control.simulate import (
+    CONTROLLER_TABLE,
     ControllerRun,
     TrackingResult,
+    reachable_speed,
     simulate_tracking,
     tracking_design,
 )
@@ -38,8 +59,15 @@ MAX_SIZE_M = 100.0
 MAX_STEPS = 20000
 #: Most reference speeds one ``track`` run takes.
 MAX_SPEEDS = 8
-#: The paper's reference speeds.
+#: The paper's reference speeds (no longer the default: the design's target speed is).
 DEFAULT_SPEEDS = "3.5cm/s,7cm/s"
+#: Fraction of the reachable speed the default speeds are capped at.
+REACH_FRACTION = 0.95
+#: Most control periods of pose latency.
+MAX_LATENCY_STEPS = 100
+#: ``--controller`` choices: each controller, the pair of the earlier versions, all.
+CONTROLLER_CHOICES = {**{name: (name,) for name in CONTROLLER_TABLE},
+                      "both": ("mpc", "point"), "all": tuple(CONTROLLER_TABLE)}
 #: Version of the tracking.json layout.
 TRACKING_FORMAT = 2
 
@@ -56,14 +84,34 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                         help=f"{' | '.join(SHAPES)} or a CSV file with columns t,x,y [s, m] "
                         "(a CSV carries its own timing: one run, no --speed)")
     parser.add_argument("--speed", help="reference speed with units, or a comma-separated list "
-                        f"(one run each), e.g. 3.5cm/s (default: the paper's {DEFAULT_SPEEDS})")
+                        "(one run each), e.g. 3.5cm/s (default: the design's target speed and "
+                        "twice it, capped at what the design reaches)")
     parser.add_argument("--size", default="25 cm", help="radius / half-width of a built-in "
                         "trajectory (default 25 cm)")
-    parser.add_argument("--controller", choices=("mpc", "point", "both"), default="both")
+    parser.add_argument("--controller", choices=tuple(CONTROLLER_CHOICES), default="all",
+                        help="mpc (model only), offset-free (MPC with online estimation), "
+                        "point (the paper's law), both (mpc and point) or all (default)")
+    parser.add_argument("--plant", choices=tuple(PLANTS), default="perturbed",
+                        help="the simulated robot: perturbed (default: gain error, noise, "
+                        "stick-slip steps, latency), ideal (the controllers' model) or mujoco")
+    parser.add_argument("--side-gain-error", type=float, metavar="E",
+                        help="right brush set (holonomic: the set) at (1 - E) times the model's "
+                        f"speed (default {DEFAULT_SIDE_GAIN_ERROR:g})")
+    parser.add_argument("--pose-noise", metavar="LENGTH",
+                        help=f"pose measurement noise, e.g. 1mm (default "
+                        f"{DEFAULT_POSE_NOISE * 1e3:g} mm or the spec's control.position_noise)")
+    parser.add_argument("--latency", metavar="TIME", help="pose measurement latency, e.g. 50ms, "
+                        "rounded to whole control periods (default one period)")
+    parser.add_argument("--speed-noise", type=float, metavar="SIGMA",
+                        help=f"relative speed noise per period (default {DEFAULT_SPEED_NOISE:g})")
+    parser.add_argument("--seed", type=int, help="seed of the plant's noise (default the spec's "
+                        "control.seed)")
     parser.add_argument("--set", action="append", metavar="KEY=VALUE", dest="sets",
                         help="fix a field, e.g. --set brush.length=12mm (repeatable)")
-    parser.add_argument("--codegen", action="store_true",
-                        help="also write OSQP's generated C code of the MPC (holonomic)")
+    parser.add_argument("--codegen", nargs="?", const="", metavar="DIR",
+                        help="also write OSQP's generated C code of the MPC with a host program "
+                        "and a Makefile into DIR (default OUTPUT/controller_c); 'make -C DIR' "
+                        "builds DIR/mpc_check")
     parser.add_argument("--save-timings", action="store_true",
                         help="also save the wall-clock solve time of every step in "
                         "tracking.json (the file then differs from run to run)")
@@ -136,31 +184,143 @@ def _trajectories(args: argparse.Namespace, spec: Spec) -> list[Trajectory]:
     return trajectories
 
 
+def plant_settings(args: argparse.Namespace, spec: Spec) -> PlantSettings:
+    """The plant of ``--plant`` and its options, checked (exit 2 naming the option)."""
+    check_plant_kind(args.plant)
+    seed = spec.control.seed if args.seed is None else args.seed
+    if not 0 <= seed < 2**31:
+        raise SpecError(f"{seed} is out of range: must be >= 0 and < 2^31", path="--seed")
+    noise = spec.control.position_noise
+    if args.pose_noise is not None:
+        noise = _quantity(args.pose_noise, "length", "--pose-noise")
+        if not 0.0 <= noise <= 0.1:
+            raise SpecError(f"{args.pose_noise!r} is out of range: must be >= 0 and <= 10 cm",
+                            path="--pose-noise")
+    gain = args.side_gain_error
+    if gain is not None and not -1.0 < gain < 0.9:
+        raise SpecError(f"{gain:g} is out of range: must be > -1 and < 0.9",
+                        path="--side-gain-error")
+    sigma = args.speed_noise
+    if sigma is not None and not 0.0 <= sigma <= 1.0:
+        raise SpecError(f"{sigma:g} is out of range: must be >= 0 and <= 1", path="--speed-noise")
+    latency = None
+    if args.latency is not None:
+        seconds = _quantity(args.latency, "time", "--latency")
+        latency = round(seconds / spec.control.step) if seconds >= 0.0 else -1
+        if not 0 <= latency <= MAX_LATENCY_STEPS:
+            raise SpecError(f"{args.latency!r} is out of range: must be >= 0 and at most "
+                            f"{MAX_LATENCY_STEPS} control periods", path="--latency")
+    if args.plant == "ideal":
+        base = ideal_settings(noise, seed)
+    else:
+        base = PlantSettings(pose_noise=max(noise, DEFAULT_POSE_NOISE), seed=seed)
+        if args.pose_noise is not None:
+            base = PlantSettings(pose_noise=noise, seed=seed)
+    return PlantSettings(base.kind,
+                         base.side_gain_error if gain is None else float(gain),
+                         base.pose_noise,
+                         base.latency_steps if latency is None else int(latency),
+                         base.speed_noise if sigma is None else float(sigma),
+                         base.quantize, seed)
+
+
+def default_speeds(design, shape: str, size: float) -> list[float]:
+    """The design's target speed and twice it, capped at what it reaches on ``shape`` [m/s]."""
+    target = design.spec.target.velocity
+    reach, _ = reachable_speed(design, resolve_trajectory(shape, max(target, 1e-6), size))
+    speeds = []
+    for speed in (target, 2.0 * target):
+        speed = float(f"{min(speed, REACH_FRACTION * reach):.6g}")
+        if speed > 0.0 and speed not in speeds:
+            speeds.append(speed)
+    return speeds
+
+
+def trajectory_size(trajectory: Trajectory) -> float:
+    """Half the larger side of the trajectory's bounding box [m] (a circle's radius)."""
+    extent = trajectory.xy.max(axis=0) - trajectory.xy.min(axis=0)
+    return 0.5 * float(max(extent.max(), 1e-12))
+
+
+def verdict(result: TrackingResult, tolerance: float) -> dict:
+    """Whether the reference was followed, and why not (SI)."""
+    size = trajectory_size(result.trajectory)
+    allowed = tolerance * size
+    best = min(result.runs, key=lambda name: result.runs[name].metrics()["rms_error_m"])
+    rms = result.runs[best].metrics()["rms_error_m"]
+    reasons = []
+    limits = result.limits
+    if limits.get("reference_exceeds_reachable"):
+        reach = limits.get("speed_max_m_s", limits.get("side_speed_max_m_s", 0.0))
+        needed = limits.get("reference_speed_max_m_s",
+                            limits.get("reference_side_speed_max_m_s", 0.0))
+        reasons.append(f"the reference needs {needed * 100:.4g} cm/s but the design reaches "
+                       f"{reach * 100:.4g} cm/s inside its model (limiting margin: "
+                       f"{limits.get('limit')})")
+    if rms > allowed:
+        reasons.append(f"the best controller ({best}) tracks with {rms * 1e3:.4g} mm RMS error, "
+                       f"above the tolerance {allowed * 1e3:.4g} mm ({tolerance:g} of the "
+                       f"trajectory size {size * 100:.4g} cm)")
+    return {"followed": not reasons, "tolerance_m": allowed, "best_controller": best,
+            "best_rms_error_m": rms, "reasons": reasons}
+
+
+def design_digest(path: str) -> str | None:
+    """sha256 of a ``design.json`` input (None for a spec YAML)."""
+    if Path(path).suffix.lower() != ".json":
+        return None
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
 def run(args: argparse.Namespace) -> int:
     spec = load_input(args.spec, overrides=parse_sets(args.sets))
     design = tracking_design(spec)
+    plant = plant_settings(args, spec)
+    if args.codegen is not None:
+        from brushdesign.control.codegen import check_codegen_target
+
+        check_codegen_target(args.codegen, args.force)
+    if args.trajectory in SHAPES and not args.speed:
+        size = _quantity(args.size, "length", "--size")
+        if 0.0 < size <= MAX_SIZE_M:
+            args.speed = ",".join(f"{v:.6g}m/s" for v in default_speeds(design, args.trajectory,
+                                                                         size))
     trajectories = _trajectories(args, spec)
-    controllers = ("mpc", "point") if args.controller == "both" else (args.controller,)
-    results = [simulate_tracking(design, trajectory, controllers) for trajectory in trajectories]
+    controllers = CONTROLLER_CHOICES[args.controller]
+    digest = design_digest(args.spec)
+    results = [simulate_tracking(design, trajectory, controllers, plant)
+               for trajectory in trajectories]
+    verdicts = [verdict(result, spec.control.tracking_tolerance) for result in results]
     output = OutputDir(output_folder(args, spec.name), force=args.force)
-    output.write_json("tracking.json", tracking_json(results, timings=args.save_timings))
+    output.write_json("tracking.json", tracking_json(results, timings=args.save_timings,
+                                                     design_sha256=digest, verdicts=verdicts))
     if spec.robot.layout == "holonomic":
         setup = holonomic_setup(design)
         output.write_json("controller.json", holonomic_controller_json(setup))
-        if args.codegen:
-            write_c_code(setup, output)
     else:
         output.write_json("controller.json", diffdrive_controller_json(design))
-        if args.codegen:
-            raise SpecError("C code is generated for the holonomic MPC only (the differential "
-                            "drive re-linearizes its matrices every step)", path="--codegen")
+    if args.codegen is not None:
+        from brushdesign.control.codegen import write_codegen
+
+        folder = write_codegen(design, results[0], output, args.codegen)
     if args.json:
-        print_json(summary_json(results))
+        print_json(summary_json(results, verdicts, digest))
     else:
         console = Console()
-        for result in results:
+        for result, outcome in zip(results, verdicts, strict=True):
             print_summary(result, console)
+            for reason in outcome["reasons"]:
+                console.print(f"[red]not followed[/]: {reason}")
         console.print(f"saved tracking.json and controller.json in {output.path}")
+        if args.codegen is not None:
+            console.print(f"wrote the generated C code in {folder} (build: make -C {folder})")
+    if not all(outcome["followed"] for outcome in verdicts):
+        import sys
+
+        first = next(o for o in verdicts if not o["followed"])
+        print(f"track: the reference cannot be followed: {first['reasons'][0]}",
+              file=sys.stderr)
+        return 3
     return 0
 
 
@@ -172,16 +332,22 @@ def _run_summary(result: TrackingResult) -> dict:
             "limits": result.limits, "controllers": controllers}
 
 
-def summary_json(results: list[TrackingResult]) -> dict:
+def summary_json(results: list[TrackingResult], verdicts: list[dict] | None = None,
+                 design_sha256: str | None = None) -> dict:
     """The ``--json`` object (includes wall-clock timings).
 
     The top-level ``speed_m_s``, ``trajectory``, ``limits`` and ``controllers``
-    describe the first speed; ``runs`` holds one such object per speed.
+    describe the first speed; ``runs`` holds one such object per speed (each
+    with its ``verdict``); ``plant`` is the simulated robot
+    (:meth:`PlantSettings.to_json`), ``followed`` whether every run was.
     """
     runs = [_run_summary(result) for result in results]
+    for run, outcome in zip(runs, verdicts or [], strict=False):
+        run["verdict"] = outcome
     first = results[0]
-    return {"name": first.name, "layout": first.layout, "step_s": first.step, **runs[0],
-            "runs": runs}
+    return {"name": first.name, "layout": first.layout, "step_s": first.step,
+            "plant": first.plant, "design_sha256": design_sha256,
+            "followed": all(o["followed"] for o in verdicts or []), **runs[0], "runs": runs}
 
 
 def _round(values) -> list:
@@ -200,7 +366,8 @@ def _controller_json(run: ControllerRun, timings: bool) -> dict:
     return out
 
 
-def tracking_json(results: list[TrackingResult], timings: bool = False) -> dict:
+def tracking_json(results: list[TrackingResult], timings: bool = False,
+                  design_sha256: str | None = None, verdicts: list[dict] | None = None) -> dict:
     """tracking.json (format 2): the shared fields and one entry per reference speed.
 
     ``{"tool", "format", "name", "layout", "trajectory", "step_s", "timings",
@@ -209,20 +376,24 @@ def tracking_json(results: list[TrackingResult], timings: bool = False) -> dict:
     "motor_speed_rad_s", ["solver_iterations"], [<timing>, "solve_times_s"]}}}]}``;
     ``solver_iterations`` (OSQP iterations per step) for a controller that
     solves a QP; the wall-clock fields only with ``timings`` (then the file
-    differs from run to run).
+    differs from run to run).  Also ``design_sha256`` (of the design.json run
+    on, None for a spec), ``plant`` and, per run, ``verdict`` (:func:`verdict`).
     """
     runs = []
-    for result in results:
+    for index, result in enumerate(results):
         first = result.runs[next(iter(result.runs))]
         runs.append({"speed_m_s": result.speed, "limits": result.limits, "t_s": _round(first.t),
                      "reference_x_m": _round(result.reference[:, 0]),
                      "reference_y_m": _round(result.reference[:, 1]),
                      "controllers": {name: _controller_json(run, timings)
                                      for name, run in result.runs.items()}})
+        if verdicts:
+            runs[-1]["verdict"] = verdicts[index]
     top = results[0]
     return {"tool": "brushdesign", "format": TRACKING_FORMAT, "name": top.name,
             "layout": top.layout, "trajectory": top.trajectory.name, "step_s": top.step,
-            "timings": bool(timings), "runs": runs}
+            "timings": bool(timings), "design_sha256": design_sha256, "plant": top.plant,
+            "runs": runs}
 
 
 def print_summary(result: TrackingResult, console: Console | None = None) -> None:
@@ -230,16 +401,25 @@ def print_summary(result: TrackingResult, console: Console | None = None) -> Non
     console = console or Console()
     table = Table(title=f"{result.name}: {result.trajectory.name} at "
                   f"{result.speed * 100:.3g} cm/s ({result.layout})")
-    for column in ("controller", "RMS error", "max error", "saturated", "infeasible",
-                   "solve median", "solve p95"):
+    for column in ("controller", "RMS error", "steady error", "max error", "saturated",
+                   "infeasible", "solve median", "solve p95"):
         table.add_column(column, justify="right")
     for name, run in result.runs.items():
         m, t = run.metrics(), run.timing()
-        table.add_row(name, f"{m['rms_error_m'] * 1e3:.4g} mm", f"{m['max_error_m'] * 1e3:.4g} mm",
+        table.add_row(name, f"{m['rms_error_m'] * 1e3:.4g} mm",
+                      f"{m['steady_state_error_m'] * 1e3:.4g} mm",
+                      f"{m['max_error_m'] * 1e3:.4g} mm",
                       f"{m['saturated_steps']}/{m['steps']}", f"{m['infeasible_steps']}",
                       f"{t['solve_time_median_s'] * 1e6:.0f} us",
                       f"{t['solve_time_p95_s'] * 1e6:.0f} us")
     console.print(table)
+    plant = result.plant
+    if plant:
+        console.print(f"plant: {plant['kind']}, side gain error {plant['side_gain_error']:g}, "
+                      f"pose noise {plant['pose_noise_m'] * 1e3:.3g} mm, latency "
+                      f"{plant['latency_s'] * 1e3:.3g} ms, speed noise {plant['speed_noise']:g}, "
+                      f"stick-slip step {plant['step_quantization_m'] * 1e3:.3g} mm; "
+                      f"{plant['turn_by_hopping']}")
     limits = result.limits
     if limits.get("reference_exceeds_reachable"):
         reachable = limits.get("speed_max_m_s", limits.get("side_speed_max_m_s", 0.0))

@@ -200,7 +200,7 @@ def _noisy(position, sigma: float, rng: np.random.Generator) -> np.ndarray:
 
 
 def _run_holonomic(design: Design, trajectory: Trajectory, name: str, times,
-                   settings: PlantSettings):
+                   settings: PlantSettings, recorder: list | None = None):
     spec = design.spec
     setup = holonomic_setup(design)
     dt, N = spec.control.step, spec.control.horizon
@@ -230,6 +230,9 @@ def _run_holonomic(design: Design, trajectory: Trajectory, name: str, times,
             goals = trajectory.position(t + dt * np.arange(1, N + 1))
             velocities = trajectory.velocity(t + dt * np.arange(N))
             if estimator is None:
+                if recorder is not None:
+                    recorder.append((measured.copy(), goals, velocities,
+                                     mpc.last_input * setup.config.speed_max))
                 result = mpc.step(measured, goals, velocities)
             else:
                 state = estimator.update(measured)
@@ -255,7 +258,7 @@ def _run_holonomic(design: Design, trajectory: Trajectory, name: str, times,
 
 
 def _run_diffdrive(design: Design, trajectory: Trajectory, name: str, times,
-                   settings: PlantSettings):
+                   settings: PlantSettings, recorder: list | None = None):
     spec = design.spec
     limits = DiffDriveLimits.from_design(design)
     dt, N = spec.control.step, spec.control.horizon
@@ -289,6 +292,10 @@ def _run_diffdrive(design: Design, trajectory: Trajectory, name: str, times,
         start = time.perf_counter()
         if mpc is not None:
             if estimator is None:
+                if recorder is not None:
+                    recorder.append((measured.copy(), ref_states[k:k + N + 1].copy(),
+                                     ref_sides[k:k + N + 1].copy(),
+                                     mpc.last_sides * limits.side_speed_max))
                 result = mpc.step(measured, ref_states[k:k + N + 1], ref_sides[k:k + N + 1])
             else:
                 state = estimator.update(measured)
@@ -331,3 +338,47 @@ def _run_diffdrive(design: Design, trajectory: Trajectory, name: str, times,
                                             or np.min(sides_needed) < 0.0),
     }
     return run, info, getattr(plant, "largest_step", 0.0)
+
+
+def reachable_speed(design: Design, trajectory: Trajectory) -> tuple[float, str]:
+    """The largest speed at which ``trajectory``'s shape stays inside the design's reach.
+
+    The reference's peak demand (side speed for the differential drive, speed
+    for the holonomic robot) is proportional to the speed along a fixed shape,
+    so one evaluation at the trajectory's own speed gives the ratio.  Returns
+    ``(speed [m/s], name of the limit that sets the reach)``.
+    """
+    spec = design.spec
+    speed = trajectory.mean_speed()
+    if spec.robot.layout == "holonomic":
+        setup = holonomic_setup(design)
+        peak = float(np.max(np.linalg.norm(trajectory.velocity(trajectory.t[:-1]), axis=1)))
+        reach = setup.actuation.speed_max
+        limit = setup.speed_map.binding[int(np.argmax(setup.speed_map.speed_max))]
+    else:
+        limits = DiffDriveLimits.from_design(design)
+        dt = spec.control.step
+        times = dt * np.arange(max(int(math.ceil(trajectory.duration / dt)), 2) + 1)
+        _, sides = unicycle_reference(trajectory, times, limits.track_width)
+        peak, reach = float(np.max(sides)), limits.side_speed_max
+        limit = limits.speed_map.binding[0]
+    if peak <= 0.0 or speed <= 0.0:
+        return reach, limit
+    return speed * reach / peak, limit
+
+
+def record_mpc_states(design: Design, trajectory: Trajectory, plant: PlantSettings) -> list:
+    """The plain MPC's inputs at every step of a closed-loop run (SI).
+
+    Holonomic: ``(position, reference (N, 2), reference velocity (N, 2), last input)``;
+    differential drive: ``(pose, reference poses (N+1, 3), reference sides (N+1, 2),
+    last side speeds)``.
+    """
+    spec = design.spec
+    dt = spec.control.step
+    steps = max(int(math.ceil(trajectory.duration / dt - 1e-9)), 1)
+    times = dt * np.arange(steps + 1)
+    runner = _run_holonomic if spec.robot.layout == "holonomic" else _run_diffdrive
+    recorder: list = []
+    runner(design, trajectory, "mpc", times, plant, recorder)
+    return recorder

@@ -214,6 +214,8 @@ class Control:
     horizon: int = 20
     step: float = 0.05
     position_noise: float = 0.0
+    tracking_tolerance: float = 0.05
+    seed: int = 0
 
 
 @dataclass(frozen=True)

@@ -138,6 +138,14 @@ SCHEMA: dict[str, Field] = {
             "quantity", "length", default="0 mm", lower=0.0, lower_open=False,
             doc="standard deviation of the measured position",
         ),
+        "tracking_tolerance": Field(
+            "number", default=0.05, lower=0.0, upper=10.0,
+            doc="largest RMS tracking error accepted, as a fraction of the trajectory size",
+        ),
+        "seed": Field(
+            "integer", default=0, lower=0.0, lower_open=False, upper=2.0**31 - 1,
+            doc="seed of the simulated robot's noise in tracking runs",
+        ),
     }),
     "cad": Field("group", children={
         "nozzle": _positive("length", "printer nozzle", default="0.4 mm"),
