@@ -27,8 +27,9 @@ input (two numbers, m/s: the world velocity, or the left and right side
 speeds), before the controller's clipping to the input set.
 
 Both solve every state from a cold start with tight tolerances
-(:data:`CHECK_SETTINGS`), so the comparison measures the generated code and
-the host's vector fill, not the warm-start history of a run.
+(:data:`CHECK_SETTINGS`, :data:`HOLONOMIC_CHECK_SETTINGS`), so the comparison
+measures the generated code and the host's vector fill, not the warm-start
+history of a run.
 """
 
 from __future__ import annotations
@@ -55,10 +56,15 @@ from brushdesign.io import OutputDir, OutputError
 from brushdesign.spec.model import Design
 
 #: OSQP settings of the checked solver (generated and Python alike): cold start,
-#: tolerances far below the 1e-6 agreement required, no time-based rho updates.
-CHECK_SETTINGS = {"eps_abs": 1e-10, "eps_rel": 1e-10, "max_iter": 200000, "polishing": False,
+#: tolerances far below the 1e-6 agreement required, rho updated every 25 iterations
+#: (the differential drive's generated solver, with matrix updates, refactorizes).
+CHECK_SETTINGS = {"eps_abs": 1e-8, "eps_rel": 1e-8, "max_iter": 50000, "polishing": False,
                   "verbose": False, "warm_starting": False, "alpha": 1.6,
-                  "adaptive_rho": True, "adaptive_rho_interval": 25, "check_termination": 5}
+                  "adaptive_rho": True, "adaptive_rho_interval": 25, "check_termination": 5,
+                  "eps_prim_inf": 1e-12, "eps_dual_inf": 1e-12}
+#: The holonomic check: a fixed rho (the generated solver of the vector-update mode
+#: cannot refactorize, so Python keeps the same fixed rho), chosen for these QPs.
+HOLONOMIC_CHECK_SETTINGS = {**CHECK_SETTINGS, "adaptive_rho": False, "rho": 10.0}
 #: Most recorded states written to check_input.txt.
 MAX_CHECK_STATES = 300
 #: OSQP stamps the generation time into its files; removed so outputs are reproducible.
@@ -222,7 +228,8 @@ def _holonomic(design: Design, states: list):
     lower, upper = clip_infinite(qp["l"]), clip_infinite(qp["u"])
     N, r, w = config.horizon, qp["rows_per_step"], config.weights
     solver = osqp.OSQP()
-    solver.setup(qp["P"], np.zeros(qp["P"].shape[0]), qp["A"], lower, upper, **CHECK_SETTINGS)
+    solver.setup(qp["P"], np.zeros(qp["P"].shape[0]), qp["A"], lower, upper,
+                 **HOLONOMIC_CHECK_SETTINGS)
     header = _defines({"N": N, "N_VAR": 4 * N, "N_CON": len(lower), "LINE_VALUES": 4 + 4 * N,
                        "ROWS_PER_STEP": r, "CHANGE_START": qp["n_eq"] + qp["n_poly"],
                        "LENGTH_SCALE": _number(config.length_scale),

@@ -47,7 +47,7 @@ import numpy as np
 from brushdesign.control.diffdrive import DiffDriveLimits
 from brushdesign.control.plant import DiffDrivePlant, HolonomicPlant, motor_lag, unicycle_arc
 from brushdesign.control.speedmap import SpeedMap
-from brushdesign.control.stewart import StewartGeometry
+from brushdesign.control.stewart import StewartGeometry, UnreachablePoseError
 from brushdesign.errors import SpecError
 
 #: Right-side (or whole-set) speed error of a hand-built robot: brush sets cut and glued by
@@ -194,6 +194,7 @@ class PerturbedHolonomicPlant(HolonomicPlant):
         self.factor = np.ones(2)
         self.pending = np.zeros((1, 2))
         self.largest_step = 0.0
+        self.blocked_substeps = 0
 
     def velocity(self) -> np.ndarray:
         return super().velocity() * self.gain * self.factor
@@ -219,8 +220,13 @@ class PerturbedHolonomicPlant(HolonomicPlant):
             self.omega = float(motor_lag(self.omega, omega_command, h, self.time_constant))
             move = np.clip(target - self.crank_angles, -max_turn, max_turn)
             if np.any(move != 0.0):
-                self.crank_angles = self.crank_angles + move
-                self.pose = self.geometry.forward_kinematics(self.crank_angles, self.pose)
+                cranks = self.crank_angles + move
+                try:
+                    self.pose = self.geometry.forward_kinematics(cranks, self.pose)
+                except UnreachablePoseError:
+                    self.blocked_substeps += 1  # the linkage jams: the cranks stay put
+                else:
+                    self.crank_angles = cranks
 
 
 class PoseSensor:
