@@ -14,6 +14,7 @@ the origin).
 from __future__ import annotations
 
 import argparse
+import hashlib
 import re
 from pathlib import Path
 
@@ -133,7 +134,11 @@ def run(args: argparse.Namespace) -> int:
                          steps=args.steps, seed=args.seed)
     result = run_swarm(Design.from_spec(spec), config)
     folder = OutputDir(output_folder(args, spec.name), force=args.force)
-    path = folder.write_json("swarm.json", result.to_json())
+    document = result.to_json()
+    # the sha256 of the design.json run on (None for a spec): the report refuses other designs'
+    document["design_sha256"] = (hashlib.sha256(Path(args.spec).read_bytes()).hexdigest()
+                                 if Path(args.spec).suffix.lower() == ".json" else None)
+    path = folder.write_json("swarm.json", document)
     if args.json:
         summary = result.summary_json()
         summary["output"] = str(path)

@@ -39,8 +39,8 @@ from brushdesign.spec.model import Design, Range, Spec
 #: The controllers a tracking experiment runs: name -> (label, colour of its curves).
 CONTROLLER_TABLE = {
     "mpc": ("MPC (model only)", "#0b6bcb"),
-    "offset-free": ("offset-free MPC (estimates gain error and disturbance)", "#1a7f37"),
-    "point": ("point tracking (the paper's baseline)", "#c2410c"),
+    "offset-free": ("offset-free MPC (estimates gain error and disturbance)", "#2f9e44"),
+    "point": ("point tracking (the paper's baseline)", "#d9480f"),
 }
 CONTROLLERS = tuple(CONTROLLER_TABLE)
 

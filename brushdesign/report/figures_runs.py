@@ -11,7 +11,7 @@ from plotly.subplots import make_subplots
 from brushdesign.report.runs import MAX_POINTS, thin
 from brushdesign.report.style import INK, MUTED, SERIES, TEMPLATE, new_figure
 
-_CONTROLLER_COLORS = {"mpc": SERIES[0], "point": SERIES[1]}
+_CONTROLLER_COLORS = {"mpc": SERIES[0], "point": SERIES[1], "offset-free": SERIES[2]}
 
 
 def _color(name: str, index: int) -> str:

@@ -202,6 +202,30 @@ def read_optional_json(path: Path, what: str, command: str) -> Companion:
     return Companion(data, "", path)
 
 
+def same_design(companion: Companion, design_sha256: str) -> Companion:
+    """``companion`` if it was run on the design.json of ``design_sha256``, else why not.
+
+    ``track`` and ``swarm`` write the sha256 of the design.json they ran on as
+    ``design_sha256``; a run of another design (or of a spec, or of an earlier
+    version of this one) is stale and not shown.
+    """
+    data = companion.data
+    if not isinstance(data, dict):
+        return companion
+    name = companion.path.name if companion.path else "the file"
+    recorded = data.get("design_sha256")
+    if recorded == design_sha256:
+        return companion
+    command = "brushdesign track" if name == "tracking.json" else "brushdesign swarm"
+    if not isinstance(recorded, str):
+        why = "it records no design.json it was run on (a run of a spec or an older version)"
+    else:
+        why = f"it was run on another design (sha256 {recorded[:12]}..., this design.json is " \
+              f"{design_sha256[:12]}...)"
+    return Companion(None, f"{name} is stale: {why}; re-run '{command}' on this design.json",
+                     companion.path)
+
+
 def cad_folder(design_path: Path, document: dict) -> tuple[Path | None, str]:
     """The folder named by ``files.cad`` (relative to the design file), or why there is none."""
     files = document.get("files")
@@ -225,6 +249,8 @@ def gather(design_path: str | Path) -> ReportInputs:
     tracking = read_optional_json(folder / "tracking.json", "tracking experiment",
                                   "brushdesign track")
     swarm = read_optional_json(folder / "swarm.json", "swarm run", "brushdesign swarm")
+    digest = hashlib.sha256(path.read_bytes()).hexdigest()
+    tracking, swarm = same_design(tracking, digest), same_design(swarm, digest)
     cad_dir, reason = cad_folder(path, document)
     if cad_dir is None:
         parts = Companion(None, reason, None)

@@ -13,15 +13,18 @@ DIFF = "specs/toothbrush-diffdrive.yaml"
 FIXED = ["--set", "brush.length=6mm", "--set", "brush.inclination=45deg"]
 
 
-def _run_json(capsys, argv) -> dict:
-    assert main(argv) == 0
+def _run_json(capsys, argv, status: int = 0) -> dict:
+    assert main(argv) == status
     return json.loads(capsys.readouterr().out)
 
 
 def test_paper_robot_reports_out_of_reach_reference(capsys, specs_dir, tmp_path):
-    """Reference: NOTES.md item 5, lift-off caps regime I far below 3.5 cm/s."""
+    """Reference: the paper's robot, whose lift-off bound caps regime I far below 3.5 cm/s;
+    the reference cannot be followed (exit 3)."""
     out = _run_json(capsys, ["track", str(specs_dir.parent / PAPER), "--size", "2cm",
-                             "--speed", "3.5cm/s", "--json", "-o", str(tmp_path)])
+                             "--speed", "3.5cm/s", "--controller", "both", "--json", "-o",
+                             str(tmp_path)], status=3)
+    assert out["followed"] is False and "liftoff" in out["runs"][0]["verdict"]["reasons"][0]
     assert out["limits"]["reference_exceeds_reachable"] is True
     assert out["limits"]["limit"] == "liftoff"
     assert out["limits"]["speed_max_m_s"] < 0.035 / 100
@@ -54,23 +57,37 @@ def test_saved_files_are_reproducible(capsys, specs_dir, tmp_path):
     assert mpc["max_error_m"] < 0.005 and run["limits"]["reference_exceeds_reachable"] is False
 
 
-def test_default_speeds_are_the_papers_pair(capsys, specs_dir, tmp_path):
-    """Reference: the paper's experiment (3.5 and 7 cm/s); --json keeps the first at the top."""
+def test_default_speeds_come_from_the_design(capsys, specs_dir, tmp_path):
+    """Reference: the design's target speed and twice it, capped at 95 % of its reach along
+    the circle (from the speed map); --json keeps the first at the top."""
+    from brushdesign.cli.common import parse_sets
+    from brushdesign.control.simulate import reachable_speed, tracking_design
+    from brushdesign.control.trajectories import resolve_trajectory
+    from brushdesign.spec import load_spec
+
     argv = ["track", str(specs_dir.parent / DIFF), *FIXED, "--size", "3cm", "--json",
             "-o", str(tmp_path)]
-    out = _run_json(capsys, argv)
+    status = main(argv)
+    out = json.loads(capsys.readouterr().out)
+    assert status in (0, 3)
+    spec = load_spec(specs_dir.parent / DIFF, overrides=parse_sets(FIXED[1::2]))
+    design = tracking_design(spec)
+    target = spec.target.velocity
+    reach, _ = reachable_speed(design, resolve_trajectory("circle", target, 0.03))
+    wanted = sorted({min(v, 0.95 * reach) for v in (target, 2 * target)})
     speeds = [run["speed_m_s"] for run in out["runs"]]
-    assert speeds == pytest.approx([0.035, 0.07], rel=1e-3)
+    assert sorted(speeds) == pytest.approx(wanted, rel=1e-3)
     assert out["speed_m_s"] == speeds[0] and out["controllers"] == out["runs"][0]["controllers"]
     for run in out["runs"]:
-        assert set(run["controllers"]) == {"mpc", "point"}
+        assert set(run["controllers"]) == {"mpc", "offset-free", "point"}
         assert run["controllers"]["mpc"]["solve_time_p95_s"] > 0
     saved = json.loads((tmp_path / "tracking.json").read_text())
     assert saved["format"] == 2 and saved["timings"] is False
     assert [run["speed_m_s"] for run in saved["runs"]] == speeds
-    # the same circle at twice the speed takes half as many steps
-    steps = [len(run["t_s"]) - 1 for run in saved["runs"]]
-    assert abs(steps[0] - 2 * steps[1]) <= 1
+    if len(speeds) == 2 and speeds[1] == pytest.approx(2 * speeds[0]):
+        # the same circle at twice the speed takes half as many steps
+        steps = [len(run["t_s"]) - 1 for run in saved["runs"]]
+        assert abs(steps[0] - 2 * steps[1]) <= 1
 
 
 def test_speed_lists_and_timings(capsys, specs_dir, tmp_path):
@@ -89,12 +106,16 @@ def test_speed_lists_and_timings(capsys, specs_dir, tmp_path):
 
 def test_codegen_is_reproducible(capsys, specs_dir, tmp_path):
     """Reference: two runs of OSQP's code generation give the same files."""
-    argv = ["track", str(specs_dir.parent / PAPER), "--size", "1cm", "--controller", "mpc",
-            "--codegen"]
-    assert main([*argv, "-o", str(tmp_path / "a")]) == 0
-    assert main([*argv, "-o", str(tmp_path / "b")]) == 0
+    argv = ["track", str(specs_dir.parent / DIFF), *FIXED, "--size", "1cm", "--speed",
+            "2cm/s", "--controller", "mpc", "--codegen"]
+    assert main([*argv, "-o", str(tmp_path / "a")]) in (0, 3)
+    assert main([*argv, "-o", str(tmp_path / "b")]) in (0, 3)
     capsys.readouterr()
     first = sorted(p.relative_to(tmp_path / "a") for p in (tmp_path / "a").rglob("*.[ch]"))
+    assert (tmp_path / "a" / "controller_c" / "Makefile").is_file()
+    for name in ("check_input.txt", "check_expected.txt"):
+        assert ((tmp_path / "a" / "controller_c" / name).read_bytes()
+                == (tmp_path / "b" / "controller_c" / name).read_bytes())
     assert first
     for relative in first:
         assert (tmp_path / "a" / relative).read_bytes() == (tmp_path / "b" / relative).read_bytes()

@@ -60,8 +60,8 @@ def design_document(spec_text: str, values: dict, status: str = "optimal",
 
 
 #: The small tracking experiment the report fixtures run through ``brushdesign track``:
-#: the paper's two speeds (the default) on a 5 cm circle.
-TRACK_OPTIONS = ("--size", "5cm")
+#: two speeds on a 5 cm circle, the plain MPC and the point tracker.
+TRACK_OPTIONS = ("--size", "5cm", "--speed", "3cm/s,5cm/s", "--controller", "both")
 #: The small swarm run of the fixtures, through ``brushdesign swarm``.
 SWARM_OPTIONS = ("--robots", "5", "--steps", "40", "--seed", "1")
 
@@ -77,7 +77,7 @@ def run_companions(folder: Path, *track_options: str) -> tuple[dict, dict]:
                                           design_document(text, DIFFDRIVE_VALUES))
     for argv in (["track", str(design), *TRACK_OPTIONS, *track_options],
                  ["swarm", str(design), *SWARM_OPTIONS]):
-        if main(argv) != 0:
+        if main(argv) not in (0, 3):  # 3: written, but a reference was not followed
             raise RuntimeError(f"brushdesign {' '.join(argv)} failed")
     return (json.loads((folder / "tracking.json").read_text("utf-8")),
             json.loads((folder / "swarm.json").read_text("utf-8")))
@@ -120,9 +120,11 @@ def make_design(tmp_path, companions):
         document = design_document(text, DIFFDRIVE_VALUES, status=status)
         path = out.write_json("design.json", document)
         if extras:
+            # the companions as if run on this design.json (its sha256, see report.inputs)
+            digest = hashlib.sha256(path.read_bytes()).hexdigest()
             tracking, swarm = companions
-            out.write_json("tracking.json", tracking)
-            out.write_json("swarm.json", swarm)
+            out.write_json("tracking.json", {**tracking, "design_sha256": digest})
+            out.write_json("swarm.json", {**swarm, "design_sha256": digest})
             out.subdir("cad")
             write_parts(out.path / "cad")
         return path
