@@ -34,6 +34,14 @@ where the step's time goes (OSQP's own ``update_time + solve_time`` against the
 wall time), its iterations, garbage collections during its steps, and the
 steps in which the thread was preempted (involuntary context switches).
 
+Offset-free differential drive (last phase): the step with estimation (the EKF
+of the side gains and disturbance, then the QP with the estimates as vector
+updates, on OSQP directly) against the same estimator feeding the same QP
+through cvxpy with parameters (gains and disturbance as parameters too) on OSQP
+with the same settings, on the perturbed plant; and the Python around the OSQP
+call (the step's wall time minus OSQP's own update + solve time) against
+OSQP's own time.  Its figures are the last line, ``RESULT ... met=yes|no``.
+
 Run: /work/venv/bin/python benchmarks/bench_mpc.py [--steps 400] [--chunk 25]
 """
 
@@ -58,7 +66,9 @@ from brushdesign.control.mpc_holonomic import (
     inscribed_polygon,
     polygon_rows,
 )
+from brushdesign.control.offset_free import DiffDriveEstimator, OffsetFreeDiffDriveMPC
 from brushdesign.control.plant import DiffDrivePlant, HolonomicPlant
+from brushdesign.control.plant_perturbed import PerturbedDiffDrivePlant, PlantSettings, PoseSensor
 from brushdesign.control.qp_cvxpy import DiffDriveQP, HolonomicQP
 from brushdesign.control.simulate import tracking_design
 from brushdesign.control.trajectories import make_trajectory
@@ -312,6 +322,76 @@ def run_diffdrive(steps: int, chunk: int) -> None:
             disagreement, fresh["OSQP"], goals)
 
 
+def run_offset_free(steps: int) -> dict:
+    """The offset-free step against its cvxpy twin, interleaved on the perturbed plant."""
+    spec = load_spec(ROOT / "specs/toothbrush-diffdrive.yaml").with_values(
+        {"brush.inclination": math.radians(45.0), "brush.length": 0.006})
+    design = tracking_design(spec)
+    spec, limits = design.spec, DiffDriveLimits.from_design(design)
+    dt, N = spec.control.step, spec.control.horizon
+    config = DiffDriveMPCConfig(N, dt, limits.side_speed_max, limits.track_width)
+    speed = 0.35 * limits.side_speed_max
+    trajectory = make_trajectory("circle", speed, size=40.0 * limits.track_width)
+    states, sides = unicycle_reference(trajectory, dt * np.arange(steps + N + 1),
+                                       limits.track_width)
+    settings = PlantSettings(side_gain_error=0.15, pose_noise=1e-3)
+    plant = PerturbedDiffDrivePlant(limits, states[:1], settings, np.random.default_rng(1))
+    heading_noise = settings.pose_noise / (0.5 * limits.track_width)
+    sensor = PoseSensor(settings, np.random.default_rng(2), heading_noise)
+
+    def estimator():
+        return DiffDriveEstimator(dt, limits.time_constant, settings.latency_steps,
+                                  limits.track_width, limits.side_speed_max,
+                                  settings.pose_noise, heading_noise, settings.speed_noise)
+
+    mpc, filter_osqp, filter_cvxpy = OffsetFreeDiffDriveMPC(config), estimator(), estimator()
+    options = {k: v for k, v in mpc.settings.items() if k != "verbose"}
+    twin = DiffDriveQP(config, "OSQP", solver_options=options)
+    walls = {"OSQP": [], "cvxpy+OSQP": []}
+    inner, step_walls, disagreement = [], [], 0.0
+    rng = np.random.default_rng(0)
+    last_cvxpy = np.zeros(2)
+    gc.collect()
+    for k in range(steps):
+        measured = sensor.measure(plant.poses[0])
+        window, window_sides = states[k:k + N + 1], sides[k:k + N + 1]
+        for name in _shuffled(list(walls), rng):
+            start = time.perf_counter()
+            if name == "OSQP":
+                x = filter_osqp.update(measured)
+                result = mpc.step_estimated(x[:3], window, window_sides, x[3:5], x[5:7])
+                filter_osqp.applied(result.input)
+                walls[name].append(time.perf_counter() - start)
+                inner.append(result.solver_time)
+                step_walls.append(result.wall_time)
+                command = result.input
+            else:
+                x = filter_cvxpy.update(measured)
+                gains = np.clip(x[3:5], 0.3, 2.0)
+                actual = twin.solve(x[:3], window, window_sides, last_cvxpy, gains, x[5:7])
+                twin_command = np.clip(actual / gains, 0.0, config.side_speed_max)
+                last_cvxpy = twin_command * gains
+                filter_cvxpy.applied(twin_command)
+                walls[name].append(time.perf_counter() - start)
+        if k > 5:
+            disagreement = max(disagreement, float(np.max(np.abs(command - twin_command)))
+                               / config.side_speed_max)
+        omegas, _ = limits.motor_speeds(command)
+        plant.step(omegas[None, :], dt)
+    ratio = float(np.median(walls["cvxpy+OSQP"]) / np.median(walls["OSQP"]))
+    own = float(np.median(inner))
+    python = float(np.median(np.array(step_walls) - np.array(inner)))
+    print(f"\noffset-free differential-drive MPC on the perturbed plant (15 % side mismatch, "
+          f"1 mm pose noise), {steps} steps, both solvers at every step in a random order")
+    print(f"  step with estimation: OSQP direct {np.median(walls['OSQP']) * 1e6:.1f} us, "
+          f"cvxpy+OSQP {np.median(walls['cvxpy+OSQP']) * 1e6:.1f} us (medians): ratio "
+          f"{ratio:.1f} (goal >= 10); largest |du| / v_max {disagreement:.2e}")
+    print(f"  MPC step: OSQP's own update+solve {own * 1e6:.1f} us, Python around it "
+          f"{python * 1e6:.1f} us ({python / own:.0%} of OSQP's, goal <= 25 %); the estimator "
+          f"{(np.median(walls['OSQP']) - np.median(step_walls)) * 1e6:.1f} us")
+    return {"ratio": ratio, "python_fraction": python / own, "disagreement": disagreement}
+
+
 def _report(title: str, timer: Timer, disagreement: dict, runner: OSQPRunner,
             goals) -> None:
     print(title)
@@ -371,7 +451,7 @@ def _breakdown(timer: Timer, runner: OSQPRunner) -> None:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=400)
-    parser.add_argument("--layout", choices=("both", "holonomic", "differential"),
+    parser.add_argument("--layout", choices=("both", "holonomic", "differential", "none"),
                         default="both")
     parser.add_argument("--chunk", type=int, default=25,
                         help="steps per solver in turn in the replay phase")
@@ -381,8 +461,13 @@ def main() -> None:
         run_holonomic(args.steps, args.chunk)
     if args.layout in ("both", "differential"):
         run_diffdrive(args.steps, args.chunk)
+    figures = run_offset_free(args.steps)
     print(f"\nload average (1 min) {load:.2f} at the start, {os.getloadavg()[0]:.2f} at the end, "
           f"on {os.cpu_count()} cores")
+    met = figures["ratio"] >= 10.0 and figures["python_fraction"] <= 0.25
+    print(f"RESULT offset_free_vs_cvxpy={figures['ratio']:.1f} "
+          f"python_over_osqp={figures['python_fraction']:.2f} "
+          f"max_disagreement={figures['disagreement']:.1e} met={'yes' if met else 'no'}")
 
 
 if __name__ == "__main__":

@@ -250,16 +250,16 @@ def verdict(result: TrackingResult, tolerance: float) -> dict:
     rms = result.runs[best].metrics()["rms_error_m"]
     reasons = []
     limits = result.limits
-    if limits.get("reference_side_speed_min_m_s", 0.0) < 0.0:
-        reasons.append(f"the reference turns tighter than the forward-only drive can: its inner "
-                       f"side would run backward at "
-                       f"{-limits['reference_side_speed_min_m_s'] * 100:.4g} cm/s")
     needed = limits.get("reference_speed_max_m_s", limits.get("reference_side_speed_max_m_s", 0.0))
     reach = limits.get("speed_max_m_s", limits.get("side_speed_max_m_s", 0.0))
     if limits.get("reference_exceeds_reachable") and needed > reach:
         reasons.append(f"the reference needs {needed * 100:.4g} cm/s but the design reaches "
                        f"{reach * 100:.4g} cm/s inside its model (limiting margin: "
                        f"{limits.get('limit')})")
+    if limits.get("reference_side_speed_min_m_s", 0.0) < 0.0:
+        reasons.append(f"the reference turns tighter than the forward-only drive can: its inner "
+                       f"side would run backward at "
+                       f"{-limits['reference_side_speed_min_m_s'] * 100:.4g} cm/s")
     if rms > allowed:
         reasons.append(f"the best controller ({best}) tracks with {rms * 1e3:.4g} mm RMS error, "
                        f"above the tolerance {allowed * 1e3:.4g} mm ({tolerance:g} of the "
@@ -321,7 +321,7 @@ def run(args: argparse.Namespace) -> int:
         import sys
 
         first = next(o for o in verdicts if not o["followed"])
-        print(f"track: the reference cannot be followed: {first['reasons'][0]}",
+        print(f"track: the reference cannot be followed: {'; '.join(first['reasons'])}",
               file=sys.stderr)
         return 3
     return 0

@@ -190,7 +190,15 @@ class OffsetFreeDiffDriveMPC(DiffDriveMPC):
 
     def _prepare(self) -> None:
         super()._prepare()
-        self._gain_tile = np.ones(2 * self.config.horizon)
+        N = self.config.horizon
+        self._gain_tile = np.ones(2 * N)
+        self._gain_view = self._gain_tile.reshape(N, 2)
+        self._side_flat = self._side_reference.reshape(-1)
+        self._equality_xy = self._equality[:, :2]
+        self._equality_rows = self._lower[:3 * N]
+        self._equality_upper = self._upper[:3 * N]
+        self._disturbance_factor = self.config.step / self.config.length_scale
+        self._gain = np.ones(2)
 
     def step_estimated(self, pose, reference_states, reference_sides, gains,
                        disturbance) -> StepResult:
@@ -200,16 +208,18 @@ class OffsetFreeDiffDriveMPC(DiffDriveMPC):
         """
         start = time.perf_counter()
         c, N = self.config, self.config.horizon
-        ref = np.asarray(reference_states, dtype=float)
-        sides = np.asarray(reference_sides, dtype=float)
-        gain = np.clip(np.asarray(gains, dtype=float), *GAIN_RANGE)
-        self._fill_basis(ref, sides)
+        low, high = GAIN_RANGE
+        gain_left, gain_right = gains[0], gains[1]
+        gain_left = low if gain_left < low else high if gain_left > high else float(gain_left)
+        gain_right = low if gain_right < low else high if gain_right > high else float(gain_right)
+        self._fill_basis(reference_states, reference_sides)
         matrix_values = self._fill_matrix()
-        self._fill_vectors(np.asarray(pose, dtype=float), ref, sides)
-        self._equality[:, :2] += np.asarray(disturbance, dtype=float) * (c.step / c.length_scale)
-        self._upper[:3 * N] = self._lower[:3 * N]
-        self._gain_tile.reshape(N, 2)[:] = gain
-        np.subtract(self._gain_tile, self._side_reference.ravel(), out=self._upper_box)
+        self._fill_vectors(pose, reference_states, reference_sides)
+        self._gain[0], self._gain[1] = gain_left, gain_right
+        self._equality_xy += np.multiply(disturbance, self._disturbance_factor)
+        self._equality_upper[:] = self._equality_rows
+        self._gain_view[:] = self._gain
+        np.subtract(self._gain_tile, self._side_flat, out=self._upper_box)
         if self.solver is None:
             self._setup(matrix_values)
         else:
@@ -218,20 +228,22 @@ class OffsetFreeDiffDriveMPC(DiffDriveMPC):
                 self._osqp.warm_start(self.plan)
         info, z = self._osqp.solve()
         solved = info.status_val in SOLVED_STATUS and z is not None and math.isfinite(z.sum())
-        actual = self._side_reference[0].copy()
+        left, right = self._side_flat[0], self._side_flat[1]
         if solved:
-            actual += z[3 * N:3 * N + 2]
+            delta_left, delta_right = z[3 * N:3 * N + 2].tolist()
+            left, right = left + delta_left, right + delta_right
             np.take(z, self._shift_index, out=self._plan)
             self.plan = self._plan
         else:
             self.infeasible_steps += 1
-        command = np.clip(actual / gain, 0.0, 1.0)
-        saturated = bool(command.min() <= 1e-4 or command.max() >= 1.0 - 1e-4)
+        left, right = min(max(left / gain_left, 0.0), 1.0), min(max(right / gain_right, 0.0), 1.0)
+        saturated = min(left, right) <= 1e-4 or max(left, right) >= 1.0 - 1e-4
         self.saturated_steps += saturated
-        self.last_sides = command * gain
+        self.last_sides = np.array([left * gain_left, right * gain_right])
         wall = time.perf_counter() - start
-        return StepResult(command * c.side_speed_max, info.status, solved, info.iter,
-                          info.solve_time + info.update_time, wall, saturated)
+        return StepResult(np.array([left * c.side_speed_max, right * c.side_speed_max]),
+                          info.status, solved, info.iter, info.solve_time + info.update_time,
+                          wall, saturated)
 
 
 class OffsetFreeHolonomicMPC(HolonomicMPC):

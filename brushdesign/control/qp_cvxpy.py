@@ -80,6 +80,7 @@ class DiffDriveQP:
         self.residual = cp.Parameter((N, 3))
         self.side_reference = cp.Parameter((N, 2))
         self.last_sides = cp.Parameter(2)
+        self.side_upper = cp.Parameter((N, 2))  # 1, or the estimated gains (offset-free)
         self.e = cp.Variable((N, 3))
         self.ds = cp.Variable((N, 2))
         kappa = config.turn_scale
@@ -98,7 +99,7 @@ class DiffDriveQP:
                 + self.residual[k, 2],
             ]
         sides = self.ds + self.side_reference
-        constraints += [sides >= 0.0, sides <= 1.0]
+        constraints += [sides >= 0.0, sides <= self.side_upper]
         previous_sides = cp.vstack([cp.reshape(self.last_sides, (1, 2), order="C"), sides[:-1]])
         heading = config.heading_weight * (config.track_width / config.length_scale) ** 2
         cost = (w.tracking * cp.sum_squares(self.e[:, :2]) + heading * cp.sum_squares(self.e[:, 2])
@@ -106,8 +107,14 @@ class DiffDriveQP:
                 + w.change * cp.sum_squares(sides - previous_sides))
         self.problem = cp.Problem(cp.Minimize(0.5 * cost), constraints)
 
-    def solve(self, pose, reference_states, reference_sides, last_sides) -> np.ndarray:
-        """Side speeds [m/s] for SI inputs, as :meth:`DiffDriveMPC.step`."""
+    def solve(self, pose, reference_states, reference_sides, last_sides, gains=(1.0, 1.0),
+              disturbance=(0.0, 0.0)) -> np.ndarray:
+        """Side speeds [m/s] for SI inputs, as :meth:`DiffDriveMPC.step`.
+
+        ``gains`` and ``disturbance`` [m/s] as
+        :meth:`~brushdesign.control.offset_free.OffsetFreeDiffDriveMPC.step_estimated`
+        (then the result is the actual side speeds, before dividing by the gains).
+        """
         c, N = self.config, self.config.horizon
         L, smax = c.length_scale, c.side_speed_max
         ref = np.asarray(reference_states, dtype=float)
@@ -122,7 +129,10 @@ class DiffDriveQP:
         predicted = np.column_stack([ref[:N, 0] / L + speed[:N] * np.cos(psi[:N]),
                                      ref[:N, 1] / L + speed[:N] * np.sin(psi[:N]),
                                      psi[:N] + turn])
-        self.residual.value = predicted - np.column_stack([ref[1:, :2] / L, ref[1:, 2]])
+        residual = predicted - np.column_stack([ref[1:N + 1, :2] / L, ref[1:N + 1, 2]])
+        residual[:, :2] += np.asarray(disturbance, dtype=float) * (c.step / L)
+        self.residual.value = residual
+        self.side_upper.value = np.tile(np.asarray(gains, dtype=float), (N, 1))
         heading_error = (pose[2] - ref[0, 2] + math.pi) % (2.0 * math.pi) - math.pi
         e0 = np.array([(pose[0] - ref[0, 0]) / L, (pose[1] - ref[0, 1]) / L, heading_error])
         self.start.value = e0 + np.array([-speed[0] * math.sin(psi[0]) * e0[2],

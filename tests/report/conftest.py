@@ -60,8 +60,8 @@ def design_document(spec_text: str, values: dict, status: str = "optimal",
 
 
 #: The small tracking experiment the report fixtures run through ``brushdesign track``:
-#: two speeds on a 5 cm circle, the plain MPC and the point tracker.
-TRACK_OPTIONS = ("--size", "5cm", "--speed", "3cm/s,5cm/s", "--controller", "both")
+#: the paper's two speeds on a 5 cm circle, the plain MPC and the point tracker.
+TRACK_OPTIONS = ("--size", "5cm", "--speed", "3.5cm/s,7cm/s", "--controller", "both")
 #: The small swarm run of the fixtures, through ``brushdesign swarm``.
 SWARM_OPTIONS = ("--robots", "5", "--steps", "40", "--seed", "1")
 

@@ -21,11 +21,11 @@ from .conftest import SWARM_OPTIONS, run_companions
 
 
 def test_tracking_reader_takes_every_run_track_writes(companions):
-    """Reference: the speed list the fixture gives ``track`` (3 and 5 cm/s) and its step count."""
+    """Reference: the default speed list of ``track`` (3.5 and 7 cm/s) and its step count."""
     tracking, _ = companions
     runs = tracking_runs(tracking)
     # the speed is the sampled path's length over its duration (a polygon inside the arc)
-    assert [run["speed_m_s"] for run in runs] == pytest.approx([0.03, 0.05], rel=1e-4)
+    assert [run["speed_m_s"] for run in runs] == pytest.approx([0.035, 0.07], rel=1e-4)
     for run in runs:
         n = len(run["t"])
         assert n > 10 and len(run["reference"][0]) == n
