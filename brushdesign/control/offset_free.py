@@ -37,6 +37,7 @@ from collections import deque
 
 import numpy as np
 
+from brushdesign.control.fill_kernels import kernel
 from brushdesign.control.mpc_diffdrive import DiffDriveMPC
 from brushdesign.control.mpc_holonomic import HolonomicMPC
 from brushdesign.control.osqp_direct import SOLVED_STATUS, StepResult
@@ -186,7 +187,15 @@ class HolonomicEstimator(_LaggedFilter):
 
 
 class OffsetFreeDiffDriveMPC(DiffDriveMPC):
-    """:class:`DiffDriveMPC` planning actual side speeds, with the estimates as vector updates."""
+    """:class:`DiffDriveMPC` planning actual side speeds, with the estimates as vector updates.
+
+    The fill runs in :mod:`~brushdesign.control.fill_kernels` (compiled) when numba is
+    installed and :attr:`compiled` is true, else through numpy (the same arithmetic).
+    """
+
+    #: Use the compiled fill when available (set False on a subclass or instance before
+    #: construction for the numpy path).
+    compiled = True
 
     def _prepare(self) -> None:
         super()._prepare()
@@ -199,6 +208,14 @@ class OffsetFreeDiffDriveMPC(DiffDriveMPC):
         self._equality_upper = self._upper[:3 * N]
         self._disturbance_factor = self.config.step / self.config.length_scale
         self._gain = np.ones(2)
+        self._last = np.zeros(2)
+        self._kernel = kernel() if self.compiled else None
+        if self._kernel is not None:
+            c = self.config
+            self._params = np.array([c.side_speed_max, c.length_scale, c.turn_scale,
+                                     self._disturbance_factor, c.weights.change])
+            self._value_index = np.ascontiguousarray(self._value_index, dtype=np.int64)
+            self._value_coefficient = np.ascontiguousarray(self._value_coefficient, dtype=float)
 
     def step_estimated(self, pose, reference_states, reference_sides, gains,
                        disturbance) -> StepResult:
@@ -212,14 +229,21 @@ class OffsetFreeDiffDriveMPC(DiffDriveMPC):
         gain_left, gain_right = gains[0], gains[1]
         gain_left = low if gain_left < low else high if gain_left > high else float(gain_left)
         gain_right = low if gain_right < low else high if gain_right > high else float(gain_right)
-        self._fill_basis(reference_states, reference_sides)
-        matrix_values = self._fill_matrix()
-        self._fill_vectors(pose, reference_states, reference_sides)
         self._gain[0], self._gain[1] = gain_left, gain_right
-        self._equality_xy += np.multiply(disturbance, self._disturbance_factor)
-        self._equality_upper[:] = self._equality_rows
-        self._gain_view[:] = self._gain
-        np.subtract(self._gain_tile, self._side_flat, out=self._upper_box)
+        if self._kernel is not None:
+            matrix_values = self._matrix_values
+            self._kernel(reference_states, reference_sides, pose, self.last_sides, self._gain,
+                         disturbance, self._params, self._value_index, self._value_coefficient,
+                         self._change_hessian, self._basis, matrix_values,
+                         self._side_reference, self._data)
+        else:
+            self._fill_basis(reference_states, reference_sides)
+            matrix_values = self._fill_matrix()
+            self._fill_vectors(pose, reference_states, reference_sides)
+            self._equality_xy += np.multiply(disturbance, self._disturbance_factor)
+            self._equality_upper[:] = self._equality_rows
+            self._gain_view[:] = self._gain
+            np.subtract(self._gain_tile, self._side_flat, out=self._upper_box)
         if self.solver is None:
             self._setup(matrix_values)
         else:
@@ -239,7 +263,9 @@ class OffsetFreeDiffDriveMPC(DiffDriveMPC):
         left, right = min(max(left / gain_left, 0.0), 1.0), min(max(right / gain_right, 0.0), 1.0)
         saturated = min(left, right) <= 1e-4 or max(left, right) >= 1.0 - 1e-4
         self.saturated_steps += saturated
-        self.last_sides = np.array([left * gain_left, right * gain_right])
+        last = self._last
+        last[0], last[1] = left * gain_left, right * gain_right
+        self.last_sides = last
         wall = time.perf_counter() - start
         return StepResult(np.array([left * c.side_speed_max, right * c.side_speed_max]),
                           info.status, solved, info.iter, info.solve_time + info.update_time,

@@ -59,3 +59,33 @@ def test_estimator_finds_a_constant_gain_error():
         pose = unicycle_arc(pose, (command * gains)[None, :], W, dt)
     state = estimator.x
     assert state[4] / state[3] == pytest.approx(0.85, abs=0.02)
+
+
+def test_compiled_fill_matches_numpy(diffdrive_text):
+    """Reference: the numpy fill of the same QP (the plain statement of each vector), step by
+    step on a noisy circle with gain and disturbance estimates."""
+    from brushdesign.control.diffdrive import DiffDriveLimits
+    from brushdesign.control.mpc_diffdrive import DiffDriveMPCConfig, unicycle_reference
+    from brushdesign.control.offset_free import OffsetFreeDiffDriveMPC
+
+    class NumpyFill(OffsetFreeDiffDriveMPC):
+        compiled = False
+
+    limits = DiffDriveLimits.from_design(design(diffdrive_text))
+    N, dt = 20, 0.05
+    config = DiffDriveMPCConfig(N, dt, limits.side_speed_max, limits.track_width)
+    trajectory = resolve_trajectory("circle", 0.3 * limits.side_speed_max, 0.1)
+    states, sides = unicycle_reference(trajectory, dt * np.arange(80 + N + 1),
+                                       limits.track_width)
+    compiled, plain = OffsetFreeDiffDriveMPC(config), NumpyFill(config)
+    if compiled._kernel is None:
+        pytest.skip("numba is not installed: only the numpy fill exists")
+    rng = np.random.default_rng(5)
+    for k in range(80):
+        pose = states[k] + rng.normal(0.0, [1e-3, 1e-3, 0.05])
+        args = (pose, states[k:k + N + 1], sides[k:k + N + 1],
+                1.0 + rng.normal(0.0, 0.1, 2), rng.normal(0.0, 1e-3, 2))
+        a, b = compiled.step_estimated(*args), plain.step_estimated(*args)
+        np.testing.assert_allclose(compiled._data, plain._data, atol=1e-12)
+        np.testing.assert_allclose(compiled._matrix_values, plain._matrix_values, atol=1e-12)
+        np.testing.assert_allclose(a.input, b.input, atol=1e-9 * limits.side_speed_max)
