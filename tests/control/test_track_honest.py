@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 
+import pytest
+
 from brushdesign.cli import main
 from brushdesign.control.diffdrive import DiffDriveLimits
 from brushdesign.control.simulate import reachable_speed, tracking_design
@@ -34,6 +36,7 @@ def test_reference_faster_than_reach_exits_3_naming_the_margin(diffdrive_text, t
     assert saved["design_sha256"] is None  # run on a spec, not a design.json
 
 
+@pytest.mark.slow
 def test_json_contract_and_ideal_plant(diffdrive_text, tmp_path, capsys):
     """Reference: the contract of ``track --json`` (plant object, steady-state error)."""
     spec_file = tmp_path / "robot.yaml"
