@@ -92,10 +92,11 @@ class _LaggedFilter:
         if self.x is None:
             self.x = self._initial(y)
         else:
-            S = self.H @ self.P @ self.H.T + self.R
-            K = np.linalg.solve(S, self.H @ self.P).T
-            self.x = self.x + K @ self._innovation(y, self.x[:self.m])
-            self.P = (np.eye(self.n) - K @ self.H) @ self.P
+            m, P = self.m, self.P
+            rows = P[:m]  # H P: the measured components are the first m states
+            K = np.linalg.solve(rows[:, :m] + self.R, rows).T
+            self.x = self.x + K @ self._innovation(y, self.x[:m])
+            self.P = P - K @ rows
         x, lag = self.x, self.lag
         for command in self.history:
             mean, lag = self._advance(lag, command)
