@@ -262,8 +262,8 @@ def _combinations(model: RunModel, stats: FitStatistics, q: np.ndarray) -> list[
         ratio = {"motor.unbalance": 1.0, "brush.material.youngs_modulus": -1.0}
         if used == ratio and second_moment:
             out.append(Combination(
-                "motor.unbalance / (brush.material.youngs_modulus * I)",
-                {**used, "I": -1.0}, value / second_moment, value * sd / second_moment,
+                "motor.unbalance / (brush.material.youngs_modulus * I_brush_set)",
+                {**used, "I_brush_set": -1.0}, value / second_moment, value * sd / second_moment,
                 (value * math.exp(-half) / second_moment, value * math.exp(half) / second_moment)))
     return out
 

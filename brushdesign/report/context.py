@@ -12,6 +12,7 @@ from brushdesign.errors import DesignFileError
 from brushdesign.physics.evaluate import evaluate
 from brushdesign.report import figures, figures_runs, parts3d, sections
 from brushdesign.report.bom import UNIT_PRICES, bill_of_materials
+from brushdesign.report.calibration import calibration_context
 from brushdesign.report.inputs import ReportInputs
 from brushdesign.report.runs import swarm_run, tracking_runs
 from brushdesign.spec import Design
@@ -210,4 +211,5 @@ def build_context(inputs: ReportInputs) -> dict:
     context["tracking"] = tracking_context(inputs)
     context["swarm"] = swarm_context(inputs)
     context["parts"] = parts_context(inputs, context["brush_mass_kg"])
+    context["calibration"] = calibration_context(inputs.design_path, inputs.spec)
     return context
