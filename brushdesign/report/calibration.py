@@ -154,6 +154,13 @@ def _rows(data: dict) -> list[list[str]]:
     return rows
 
 
+def _speed_text(value: float | None) -> str:
+    if value is None:
+        return ""
+    unit, k = _speed_unit([value])
+    return f"{value * k:.3g} {unit}"
+
+
 def calibration_context(design_path: Path, spec: Spec) -> dict:
     """Template data of the calibration section (a ``reason`` when there is none)."""
     data, reason = read_calibration(Path(design_path).parent)
@@ -177,7 +184,7 @@ def calibration_context(design_path: Path, spec: Spec) -> dict:
     facts = [
         ("runs used", f"{data.get('n_used', len(runs))} of "
                       f"{data.get('n_runs', len(data['runs']))}"),
-        ("residual rms", f"{rms * 100:.3g} cm/s" if rms is not None else ""),
+        ("residual rms", _speed_text(rms)),
         ("uncertainty", str(data.get("uncertainty", ""))),
         ("data", str(source.get("source", ""))),
         ("data SHA-256", str(source.get("sha256", ""))),
