@@ -4,10 +4,10 @@ The residual of run ``i`` is ``(v_model_i(q) - v_measured_i) / sigma_i``, with
 ``sigma_i`` the run's ``velocity_std`` when the data give it (otherwise a common
 scale estimated from the scatter).  It is minimised over the log factors ``q``
 by a projected Levenberg-Marquardt iteration with the exact CasADi Jacobian,
-from several starts inside the bounds.  Its damping is a multiple of the identity
-and the first start is the spec itself, so along directions the data do not
-determine the step is zero: the fit stays as close to the spec's values as the
-data allow.
+from several starts inside the bounds.  A weak pull toward the spec's values
+(:data:`PRIOR_WIDTH`) settles the directions the data do not determine (where
+only a combination such as ``m r / (E I)`` is known): there the fit stays as
+close to the spec's values as the data allow, instead of wandering to a bound.
 
 Runs outside the model's validity (checked with
 :func:`brushdesign.physics.evaluate.evaluate` at the run's settings) are left out
@@ -53,6 +53,10 @@ from brushdesign.spec.model import Design, Spec
 MAX_ITERATIONS = 200
 #: Spread of the extra starts, in log factor (a factor of 3 either way).
 START_SPREAD = math.log(3.0)
+#: Width (in log factor) of the weak pull toward the spec's values: it decides only the
+#: directions the data leave (almost) free, and moves a determined parameter by a share
+#: ``(1 / (PRIOR_WIDTH * S_j))^2`` of its error, ``S_j`` its singular value.
+PRIOR_WIDTH = 10.0
 #: Validity re-checks at the fitted values before giving up on a stable set of runs.
 MAX_VALIDITY_ROUNDS = 3
 
@@ -148,9 +152,12 @@ def _solve(model: RunModel, measured: np.ndarray, weights: np.ndarray,
     lower = np.array([p.log_bounds[0] for p in model.params])
     upper = np.array([p.log_bounds[1] for p in model.params])
 
+    pull = np.eye(len(model.params)) / PRIOR_WIDTH
+
     def residual(q):
         velocity, jac = model.predict(q)
-        return ((velocity - measured) / weights)[used], (jac / weights[:, None])[used]
+        r = np.concatenate([((velocity - measured) / weights)[used], pull @ q])
+        return r, np.vstack([(jac / weights[:, None])[used], pull])
 
     best, starts = None, _starts(lower, upper)
     for q0 in starts:
@@ -207,6 +214,7 @@ def calibrate(spec: Spec, measurements: Measurements,
                 f"(e.g. row {_first_out(measurements, checks)}); runs in regime I with small "
                 "bend angles would help", binding=("validity",))
         solution, starts = _solve(model, measured, weights, used)
+        _refuse_bounds(model, solution.q)
         values = model.values(solution.q)
         fresh = [validity(s, values) for s in model.specs]
         if [ok for ok, _ in fresh] == used.tolist():
@@ -222,13 +230,17 @@ def _first_out(measurements: Measurements, checks: list) -> int:
                  if not ok), 0)
 
 
-def _on_bounds(model: RunModel, q: np.ndarray) -> list[int]:
-    out = []
-    for i, param in enumerate(model.params):
-        low, high = param.log_bounds
-        if q[i] <= low + 1e-6 or q[i] >= high - 1e-6:
-            out.append(i)
-    return out
+def _refuse_bounds(model: RunModel, q: np.ndarray) -> None:
+    """A parameter on its bound is not an estimate: exit 3 with what would help."""
+    bounds = [i for i, prm in enumerate(model.params)
+              if q[i] <= prm.log_bounds[0] + 1e-6 or q[i] >= prm.log_bounds[1] - 1e-6]
+    if bounds:
+        names = ", ".join(f"{model.params[i].path} (x{math.exp(q[i]):.3g} of the spec's value)"
+                          for i in bounds)
+        raise InfeasibleError(
+            f"the fit puts {names} on its bound: the data ask for a value outside the physical "
+            "range; check the spec's values and the units of the data, or add runs over a wider "
+            "speed and inclination range", binding=tuple(model.params[i].path for i in bounds))
 
 
 def _expression(paths: list[str], exponents: np.ndarray) -> str:
@@ -298,14 +310,6 @@ def _result(spec, measurements, model, measured, weights, known, used, checks, s
     velocity, jac = model.predict(solution.q)
     residual = (velocity - measured) / weights
     stats = fit_statistics((jac / weights[:, None])[used], residual[used], known)
-    bounds = _on_bounds(model, solution.q)
-    if bounds:
-        names = ", ".join(f"{model.params[i].path} (x{math.exp(solution.q[i]):.3g} of the spec's "
-                          "value)" for i in bounds)
-        raise InfeasibleError(
-            f"the fit puts {names} on its bound: the data ask for a value outside the physical "
-            "range; check the spec's values and the units of the data, or add runs over a wider "
-            "speed and inclination range", binding=tuple(model.params[i].path for i in bounds))
     estimates = []
     for i, prm in enumerate(model.params):
         value = prm.initial * math.exp(solution.q[i])

@@ -191,19 +191,25 @@ def validity(fixed: Spec, values: dict[str, float]) -> tuple[bool, str]:
     """Whether a run, with the parameters at ``values``, is inside regime I's model.
 
     Uses :func:`brushdesign.physics.evaluate.evaluate` on the run's design: a design it
-    refuses, one whose regime is not I, or whose regime I model is outside its
-    validity is not explained by the fitted model.
+    refuses, one whose regime is not I, or one outside the regime I model is not
+    explained by the fitted model.  A run the model says should not travel (the tips
+    hold on the floor) is kept, with a note.
     """
     try:
-        performance = evaluate(Design.from_spec(fixed.with_values(values)))
+        performance = evaluate(Design.from_spec(fixed.with_values(values)), hopping=True)
     except SpecError as exc:
         return False, f"the model refuses this run: {exc.message}"
-    regime1 = performance.regime1 or {}
-    if performance.regime != "I":
-        detail = performance.regime_detail or {}
-        return False, f"regime {performance.regime}: {detail.get('reason') or 'not regime I'}"
-    if regime1.get("within_model") is False:
-        return False, str(regime1.get("model_note") or "outside the regime I model")
+    report = performance.to_json()
+    regime1 = report.get("regime1") or {}
+    if report.get("regime") != "I":
+        detail = report.get("regime_detail") or {}
+        return False, f"regime {report.get('regime')}: {detail.get('reason') or 'not regime I'}"
+    if report.get("within_model") is False or regime1.get("within_model") is False:
+        return False, str(report.get("outside_model_reason") or regime1.get("model_note")
+                          or "outside the regime I model")
+    if report.get("slips") is False:
+        return True, ("the model's slip condition says the tips hold on the floor here; the "
+                      "step model is fitted to the measured motion regardless")
     return True, ""
 
 

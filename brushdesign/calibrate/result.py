@@ -19,7 +19,6 @@ class ParameterEstimate:
     std: float | None
     ci95: tuple[float, float] | None
     identifiable: bool
-    on_bound: bool = False
 
 
 @dataclass(frozen=True)
@@ -98,7 +97,7 @@ class CalibrationResult:
             "parameters": {p.path: {
                 "value": p.value, "initial": p.initial, "std": p.std,
                 "ci95": list(p.ci95) if p.ci95 is not None else None,
-                "identifiable": p.identifiable, "on_bound": p.on_bound,
+                "identifiable": p.identifiable,
             } for p in self.parameters},
             "identifiable": self.identifiable,
             "identifiability": self.statement,

@@ -42,24 +42,36 @@ def _fit_paths(text: str | None) -> tuple[str, ...] | None:
     return paths
 
 
-def _design_change(spec, values: dict[str, float]) -> dict:
-    """How far the calibrated prediction of a fixed design moved from the original one."""
+def _speeds(spec) -> dict:
+    """analyze's speed of a fixed design (None outside the model, 0 when the tips hold) and
+    the speed of the regime I model the fit used."""
     from brushdesign.physics.evaluate import evaluate
     from brushdesign.spec import Design
 
-    before = evaluate(Design.from_spec(spec), hopping=False)
+    report = evaluate(Design.from_spec(spec), hopping=False).to_json()
+    key = "velocity_resonant_m_s" if spec.model == "resonant" else "velocity_quasi_static_m_s"
+    inside = (report.get("within_model") is not False
+              and report["regime1"].get("within_model") is not False)
+    return {"velocity_m_s": report.get("velocity_m_s"),
+            "model_velocity_m_s": report["regime1"].get(key) if inside else None,
+            "regime": report.get("regime")}
+
+
+def _design_change(spec, values: dict[str, float]) -> dict:
+    """How far the calibrated prediction of a fixed design moved from the original one."""
+    before = _speeds(spec)
     try:
-        after = evaluate(Design.from_spec(spec.with_values(values)), hopping=False)
+        after = _speeds(spec.with_values(values))
     except SpecError as exc:
-        return {"original_velocity_m_s": before.velocity_m_s, "calibrated_velocity_m_s": None,
-                "note": f"the calibrated robot is outside the model at this design: {exc}"}
-    within = after.regime1.get("within_model") is not False
-    change = (after.velocity_m_s / before.velocity_m_s - 1.0) if before.velocity_m_s else None
-    return {"original_velocity_m_s": before.velocity_m_s,
-            "calibrated_velocity_m_s": after.velocity_m_s if within else None,
-            "relative_change": change if within else None,
-            "calibrated_regime": after.regime,
-            "note": "" if within else str(after.regime1.get("model_note", ""))}
+        after = {"velocity_m_s": None, "model_velocity_m_s": None, "regime": None,
+                 "note": f"the calibrated robot is outside the model at this design: {exc}"}
+    old, new = before["model_velocity_m_s"], after["model_velocity_m_s"]
+    change = new / old - 1.0 if old and new is not None else None
+    return {"original_velocity_m_s": before["velocity_m_s"],
+            "calibrated_velocity_m_s": after["velocity_m_s"],
+            "original_model_velocity_m_s": old, "calibrated_model_velocity_m_s": new,
+            "relative_change": change, "calibrated_regime": after["regime"],
+            "note": after.get("note", "")}
 
 
 def run(args: argparse.Namespace) -> int:
@@ -110,13 +122,13 @@ def print_summary(result) -> None:
             console.print(f"  run {run.row} ({run.source}): {run.note}", markup=False)
     if result.design_change is not None:
         d = result.design_change
-        if d.get("calibrated_velocity_m_s") is not None:
+        old, new = d.get("original_model_velocity_m_s"), d.get("calibrated_model_velocity_m_s")
+        if old is not None and new is not None:
             change = d.get("relative_change")
             moved = f" ({change * 100:+.3g} %)" if isinstance(change, float) and math.isfinite(
                 change) else ""
-            console.print(f"design speed: {d['original_velocity_m_s'] * 100:.4g} cm/s as "
-                          f"designed, {d['calibrated_velocity_m_s'] * 100:.4g} cm/s "
-                          f"calibrated{moved}")
+            console.print(f"design's {result.model} speed: {old * 100:.4g} cm/s as designed, "
+                          f"{new * 100:.4g} cm/s calibrated{moved}")
         else:
-            console.print(f"design speed: {d.get('note')}", markup=False)
+            console.print(f"design speed: {d.get('note') or 'outside the model'}", markup=False)
     console.print(f"wrote {result.calibrated_spec}", markup=False)

@@ -60,10 +60,11 @@ def test_calibrate_design_file_and_report(tmp_path, capsys):
     moved = printed["design"]
     fitted = printed["parameters"][MODULUS]["value"]
     alpha, omega = math.radians(45.0), 5000 * 2 * math.pi / 60
-    assert moved["original_velocity_m_s"] == pytest.approx(
+    assert moved["original_model_velocity_m_s"] == pytest.approx(
         float(bench.reference_speed(omega, alpha, modulus=150e9)), rel=2e-3)
-    assert moved["calibrated_velocity_m_s"] == pytest.approx(
+    assert moved["calibrated_model_velocity_m_s"] == pytest.approx(
         float(bench.reference_speed(omega, alpha, modulus=fitted)), rel=2e-3)
+    assert "original_velocity_m_s" in moved and "calibrated_velocity_m_s" in moved
     assert moved["relative_change"] < 0  # the true rod is stiffer than the guess
     html = render_report(design)
     for needle in ("fig-calibration-measured", "fig-calibration-residuals",
