@@ -53,10 +53,14 @@ from brushdesign.spec.model import Design, Spec
 MAX_ITERATIONS = 200
 #: Spread of the extra starts, in log factor (a factor of 3 either way).
 START_SPREAD = math.log(3.0)
-#: Width (in log factor) of the weak pull toward the spec's values: it decides only the
-#: directions the data leave (almost) free, and moves a determined parameter by a share
-#: ``(1 / (PRIOR_WIDTH * S_j))^2`` of its error, ``S_j`` its singular value.
-PRIOR_WIDTH = 10.0
+#: Width (in log factor) of the weak pull toward the spec's values.  It decides the
+#: directions the data leave free or nearly free (singular value ``S_j`` well below 1,
+#: e.g. the modulus against the unbalance, told apart only by the tiny sag of the
+#: weight): the fit moves along them by about ``S_j PRIOR_WIDTH^2`` instead of the
+#: ``1 / S_j`` that fitting noise would give.  A determined direction (``S_j`` > 2,
+#: see :mod:`brushdesign.calibrate.stats`, typically hundreds) is moved by a share
+#: ``1 / (1 + (S_j PRIOR_WIDTH)^2)`` of its error only.
+PRIOR_WIDTH = 1.0
 #: Validity re-checks at the fitted values before giving up on a stable set of runs.
 MAX_VALIDITY_ROUNDS = 3
 
