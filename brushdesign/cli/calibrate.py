@@ -97,6 +97,11 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _speed(value: float) -> str:
+    """A speed [m/s] in cm/s, or mm/s when it is small."""
+    return f"{value * 100:.4g} cm/s" if abs(value) >= 1e-3 else f"{value * 1e3:.4g} mm/s"
+
+
 def print_summary(result) -> None:
     """A readable summary of a calibration."""
     from rich.console import Console
@@ -115,7 +120,7 @@ def print_summary(result) -> None:
         table.add_row(c.expression, f"{c.value:.4g}", "", f"[{c.ci95[0]:.4g}, {c.ci95[1]:.4g}]")
     console.print(table)
     console.print(("" if result.identifiable else "[yellow]") + result.statement, markup=True)
-    console.print(f"residual rms {result.residual_rms * 100:.3g} cm/s; uncertainty "
+    console.print(f"residual rms {_speed(result.residual_rms)}; uncertainty "
                   f"{result.sigma_note}")
     for run in result.runs:
         if not run.within_model or run.outlier:
@@ -127,8 +132,8 @@ def print_summary(result) -> None:
             change = d.get("relative_change")
             moved = f" ({change * 100:+.3g} %)" if isinstance(change, float) and math.isfinite(
                 change) else ""
-            console.print(f"design's {result.model} speed: {old * 100:.4g} cm/s as designed, "
-                          f"{new * 100:.4g} cm/s calibrated{moved}")
+            console.print(f"design's {result.model} speed: {_speed(old)} as designed, "
+                          f"{_speed(new)} calibrated{moved}")
         else:
             console.print(f"design speed: {d.get('note') or 'outside the model'}", markup=False)
     console.print(f"wrote {result.calibrated_spec}", markup=False)
