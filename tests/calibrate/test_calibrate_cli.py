@@ -94,3 +94,21 @@ def test_calibrate_bad_fit_path_exit_two(files, tmp_path, capsys):
     code = main(["calibrate", str(spec), str(data), "--fit", "brush.colour",
                  "-o", str(tmp_path / "o")])
     assert code == 2 and "not a parameter calibrate can fit" in capsys.readouterr().err
+
+
+def test_bundled_example(tmp_path, capsys):
+    """Reference: examples/calibration/make_runs.py made runs.csv with E = 1.9 GPa; the
+    material is a library name, so the calibrated spec writes it out as a mapping."""
+    folder = Path(__file__).resolve().parents[2] / "examples" / "calibration"
+    out = tmp_path / "sled"
+    code = main(["calibrate", str(folder / "sled-bot.yaml"), str(folder / "runs.csv"),
+                 "--fit", MODULUS, "-o", str(out), "--json"])
+    printed = json.loads(capsys.readouterr().out)
+    assert code == 0
+    low, high = printed["parameters"][MODULUS]["ci95"]
+    assert low < 1.9e9 < high
+    assert [run["within_model"] for run in printed["runs"]] == [True] * 12 + [False]
+    fitted = load_spec(out / "sled-bot-calibrated.yaml")
+    assert fitted.brush.material.youngs_modulus == pytest.approx(
+        printed["parameters"][MODULUS]["value"], rel=1e-6)
+    assert fitted.brush.material.density == pytest.approx(1140.0)
