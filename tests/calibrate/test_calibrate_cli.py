@@ -112,3 +112,37 @@ def test_bundled_example(tmp_path, capsys):
     assert fitted.brush.material.youngs_modulus == pytest.approx(
         printed["parameters"][MODULUS]["value"], rel=1e-6)
     assert fitted.brush.material.density == pytest.approx(1140.0)
+
+
+def test_calibrate_from_raw_tracks(tmp_path, capsys):
+    """Reference: straight tracks drawn at the numpy speeds of equation "motorrobotspeeds"
+    (true modulus) with position noise; the fitted modulus is within 3 standard deviations of
+    the truth (the 95 % coverage itself is checked on tables)."""
+    import math
+
+    import numpy as np
+
+    spec = tmp_path / "bench.yaml"
+    spec.write_text(bench.BENCH_YAML)
+    folder = tmp_path / "tracks"
+    folder.mkdir()
+    rng = np.random.default_rng(1)
+    omega, alpha = bench.grid()
+    t = np.linspace(0.0, 3.0, 121)
+    for k, (w, a) in enumerate(zip(omega, alpha, strict=True)):
+        v = float(bench.reference_speed(w, a))
+        x = v * t + 0.1 * v * rng.standard_normal(t.size)
+        y = 0.1 * v * rng.standard_normal(t.size)
+        rows = ["t [s], x [um], y [um]"] + [f"{a_!r}, {b * 1e6!r}, {c * 1e6!r}" for a_, b, c
+                                            in zip(t.tolist(), x.tolist(), y.tolist(),
+                                                   strict=True)]
+        (folder / f"run{k:02d}.csv").write_text("\n".join(rows) + "\n")
+        (folder / f"run{k:02d}.yaml").write_text(
+            f"motor.speed: {float(w)!r} rad/s\nbrush.inclination: {math.degrees(a)!r} deg\n")
+    code = main(["calibrate", str(spec), str(folder), "--fit", MODULUS,
+                 "-o", str(tmp_path / "out"), "--json"])
+    printed = json.loads(capsys.readouterr().out)
+    assert code == 0 and printed["n_runs"] == 12 and printed["data"]["kind"] == "tracks"
+    estimate = printed["parameters"][MODULUS]
+    assert abs(estimate["value"] - bench.TRUE_MODULUS) < 3 * estimate["std"]
+    assert estimate["std"] < 0.02 * bench.TRUE_MODULUS
