@@ -1,11 +1,12 @@
 """Weighted least squares of the model's speeds against the measured ones.
 
 The residual of run ``i`` is ``(v_model_i(q) - v_measured_i) / sigma_i``, with
-``sigma_i`` the run's ``velocity_std`` when the data give it (otherwise a common
-scale estimated from the scatter).  It is minimised over the log factors ``q``
+``sigma_i`` the run's ``velocity_std`` when the data give it, otherwise
+proportional to the run's predicted speed (a constant relative error) with the
+common factor estimated from the scatter.  It is minimised over the log factors ``q``
 by a projected Levenberg-Marquardt iteration with the exact CasADi Jacobian,
 from several starts inside the bounds.  A weak pull toward the spec's values
-(:data:`PRIOR_WIDTH`) settles the directions the data do not determine (where
+(:data:`PRIOR_SHARE`) settles the directions the data do not determine (where
 only a combination such as ``m r / (E I)`` is known): there the fit stays as
 close to the spec's values as the data allow, instead of wandering to a bound.
 
@@ -53,14 +54,14 @@ from brushdesign.spec.model import Design, Spec
 MAX_ITERATIONS = 200
 #: Spread of the extra starts, in log factor (a factor of 3 either way).
 START_SPREAD = math.log(3.0)
-#: Width (in log factor) of the weak pull toward the spec's values.  It decides the
-#: directions the data leave free or nearly free (singular value ``S_j`` well below 1,
-#: e.g. the modulus against the unbalance, told apart only by the tiny sag of the
-#: weight): the fit moves along them by about ``S_j PRIOR_WIDTH^2`` instead of the
-#: ``1 / S_j`` that fitting noise would give.  A determined direction (``S_j`` > 2,
-#: see :mod:`brushdesign.calibrate.stats`, typically hundreds) is moved by a share
-#: ``1 / (1 + (S_j PRIOR_WIDTH)^2)`` of its error only.
-PRIOR_WIDTH = 1.0
+#: Strength of the weak pull toward the spec's values, as a share of the largest singular
+#: value ``S_max`` of the weighted Jacobian at the spec's values (so it does not depend on
+#: how the residuals are scaled).  It settles the directions the data leave free or
+#: nearly free (``S_j << PRIOR_SHARE S_max``, e.g. the modulus against the unbalance, told
+#: apart only by the tiny sag of the weight) at the spec's values, instead of the
+#: ``1 / S_j`` that fitting the noise would move them; a direction with ``S_j`` comparable
+#: to ``S_max`` is moved by a share ``(PRIOR_SHARE S_max / S_j)^2`` of its error only.
+PRIOR_SHARE = 1e-2
 #: Validity re-checks at the fitted values before giving up on a stable set of runs.
 MAX_VALIDITY_ROUNDS = 3
 
@@ -147,8 +148,18 @@ def _weights(measurements: Measurements) -> tuple[np.ndarray, bool]:
         return np.asarray(stds, dtype=float), True
     if any(s is not None for s in stds):
         raise InputError(f"{measurements.source}: velocity_std is given for some runs only")
-    typical = float(np.median(np.abs([run.velocity for run in measurements.runs])))
-    return np.full(len(stds), typical if typical > 0 else 1.0), False
+    return np.ones(len(stds)), False
+
+
+def _relative_weights(model: RunModel, q: np.ndarray, used: np.ndarray) -> np.ndarray:
+    """Without stated uncertainties each run's is taken proportional to its predicted
+    speed (a constant relative error, as for a speed timed over a fixed distance); the
+    common factor is estimated from the scatter.  A floor of 1 % of the largest
+    prediction keeps a run predicted near zero from dominating."""
+    velocity, _ = model.predict(q)
+    scale = np.abs(velocity)
+    top = float(np.max(scale[used])) if used.any() else 0.0
+    return np.maximum(scale, 0.01 * top) if top > 0 else np.ones_like(scale)
 
 
 def _solve(model: RunModel, measured: np.ndarray, weights: np.ndarray,
@@ -156,7 +167,9 @@ def _solve(model: RunModel, measured: np.ndarray, weights: np.ndarray,
     lower = np.array([p.log_bounds[0] for p in model.params])
     upper = np.array([p.log_bounds[1] for p in model.params])
 
-    pull = np.eye(len(model.params)) / PRIOR_WIDTH
+    _, jac0 = model.predict(np.zeros(len(model.params)))
+    top = float(np.linalg.norm((jac0 / weights[:, None])[used], 2)) if used.any() else 1.0
+    pull = np.eye(len(model.params)) * PRIOR_SHARE * (top if top > 0 else 1.0)
 
     def residual(q):
         velocity, jac = model.predict(q)
@@ -217,7 +230,12 @@ def calibrate(spec: Spec, measurements: Measurements,
                 f"only {int(used.sum())} of {n} runs are inside the model's validity "
                 f"(e.g. row {_first_out(measurements, checks)}); runs in regime I with small "
                 "bend angles would help", binding=("validity",))
+        if not known:
+            weights = _relative_weights(model, np.zeros(p), used)
         solution, starts = _solve(model, measured, weights, used)
+        if not known:  # weights from the fitted speeds, then the final fit
+            weights = _relative_weights(model, solution.q, used)
+            solution, starts = _solve(model, measured, weights, used)
         _refuse_bounds(model, solution.q)
         values = model.values(solution.q)
         fresh = [validity(s, values) for s in model.specs]

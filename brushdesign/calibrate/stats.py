@@ -108,7 +108,8 @@ def fit_statistics(jacobian: np.ndarray, residuals: np.ndarray, known_sigma: boo
     else:
         scale2 = chi2 / dof if dof > 0 else math.inf
         quantile = float(sps.t.ppf(0.975, dof)) if dof > 0 else math.inf
-        note = f"estimated from the scatter about the fit ({dof} degrees of freedom)"
+        note = (f"a constant relative error, estimated from the scatter about the fit ({dof} "
+                "degrees of freedom)")
     sigma = math.sqrt(scale2)
     determined_mask = np.zeros(p, dtype=bool)
     for j in range(rank):
