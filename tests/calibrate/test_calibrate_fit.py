@@ -146,3 +146,33 @@ def test_least_squares_matches_closed_form():
     expected = np.linalg.lstsq(design, y, rcond=None)[0]
     assert solution.converged
     np.testing.assert_allclose(solution.q, expected, rtol=1e-9)
+
+
+def test_symbolic_model_matches_the_float_model(tmp_path, bench_spec):
+    """Reference: the float path of analyze (evaluate on the spec with the values replaced)
+    and central finite differences of it, against the CasADi proxy model and its exact
+    Jacobian, for the modulus, the unbalance and the mass."""
+    from brushdesign.calibrate.model import build_model, parameters
+
+    measurements = _measurements(tmp_path, seed=2)
+    paths = (MODULUS, UNBALANCE, "robot.mass")
+    params = parameters(bench_spec, paths, measurements.varied)
+    model = build_model(bench_spec, measurements, params)
+    q = np.array([0.2, -0.1, 0.05])
+    velocity, jacobian = model.predict(q)
+
+    def floats(qq):
+        out = []
+        for run in measurements.runs:
+            values = {p.path: p.initial * math.exp(x) for p, x in zip(params, qq, strict=True)}
+            spec = bench_spec.with_values({**run.settings, **values})
+            out.append(evaluate(Design.from_spec(spec)).regime1["velocity_quasi_static_m_s"])
+        return np.array(out)
+
+    np.testing.assert_allclose(velocity, floats(q), rtol=1e-12)
+    h = 1e-4  # the step l (cos(a - th) - cos a) cancels: a smaller h only adds roundoff
+    for j in range(3):
+        step = np.zeros(3)
+        step[j] = h
+        column = (floats(q + step) - floats(q - step)) / (2 * h)
+        np.testing.assert_allclose(jacobian[:, j], column, rtol=1e-5, atol=1e-9 * velocity.max())
