@@ -18,7 +18,7 @@ from brushdesign.errors import BrushDesignError, InfeasibleError, InputError, Sp
 
 COMMANDS = ("analyze", "optimize", "sweep", "track", "cad", "report", "swarm", "spec",
             "completion")
-COMMANDS += ("mjcf", "simulate")
+COMMANDS += ("mjcf", "simulate", "calibrate")
 
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT, EXIT_INFEASIBLE = 0, 1, 2, 3
 

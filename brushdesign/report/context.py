@@ -14,6 +14,7 @@ from brushdesign.errors import DesignFileError
 from brushdesign.physics.evaluate import evaluate
 from brushdesign.report import figures, figures_runs, parts3d, provenance, sections, sweep_section
 from brushdesign.report.bom import UNIT_PRICES, bill_of_materials
+from brushdesign.report.calibration import calibration_context
 from brushdesign.report.inputs import ReportInputs
 from brushdesign.report.runs import swarm_run, tracking_runs
 from brushdesign.report.simulation import simulation_context
@@ -252,4 +253,5 @@ def build_context(inputs: ReportInputs) -> dict:
     context["parts"] = parts_context(inputs, context["brush_mass_kg"])
     context["sweep"] = sweep_section.sweep_context(inputs)
     context["simulation"] = simulation_context(inputs.design_path)
+    context["calibration"] = calibration_context(inputs.design_path, inputs.spec)
     return context

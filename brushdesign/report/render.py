@@ -70,6 +70,7 @@ def _embed_figures(context: dict) -> None:
     groups = [context["physics_figures"], context["tracking"]["figures"],
               context["swarm"]["figures"], context["parts"]["figures"],
               context.get("sweep", {}).get("figures", [])]
+    groups.append(context["calibration"]["figures"])
     for group in groups:
         for item in group:
             text = pio.to_json(item.pop("figure"), validate=False, pretty=False, engine="json")
