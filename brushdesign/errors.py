@@ -78,6 +78,10 @@ class OutputError(InputError):
     """An output location that must not be written (foreign files, bad name)."""
 
 
+class BusyError(BrushDesignError, RuntimeError):
+    """Another brushdesign run holds the output folder (exit status 1: retry later)."""
+
+
 class NonFiniteOutputError(BrushDesignError, ValueError):
     """A NaN or infinity about to be written to an output (a tool fault, exit status 1).
 

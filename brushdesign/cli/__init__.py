@@ -2,14 +2,18 @@
 
 Each sub-command lives in its own module with ``add_parser(subparsers)`` and
 ``run(args) -> int``.  :func:`main` maps the tool's errors to exit codes:
-0 done, 2 bad input, 3 valid spec but targets out of reach, 1 anything else.
+0 done, 2 bad input, 3 valid spec but targets out of reach, 1 anything else,
+130 interrupted (Ctrl-C).  A reader that closes the pipe early (``| head``) ends
+the run quietly with status 141, as a process stopped by SIGPIPE would.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
 import os
+import signal
 import sys
 from collections.abc import Sequence
 
@@ -19,6 +23,7 @@ from brushdesign.errors import BrushDesignError, InfeasibleError, InputError, Sp
 COMMANDS = ("analyze", "optimize", "sweep", "track", "cad", "report", "swarm")
 
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT, EXIT_INFEASIBLE = 0, 1, 2, 3
+EXIT_INTERRUPTED, EXIT_BROKEN_PIPE = 130, 141
 
 
 class _UsageError(Exception):
@@ -51,8 +56,28 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _one_line(exc: BaseException) -> str:
-    """The error message on one line (a user error is reported as exactly one line)."""
-    return " ".join(part.strip() for part in str(exc).splitlines() if part.strip())
+    """The error message on one line (a user error is reported as exactly one line), with
+    control characters and lone surrogates of file names shown as escapes."""
+    from brushdesign.io import printable
+
+    return printable(" ".join(part.strip() for part in str(exc).splitlines() if part.strip()))
+
+
+def _os_error(exc: OSError) -> str:
+    """An operating-system error as ``PATH: reason`` (the path shown escaped)."""
+    from brushdesign.io import printable
+
+    reason = exc.strerror or str(exc) or "operating-system error"
+    names = [str(name) for name in (exc.filename, exc.filename2) if name is not None]
+    where = " -> ".join(printable(name) for name in names)
+    return f"{where}: {reason}" if where else printable(reason)
+
+
+def _quiet_stdout() -> None:
+    """Point stdout at /dev/null so the exit flush does not fail on a closed pipe again."""
+    with contextlib.suppress(OSError, ValueError, AttributeError):
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
 
 
 def _located(exc: InputError, args: argparse.Namespace) -> InputError:
@@ -67,6 +92,20 @@ def _located(exc: InputError, args: argparse.Namespace) -> InputError:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status (never raises for user errors)."""
     args_list = list(sys.argv[1:] if argv is None else argv)
+    if signal.getsignal(signal.SIGINT) is not signal.SIG_IGN:
+        with contextlib.suppress(ValueError):  # not the main thread: leave it as is
+            signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        return _main(args_list)
+    except KeyboardInterrupt:  # while parsing or printing an error
+        print("interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except BrokenPipeError:
+        _quiet_stdout()
+        return EXIT_BROKEN_PIPE
+
+
+def _main(args_list: list[str]) -> int:
     parser = build_parser()
     try:
         args = parser.parse_args(args_list)
@@ -88,7 +127,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_FAILURE
     except KeyboardInterrupt:
         print("interrupted; outputs written so far are complete files", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
+    except BrokenPipeError:
+        _quiet_stdout()
+        return EXIT_BROKEN_PIPE
+    except OSError as exc:  # a path the user gave (bad input), else the system's fault
+        print(f"error: {_os_error(exc)}", file=sys.stderr)
+        return EXIT_BAD_INPUT if exc.filename is not None else EXIT_FAILURE
+    except RecursionError:
+        print("error: input nested too deeply to process", file=sys.stderr)
+        return EXIT_BAD_INPUT
     except Exception as exc:  # a bug of the tool, not the user's input
         if os.environ.get("BRUSHDESIGN_DEBUG"):
             raise

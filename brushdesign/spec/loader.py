@@ -10,6 +10,7 @@ from __future__ import annotations
 import difflib
 import math
 import os
+import re
 import unicodedata
 from functools import lru_cache
 from importlib import resources
@@ -41,25 +42,44 @@ MAX_SPEC_BYTES = 256 * 1024
 
 
 def read_text(path: str | os.PathLike[str], limit: int = MAX_SPEC_BYTES) -> str:
-    """Read a small UTF-8 text file, with input errors as :class:`SpecError`."""
-    p = Path(path)
-    if not p.exists():
-        raise SpecError("no such file", file=str(path))
-    if p.is_dir():
-        raise SpecError("is a directory, expected a file", file=str(path))
-    try:
-        size = p.stat().st_size
-        if size > limit:
-            raise SpecError(f"file is too large ({size} bytes, limit {limit})", file=str(path))
-        data = p.read_bytes()
-    except OSError as exc:
-        raise SpecError(f"cannot read file: {exc.strerror}", file=str(path)) from exc
+    """Read a small UTF-8 text file, with input errors as :class:`SpecError`.
+
+    Only a regular file is read (no FIFO, device or socket), without blocking, and
+    never more than ``limit + 1`` bytes of it.
+    """
+    from brushdesign.io import read_limited
+
+    data = read_limited(path, limit, lambda reason: SpecError(reason, file=str(path)))
     if b"\x00" in data:
         raise SpecError("is a binary file, expected YAML text", file=str(path))
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as exc:
         raise SpecError(f"is not valid UTF-8 (byte {exc.start})", file=str(path)) from exc
+
+
+#: Most digits of a number written in a spec (a float has at most 309 before the point).
+MAX_DIGITS = 400
+_DIGITS = re.compile(r"[0-9_]+")
+
+
+def check_text(value: str, path: str | None = None, source: str | None = None) -> str:
+    """Refuse text that cannot be printed or written: lone surrogates, control characters.
+
+    Raises
+    ------
+    SpecError
+        Naming ``path`` in ``source``.
+    """
+    for ch in value:
+        category = unicodedata.category(ch)
+        if category == "Cs":
+            raise SpecError(f"holds a lone surrogate (U+{ord(ch):04X}), which is not text "
+                            "that can be written", path=path, file=source)
+        if category == "Cc":
+            raise SpecError(f"holds a control character (U+{ord(ch):04X}: tab, newline, NUL, "
+                            "escape, ...): write plain text", path=path, file=source)
+    return value
 
 
 #: Deepest nesting of mappings and lists accepted (the spec needs 4).
@@ -93,6 +113,9 @@ def parse_yaml(text: str, source: str = "<spec>") -> tuple[object, dict[str, int
                         file=source, line=line) from exc
     except yaml.YAMLError as exc:
         raise SpecError(f"malformed YAML: {_one_line(str(exc))}", file=source) from exc
+    except (ValueError, OverflowError, RecursionError):  # a number Python refuses to build
+        raise SpecError("malformed YAML: a value that cannot be read as a number",
+                        file=source) from None
     lines: dict[str, int] = {}
     if node is not None:
         _collect_lines(node, "", lines, source)
@@ -106,6 +129,8 @@ def _check_events(text: str, source: str) -> None:
         line = event.start_mark.line + 1
         if isinstance(event, yaml.AliasEvent) or getattr(event, "anchor", None):
             raise SpecError("YAML anchors and aliases are not allowed", file=source, line=line)
+        if isinstance(event, yaml.ScalarEvent):
+            _check_scalar(event, source, line)
         if isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
             depth += 1
             if depth > MAX_YAML_DEPTH:
@@ -113,6 +138,19 @@ def _check_events(text: str, source: str) -> None:
                                 file=source, line=line)
         elif isinstance(event, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
             depth -= 1
+
+
+def _check_scalar(event: yaml.ScalarEvent, source: str, line: int) -> None:
+    """Refuse numbers with more digits than any physical value needs, and unwritable text."""
+    value = event.value
+    if event.style is None and len(value) > MAX_DIGITS:
+        longest = max((len(run) for run in _DIGITS.findall(value)), default=0)
+        if longest > MAX_DIGITS:
+            raise SpecError(f"a number with {longest} digits is too large (at most "
+                            f"{MAX_DIGITS})", file=source, line=line)
+    if any(unicodedata.category(ch) == "Cs" for ch in value):
+        raise SpecError("a lone surrogate in the text, which cannot be written", file=source,
+                        line=line)
 
 
 def _one_line(message: str) -> str:
@@ -277,11 +315,14 @@ class _Reader:
         if kind == "string":
             if not isinstance(raw, (str, int, float)) or isinstance(raw, bool):
                 raise self.error(path, f"expected text, got {_kind(raw)}")
+            if isinstance(raw, int) and abs(raw).bit_length() > 1024:
+                raise self.error(path, "a number too large to be a name; write text")
             if not str(raw).strip():
                 raise self.error(path, "is empty")
-            if any(unicodedata.category(ch) == "Cc" for ch in str(raw)):
-                raise self.error(path, f"{raw!r} holds a control character (tab, newline, "
-                                 "NUL, ...): write plain text")
+            try:
+                check_text(str(raw))
+            except SpecError as exc:
+                raise self.error(path, exc.message) from None
             return str(raw)
         if kind == "bool":
             if not isinstance(raw, bool):
@@ -297,6 +338,11 @@ class _Reader:
             return raw
         if isinstance(raw, dict) or isinstance(raw, list):
             raise self.error(path, f"expected a single value, got {_kind(raw)}")
+        if isinstance(raw, int) and not isinstance(raw, bool) and abs(raw).bit_length() > 1024:
+            raise self.error(path, "the number is too large")
+        if isinstance(raw, str) and len(raw) > 200:
+            raise self.error(path, f"a value of {len(raw)} characters is too long for a "
+                             "quantity")
         try:
             dimension = spec_field.dimension if kind == "quantity" else "dimensionless"
             value = parse_quantity(raw, dimension)

@@ -67,8 +67,8 @@ def _parse_units(text: str) -> pint.Unit:
             raise UnitParseError(f"unit exponent too large in {text!r}")
     try:
         return registry().parse_units(text.replace("^", "**"))
-    except (pint.PintError, AttributeError, AssertionError, SyntaxError, TypeError,
-            ValueError) as exc:
+    except Exception as exc:  # noqa: BLE001 - pint fails in many ways (ZeroDivisionError,
+        # KeyError, ...) on text it cannot take; every one is a unit the field cannot use
         raise UnitParseError(f"unknown unit {text!r}") from exc
 
 
@@ -120,7 +120,12 @@ def parse_quantity(value: object, dimension: str) -> float:
         unit_text = match.group(2)
         if unit_text:
             units = _parse_units(unit_text)
-            number = _convert(number, units, dimension, value)
+            try:
+                number = _convert(number, units, dimension, value)
+            except UnitParseError:
+                raise
+            except Exception as exc:  # noqa: BLE001 - any pint failure is a field error
+                raise UnitParseError(f"cannot convert {value!r} to {dimension}") from exc
         elif dimension != "dimensionless":
             raise UnitParseError(
                 f"{value!r} has no unit; write it with a unit of {dimension}, "
