@@ -13,17 +13,17 @@ import argparse
 import contextlib
 import importlib
 import os
-import signal
 import sys
 from collections.abc import Sequence
 
-from brushdesign import __version__
+from brushdesign import __version__, interrupts
 from brushdesign.errors import BrushDesignError, InfeasibleError, InputError, SpecError
 
 COMMANDS = ("analyze", "optimize", "sweep", "track", "cad", "report", "swarm")
 
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT, EXIT_INFEASIBLE = 0, 1, 2, 3
 EXIT_INTERRUPTED, EXIT_BROKEN_PIPE = 130, 141
+_INTERRUPTED = "interrupted; outputs written so far are complete files"
 
 
 class _UsageError(Exception):
@@ -92,13 +92,11 @@ def _located(exc: InputError, args: argparse.Namespace) -> InputError:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status (never raises for user errors)."""
     args_list = list(sys.argv[1:] if argv is None else argv)
-    if signal.getsignal(signal.SIGINT) is not signal.SIG_IGN:
-        with contextlib.suppress(ValueError):  # not the main thread: leave it as is
-            signal.signal(signal.SIGINT, signal.default_int_handler)
+    interrupts.install()
     try:
         return _main(args_list)
     except KeyboardInterrupt:  # while parsing or printing an error
-        print("interrupted", file=sys.stderr)
+        print(_INTERRUPTED, file=sys.stderr)
         return EXIT_INTERRUPTED
     except BrokenPipeError:
         _quiet_stdout()
@@ -126,7 +124,7 @@ def _main(args_list: list[str]) -> int:
         print(f"error: {_one_line(exc)}", file=sys.stderr)
         return EXIT_FAILURE
     except KeyboardInterrupt:
-        print("interrupted; outputs written so far are complete files", file=sys.stderr)
+        print(_INTERRUPTED, file=sys.stderr)
         return EXIT_INTERRUPTED
     except BrokenPipeError:
         _quiet_stdout()

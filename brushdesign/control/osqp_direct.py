@@ -11,6 +11,8 @@ from dataclasses import dataclass
 import numpy as np
 import osqp
 
+from brushdesign import interrupts
+
 
 @dataclass(slots=True)
 class StepResult:
@@ -89,9 +91,32 @@ class DirectOSQP:
         """Solve; returns ``(info, x)`` with OSQP's info object and a copy of the solution."""
         if self._raw is None:
             result = self.solver.solve(raise_error=False)
+            _raise_if_interrupted(result.info)
             return result.info, result.x
         self._raw.solve()
+        _raise_if_interrupted(self._raw.info)
         return self._raw.info, self._raw.solution.x
+
+
+def _raise_if_interrupted(info: object) -> None:
+    """OSQP catches Ctrl-C during a solve and returns a status instead: raise it again."""
+    interrupts.check()
+    try:
+        status = int(getattr(info, "status_val", -1))
+    except (TypeError, ValueError):
+        return
+    if _SIGINT_STATUS is not None and status == _SIGINT_STATUS:
+        raise KeyboardInterrupt
+
+
+def _sigint_status() -> int | None:
+    try:
+        return int(osqp.constant("OSQP_SIGINT"))
+    except Exception:  # noqa: BLE001 - an OSQP build without the constant
+        return None
+
+
+_SIGINT_STATUS = _sigint_status()
 
 
 def clip_infinite(values: np.ndarray) -> np.ndarray:

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.stats import qmc
 
+from brushdesign import interrupts
 from brushdesign.optimize.problem import LOG_MARGIN_BOUND, WEIGHT_NAMES, DesignProblem
 
 #: Default number of starting points (the box centre plus scrambled Sobol points).
@@ -163,8 +164,12 @@ class Solver:
         lbx, ubx, lbg, ubg = self.bounds(mode, fixed)
         x0 = np.clip(self.initial(u0, mode), lbx, ubx)
         p_all = np.concatenate([self.p, mode.weights()])
-        out = self.problem.solver(x0=x0, p=p_all, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+        with interrupts.native_call():
+            out = self.problem.solver(x0=x0, p=p_all, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
         stats = self.problem.solver.stats()
+        if stats.get("return_status") == "User_Requested_Stop":
+            raise KeyboardInterrupt  # CasADi ends IPOPT on Ctrl-C and swallows the signal
+        interrupts.check()
         self.solves += 1
         self.iterations += int(stats.get("iter_count", 0))
         w = np.asarray(out["x"]).ravel()

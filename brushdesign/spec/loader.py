@@ -14,7 +14,6 @@ import re
 import unicodedata
 from functools import lru_cache
 from importlib import resources
-from pathlib import Path
 
 import yaml
 
