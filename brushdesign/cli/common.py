@@ -5,20 +5,78 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
 from brushdesign.errors import SpecError
 from brushdesign.spec import Spec, load_spec
 
+#: Most multi-start points of ``optimize`` and ``sweep`` (per grid point).
+MAX_STARTS = 200
+#: Largest seed accepted (seeds are non-negative integers below 2**32).
+MAX_SEED = 2**32 - 1
+
+
+def bounded_int(low: int, high: int) -> Callable[[str], int]:
+    """An argparse ``type`` for a whole number in ``[low, high]`` (refused with one line).
+
+    Examples
+    --------
+    >>> bounded_int(1, 10)("7")
+    7
+    """
+
+    def parse(text: str) -> int:
+        stripped = text.strip()
+        digits = stripped.lstrip("+-")
+        if not digits.isdigit() or not digits.isascii() or len(digits) > 30:
+            raise argparse.ArgumentTypeError(
+                f"expected a whole number from {low} to {high}, got {_shown(text)}")
+        value = int(stripped)
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(
+                f"{value} is out of range: must be from {low} to {high}")
+        return value
+
+    parse.__name__ = "whole number"  # argparse names the type in its messages
+    return parse
+
+
+def seed(text: str) -> int:
+    """An argparse ``type`` for a seed: a non-negative integer up to :data:`MAX_SEED`."""
+    stripped = text.strip()
+    if not stripped.isdigit() or not stripped.isascii() or len(stripped) > 10 or int(
+            stripped) > MAX_SEED:
+        raise argparse.ArgumentTypeError(
+            f"a seed is a non-negative integer up to {MAX_SEED}, got {_shown(text)}")
+    return int(stripped)
+
+
+def _shown(text: str) -> str:
+    """A user value for a message: escaped, and cut short when long."""
+    from brushdesign.io import printable
+
+    shown = text if len(text) <= 40 else f"{text[:20]}...({len(text)} characters)"
+    return printable(repr(shown))
+
 
 def parse_sets(items: list[str] | None) -> dict[str, str]:
-    """``["brush.length=12mm"]`` -> ``{"brush.length": "12mm"}``."""
+    """``["brush.length=12mm"]`` -> ``{"brush.length": "12mm"}``.
+
+    Raises
+    ------
+    SpecError
+        For an item that is not ``KEY=VALUE`` or a key given twice.
+    """
     out: dict[str, str] = {}
     for item in items or []:
         key, sep, value = item.partition("=")
         if not sep or not key.strip() or not value.strip():
-            raise SpecError(f"--set expects KEY=VALUE, got {item!r}", file="--set")
-        out[key.strip()] = _yaml_value(value.strip())
+            raise SpecError(f"--set expects KEY=VALUE, got {_shown(item)}", file="--set")
+        key = key.strip()
+        if key in out:
+            raise SpecError(f"{_shown(key)} is given twice", file="--set")
+        out[key] = _yaml_value(value.strip())
     return out
 
 
@@ -31,6 +89,8 @@ def _yaml_value(text: str) -> object:
 
         value, _ = parse_yaml(text, source="--set")
         return value
+    if len(text) > 200:
+        return text  # the loader refuses it as a value too long for its field
     try:
         number = float(text)
     except ValueError:
@@ -67,10 +127,15 @@ def output_folder(args: argparse.Namespace, name: str) -> Path:
 
 
 def print_json(obj: object) -> None:
-    """One JSON object on stdout (no NaN)."""
+    """One JSON object on stdout (no NaN; ASCII escapes when stdout cannot take the text)."""
     from brushdesign.io import dumps_json
 
-    sys.stdout.write(dumps_json(obj))
+    text = dumps_json(obj)
+    try:
+        text.encode(sys.stdout.encoding or "utf-8")
+    except (UnicodeEncodeError, LookupError):
+        text = json.dumps(json.loads(text), indent=2, ensure_ascii=True) + "\n"
+    sys.stdout.write(text)
 
 
 def dumps(obj: object) -> str:

@@ -11,7 +11,7 @@ from pathlib import Path
 from rich.console import Console
 from rich.table import Table
 
-from brushdesign.cli.common import load_input, print_json
+from brushdesign.cli.common import MAX_STARTS, bounded_int, load_input, print_json
 from brushdesign.errors import InfeasibleError, TipOverError
 from brushdesign.io import OutputDir, safe_name
 from brushdesign.optimize import OptimizationResult, optimize_spec, write_design_file
@@ -36,8 +36,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--no-cad", action="store_true", help="do not build the parts")
     parser.add_argument("--force", action="store_true",
                         help="write into a folder holding files brushdesign did not write")
-    parser.add_argument("--starts", type=int, default=DEFAULT_STARTS, metavar="N",
-                        help=f"multi-start points (default {DEFAULT_STARTS})")
+    parser.add_argument("--starts", type=bounded_int(1, MAX_STARTS), default=DEFAULT_STARTS,
+                        metavar="N", help=f"multi-start points, 1 to {MAX_STARTS} "
+                        f"(default {DEFAULT_STARTS})")
     parser.set_defaults(run=run)
 
 

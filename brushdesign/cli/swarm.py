@@ -17,13 +17,30 @@ import argparse
 import re
 from pathlib import Path
 
-from brushdesign.cli.common import load_input, output_folder, parse_sets, print_json
+from brushdesign.cli.common import (
+    MAX_SEED,
+    bounded_int,
+    load_input,
+    output_folder,
+    parse_sets,
+    print_json,
+    seed,
+)
 from brushdesign.control.coverage import Density, GaussianDensity, UniformDensity
 from brushdesign.control.swarm import SwarmConfig, SwarmResult, run_swarm
 from brushdesign.errors import SpecError
 from brushdesign.io import OutputDir
 from brushdesign.spec import Design
 from brushdesign.spec.units import UnitParseError, parse_quantity
+
+#: Most robots of one swarm run.
+MAX_ROBOTS = 100
+#: Most steps of one swarm run (``--steps``).
+MAX_SWARM_STEPS = 20000
+#: Most robots x steps of a run with ``--steps`` (about a few minutes of work).
+MAX_ROBOT_STEPS = 1_000_000
+#: Smallest and largest side of the swarm's rectangle [m].
+MIN_DOMAIN_M, MAX_DOMAIN_M = 0.05, 100.0
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -34,14 +51,20 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         "lag and contacts; writes swarm.json beside a design.json or in reports/<name>/.",
     )
     parser.add_argument("spec", help="spec YAML (all variables fixed) or design.json")
-    parser.add_argument("--robots", type=int, default=26, help="number of robots (26)")
+    parser.add_argument("--robots", type=bounded_int(1, MAX_ROBOTS), default=26,
+                        help=f"number of robots, 1 to {MAX_ROBOTS} (26)")
     parser.add_argument("--domain", default="1.2 m x 0.8 m",
-                        help='rectangle "WIDTH x HEIGHT" with units ("1.2 m x 0.8 m")')
+                        help='rectangle "WIDTH x HEIGHT" with units, each side from 5 cm to '
+                        '100 m ("1.2 m x 0.8 m")')
     parser.add_argument("--density", default="uniform",
-                        help="uniform, or gaussian:x=0.3m,y=0.4m,sigma=0.2m")
-    parser.add_argument("--steps", type=int, default=None,
-                        help="run exactly N steps (default: until centroidal or a step limit)")
-    parser.add_argument("--seed", type=int, default=0, help="seed of the start positions (0)")
+                        help="uniform, or gaussian:x=0.3m,y=0.4m,sigma=0.2m (sigma from 1/100 "
+                        "of the shorter side to 100 times the longer; centre in the domain or "
+                        "within 2 sigma of it)")
+    parser.add_argument("--steps", type=bounded_int(1, MAX_SWARM_STEPS), default=None,
+                        help=f"run exactly N steps, 1 to {MAX_SWARM_STEPS}, robots x steps at most "
+                        f"{MAX_ROBOT_STEPS} (default: until centroidal or a step limit)")
+    parser.add_argument("--seed", type=seed, default=0,
+                        help=f"seed of the start positions, 0 to {MAX_SEED} (0)")
     parser.add_argument("--set", action="append", metavar="KEY=VALUE", dest="sets",
                         help="fix a spec field, e.g. --set brush.length=6mm (repeatable)")
     parser.add_argument("--json", action="store_true", help="print one JSON object in SI")
@@ -77,8 +100,10 @@ def parse_domain(text: str) -> tuple[float, float]:
         width, height = (parse_quantity(part, "length") for part in (first, second))
     except UnitParseError as exc:
         raise SpecError(str(exc), file="--domain") from exc
-    if not (width > 0 and height > 0):
-        raise SpecError(f"width and height must be positive, got {text!r}", file="--domain")
+    for side in (width, height):
+        if not MIN_DOMAIN_M <= side <= MAX_DOMAIN_M:
+            raise SpecError(f"{text!r} is out of range: each side must be from "
+                            f"{MIN_DOMAIN_M * 100:g} cm to {MAX_DOMAIN_M:g} m", file="--domain")
     return width, height
 
 
@@ -120,11 +145,40 @@ def parse_density(text: str) -> Density:
     return GaussianDensity((values["x"], values["y"]), values["sigma"])
 
 
+def check_density(density: Density, width: float, height: float) -> None:
+    """A Gaussian density must be resolvable on the rectangle: ``sigma`` from 1/100 of the
+    shorter side to 100 times the longer, the centre inside the rectangle grown by 2 sigma.
+
+    Raises
+    ------
+    SpecError
+        Naming ``--density``.
+    """
+    if not isinstance(density, GaussianDensity):
+        return
+    low, high = min(width, height) / 100.0, 100.0 * max(width, height)
+    if not low <= density.sigma <= high:
+        raise SpecError(f"sigma {density.sigma:.4g} m is out of range for a {width:g} m x "
+                        f"{height:g} m domain: must be from {low:.4g} m to {high:.4g} m",
+                        file="--density")
+    x, y = density.center
+    reach = 2.0 * density.sigma
+    if not (-reach <= x <= width + reach and -reach <= y <= height + reach):
+        raise SpecError(f"centre ({x:.4g} m, {y:.4g} m) is too far outside the domain: it must "
+                        "lie inside the rectangle (lower-left corner at the origin) or within "
+                        "2 sigma of it", file="--density")
+
+
 def run(args: argparse.Namespace) -> int:
     width, height = parse_domain(args.domain)
     density = parse_density(args.density)
+    check_density(density, width, height)
     if args.robots < 1:
         raise SpecError(f"needs at least 1 robot, got {args.robots}", file="--robots")
+    if args.steps is not None and args.robots * args.steps > MAX_ROBOT_STEPS:
+        raise SpecError(f"{args.robots} robots x {args.steps} steps is more than "
+                        f"{MAX_ROBOT_STEPS} robot-steps; use fewer robots or steps",
+                        file="--steps")
     spec = load_input(args.spec, overrides=parse_sets(args.sets))
     if spec.robot.layout != "differential":
         raise SpecError(f"is {spec.robot.layout!r}; a swarm needs 'differential' robots",

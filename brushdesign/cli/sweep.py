@@ -10,12 +10,15 @@ from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
 from rich.table import Table
 
-from brushdesign.cli.common import load_input, print_json
+from brushdesign.cli.common import MAX_STARTS, bounded_int, load_input, print_json
 from brushdesign.errors import InputError
 from brushdesign.io import OutputDir, safe_name
 from brushdesign.optimize.solve import DEFAULT_STARTS
 from brushdesign.optimize.sweep import MAX_POINTS, parse_axis, run_sweep, sweep_csv, sweep_json
 from brushdesign.optimize.units import number, show
+
+#: Most grid points x starts one sweep runs.
+MAX_SWEEP_SOLVES = 16000
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -27,13 +30,16 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("spec", help="spec YAML")
     parser.add_argument("--vary", action="append", metavar="PATH=START:STOP:COUNT",
-                        required=True, help="e.g. target.velocity=1cm/s:8cm/s:15 (repeatable)")
+                        required=True, help="e.g. target.velocity=1cm/s:8cm/s:15 (repeatable, "
+                        f"once per path; at most {MAX_POINTS} grid points in all)")
     parser.add_argument("-o", "--output", metavar="DIR", help="folder (default reports/<name>/)")
     parser.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     parser.add_argument("--force", action="store_true",
                         help="write into a folder holding files brushdesign did not write")
-    parser.add_argument("--starts", type=int, default=DEFAULT_STARTS, metavar="N",
-                        help=f"multi-start points per grid point (default {DEFAULT_STARTS})")
+    parser.add_argument("--starts", type=bounded_int(1, MAX_STARTS), default=DEFAULT_STARTS,
+                        metavar="N", help=f"multi-start points per grid point, 1 to {MAX_STARTS} "
+                        f"(default {DEFAULT_STARTS}); grid points x starts at most "
+                        f"{MAX_SWEEP_SOLVES}")
     parser.set_defaults(run=run)
 
 
@@ -42,6 +48,10 @@ def run(args: argparse.Namespace) -> int:
     if args.starts < 1:
         raise InputError(f"--starts must be at least 1, got {args.starts}")
     axes = [parse_axis(spec, text) for text in args.vary]
+    paths = [axis.path for axis in axes]
+    repeated = sorted({path for path in paths if paths.count(path) > 1})
+    if repeated:
+        raise InputError(f"--vary {repeated[0]}: given more than once; vary each path once")
     for axis in axes:
         current = spec.get(axis.path)
         if isinstance(current, (str, bool)):
@@ -50,6 +60,9 @@ def run(args: argparse.Namespace) -> int:
     total = math.prod(len(axis.values) for axis in axes)
     if total > MAX_POINTS:  # before the progress bar: a refusal is one line
         raise InputError(f"--vary: {total} grid points, more than {MAX_POINTS}")
+    if total * args.starts > MAX_SWEEP_SOLVES:
+        raise InputError(f"--starts: {total} grid points x {args.starts} starts is more than "
+                         f"{MAX_SWEEP_SOLVES} multi-start solves; use fewer points or starts")
     folder = Path(args.output) if args.output else Path("reports") / safe_name(spec.name)
     outdir = OutputDir(folder, force=args.force)
     console = Console(stderr=True)

@@ -34,6 +34,8 @@ from brushdesign.spec.units import UnitParseError, parse_quantity
 
 #: Largest built-in trajectory size [m].
 MAX_SIZE_M = 100.0
+#: Smallest built-in trajectory size [m] (a robot is a few centimetres across).
+MIN_SIZE_M = 0.01
 #: Most controller steps one reference speed simulates.
 MAX_STEPS = 20000
 #: Most reference speeds one ``track`` run takes.
@@ -58,7 +60,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--speed", help="reference speed with units, or a comma-separated list "
                         f"(one run each), e.g. 3.5cm/s (default: the paper's {DEFAULT_SPEEDS})")
     parser.add_argument("--size", default="25 cm", help="radius / half-width of a built-in "
-                        "trajectory (default 25 cm)")
+                        "trajectory, from 1 cm to 100 m (default 25 cm)")
     parser.add_argument("--controller", choices=("mpc", "point", "both"), default="both")
     parser.add_argument("--set", action="append", metavar="KEY=VALUE", dest="sets",
                         help="fix a field, e.g. --set brush.length=12mm (repeatable)")
@@ -115,9 +117,9 @@ def parse_speeds(text: str) -> list[float]:
 def _trajectories(args: argparse.Namespace, spec: Spec) -> list[Trajectory]:
     """The reference of each run, checked against the step limit."""
     size = _quantity(args.size, "length", "--size")
-    if not 0.0 < size <= MAX_SIZE_M:
-        raise SpecError(f"{args.size!r} is out of range: must be > 0 and <= {MAX_SIZE_M:g} m",
-                        path="--size")
+    if not MIN_SIZE_M <= size <= MAX_SIZE_M:
+        raise SpecError(f"{args.size!r} is out of range: must be from {MIN_SIZE_M * 100:g} cm "
+                        f"to {MAX_SIZE_M:g} m", path="--size")
     if args.trajectory in SHAPES:
         speeds = parse_speeds(args.speed or DEFAULT_SPEEDS)
         trajectories = [resolve_trajectory(args.trajectory, speed, size) for speed in speeds]
@@ -138,6 +140,9 @@ def _trajectories(args: argparse.Namespace, spec: Spec) -> list[Trajectory]:
 
 def run(args: argparse.Namespace) -> int:
     spec = load_input(args.spec, overrides=parse_sets(args.sets))
+    if args.codegen and spec.robot.layout != "holonomic":  # refuse before the first write
+        raise SpecError("C code is generated for the holonomic MPC only (the differential "
+                        "drive re-linearizes its matrices every step)", path="--codegen")
     design = tracking_design(spec)
     trajectories = _trajectories(args, spec)
     controllers = ("mpc", "point") if args.controller == "both" else (args.controller,)

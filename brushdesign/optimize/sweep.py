@@ -21,6 +21,7 @@ from brushdesign.errors import InputError, SpecError, TipOverError
 from brushdesign.optimize.optimizer import optimize_spec
 from brushdesign.optimize.solve import DEFAULT_STARTS
 from brushdesign.spec import Spec, parse_spec
+from brushdesign.spec.loader import check_value
 
 #: Largest number of grid points in one sweep.
 MAX_POINTS = 2000
@@ -62,7 +63,14 @@ def parse_axis(spec: Spec, text: str) -> Axis:
             raise InputError(f"--vary {path}: {exc.message}") from None
         except (AttributeError, TypeError, ValueError):
             raise InputError(f"--vary {path}: not a single number of the spec") from None
-    return Axis(path, tuple(float(v) for v in np.linspace(ends[0], ends[1], count)))
+    values = [float(v) for v in np.linspace(ends[0], ends[1], count)]
+    for i, value in enumerate(values):  # the same checks as the spec: whole numbers, range
+        try:
+            values[i] = float(check_value(path, value, source=f"--vary {path}"))
+        except SpecError as exc:
+            raise InputError(f"--vary {path}: grid value {i + 1} of {count}: {exc.message}"
+                             ) from None
+    return Axis(path, tuple(values))
 
 
 @dataclass(frozen=True)

@@ -227,6 +227,45 @@ def parse_spec(text: str, source: str = "<spec>", overrides: dict[str, str] | No
         raise exc.located(reader.file_for(exc.path), lines.get(exc.path or "")) from None
 
 
+def schema_field(path: str) -> Field | None:
+    """The schema entry of a dotted spec path, or None when it is not a plain field."""
+    fields, found = SCHEMA, None
+    for part in path.split("."):
+        if fields is None or part not in fields:
+            return None
+        found = fields[part]
+        fields = found.children if found.kind == "group" else (
+            MATERIAL_FIELDS if found.kind == "material" else None)
+    return found
+
+
+def check_value(path: str, value: float, source: str = "<value>") -> float | int:
+    """Check an SI value for the field at ``path`` as the loader checks the field:
+    whole numbers for integer fields, the field's admissible range.
+
+    Raises
+    ------
+    SpecError
+        Naming ``path`` and ``source``.
+
+    Examples
+    --------
+    >>> check_value("brush.bristles", 3.0)
+    3
+    """
+    spec_field = schema_field(path)
+    if spec_field is None or spec_field.kind not in ("quantity", "number", "integer"):
+        return value
+    if not math.isfinite(value):
+        raise SpecError(f"{value!r} is not a finite number", path=path, file=source)
+    if spec_field.kind == "integer" and abs(value - round(value)) <= 1e-9 * max(1.0, abs(value)):
+        value = float(round(value))  # a grid step of exactly one, up to rounding
+    if spec_field.kind == "integer" and not float(value).is_integer():
+        raise SpecError(f"expected a whole number, got {value:.6g}", path=path, file=source)
+    _Reader(source, {}).check_bounds(value, f"{value:.6g}", spec_field, path)
+    return int(value) if spec_field.kind == "integer" else value
+
+
 def _set_path(data: dict, path: str, value: object, source: str) -> None:
     parts = path.split(".")
     node = data
