@@ -31,11 +31,12 @@ def bounded_int(low: int, high: int) -> Callable[[str], int]:
         digits = stripped.lstrip("+-")
         if not digits.isdigit() or not digits.isascii() or len(digits) > 30:
             raise argparse.ArgumentTypeError(
-                f"expected a whole number from {low} to {high}, got {_shown(text)}")
+                f"invalid int value: {_shown(text)} (expected a whole number from {low} to "
+                f"{high})")
         value = int(stripped)
         if not low <= value <= high:
             raise argparse.ArgumentTypeError(
-                f"{value} is out of range: must be from {low} to {high}")
+                f"{value} is out of range: must be at least {low} and at most {high}")
         return value
 
     parse.__name__ = "whole number"  # argparse names the type in its messages
@@ -66,17 +67,14 @@ def parse_sets(items: list[str] | None) -> dict[str, str]:
     Raises
     ------
     SpecError
-        For an item that is not ``KEY=VALUE`` or a key given twice.
+        For an item that is not ``KEY=VALUE`` (a key given twice: the last one wins).
     """
     out: dict[str, str] = {}
     for item in items or []:
         key, sep, value = item.partition("=")
         if not sep or not key.strip() or not value.strip():
             raise SpecError(f"--set expects KEY=VALUE, got {_shown(item)}", file="--set")
-        key = key.strip()
-        if key in out:
-            raise SpecError(f"{_shown(key)} is given twice", file="--set")
-        out[key] = _yaml_value(value.strip())
+        out[key.strip()] = _yaml_value(value.strip())
     return out
 
 

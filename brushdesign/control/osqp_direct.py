@@ -111,8 +111,8 @@ def _raise_if_interrupted(info: object) -> None:
 
 def _sigint_status() -> int | None:
     try:
-        return int(osqp.constant("OSQP_SIGINT"))
-    except Exception:  # noqa: BLE001 - an OSQP build without the constant
+        return int(osqp.SolverStatus.OSQP_SIGINT.value)
+    except (AttributeError, TypeError, ValueError):  # an OSQP without the enum
         return None
 
 

@@ -121,16 +121,16 @@ MAX_CSV_MAGNITUDE = 1e4
 
 def _read_csv_text(path: Path) -> str:
     """The UTF-8 text of a small trajectory file, with every failure as a SpecError."""
-    try:
-        if path.is_dir():
-            raise SpecError("is a folder, expected a trajectory CSV file", file=str(path))
-        size = path.stat().st_size
-        if size > MAX_CSV_BYTES:
-            raise SpecError(f"file is too large ({size} bytes, limit {MAX_CSV_BYTES})",
-                            file=str(path))
-        data = path.read_bytes()
-    except OSError as exc:
-        raise SpecError(f"cannot read the trajectory file: {exc.strerror}", file=str(path)) from exc
+    from brushdesign.io import read_limited  # a regular file only, never past the limit
+
+    def refused(reason: str) -> SpecError:
+        if reason.startswith("is a directory"):
+            reason = "is a folder, expected a trajectory CSV file"
+        elif reason.startswith(("no such file", "cannot read file")):
+            reason = "cannot read the trajectory file: " + reason.removeprefix("cannot read file: ")
+        return SpecError(reason, file=str(path))
+
+    data = read_limited(path, MAX_CSV_BYTES, refused)
     if b"\x00" in data:
         raise SpecError("is a binary file, expected CSV text with columns t,x,y",
                         file=str(path))

@@ -16,6 +16,7 @@ from pathlib import Path
 
 from brushdesign.errors import DesignFileError, SpecError
 from brushdesign.spec import Spec, parse_spec
+from brushdesign.spec.loader import MAX_SPEC_BYTES
 
 #: Largest design.json read [bytes].
 MAX_DESIGN_BYTES = 4 * 1024 * 1024
@@ -71,30 +72,42 @@ class ReportInputs:
 
 
 def _read_json(path: Path, limit: int) -> object:
-    """Parse a JSON file with a size limit; errors are :class:`DesignFileError`."""
+    """Parse a JSON file with a size limit; errors are :class:`DesignFileError`.
+
+    Only a regular file is read, without blocking and never past ``limit + 1`` bytes;
+    numbers longer than any stored value are refused before Python builds them.
+    """
+    from brushdesign.io import read_limited
+    from brushdesign.optimize.designfile import parse_float, parse_int
+
     source = str(path)
-    if not path.is_file():
-        raise DesignFileError("no such file" if not path.exists() else "is not a file",
-                              file=source)
-    size = path.stat().st_size
-    if size > limit:
-        raise DesignFileError(f"file is too large ({size} bytes, limit {limit})", file=source)
+    data = read_limited(path, limit, lambda reason: DesignFileError(reason, file=source))
     try:
-        text = path.read_bytes().decode("utf-8")
+        text = data.decode("utf-8")
     except UnicodeDecodeError as exc:
         raise DesignFileError(f"is not valid UTF-8 (byte {exc.start})", file=source) from exc
-    except OSError as exc:
-        raise DesignFileError(f"cannot read file: {exc.strerror}", file=source) from exc
 
     def refuse_constant(name: str) -> float:
         raise ValueError(f"{name} is not allowed")
 
     try:
-        return json.loads(text, parse_constant=refuse_constant)
+        return json.loads(text, parse_constant=refuse_constant, parse_int=parse_int,
+                          parse_float=parse_float)
+    except json.JSONDecodeError as exc:
+        raise DesignFileError(f"is not valid JSON: {exc.msg}", file=source,
+                              line=exc.lineno) from None
     except ValueError as exc:
-        raise DesignFileError(f"is not valid JSON: {exc}", file=source) from exc
+        raise DesignFileError(f"is not valid JSON: {exc}", file=source) from None
     except RecursionError:
         raise DesignFileError("is not valid JSON: nested too deeply", file=source) from None
+
+
+#: Fields of design.json the report reads beyond the required ones, and their JSON kinds.
+_OPTIONAL_KINDS: dict[str, tuple[type, ...]] = {
+    "version": (str,), "margins": (dict,), "binding_constraints": (list,),
+    "sensitivities": (list,), "solver": (dict,), "objective": (dict,),
+    "explanation": (list,), "reachable": (dict,), "files": (dict,),
+}
 
 
 def _json_kind(value: object) -> str:
@@ -145,11 +158,44 @@ def read_design_document(path: Path) -> dict:
     for key in ("text", "sha256"):
         if not isinstance(document["spec"].get(key), str):
             raise DesignFileError("is missing or not text", path=f"spec.{key}", file=source)
+    for key, kinds in _OPTIONAL_KINDS.items():
+        if key in document and not isinstance(document[key], kinds):
+            raise DesignFileError(f"has the wrong type ({_json_kind(document[key])})", path=key,
+                                  file=source)
+    _check_items(document, source)
+    if not isinstance(document["spec"].get("source", ""), str):
+        raise DesignFileError("is not text", path="spec.source", file=source)
+    size = len(document["spec"]["text"].encode("utf-8", errors="surrogatepass"))
+    if size > MAX_SPEC_BYTES:  # before it is hashed or parsed
+        raise DesignFileError(f"the stored spec is too large ({size} bytes, limit "
+                              f"{MAX_SPEC_BYTES})", path="spec.text", file=source)
     for name, value in document["values"].items():
         if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(
                 value):
             raise DesignFileError("must be a finite number", path=f"values.{name}", file=source)
     return document
+
+
+def _check_items(document: dict, source: str) -> None:
+    """The entries of the lists and mappings the report shows have the kinds it expects."""
+    for i, line in enumerate(document.get("explanation") or []):
+        if not isinstance(line, str):
+            raise DesignFileError(f"has the wrong type ({_json_kind(line)}), expected text",
+                                  path=f"explanation[{i}]", file=source)
+    for key in ("binding_constraints", "sensitivities"):
+        for i, item in enumerate(document.get(key) or []):
+            if not isinstance(item, (dict, str)):
+                raise DesignFileError(f"has the wrong type ({_json_kind(item)})",
+                                      path=f"{key}[{i}]", file=source)
+            if isinstance(item, dict):
+                for name in ("name", "message", "parameter", "kind"):
+                    if name in item and not isinstance(item[name], str):
+                        raise DesignFileError("is not text", path=f"{key}[{i}].{name}",
+                                              file=source)
+    for name, value in (document.get("margins") or {}).items():
+        if not isinstance(value, (int, float)) or isinstance(value, bool):
+            raise DesignFileError(f"has the wrong type ({_json_kind(value)}), expected a number",
+                                  path=f"margins.{name}", file=source)
 
 
 def load_spec_from_document(path: Path, document: dict) -> tuple[Spec, Spec | None]:
@@ -161,7 +207,8 @@ def load_spec_from_document(path: Path, document: dict) -> tuple[Spec, Spec | No
     """
     source = str(path)
     text = document["spec"]["text"]
-    if hashlib.sha256(text.encode("utf-8")).hexdigest() != document["spec"]["sha256"]:
+    digest = hashlib.sha256(text.encode("utf-8", errors="surrogatepass")).hexdigest()
+    if digest != document["spec"]["sha256"]:
         raise DesignFileError("does not match the stored spec text (edited by hand?)",
                               path="spec.sha256", file=source)
     spec_source = str(document["spec"].get("source") or source)

@@ -112,6 +112,8 @@ def parse_yaml(text: str, source: str = "<spec>") -> tuple[object, dict[str, int
                         file=source, line=line) from exc
     except yaml.YAMLError as exc:
         raise SpecError(f"malformed YAML: {_one_line(str(exc))}", file=source) from exc
+    except SpecError:
+        raise
     except (ValueError, OverflowError, RecursionError):  # a number Python refuses to build
         raise SpecError("malformed YAML: a value that cannot be read as a number",
                         file=source) from None

@@ -158,13 +158,27 @@ def test_force_replaces_only_the_tools_own_files(tmp_path: Path, run_cli) -> Non
     notes = out / "notes.txt"
     notes.write_bytes(b"my notes\n")
     os.utime(notes, ns=(1_000_000_000_000_000_000, 1_000_000_000_000_000_000))
-    (out / "design.json").write_text("{}\n")  # the tool's own file, edited: it is replaced
     status, _, err = run_cli("optimize", support.DIFFDRIVE, "-o", out, "--force", *QUICK)
     assert status == 0, err
     assert notes.read_bytes() == b"my notes\n"
     assert notes.stat().st_mtime_ns == 1_000_000_000_000_000_000
     assert json.loads((out / "design.json").read_text())["tool"] == "brushdesign"
     assert "notes.txt" not in json.loads((out / MANIFEST).read_text())["files"]
+
+
+def test_an_edited_tool_file_is_foreign(tmp_path: Path, run_cli) -> None:
+    """The manifest holds each file's SHA-256: a file edited since is the user's, kept."""
+    out = tmp_path / "out"
+    status, _, err = run_cli("optimize", support.DIFFDRIVE, "-o", out, *QUICK)
+    assert status == 0, err
+    (out / "design.json").write_text("{}\n")
+    status, _, err = run_cli("optimize", support.DIFFDRIVE, "-o", out, *QUICK)
+    assert status == 2
+    support.assert_one_line_error(err, "design.json", "--force")
+    status, _, err = run_cli("optimize", support.DIFFDRIVE, "-o", out, "--force", *QUICK)
+    assert status == 2
+    support.assert_one_line_error(err, "design.json", "not written by brushdesign")
+    assert (out / "design.json").read_text() == "{}\n"
 
 
 def test_force_never_replaces_a_foreign_file_of_a_tool_name(tmp_path: Path, run_cli) -> None:
