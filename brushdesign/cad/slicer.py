@@ -99,16 +99,23 @@ def parse_print_time(text: str) -> float:
     return total
 
 
+#: Printing times are kept to this step [s] (the estimate is not finer than that).
+PRINT_TIME_STEP_S = 10.0
+
+
 def slice_part(path: str | os.PathLike[str], cad: Cad) -> float:
     """Slice one STL with the spec's nozzle (layer = nozzle / 2); printing time [s]."""
     nozzle_mm = units.to_millimetres(cad.nozzle)
     with tempfile.TemporaryDirectory(prefix="brushdesign-slice-") as folder:
         gcode = Path(folder) / "part.gcode"
-        result = _run(["--export-gcode", "--nozzle-diameter", f"{nozzle_mm:g}",
+        # one thread: the multi-threaded slicer's time estimate varies by a second or so
+        # from run to run, and parts.json must be byte-identical for the same design
+        result = _run(["--export-gcode", "--threads", "1", "--nozzle-diameter", f"{nozzle_mm:g}",
                        "--layer-height", f"{0.5 * nozzle_mm:g}",
                        "--first-layer-height", f"{0.5 * nozzle_mm:g}",
                        "--output", str(gcode), str(path)])
         if result.returncode != 0 or not gcode.is_file():
             raise SlicerError(f"prusa-slicer could not slice {path}: "
                               f"{(result.stderr or result.stdout).strip()[-300:]}")
-        return parse_print_time(gcode.read_text("utf-8", errors="replace"))
+        seconds = parse_print_time(gcode.read_text("utf-8", errors="replace"))
+        return float(PRINT_TIME_STEP_S * round(seconds / PRINT_TIME_STEP_S))

@@ -6,6 +6,7 @@ import argparse
 import math
 
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 from brushdesign.cli.common import load_input, parse_sets, print_json
@@ -39,7 +40,7 @@ def run(args: argparse.Namespace) -> int:
 def print_table(p: Performance, console: Console | None = None) -> None:
     """A readable summary of a :class:`Performance`."""
     console = console or Console()
-    table = Table(title=f"{p.name}  (model: {p.model})", show_header=True)
+    table = Table(title=f"{escape(p.name)}  (model: {escape(p.model)})", show_header=True)
     table.add_column("quantity")
     table.add_column("value", justify="right")
     d = p.design
@@ -69,7 +70,7 @@ def print_table(p: Performance, console: Console | None = None) -> None:
     if not p.regime1["within_model"]:
         rows.append(("regime I model", p.regime1["model_note"]))
     for name, value in rows:
-        table.add_row(name, value)
+        table.add_row(escape(name), escape(value))
     console.print(table)
     failing = [k for k, v in p.margins.items() if v < 1.0]
     if failing:

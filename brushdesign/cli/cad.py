@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 from brushdesign.cad import write_parts
@@ -46,17 +47,17 @@ def run(args: argparse.Namespace) -> int:
 def print_summary(summary: dict, folder: Path, console: Console | None = None) -> None:
     """A table of the parts written."""
     console = console or Console()
-    table = Table(title=f"parts of {summary['name']} in {folder}")
+    table = Table(title=f"parts of {escape(str(summary['name']))} in {escape(str(folder))}")
     for column in ("part", "qty", "file", "mass", "size", "thinnest wall", "print time"):
         table.add_column(column, justify="left" if column in ("part", "file") else "right")
     for part in summary["parts"]:
         size = " x ".join(f"{to_millimetres(v):.1f}" for v in part["bounding_box_m"]["size"])
         size += " mm"
         time = part["print_time_s"]
-        table.add_row(part["name"], str(part["quantity"]), part["file"],
+        table.add_row(escape(str(part["name"])), str(part["quantity"]), escape(str(part["file"])),
                       f"{part['mass_kg'] * 1e3:.2f} g", size,
                       f"{to_millimetres(part['thinnest_wall_m']):.2f} mm",
                       "-" if time is None else f"{time / 60:.0f} min")
     console.print(table)
     console.print(f"total printed mass {summary['total_mass_kg'] * 1e3:.2f} g; "
-                  f"all parts in {folder / 'parts.3mf'}")
+                  f"all parts in {folder / 'parts.3mf'}", markup=False)

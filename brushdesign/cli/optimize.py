@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 from brushdesign.cli.common import MAX_STARTS, bounded_int, load_input, print_json
@@ -81,7 +82,7 @@ def run(args: argparse.Namespace) -> int:
     if not result.feasible:
         if args.json:
             for line in result.explanation:
-                stderr.print(line)
+                stderr.print(line, markup=False)
         raise InfeasibleError(
             f"the targets are out of reach (binding: {', '.join(result.binding_names)}); the "
             f"closest design, marked infeasible, is in {files['design']}",
@@ -141,11 +142,11 @@ def print_summary(result: OptimizationResult, files: dict[str, Path],
     """A readable summary: chosen values, prediction, margins, what binds, sensitivities."""
     console = console or Console()
     colour = "green" if result.feasible else "red"
-    table = Table(title=f"{result.spec.name}: [{colour}]{result.status}[/{colour}]")
+    table = Table(title=f"{escape(result.spec.name)}: [{colour}]{result.status}[/{colour}]")
     table.add_column("quantity")
     table.add_column("value", justify="right")
     for path, value in result.values.items():
-        table.add_row(path, show(path, value) if path != "brush.bristles" else str(value))
+        table.add_row(escape(path), show(path, value) if path != "brush.bristles" else str(value))
     p = result.predicted
     table.add_row(f"velocity ({p['model']})", show("target.velocity", p["velocity_m_s"]))
     table.add_row("target velocity", show("target.velocity", result.spec.target.velocity))
@@ -154,19 +155,19 @@ def print_summary(result: OptimizationResult, files: dict[str, Path],
     table.add_row("regime", p["regime"])
     for name, value in result.margins.items():
         mark = "" if value >= 1.0 else " [red](not met)[/red]"
-        table.add_row(f"margin {name}", number(value, 4) + mark)
+        table.add_row(f"margin {escape(name)}", number(value, 4) + mark)
     console.print(table)
     for line in result.explanation:
-        console.print(line)
+        console.print(line, markup=False)
     if result.sensitivities:
         sens = Table(title="sensitivities (from the multipliers)")
         sens.add_column("a 1 % change of", overflow="fold")
         sens.add_column("gives", justify="right")
         for s in result.sensitivities[:8]:
             change, _, effect = describe_sensitivity(s, result.feasible).partition(" by 1 %: ")
-            sens.add_row(change, effect)
+            sens.add_row(escape(change), escape(effect))
         console.print(sens)
     for name, path in files.items():
-        console.print(f"wrote {name}: {path}")
+        console.print(f"wrote {name}: {path}", markup=False)
     if not math.isfinite(result.min_margin):
         console.print("[yellow]a margin is not finite[/yellow]")

@@ -7,6 +7,7 @@ import math
 from pathlib import Path
 
 from rich.console import Console
+from rich.markup import escape
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
 from rich.table import Table
 
@@ -80,9 +81,9 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print_json({**data, "files": {"csv": str(csv_path), "json": str(json_path)}})
         return 0
-    table = Table(title=f"{spec.name}: sweep")
+    table = Table(title=f"{escape(spec.name)}: sweep")
     for axis in axes:
-        table.add_column(axis.path, justify="right")
+        table.add_column(escape(axis.path), justify="right")
     for name in ("status", "velocity", "smallest margin", "binding"):
         table.add_column(name)
     for point in points:
@@ -92,7 +93,7 @@ def run(args: argparse.Namespace) -> int:
                        else show("target.velocity", point.velocity_m_s)),
                       ("-" if point.min_margin is None else number(point.min_margin, 3))
                       + f" ({point.min_margin_name})",
-                      ", ".join(point.binding[:2]))
+                      escape(", ".join(point.binding[:2])))
     Console().print(table)
-    Console().print(f"wrote {csv_path} and {json_path}")
+    Console().print(f"wrote {csv_path} and {json_path}", markup=False)
     return 0

@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 from brushdesign.cli.common import load_input, output_folder, parse_sets, print_json
@@ -165,7 +166,7 @@ def run(args: argparse.Namespace) -> int:
         console = Console()
         for result in results:
             print_summary(result, console)
-        console.print(f"saved tracking.json and controller.json in {output.path}")
+        console.print(f"saved tracking.json and controller.json in {output.path}", markup=False)
     return 0
 
 
@@ -233,7 +234,7 @@ def tracking_json(results: list[TrackingResult], timings: bool = False) -> dict:
 def print_summary(result: TrackingResult, console: Console | None = None) -> None:
     """A readable summary of one reference speed."""
     console = console or Console()
-    table = Table(title=f"{result.name}: {result.trajectory.name} at "
+    table = Table(title=f"{escape(result.name)}: {escape(result.trajectory.name)} at "
                   f"{result.speed * 100:.3g} cm/s ({result.layout})")
     for column in ("controller", "RMS error", "max error", "saturated", "infeasible",
                    "solve median", "solve p95"):
@@ -250,4 +251,4 @@ def print_summary(result: TrackingResult, console: Console | None = None) -> Non
         reachable = limits.get("speed_max_m_s", limits.get("side_speed_max_m_s", 0.0))
         console.print(f"[yellow]the reference exceeds what the design reaches inside regime I[/]"
                       f": valid speed limit {reachable * 100:.3g} cm/s (set by "
-                      f"{limits.get('limit')}); the steps above ran saturated")
+                      f"{escape(str(limits.get('limit')))}); the steps above ran saturated")
