@@ -11,6 +11,29 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 
+def printable(text: str) -> str:
+    r"""``text`` with control characters, lone surrogates and other unprintable code
+    points shown as escapes, so a file name cannot drive the terminal.
+
+    Examples
+    --------
+    >>> printable("a\x1b[2Jb")
+    'a\\x1b[2Jb'
+    """
+    out = []
+    for ch in str(text):
+        code = ord(ch)
+        if ch.isprintable() or ch == " ":
+            out.append(ch)
+        elif code < 0x100:
+            out.append(f"\\x{code:02x}")
+        elif code < 0x10000:
+            out.append(f"\\u{code:04x}")
+        else:
+            out.append(f"\\U{code:08x}")
+    return "".join(out)
+
+
 class BrushDesignError(Exception):
     """Base class of every error brushdesign raises on purpose."""
 
@@ -50,7 +73,7 @@ class SpecError(InputError):
     def __str__(self) -> str:
         where = ""
         if self.file:
-            where = str(self.file)
+            where = printable(str(self.file))
             if self.line:
                 where += f":{self.line}"
             where += ": "

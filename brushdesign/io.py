@@ -30,7 +30,10 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
-from brushdesign.errors import BusyError, NonFiniteOutputError, OutputError
+from brushdesign.errors import BusyError, NonFiniteOutputError, OutputError, printable
+
+__all__ = ["MANIFEST", "OutputDir", "atomic_write_bytes", "atomic_write_text", "dumps_json",
+           "printable", "read_limited", "safe_name", "sha256_bytes"]
 
 MANIFEST = ".brushdesign-manifest.json"
 #: Version of the manifest layout (1 was a bare list of names, trusted no more).
@@ -40,29 +43,6 @@ MANIFEST_FORMAT = 2
 LOCK_WAIT_S = 10.0
 _FOLDER = "folder"
 _SAFE = re.compile(r"[^A-Za-z0-9._-]+")
-
-
-def printable(text: str) -> str:
-    r"""``text`` with control characters, lone surrogates and other unprintable code
-    points shown as escapes, so a file name cannot drive the terminal.
-
-    Examples
-    --------
-    >>> printable("a\x1b[2Jb")
-    'a\\x1b[2Jb'
-    """
-    out = []
-    for ch in str(text):
-        code = ord(ch)
-        if ch.isprintable() or ch == " ":
-            out.append(ch)
-        elif code < 0x100:
-            out.append(f"\\x{code:02x}")
-        elif code < 0x10000:
-            out.append(f"\\u{code:04x}")
-        else:
-            out.append(f"\\U{code:08x}")
-    return "".join(out)
 
 
 def read_limited(path: str | os.PathLike[str], limit: int,

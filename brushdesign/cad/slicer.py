@@ -99,8 +99,10 @@ def parse_print_time(text: str) -> float:
     return total
 
 
-#: Printing times are kept to this step [s] (the estimate is not finer than that).
-PRINT_TIME_STEP_S = 10.0
+#: Printing times are kept to whole minutes: the multi-threaded slicer's estimate varies
+#: by a second or so from run to run, and parts.json must be byte-identical for the same
+#: design (the estimate is not finer than that anyway).
+PRINT_TIME_STEP_S = 60.0
 
 
 def slice_part(path: str | os.PathLike[str], cad: Cad) -> float:
@@ -108,9 +110,7 @@ def slice_part(path: str | os.PathLike[str], cad: Cad) -> float:
     nozzle_mm = units.to_millimetres(cad.nozzle)
     with tempfile.TemporaryDirectory(prefix="brushdesign-slice-") as folder:
         gcode = Path(folder) / "part.gcode"
-        # one thread: the multi-threaded slicer's time estimate varies by a second or so
-        # from run to run, and parts.json must be byte-identical for the same design
-        result = _run(["--export-gcode", "--threads", "1", "--nozzle-diameter", f"{nozzle_mm:g}",
+        result = _run(["--export-gcode", "--nozzle-diameter", f"{nozzle_mm:g}",
                        "--layer-height", f"{0.5 * nozzle_mm:g}",
                        "--first-layer-height", f"{0.5 * nozzle_mm:g}",
                        "--output", str(gcode), str(path)])
@@ -118,4 +118,5 @@ def slice_part(path: str | os.PathLike[str], cad: Cad) -> float:
             raise SlicerError(f"prusa-slicer could not slice {path}: "
                               f"{(result.stderr or result.stdout).strip()[-300:]}")
         seconds = parse_print_time(gcode.read_text("utf-8", errors="replace"))
-        return float(PRINT_TIME_STEP_S * round(seconds / PRINT_TIME_STEP_S))
+        steps = max(round(seconds / PRINT_TIME_STEP_S), 1 if seconds > 0 else 0)
+        return float(PRINT_TIME_STEP_S * steps)

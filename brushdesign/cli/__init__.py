@@ -60,7 +60,15 @@ def _one_line(exc: BaseException) -> str:
     control characters and lone surrogates of file names shown as escapes."""
     from brushdesign.io import printable
 
-    return printable(" ".join(part.strip() for part in str(exc).splitlines() if part.strip()))
+    text = printable(" ".join(part.strip() for part in str(exc).splitlines() if part.strip()))
+    return " ".join(_shorten(token) for token in text.split(" "))
+
+
+def _shorten(token: str, limit: int = 300) -> str:
+    """A very long word of a message (a number of thousands of digits) cut short."""
+    if len(token) <= limit:
+        return token
+    return f"{token[:limit // 2]}...({len(token)} characters)"
 
 
 def _os_error(exc: OSError) -> str:

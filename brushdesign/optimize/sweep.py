@@ -49,9 +49,12 @@ def parse_axis(spec: Spec, text: str) -> Axis:
         raise InputError(f"--vary: expected PATH=START:STOP:COUNT, got {text!r}")
     path = path.strip()
     try:
+        if len(parts[2].strip()) > 30:  # int() of thousands of digits is refused or slow
+            raise ValueError
         count = int(parts[2])
     except ValueError:
-        raise InputError(f"--vary {path}: COUNT must be a whole number, got {parts[2]!r}") from None
+        raise InputError(f"--vary {path}: COUNT must be a whole number, "
+                         f"got {parts[2][:40]!r}") from None
     if not 1 <= count <= MAX_POINTS:
         raise InputError(f"--vary {path}: COUNT must be between 1 and {MAX_POINTS}")
     ends = []
