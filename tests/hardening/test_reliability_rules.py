@@ -470,16 +470,20 @@ def _cli_process(*argv: object, env: dict | None = None) -> subprocess.Popen:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("delay", [3.0, 12.0])
-def test_a_real_ctrl_c_stops_at_any_stage(delay: float, tmp_path: Path, run_cli) -> None:
-    """Reference: a real SIGINT to a real process, early (imports) or late (IPOPT)."""
+@pytest.mark.parametrize("command,delay", [
+    (["optimize", "--no-cad", "--no-report", "--starts", "200", "--json"], 2.0),
+    (["sweep", "--vary", "target.velocity=1cm/s:8cm/s:2000", "--starts", "8", "--json"], 15.0),
+])
+def test_a_real_ctrl_c_stops_at_any_stage(command: list[str], delay: float, tmp_path: Path,
+                                          run_cli) -> None:
+    """Reference: a real SIGINT to a real process, early (imports) or late (in the solves)."""
     out = tmp_path / "out"
     code, _, err = run_cli("optimize", support.DIFFDRIVE, "-o", out, *QUICK)
     assert code == 0, err
     before = {p.name: p.read_bytes() for p in out.iterdir()}
-    process = _cli_process("optimize", support.DIFFDRIVE, "-o", out, "--no-cad", "--no-report",
-                           "--starts", "200", "--json")
+    process = _cli_process(command[0], support.DIFFDRIVE, "-o", out, *command[1:])
     time.sleep(delay)
+    assert process.poll() is None, "finished before the interrupt: the test needs more work"
     sent = time.monotonic()
     process.send_signal(signal.SIGINT)
     _, err = process.communicate(timeout=120)
