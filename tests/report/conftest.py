@@ -15,6 +15,7 @@ import trimesh
 from brushdesign import __version__
 from brushdesign.cli import main
 from brushdesign.io import OutputDir
+from brushdesign.optimize.optimizer import fixed_margins
 from brushdesign.physics.evaluate import evaluate
 from brushdesign.spec import Design, parse_spec
 
@@ -33,8 +34,9 @@ def design_document(spec_text: str, values: dict, status: str = "optimal",
     """A design.json (format 1) for a spec text with the given values fixed."""
     spec = parse_spec(spec_text, source=source).with_values(values)
     design = Design.from_spec(spec)
-    predicted = evaluate(design).to_json()
-    margins = predicted["margins"]
+    performance = evaluate(design)
+    predicted = performance.to_json()
+    margins = fixed_margins(spec, performance)  # what optimize stores (the loader recomputes)
     smallest = min(margins, key=margins.get)
     return {
         "tool": "brushdesign", "version": __version__, "format": 1, "status": status,
