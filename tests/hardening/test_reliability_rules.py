@@ -60,7 +60,9 @@ def renamed(folder: Path, name_yaml: str) -> Path:
 def refused(run_cli, *argv: object, status: int = 2, fragments: tuple[str, ...] = ()) -> str:
     code, _, err = run_cli(*argv)
     assert code == status, err
-    return support.assert_one_line_error(err, *fragments)
+    line = support.assert_one_line_error(err, *fragments)
+    assert "unrecognized arguments" not in line and "invalid choice" not in line, line
+    return line
 
 
 @contextlib.contextmanager
@@ -108,7 +110,9 @@ def test_huge_numbers_in_a_design_file_are_bad_input(tmp_path: Path, run_cli,
 
 @pytest.mark.parametrize("argv", [
     ["analyze", str(support.DIFFDRIVE), *FIXED, "--set", f"brush.bristles={HUGE}"],
-    ["analyze", str(support.DIFFDRIVE), *FIXED, "--set", f"name={HUGE}"],
+    ["analyze", str(support.DIFFDRIVE), *FIXED, "--set", f"brush.bristles=-{HUGE}"],
+    ["analyze", str(support.DIFFDRIVE), *FIXED, "--set",
+     f"brush.bristles={{min: 1, max: {HUGE}}}"],
     ["analyze", str(support.DIFFDRIVE), *FIXED, "--set", f"brush.length={HUGE} mm"],
     ["optimize", str(support.DIFFDRIVE), "--starts", HUGE],
     ["swarm", str(support.DIFFDRIVE), *FIXED, "--seed", HUGE],
@@ -118,7 +122,9 @@ def test_huge_numbers_in_a_design_file_are_bad_input(tmp_path: Path, run_cli,
 ])
 def test_huge_numbers_on_the_command_line_are_bad_input(argv: list[str], tmp_path: Path,
                                                         run_cli) -> None:
-    line = refused(run_cli, *argv, "-o", tmp_path / "out")
+    output = [] if argv[0] == "analyze" else ["-o", tmp_path / "out"]
+    line = refused(run_cli, *argv, *output)
+    assert "usage" not in line and "unrecognized" not in line
     assert len(line) < 1000  # the number is not echoed in full
     assert not (tmp_path / "out").exists()
 
