@@ -466,6 +466,20 @@ def test_interrupt_check_raises_only_after_a_sigint() -> None:
         interrupts._pending = False
 
 
+def test_an_osqp_status_of_interrupted_is_raised_again() -> None:
+    """OSQP returns 'interrupted' instead of raising: the MPC loop must not go on."""
+    from types import SimpleNamespace
+
+    import osqp
+
+    from brushdesign.control import osqp_direct
+
+    interrupted = int(osqp.SolverStatus.OSQP_SIGINT.value)
+    with pytest.raises(KeyboardInterrupt):
+        osqp_direct._raise_if_interrupted(SimpleNamespace(status_val=interrupted))
+    osqp_direct._raise_if_interrupted(SimpleNamespace(status_val=1))  # solved: goes on
+
+
 def _cli_process(*argv: object, env: dict | None = None) -> subprocess.Popen:
     environment = {**os.environ, "PYTHONPATH": str(support.ROOT),
                    "BRUSHDESIGN_SLICER": "brushdesign-no-such-slicer", **(env or {})}
