@@ -31,5 +31,7 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"{design}: expected a design.json (run 'brushdesign optimize' on a "
                          "spec first)")
     path = write_report(design, Path(args.output) if args.output else None, force=args.force)
-    print(f"report written: {path}")
+    from brushdesign.io import printable
+
+    print(f"report written: {printable(str(path))}")
     return 0

@@ -29,7 +29,7 @@ from brushdesign.cli.common import (
 from brushdesign.control.coverage import Density, GaussianDensity, UniformDensity
 from brushdesign.control.swarm import SwarmConfig, SwarmResult, run_swarm
 from brushdesign.errors import SpecError
-from brushdesign.io import OutputDir
+from brushdesign.io import OutputDir, printable
 from brushdesign.spec import Design
 from brushdesign.spec.units import UnitParseError, parse_quantity
 
@@ -224,4 +224,4 @@ def _print_summary(result: SwarmResult, path: Path) -> None:
     print(f"timing: {timing['wall_time_s']:.3g} s wall, "
           f"{timing['robot_steps_per_second']:.3g} robot-steps/s, "
           f"{timing['real_time_factor']:.3g}x real time")
-    print(f"wrote {path}")
+    print(f"wrote {printable(str(path))}")
