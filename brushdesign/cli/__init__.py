@@ -14,6 +14,7 @@ import contextlib
 import importlib
 import os
 import sys
+import warnings
 from collections.abc import Sequence
 
 from brushdesign import __version__, interrupts
@@ -24,6 +25,7 @@ COMMANDS = ("analyze", "optimize", "sweep", "track", "cad", "report", "swarm")
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT, EXIT_INFEASIBLE = 0, 1, 2, 3
 EXIT_INTERRUPTED, EXIT_BROKEN_PIPE = 130, 141
 _INTERRUPTED = "interrupted; outputs written so far are complete files"
+_FP_WARNINGS = r"(overflow|invalid value|divide by zero|underflow) encountered"
 
 
 class _UsageError(Exception):
@@ -121,7 +123,13 @@ def _main(args_list: list[str]) -> int:
     except SystemExit as exc:  # --help and --version
         return int(exc.code or 0)
     try:
-        return int(args.run(args))
+        with warnings.catch_warnings():
+            if not os.environ.get("BRUSHDESIGN_DEBUG"):
+                # numpy's floating-point warnings are not for the user: the options are
+                # bounded to where the models hold, and no NaN or infinity is ever written
+                # (the JSON writer refuses them, naming the field)
+                warnings.filterwarnings("ignore", category=RuntimeWarning, message=_FP_WARNINGS)
+            return int(args.run(args))
     except InfeasibleError as exc:
         print(f"infeasible: {_one_line(exc)}", file=sys.stderr)
         return EXIT_INFEASIBLE
