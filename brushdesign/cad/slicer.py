@@ -99,6 +99,12 @@ def parse_print_time(text: str) -> float:
     return total
 
 
+#: Printing times are kept to whole minutes: the multi-threaded slicer's estimate varies
+#: by a second or so from run to run, and parts.json must be byte-identical for the same
+#: design (the estimate is not finer than that anyway).
+PRINT_TIME_STEP_S = 60.0
+
+
 def slice_part(path: str | os.PathLike[str], cad: Cad) -> float:
     """Slice one STL with the spec's nozzle (layer = nozzle / 2); printing time [s]."""
     nozzle_mm = units.to_millimetres(cad.nozzle)
@@ -111,4 +117,6 @@ def slice_part(path: str | os.PathLike[str], cad: Cad) -> float:
         if result.returncode != 0 or not gcode.is_file():
             raise SlicerError(f"prusa-slicer could not slice {path}: "
                               f"{(result.stderr or result.stdout).strip()[-300:]}")
-        return parse_print_time(gcode.read_text("utf-8", errors="replace"))
+        seconds = parse_print_time(gcode.read_text("utf-8", errors="replace"))
+        steps = max(round(seconds / PRINT_TIME_STEP_S), 1 if seconds > 0 else 0)
+        return float(PRINT_TIME_STEP_S * steps)

@@ -2,18 +2,22 @@
 
 Each sub-command lives in its own module with ``add_parser(subparsers)`` and
 ``run(args) -> int``.  :func:`main` maps the tool's errors to exit codes:
-0 done, 2 bad input, 3 valid spec but targets out of reach, 1 anything else.
+0 done, 2 bad input, 3 valid spec but targets out of reach, 1 anything else,
+130 interrupted (Ctrl-C).  A reader that closes the pipe early (``| head``) ends
+the run quietly with status 141, as a process stopped by SIGPIPE would.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
 import os
 import sys
+import warnings
 from collections.abc import Sequence
 
-from brushdesign import __version__
+from brushdesign import __version__, interrupts
 from brushdesign.errors import BrushDesignError, InfeasibleError, InputError, SpecError
 
 COMMANDS = ("analyze", "optimize", "sweep", "track", "cad", "report", "swarm", "spec",
@@ -21,6 +25,9 @@ COMMANDS = ("analyze", "optimize", "sweep", "track", "cad", "report", "swarm", "
 COMMANDS += ("mjcf", "simulate", "calibrate")
 
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT, EXIT_INFEASIBLE = 0, 1, 2, 3
+EXIT_INTERRUPTED, EXIT_BROKEN_PIPE = 130, 141
+_INTERRUPTED = "interrupted; outputs written so far are complete files"
+_FP_WARNINGS = r"(overflow|invalid value|divide by zero|underflow) encountered"
 
 
 class _UsageError(Exception):
@@ -68,8 +75,36 @@ def _add_verbosity(parser: argparse.ArgumentParser,
 
 
 def _one_line(exc: BaseException) -> str:
-    """The error message on one line (a user error is reported as exactly one line)."""
-    return " ".join(part.strip() for part in str(exc).splitlines() if part.strip())
+    """The error message on one line (a user error is reported as exactly one line), with
+    control characters and lone surrogates of file names shown as escapes."""
+    from brushdesign.io import printable
+
+    text = printable(" ".join(part.strip() for part in str(exc).splitlines() if part.strip()))
+    return " ".join(_shorten(token) for token in text.split(" "))
+
+
+def _shorten(token: str, limit: int = 300) -> str:
+    """A very long word of a message (a number of thousands of digits) cut short."""
+    if len(token) <= limit:
+        return token
+    return f"{token[:limit // 2]}...({len(token)} characters)"
+
+
+def _os_error(exc: OSError) -> str:
+    """An operating-system error as ``PATH: reason`` (the path shown escaped)."""
+    from brushdesign.io import printable
+
+    reason = exc.strerror or str(exc) or "operating-system error"
+    names = [str(name) for name in (exc.filename, exc.filename2) if name is not None]
+    where = " -> ".join(printable(name) for name in names)
+    return f"{where}: {reason}" if where else printable(reason)
+
+
+def _quiet_stdout() -> None:
+    """Point stdout at /dev/null so the exit flush does not fail on a closed pipe again."""
+    with contextlib.suppress(OSError, ValueError, AttributeError):
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
 
 
 def _located(exc: InputError, args: argparse.Namespace) -> InputError:
@@ -84,6 +119,18 @@ def _located(exc: InputError, args: argparse.Namespace) -> InputError:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status (never raises for user errors)."""
     args_list = list(sys.argv[1:] if argv is None else argv)
+    interrupts.install()
+    try:
+        return _main(args_list)
+    except KeyboardInterrupt:  # while parsing or printing an error
+        print(_INTERRUPTED, file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except BrokenPipeError:
+        _quiet_stdout()
+        return EXIT_BROKEN_PIPE
+
+
+def _main(args_list: list[str]) -> int:
     parser = build_parser()
     try:
         args = parser.parse_args(args_list)
@@ -97,7 +144,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     set_verbosity(int(getattr(args, "verbosity", 0) or 0))
     restore_columns = _wide_when_piped()
     try:
-        return int(args.run(args))
+        with warnings.catch_warnings():
+            if not os.environ.get("BRUSHDESIGN_DEBUG"):
+                # numpy's floating-point warnings are not for the user: the options are
+                # bounded to where the models hold, and no NaN or infinity is ever written
+                # (the JSON writer refuses them, naming the field)
+                warnings.filterwarnings("ignore", category=RuntimeWarning, message=_FP_WARNINGS)
+            return int(args.run(args))
     except InfeasibleError as exc:
         print(f"infeasible: {_one_line(exc)}", file=sys.stderr)
         return EXIT_INFEASIBLE
@@ -108,8 +161,17 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"error: {_one_line(exc)}", file=sys.stderr)
         return EXIT_FAILURE
     except KeyboardInterrupt:
-        print("interrupted; outputs written so far are complete files", file=sys.stderr)
-        return 130
+        print(_INTERRUPTED, file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except BrokenPipeError:
+        _quiet_stdout()
+        return EXIT_BROKEN_PIPE
+    except OSError as exc:  # a path the user gave (bad input), else the system's fault
+        print(f"error: {_os_error(exc)}", file=sys.stderr)
+        return EXIT_BAD_INPUT if exc.filename is not None else EXIT_FAILURE
+    except RecursionError:
+        print("error: input nested too deeply to process", file=sys.stderr)
+        return EXIT_BAD_INPUT
     except Exception as exc:  # a bug of the tool, not the user's input
         if os.environ.get("BRUSHDESIGN_DEBUG") or int(getattr(args, "verbosity", 0) or 0) > 0:
             raise

@@ -42,5 +42,7 @@ def run(args: argparse.Namespace) -> int:
 
         print_json({"report": str(path), "design": str(design)})
     else:
-        print(f"report written: {path}")
+        from brushdesign.io import printable
+
+        print(f"report written: {printable(str(path))}")
     return 0

@@ -22,6 +22,7 @@ import hashlib
 from pathlib import Path
 
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 from brushdesign.cli.common import load_input, output_folder, parse_sets, print_json
@@ -55,6 +56,8 @@ from brushdesign.spec.units import UnitParseError, parse_quantity
 
 #: Largest built-in trajectory size [m].
 MAX_SIZE_M = 100.0
+#: Smallest built-in trajectory size [m] (a robot is a few centimetres across).
+MIN_SIZE_M = 0.01
 #: Most controller steps one reference speed simulates.
 MAX_STEPS = 20000
 #: Most reference speeds one ``track`` run takes.
@@ -87,7 +90,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                         "(one run each), e.g. 3.5cm/s (default: the design's target speed and "
                         "twice it, capped at what the design reaches)")
     parser.add_argument("--size", default="25 cm", help="radius / half-width of a built-in "
-                        "trajectory (default 25 cm)")
+                        "trajectory, from 1 cm to 100 m (default 25 cm)")
     parser.add_argument("--controller", choices=tuple(CONTROLLER_CHOICES), default="all",
                         help="mpc (model only), offset-free (MPC with online estimation), "
                         "point (the paper's law), both (mpc and point) or all (default)")
@@ -165,9 +168,9 @@ def parse_speeds(text: str) -> list[float]:
 def _trajectories(args: argparse.Namespace, spec: Spec) -> list[Trajectory]:
     """The reference of each run, checked against the step limit."""
     size = _quantity(args.size, "length", "--size")
-    if not 0.0 < size <= MAX_SIZE_M:
-        raise SpecError(f"{args.size!r} is out of range: must be > 0 and <= {MAX_SIZE_M:g} m",
-                        path="--size")
+    if not MIN_SIZE_M <= size <= MAX_SIZE_M:
+        raise SpecError(f"{args.size!r} is out of range: must be from {MIN_SIZE_M * 100:g} cm "
+                        f"to {MAX_SIZE_M:g} m", path="--size")
     if args.trajectory in SHAPES:
         speeds = parse_speeds(args.speed or DEFAULT_SPEEDS)
         trajectories = [resolve_trajectory(args.trajectory, speed, size) for speed in speeds]
@@ -315,10 +318,11 @@ def run(args: argparse.Namespace) -> int:
         for result, outcome in zip(results, verdicts, strict=True):
             print_summary(result, console)
             for reason in outcome["reasons"]:
-                console.print(f"[red]not followed[/]: {reason}")
-        console.print(f"saved tracking.json and controller.json in {output.path}")
+                console.print(f"[red]not followed[/]: {escape(reason)}")
+        console.print(f"saved tracking.json and controller.json in {output.path}", markup=False)
         if args.codegen is not None:
-            console.print(f"wrote the generated C code in {folder} (build: make -C {folder})")
+            console.print(f"wrote the generated C code in {folder} (build: make -C {folder})",
+                          markup=False)
     if not all(outcome["followed"] for outcome in verdicts):
         import sys
 
@@ -420,7 +424,7 @@ def tracking_json(results: list[TrackingResult], timings: bool = False,
 def print_summary(result: TrackingResult, console: Console | None = None) -> None:
     """A readable summary of one reference speed."""
     console = console or Console()
-    table = Table(title=f"{result.name}: {result.trajectory.name} at "
+    table = Table(title=f"{escape(result.name)}: {escape(result.trajectory.name)} at "
                   f"{result.speed * 100:.3g} cm/s ({result.layout})")
     for column in ("controller", "RMS error", "steady error", "max error", "saturated",
                    "infeasible", "solve median", "solve p95"):
@@ -446,4 +450,4 @@ def print_summary(result: TrackingResult, console: Console | None = None) -> Non
         reachable = limits.get("speed_max_m_s", limits.get("side_speed_max_m_s", 0.0))
         console.print(f"[yellow]the reference exceeds what the design reaches inside regime I[/]"
                       f": valid speed limit {reachable * 100:.3g} cm/s (set by "
-                      f"{limits.get('limit')}); the steps above ran saturated")
+                      f"{escape(str(limits.get('limit')))}); the steps above ran saturated")

@@ -21,6 +21,7 @@ from brushdesign.errors import InputError, SpecError, TipOverError
 from brushdesign.optimize.optimizer import optimize_spec
 from brushdesign.optimize.solve import DEFAULT_STARTS
 from brushdesign.spec import Spec, parse_spec
+from brushdesign.spec.loader import check_value
 
 #: Largest number of grid points in one sweep.
 MAX_POINTS = 2000
@@ -48,9 +49,12 @@ def parse_axis(spec: Spec, text: str) -> Axis:
         raise InputError(f"--vary: expected PATH=START:STOP:COUNT, got {text!r}")
     path = path.strip()
     try:
+        if len(parts[2].strip()) > 30:  # int() of thousands of digits is refused or slow
+            raise ValueError
         count = int(parts[2])
     except ValueError:
-        raise InputError(f"--vary {path}: COUNT must be a whole number, got {parts[2]!r}") from None
+        raise InputError(f"--vary {path}: COUNT must be a whole number, "
+                         f"got {parts[2][:40]!r}") from None
     if not 1 <= count <= MAX_POINTS:
         raise InputError(f"--vary {path}: COUNT must be between 1 and {MAX_POINTS}")
     ends = []
@@ -62,7 +66,14 @@ def parse_axis(spec: Spec, text: str) -> Axis:
             raise InputError(f"--vary {path}: {exc.message}") from None
         except (AttributeError, TypeError, ValueError):
             raise InputError(f"--vary {path}: not a single number of the spec") from None
-    return Axis(path, tuple(float(v) for v in np.linspace(ends[0], ends[1], count)))
+    values = [float(v) for v in np.linspace(ends[0], ends[1], count)]
+    for i, value in enumerate(values):  # the same checks as the spec: whole numbers, range
+        try:
+            values[i] = float(check_value(path, value, source=f"--vary {path}"))
+        except SpecError as exc:
+            raise InputError(f"--vary {path}: grid value {i + 1} of {count}: {exc.message}"
+                             ) from None
+    return Axis(path, tuple(values))
 
 
 @dataclass(frozen=True)
