@@ -1,28 +1,30 @@
-"""Benchmark: CasADi/IPOPT design solves against scipy SLSQP on the same problem.
+"""Benchmark: CasADi/IPOPT design solves against scipy SLSQP on the same NLP.
 
-Run: ``python benchmarks/bench_optimize.py``.  Prints, for the differential-drive
-spec, the cost of building the CasADi solver, the median time of one design solve
-(multi-start, solver already built), and sweep throughput over target
-velocities, each beside scipy's SLSQP solving the same NLP (the same epigraph
-objective and constraints, evaluated with numpy through ``design_terms``, finite
-difference gradients, the same starting points), as ratios.
+Run: ``python benchmarks/bench_optimize.py``.  Both solvers get the tool's own
+NLP (:class:`brushdesign.optimize.problem.DesignProblem`: the epigraph
+objective, the margin and target constraints, the bounds of the ``robust``
+stage) with exact derivatives: IPOPT through CasADi, SLSQP through CasADi
+functions of the same expressions (objective, its gradient, the constraints and
+their Jacobian), from the same starting points.  Prints the cost of building the
+solver, the median time of one multi-start robust solve, the full
+``optimize_spec`` time for reference, and sweep throughput, each as a ratio.
+The last line is ``RESULT ...``.
 """
 
 from __future__ import annotations
 
+import math
 import statistics
 import time
 from pathlib import Path
 
+import casadi
 import numpy as np
 from scipy.optimize import minimize
 
 from brushdesign.optimize import optimize_spec
-from brushdesign.optimize.buildability import bristle_outer_diameter, buildability_margins
 from brushdesign.optimize.problem import DesignProblem
-from brushdesign.optimize.solve import DEFAULT_STARTS, starting_points
-from brushdesign.physics.brush import brush_properties
-from brushdesign.physics.evaluate import design_terms
+from brushdesign.optimize.solve import DEFAULT_STARTS, ROBUST, Solver, starting_points
 from brushdesign.spec import load_spec
 
 SPEC = Path(__file__).resolve().parents[1] / "specs" / "toothbrush-diffdrive.yaml"
@@ -30,46 +32,57 @@ REPEATS = 7
 SWEEP = np.linspace(0.01, 0.08, 15)
 
 
-def numpy_terms(spec, u):
-    """Velocity and margins at ``u`` (numpy floats), the same formulas as the NLP."""
-    free = spec.free_variables()
-    values = {path: r.min + ui * (r.max - r.min)
-              for (path, r), ui in zip(free.items(), u, strict=True)}
-    fixed = spec.with_values(values)
-    brush = fixed.brush
-    size = dict(diameter=brush.section.diameter, width=brush.section.width,
-                thickness=brush.section.thickness)
-    n = brush.bristles
-    stiffness, mass, fiber = brush_properties(brush.section.shape, brush.material, n, brush.length,
-                                              **size)
-    terms = design_terms(fixed, brush.length, brush.inclination, fixed.motor.speed, stiffness,
-                         mass, fiber)
-    robot = fixed.robot
-    build = buildability_margins(robot.layout, n,
-                                 bristle_outer_diameter(brush.section.shape, **size),
-                                 brush.inclination, robot.body.length, robot.body.width,
-                                 robot.track_width, fixed.cad, exact=True)
-    margins = np.array([*terms["margins"].values(), *build.values()], dtype=float)
-    return float(terms["velocity"]), margins
+class SlsqpNlp:
+    """The problem's NLP as numpy callables with exact CasADi derivatives."""
 
+    def __init__(self, problem: DesignProblem) -> None:
+        oracle = problem.solver.oracle()
+        x = casadi.SX.sym("x", oracle.size1_in(0))
+        p = casadi.SX.sym("p", oracle.size1_in(1))
+        f, g = oracle(x, p)
+        self.f = casadi.Function("f", [x, p], [f, casadi.gradient(f, x)])
+        self.g = casadi.Function("g", [x, p], [g, casadi.jacobian(g, x)])
 
-def slsqp_design(spec, starts):
-    """Best SLSQP solution of max t s.t. m_i exp(-t) >= 1, v = v_target, over ``starts``."""
-    target = spec.target.velocity
-    n = starts.shape[1]
-    best = None
-    for u0 in starts:
-        t0 = float(np.log(max(numpy_terms(spec, u0)[1].min(), 1e-6)))
+    def solve(self, solver: Solver, u0: np.ndarray):
+        lbx, ubx, lbg, ubg = solver.bounds(ROBUST, {})
+        x0 = np.clip(solver.initial(np.asarray(u0, dtype=float), ROBUST), lbx, ubx)
+        p = np.concatenate([solver.p, ROBUST.weights()])
+        eq = np.flatnonzero(lbg == ubg)
+        low = np.flatnonzero((lbg != ubg) & np.isfinite(lbg))
+        high = np.flatnonzero((lbg != ubg) & np.isfinite(ubg))
+        cache: dict = {}
+
+        def g_and_jac(z):
+            key = z.tobytes()
+            if key not in cache:
+                value, jac = self.g(z, p)
+                cache.clear()
+                cache[key] = (np.asarray(value).ravel(), np.asarray(jac))
+            return cache[key]
+
+        def fun(z):
+            value, grad = self.f(z, p)
+            return float(value), np.asarray(grad).ravel()
+
         constraints = [
-            {"type": "ineq", "fun": lambda z: numpy_terms(spec, z[:n])[1] * np.exp(-z[n]) - 1},
-            {"type": "eq", "fun": lambda z: numpy_terms(spec, z[:n])[0] / target - 1},
+            {"type": "eq", "fun": lambda z: g_and_jac(z)[0][eq] - lbg[eq],
+             "jac": lambda z: g_and_jac(z)[1][eq]},
+            {"type": "ineq",
+             "fun": lambda z: np.concatenate([g_and_jac(z)[0][low] - lbg[low],
+                                              ubg[high] - g_and_jac(z)[0][high]]),
+             "jac": lambda z: np.vstack([g_and_jac(z)[1][low], -g_and_jac(z)[1][high]])},
         ]
-        out = minimize(lambda z: -z[n], np.append(u0, t0), method="SLSQP",
-                       bounds=[(0, 1)] * n + [(-12, 12)], constraints=constraints,
-                       options={"maxiter": 200, "ftol": 1e-10})
-        if out.success and (best is None or out.fun < best.fun):
-            best = out
-    return best
+        return minimize(fun, x0, jac=True, method="SLSQP", bounds=list(zip(lbx, ubx, strict=True)),
+                        constraints=constraints, options={"maxiter": 200, "ftol": 1e-10})
+
+    def best(self, solver: Solver, starts: np.ndarray):
+        """Best successful SLSQP solution over ``starts`` (lowest objective)."""
+        best = None
+        for u0 in starts:
+            out = self.solve(solver, u0)
+            if out.success and (best is None or out.fun < best.fun):
+                best = out
+        return best
 
 
 def timed(function, *args):
@@ -83,34 +96,48 @@ def main() -> None:
     starts = starting_points(len(spec.free_variables()), DEFAULT_STARTS)
     builds = [timed(DesignProblem, spec)[0] for _ in range(REPEATS)]
     problem = DesignProblem(spec)
-    casadi_runs = [timed(optimize_spec, spec, DEFAULT_STARTS, None, True, problem)
-                   for _ in range(REPEATS)]
-    slsqp_runs = [timed(slsqp_design, spec, starts) for _ in range(REPEATS)]
-    casadi_solve = statistics.median(t for t, _ in casadi_runs)
+    slsqp = SlsqpNlp(problem)
+
+    def solver_for(velocity=None):
+        point = spec if velocity is None else spec.with_values({"target.velocity": velocity})
+        return Solver(problem, problem.parameter_values(point), False, 0.1)
+
+    ipopt_runs, slsqp_runs = [], []
+    for _ in range(REPEATS):  # interleaved, same load on both
+        ipopt_runs.append(timed(solver_for().best, ROBUST, starts))
+        slsqp_runs.append(timed(slsqp.best, solver_for(), starts))
+    ipopt_solve = statistics.median(t for t, _ in ipopt_runs)
     slsqp_solve = statistics.median(t for t, _ in slsqp_runs)
-    casadi_margin = casadi_runs[0][1].min_margin
-    slsqp_margin = float(np.exp(-slsqp_runs[0][1].fun)) if slsqp_runs[0][1] else float("nan")
+    ipopt_margin = math.exp(ipopt_runs[0][1].log_min_margin)
+    slsqp_margin = math.exp(-slsqp_runs[0][1].fun) if slsqp_runs[0][1] else float("nan")
+    full = statistics.median(timed(optimize_spec, spec, DEFAULT_STARTS, None, True, problem)[0]
+                             for _ in range(3))
     build = statistics.median(builds)
 
     start = time.perf_counter()
     for velocity in SWEEP:
-        optimize_spec(spec.with_values({"target.velocity": float(velocity)}),
-                      explain_infeasible=False, problem=problem)
-    casadi_rate = len(SWEEP) / (time.perf_counter() - start)
+        solver_for(float(velocity)).best(ROBUST, starts)
+    ipopt_rate = len(SWEEP) / (time.perf_counter() - start)
     start = time.perf_counter()
     for velocity in SWEEP:
-        slsqp_design(spec.with_values({"target.velocity": float(velocity)}), starts)
+        slsqp.best(solver_for(float(velocity)), starts)
     slsqp_rate = len(SWEEP) / (time.perf_counter() - start)
 
-    print(f"spec: {SPEC.name}, {DEFAULT_STARTS} starts, median of {REPEATS}")
-    print(f"smallest margin found: casadi/ipopt {casadi_margin:.6f}, scipy slsqp "
+    ratio = slsqp_solve / ipopt_solve
+    print(f"spec: {SPEC.name}, {DEFAULT_STARTS} starts, median of {REPEATS}; same NLP, exact "
+          "CasADi derivatives for both")
+    print(f"smallest margin found: casadi/ipopt {ipopt_margin:.6f}, scipy slsqp "
           f"{slsqp_margin:.6f}")
-    print(f"build solver (casadi):      {build * 1e3:8.2f} ms  = "
-          f"{build / slsqp_solve:.3f} x one SLSQP design solve (SLSQP needs no build)")
-    print(f"one design solve:  casadi {casadi_solve * 1e3:8.2f} ms, slsqp "
-          f"{slsqp_solve * 1e3:8.2f} ms, ratio slsqp/casadi {slsqp_solve / casadi_solve:.2f}")
-    print(f"sweep throughput:  casadi {casadi_rate:8.2f} designs/s, slsqp {slsqp_rate:8.2f} "
-          f"designs/s, ratio casadi/slsqp {casadi_rate / slsqp_rate:.2f}")
+    print(f"build solver (casadi):      {build * 1e3:8.2f} ms")
+    print(f"robust multi-start solve: ipopt {ipopt_solve * 1e3:8.2f} ms, slsqp "
+          f"{slsqp_solve * 1e3:8.2f} ms, ratio slsqp/ipopt {ratio:.2f}")
+    print(f"full optimize_spec (stages, evaluation, explanations): {full * 1e3:8.2f} ms")
+    print(f"robust sweep throughput: ipopt {ipopt_rate:8.2f} designs/s, slsqp {slsqp_rate:8.2f} "
+          f"designs/s, ratio ipopt/slsqp {ipopt_rate / slsqp_rate:.2f}")
+    agree = abs(ipopt_margin - slsqp_margin) <= 1e-4 * ipopt_margin
+    print(f"RESULT optimize_slsqp_over_ipopt={ratio:.3g} sweep_ipopt_over_slsqp="
+          f"{ipopt_rate / slsqp_rate:.3g} same_optimum={'yes' if agree else 'no'} "
+          f"met={'yes' if ratio >= 1.0 and agree else 'no'}")
 
 
 if __name__ == "__main__":

@@ -13,18 +13,20 @@ the loop version does everything after the library calls triangle by
 triangle, edge by edge, robot by robot and pair by pair in Python floats.
 The loop is first checked to reproduce the vectorized run over a few steps.
 
-Run: ``python benchmarks/bench_swarm.py`` from the repository root (about 20 s).  Prints
-CPU time per step (best of 3; the wall time on an idle machine), robot-steps
-per second and the speed-up over the same first steps, and the real-time
-factor (simulated seconds per CPU second at the controller step) over a
-longer run, at 26 and 1000 robots, beside Kilombo's ~1000 robots at ~100x
-real time.
+Run: ``python benchmarks/bench_swarm.py`` from the repository root (about 30 s).  Prints
+the median over 5 runs of the CPU time and of the wall time per step, robot-steps
+per second and the speed-up over the same first steps (CPU time), and the real-time
+factor (simulated seconds per CPU second, and per wall second, at the controller step)
+over a longer run, at 26 and 1000 robots, beside Kilombo's ~1000 robots at ~100x
+real time.  The last line is ``RESULT ... met=yes|no`` for the 100x goal at 1000 robots
+(CPU time).
 """
 
 from __future__ import annotations
 
 import math
 import os
+import statistics
 import time
 
 import numpy as np
@@ -321,11 +323,19 @@ def loop_contacts(axles, radius, width, height, neighbours):
 
 # ---------------------------------------------------------------- timing
 def timed(step, state, setup, steps):
-    """CPU time of ``steps`` steps [s] (the wall time on an idle machine) and the end state."""
+    """CPU time of ``steps`` steps [s] and the end state."""
     started = time.process_time()
     for _ in range(steps):
         state = step(state, setup)
     return time.process_time() - started, state
+
+
+def timed_both(step, state, setup, steps):
+    """``(CPU time, wall time)`` of ``steps`` steps [s]."""
+    cpu, wall = time.process_time(), time.perf_counter()
+    for _ in range(steps):
+        state = step(state, setup)
+    return time.process_time() - cpu, time.perf_counter() - wall
 
 
 class Case:
@@ -353,12 +363,14 @@ class Case:
         return state, setup
 
 
-def best_time(step, fresh, steps, repeats):
-    """Shortest of ``repeats`` runs of ``steps`` steps, each from the start with a fresh setup."""
-    return min(timed(step, *fresh(), steps)[0] for _ in range(repeats))
+def median_times(step, fresh, steps, repeats):
+    """Median ``(CPU, wall)`` times of ``repeats`` runs, each from the start, fresh setup."""
+    runs = [timed_both(step, *fresh(), steps) for _ in range(repeats)]
+    return (statistics.median(cpu for cpu, _ in runs),
+            statistics.median(wall for _, wall in runs))
 
 
-def case(the_design, robots, width, height, steps, loop_steps, repeats=3):
+def case(the_design, robots, width, height, steps, loop_steps, repeats=5):
     """Agreement check, then the speed-up over the same first steps and the run's real time."""
     run = Case(the_design, robots, width, height)
     check = min(loop_steps, 20)
@@ -369,9 +381,9 @@ def case(the_design, robots, width, height, steps, loop_steps, repeats=3):
     agreement = np.max(np.abs(vector_state[0] - np.array(loop_state[0])))
     if not agreement < 1e-9 or vector_state[3] != loop_state[3]:
         raise RuntimeError(f"loop and vectorized runs differ by {agreement:g} m")
-    vector_time = best_time(vector_step, run.vector, loop_steps, repeats)
-    loop_time = best_time(loop_step, run.loop, loop_steps, repeats)
-    run_time = best_time(vector_step, run.vector, steps, repeats)
+    vector_time, vector_wall = median_times(vector_step, run.vector, loop_steps, repeats)
+    loop_time, loop_wall = median_times(loop_step, run.loop, loop_steps, repeats)
+    run_time, run_wall = median_times(vector_step, run.vector, steps, repeats)
     vector_rate = robots * loop_steps / vector_time
     loop_rate = robots * loop_steps / loop_time
     real_time = steps * run.dt / run_time
@@ -379,21 +391,26 @@ def case(the_design, robots, width, height, steps, loop_steps, repeats=3):
           f"after {check} steps ({tracker.rebuilds} triangulation, {tracker.flips} flips)")
     print(f"      first {loop_steps} steps: vectorized {vector_rate:10.4g} robot-steps/s "
           f"({vector_time / loop_steps * 1e3:.3g} ms/step), loop {loop_rate:10.4g} robot-steps/s "
-          f"({loop_time / loop_steps * 1e3:.3g} ms/step); speed-up {vector_rate / loop_rate:.1f}x")
-    print(f"      first {steps} steps: vectorized {run_time / steps * 1e3:.3g} ms/step, "
-          f"real time x{real_time:.3g} at dt = {run.dt:g} s")
-    return real_time
+          f"({loop_time / loop_steps * 1e3:.3g} ms/step); speed-up {vector_rate / loop_rate:.1f}x "
+          f"(CPU), {loop_wall / vector_wall:.1f}x (wall)")
+    print(f"      first {steps} steps: vectorized {run_time / steps * 1e3:.3g} ms/step CPU, "
+          f"{run_wall / steps * 1e3:.3g} ms/step wall; real time x{real_time:.3g} (CPU), "
+          f"x{steps * run.dt / run_wall:.3g} (wall) at dt = {run.dt:g} s")
+    return real_time, steps * run.dt / run_wall
 
 
 def main() -> None:
     the_design = design()
-    print(f"CPU time, best of 3 runs each; {os.cpu_count()} CPUs, load average "
+    print(f"median CPU and wall time of 5 runs each; {os.cpu_count()} CPUs, load average "
           f"{os.getloadavg()[0]:.2f}")
-    case(the_design, 26, 1.2, 0.8, steps=2000, loop_steps=200)
-    real_time = case(the_design, 1000, 8.0, 6.0, steps=200, loop_steps=20)
+    small, _ = case(the_design, 26, 1.2, 0.8, steps=2000, loop_steps=200)
+    real_time, real_wall = case(the_design, 1000, 8.0, 6.0, steps=200, loop_steps=20)
     print(f"Kilombo (Kilobot simulator): ~1000 robots at ~100x real time; here 1000 robots "
           f"run at {real_time:.3g}x real time with a Voronoi partition every 50 ms step "
           f"(Kilombo simulates local messaging, no global geometry).")
+    print(f"RESULT swarm_26_realtime_cpu={small:.4g} swarm_1000_realtime_cpu={real_time:.4g} "
+          f"swarm_1000_realtime_wall={real_wall:.4g} goal_1000=100 "
+          f"met={'yes' if real_time >= 100 else 'no'}")
 
 
 if __name__ == "__main__":
