@@ -18,13 +18,20 @@ solved with the count fixed and the better kept.
 from __future__ import annotations
 
 import math
+import weakref
 from collections.abc import Callable
 from dataclasses import dataclass
 
+import casadi
 import numpy as np
 from scipy.stats import qmc
 
-from brushdesign.optimize.problem import LOG_MARGIN_BOUND, WEIGHT_NAMES, DesignProblem
+from brushdesign.optimize.problem import (
+    IPOPT_OPTIONS,
+    LOG_MARGIN_BOUND,
+    WEIGHT_NAMES,
+    DesignProblem,
+)
 
 #: Default number of starting points (the box centre plus scrambled Sobol points).
 DEFAULT_STARTS = 8
@@ -38,6 +45,32 @@ TARGET_TOLERANCE = 1e-6
 _SUCCESS = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 
 Progress = Callable[[str, int, int], None]
+
+#: IPOPT settings of a warm-started solve: start from the given primal and dual point, with
+#: a small barrier parameter and small pushes off the bounds so it is not pushed away.
+WARM_OPTIONS = {
+    **IPOPT_OPTIONS,
+    "ipopt.warm_start_init_point": "yes",
+    "ipopt.mu_init": 1e-7,
+    "ipopt.warm_start_bound_push": 1e-9,
+    "ipopt.warm_start_slack_bound_push": 1e-9,
+    "ipopt.warm_start_mult_bound_push": 1e-9,
+}
+
+_WARM_SOLVERS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def warm_solver(problem: DesignProblem) -> casadi.Function:
+    """An IPOPT solver of the problem's own NLP with :data:`WARM_OPTIONS` (built once)."""
+    solver = _WARM_SOLVERS.get(problem)
+    if solver is None:
+        oracle = problem.solver.oracle()
+        x = casadi.SX.sym("x", oracle.size1_in(0))
+        p = casadi.SX.sym("p", oracle.size1_in(1))
+        f, g = oracle(x, p)
+        solver = _WARM_SOLVERS[problem] = casadi.nlpsol(
+            "brushdesign_warm", "ipopt", {"x": x, "p": p, "f": f, "g": g}, WARM_OPTIONS)
+    return solver
 
 
 @dataclass(frozen=True)
@@ -152,19 +185,32 @@ class Solver:
             slack[3] = min(max(error - self.tolerance, 0.0), cap_r)
         return np.concatenate([u0, [t0], slack])
 
-    def solve(self, mode: Mode, u0: np.ndarray, fixed: dict[int, float] | None = None):
-        """One IPOPT solve of a stage from ``u0``; returns a :class:`Solution`."""
+    def solve(self, mode: Mode, u0: np.ndarray, fixed: dict[int, float] | None = None,
+              warm=None):
+        """One IPOPT solve of a stage from ``u0``; returns a :class:`Solution`.
+
+        ``warm``: a :class:`Solution` of the same stage at a nearby parameter vector
+        (a neighbouring sweep point); its primal and dual values start the solve
+        (``u0`` is then ignored) on the :func:`warm_solver`.
+        """
         from brushdesign.optimize.result import Solution
 
         fixed = fixed or {}
-        u0 = np.clip(np.asarray(u0, dtype=float), 0.0, 1.0)
-        for index, value in fixed.items():
-            u0[index] = value
         lbx, ubx, lbg, ubg = self.bounds(mode, fixed)
-        x0 = np.clip(self.initial(u0, mode), lbx, ubx)
         p_all = np.concatenate([self.p, mode.weights()])
-        out = self.problem.solver(x0=x0, p=p_all, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
-        stats = self.problem.solver.stats()
+        if warm is None:
+            u0 = np.clip(np.asarray(u0, dtype=float), 0.0, 1.0)
+            for index, value in fixed.items():
+                u0[index] = value
+            x0 = np.clip(self.initial(u0, mode), lbx, ubx)
+            solver = self.problem.solver
+            out = solver(x0=x0, p=p_all, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+        else:
+            x0 = np.clip(np.concatenate([warm.u, [warm.log_min_margin], warm.slack]), lbx, ubx)
+            solver = warm_solver(self.problem)
+            out = solver(x0=x0, lam_x0=warm.lam_x, lam_g0=warm.lam_g, p=p_all, lbx=lbx,
+                         ubx=ubx, lbg=lbg, ubg=ubg)
+        stats = solver.stats()
         self.solves += 1
         self.iterations += int(stats.get("iter_count", 0))
         w = np.asarray(out["x"]).ravel()

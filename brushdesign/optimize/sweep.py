@@ -3,8 +3,20 @@
 A sweep axis is ``PATH=START:STOP:COUNT`` (``target.velocity=1cm/s:8cm/s:15``);
 the end points are read with the spec's own units and checks (through
 :func:`brushdesign.spec.parse_spec`), the values are spaced linearly in SI.
-Every point is an :func:`~brushdesign.optimize.optimize_spec`; points of one
-structure share one CasADi solver (:func:`~brushdesign.optimize.get_problem`).
+Points of one structure share one CasADi solver
+(:func:`~brushdesign.optimize.get_problem`).
+
+Sweeps reuse work.  The first point, and every point where the cheap path
+fails, is a full :func:`~brushdesign.optimize.optimize_spec` (multi-start,
+staged).  Every other point starts IPOPT from its neighbour's primal and dual
+solution (the previous grid point): along a smooth path of optima this needs a
+few Newton steps instead of several cold multi-start solves.  A warm-started
+point is kept only when it succeeds, meets the targets with every margin >= 1,
+passes the exact hole rule, and agrees with its neighbour on which constraints
+bind; otherwise (an active-set change, where another local optimum may take
+over) the point gets the full multi-start.  Warm starts apply to specs whose
+NLP is the exact-layout one without a free bristle count; other specs get the
+full solve at every point.
 """
 
 from __future__ import annotations
@@ -18,9 +30,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from brushdesign.errors import InputError, SpecError, TipOverError
-from brushdesign.optimize.optimizer import optimize_spec
-from brushdesign.optimize.solve import DEFAULT_STARTS
-from brushdesign.spec import Spec, parse_spec
+from brushdesign.optimize import explain
+from brushdesign.optimize.optimizer import _values, exact_violations, fixed_margins, optimize_spec
+from brushdesign.optimize.problem import DesignProblem, get_problem
+from brushdesign.optimize.solve import DEFAULT_STARTS, ROBUST, Solver
+from brushdesign.physics.evaluate import evaluate
+from brushdesign.spec import Design, Spec, parse_spec
 
 #: Largest number of grid points in one sweep.
 MAX_POINTS = 2000
@@ -76,6 +91,8 @@ class SweepPoint:
     min_margin: float | None
     min_margin_name: str
     binding: tuple[str, ...]
+    #: solved from the neighbour's solution (not part of the CSV and JSON rows)
+    warm: bool = False
 
     def row(self) -> dict:
         """A flat dict for CSV and JSON."""
@@ -85,46 +102,132 @@ class SweepPoint:
                 "binding": ";".join(self.binding)}
 
 
+def grid_settings(axes: list[Axis]) -> list[dict]:
+    """Every grid point as ``{path: value}``, in sweep order (last axis fastest)."""
+    total = int(np.prod([len(a.values) for a in axes]))
+    if total > MAX_POINTS:
+        raise InputError(f"--vary: {total} grid points, more than {MAX_POINTS}")
+    return [{a.path: value for a, value in zip(axes, combo, strict=True)}
+            for combo in itertools.product(*(a.values for a in axes))]
+
+
+@dataclass(frozen=True)
+class _Seed:
+    """What a neighbour hands on: its robust-stage solution and its binding names."""
+
+    solution: object
+    binding: frozenset
+
+
 def run_sweep(spec: Spec, axes: list[Axis], starts: int = DEFAULT_STARTS,
-              progress: Callable[[int, int], None] | None = None) -> list[SweepPoint]:
+              progress: Callable[[int, int], None] | None = None,
+              warm: bool = True) -> list[SweepPoint]:
     """Optimize the spec at every point of the grid (infeasible points are marked).
 
     Parameters
     ----------
     spec : Spec
     axes : list of Axis
-    starts : int                   multi-start points per grid point
+    starts : int                   multi-start points of a full solve
     progress : callable, optional  ``progress(done, total)``
+    warm : bool                    warm-start from the neighbour (see the module notes);
+                                   False: an independent full solve at every point
     """
-    total = int(np.prod([len(a.values) for a in axes]))
-    if total > MAX_POINTS:
-        raise InputError(f"--vary: {total} grid points, more than {MAX_POINTS}")
-    points = []
-    for done, combo in enumerate(itertools.product(*(a.values for a in axes)), start=1):
-        settings = {a.path: value for a, value in zip(axes, combo, strict=True)}
+    settings_list = grid_settings(axes)
+    return solve_points(spec, settings_list, starts, progress, warm)
+
+
+def solve_points(spec: Spec, settings_list: list[dict], starts: int = DEFAULT_STARTS,
+                 progress: Callable[[int, int], None] | None = None,
+                 warm: bool = True) -> list[SweepPoint]:
+    """:func:`run_sweep` over an explicit list of settings (one chunk of a sweep)."""
+    points: list[SweepPoint] = []
+    seed: _Seed | None = None
+    total = len(settings_list)
+    for done, settings in enumerate(settings_list, start=1):
         try:
             point_spec = spec.with_values(settings)
         except SpecError as exc:
             raise InputError(f"--vary: {exc}") from None
-        try:
-            result = optimize_spec(point_spec, starts=starts, explain_infeasible=False)
-        except TipOverError as exc:
-            # the closest design of this point would throw the body over: no design here
-            points.append(SweepPoint(
-                settings=settings, status="infeasible", design={}, velocity_m_s=None,
-                min_margin=None, min_margin_name="tip_over", binding=(exc.path or "motor.speed",)))
-            if progress is not None:
-                progress(done, total)
-            continue
-        smallest = min(result.margins, key=result.margins.get)
-        points.append(SweepPoint(
-            settings=settings, status=result.status,
-            design={k: v for k, v in result.predicted["design"].items()},
-            velocity_m_s=result.velocity, min_margin=result.margins[smallest],
-            min_margin_name=smallest, binding=result.binding_names))
+        point = None
+        if warm and seed is not None:
+            point, seed = _warm_point(point_spec, settings, seed)
+        if point is None:
+            point, values = _full_point(point_spec, settings, starts)
+            seed = _seed_from(point_spec, point, values) if warm else None
+        points.append(point)
         if progress is not None:
             progress(done, total)
     return points
+
+
+def _full_point(point_spec: Spec, settings: dict, starts: int) -> tuple:
+    """``(point, chosen values or None)``: an independent multi-start :func:`optimize_spec`."""
+    try:
+        result = optimize_spec(point_spec, starts=starts, explain_infeasible=False)
+    except TipOverError as exc:
+        # the closest design of this point would throw the body over: no design here
+        return SweepPoint(settings=settings, status="infeasible", design={}, velocity_m_s=None,
+                          min_margin=None, min_margin_name="tip_over",
+                          binding=(exc.path or "motor.speed",)), None
+    smallest = min(result.margins, key=result.margins.get)
+    return SweepPoint(
+        settings=settings, status=result.status,
+        design={k: v for k, v in result.predicted["design"].items()},
+        velocity_m_s=result.velocity, min_margin=result.margins[smallest],
+        min_margin_name=smallest, binding=result.binding_names), result.values
+
+
+def _warm_capable(problem: DesignProblem) -> bool:
+    return problem.exact_layout and problem.bristle_index is None
+
+
+def _seed_from(point_spec: Spec, point: SweepPoint, values: dict | None) -> _Seed | None:
+    """The robust-stage solution at a fully solved optimal point (one solve from it)."""
+    problem = get_problem(point_spec)
+    if point.status != "optimal" or values is None or not _warm_capable(problem):
+        return None
+    p = problem.parameter_values(point_spec)
+    solver = Solver(problem, p, point_spec.target.resonance,
+                    point_spec.target.resonance_tolerance)
+    u = np.array([problem.to_unit(path, float(values[path]), p) for path in problem.free_paths])
+    solution = solver.solve(ROBUST, u)
+    if not solver.is_met(solution):
+        return None
+    return _Seed(solution, frozenset(point.binding))
+
+
+def _warm_point(point_spec: Spec, settings: dict, seed: _Seed) -> tuple:
+    """``(point or None, seed for the next point)`` from the neighbour's solution."""
+    problem = get_problem(point_spec)
+    if not _warm_capable(problem):
+        return None, None
+    p = problem.parameter_values(point_spec)
+    resonance, tolerance = point_spec.target.resonance, point_spec.target.resonance_tolerance
+    solver = Solver(problem, p, resonance, tolerance)
+    solution = solver.solve(ROBUST, seed.solution.u, warm=seed.solution)
+    if not solver.is_met(solution):
+        return None, None
+    values = _values(problem, p, solution.u)
+    fixed_spec = point_spec.with_values(values)
+    try:
+        performance = evaluate(Design.from_spec(fixed_spec))
+    except TipOverError:
+        return None, None
+    if exact_violations(fixed_spec):
+        return None, None
+    ranges = {path: (r.min, r.max) for path, r in point_spec.free_variables().items()}
+    margins = fixed_margins(fixed_spec, performance, ranges, problem.exact_layout)
+    binding = explain.bindings(problem, p, solution, True, resonance, tolerance, solution)
+    names = tuple(b.name for b in binding)
+    if frozenset(names) != seed.binding:
+        return None, None
+    smallest = min(margins, key=margins.get)
+    point = SweepPoint(
+        settings=settings, status="optimal", design=dict(performance.design),
+        velocity_m_s=performance.velocity_m_s, min_margin=margins[smallest],
+        min_margin_name=smallest, binding=names, warm=True)
+    return point, _Seed(solution, seed.binding)
 
 
 def sweep_csv(points: list[SweepPoint]) -> str:

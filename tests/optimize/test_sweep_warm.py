@@ -1,0 +1,49 @@
+"""Warm-started sweeps against independent multi-start solves."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from brushdesign.optimize.sweep import Axis, parse_axis, run_sweep
+from brushdesign.spec import load_spec
+
+SPEC = "specs/toothbrush-diffdrive.yaml"
+
+
+@pytest.mark.slow
+def test_warm_sweep_matches_independent_solves():
+    """Reference: an independent 8-start staged solve at every point (``warm=False``).
+
+    The warm-started sweep must give the same status, the same binding constraints and
+    every design variable within 1e-6 (relative), and it must actually warm-start some
+    points (else the comparison would be vacuous).
+    """
+    spec = load_spec(SPEC)
+    axis = parse_axis(spec, "target.velocity=1cm/s:8cm/s:9")
+    warm = run_sweep(spec, [axis])
+    cold = run_sweep(spec, [axis], warm=False)
+    assert sum(p.warm for p in warm) >= 4
+    assert not any(p.warm for p in cold)
+    for a, b in zip(warm, cold, strict=True):
+        assert a.status == b.status
+        assert set(a.binding) == set(b.binding)
+        assert a.design.keys() == b.design.keys()
+        for key, value in b.design.items():
+            assert a.design[key] == pytest.approx(value, rel=1e-6, abs=1e-12), key
+        if b.velocity_m_s is not None:
+            assert a.velocity_m_s == pytest.approx(b.velocity_m_s, rel=1e-6)
+
+
+def test_two_axis_grid_order_and_warm_rows():
+    """Reference: ``itertools.product`` order of the axes (last axis fastest); a warm
+    point's CSV row has the same keys as a fully solved one."""
+    spec = load_spec(SPEC)
+    axes = [Axis("target.velocity", (0.03, 0.035)), Axis("robot.mass", (0.06, 0.061))]
+    points = run_sweep(spec, axes)
+    order = [(p.settings["target.velocity"], p.settings["robot.mass"]) for p in points]
+    assert order == [(0.03, 0.06), (0.03, 0.061), (0.035, 0.06), (0.035, 0.061)]
+    rows = [p.row() for p in points]
+    assert any(p.warm for p in points)
+    assert all(r.keys() == rows[0].keys() for r in rows)
+    assert np.all([p.status == "optimal" for p in points])
