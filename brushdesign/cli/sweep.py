@@ -6,16 +6,8 @@ import argparse
 import math
 from pathlib import Path
 
-from rich.console import Console
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
-from rich.table import Table
-
-from brushdesign.cli.common import load_input, print_json
-from brushdesign.errors import InputError
-from brushdesign.io import OutputDir, safe_name
-from brushdesign.optimize.solve import DEFAULT_STARTS
-from brushdesign.optimize.sweep import MAX_POINTS, parse_axis, run_sweep, sweep_csv, sweep_json
-from brushdesign.optimize.units import number, show
+#: ``brushdesign.optimize.solve.DEFAULT_STARTS``, here so that ``--help`` needs no solver.
+DEFAULT_STARTS = 8
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -33,11 +25,32 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--force", action="store_true",
                         help="write into a folder holding files brushdesign did not write")
     parser.add_argument("--starts", type=int, default=DEFAULT_STARTS, metavar="N",
-                        help=f"multi-start points per grid point (default {DEFAULT_STARTS})")
+                        help=f"multi-start points of a full solve (default {DEFAULT_STARTS})")
+    where = parser.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=int, metavar="N",
+                       help="run the chunks of the grid on a local Dask cluster of N workers")
+    where.add_argument("--scheduler", metavar="ADDR",
+                       help="run the chunks on a running Dask cluster (tcp://HOST:PORT)")
     parser.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
+    from rich.table import Table
+
+    from brushdesign.cli.common import load_input, print_json
+    from brushdesign.errors import InputError
+    from brushdesign.io import OutputDir, safe_name
+    from brushdesign.optimize.sweep import (
+        MAX_POINTS,
+        parse_axis,
+        run_sweep,
+        sweep_csv,
+        sweep_json,
+    )
+    from brushdesign.optimize.units import number, show
+
     spec = load_input(args.spec)
     if args.starts < 1:
         raise InputError(f"--starts must be at least 1, got {args.starts}")
@@ -60,7 +73,8 @@ def run(args: argparse.Namespace) -> int:
         def progress(done: int, total: int) -> None:
             bar.update(task, completed=done, total=total)
 
-        points = run_sweep(spec, axes, starts=args.starts, progress=progress)
+        points = run_sweep(spec, axes, starts=args.starts, progress=progress,
+                           workers=args.workers, scheduler=args.scheduler)
     data = sweep_json(spec, axes, points)
     csv_path = outdir.write_text("sweep.csv", sweep_csv(points))
     json_path = outdir.write_json("sweep.json", data)

@@ -17,6 +17,10 @@ bind; otherwise (an active-set change, where another local optimum may take
 over) the point gets the full multi-start.  Warm starts apply to specs whose
 NLP is the exact-layout one without a free bristle count; other specs get the
 full solve at every point.
+
+The grid is cut into chunks of :data:`CHUNK` points (each begins with a full
+solve), run in order here or on a Dask cluster
+(:func:`brushdesign.parallel.map_chunks`) with the same result.
 """
 
 from __future__ import annotations
@@ -24,6 +28,7 @@ from __future__ import annotations
 import csv
 import io
 import itertools
+import threading
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -119,9 +124,17 @@ class _Seed:
     binding: frozenset
 
 
+#: Grid points per chunk of work.  Each chunk starts with a full solve and warm-starts
+#: the rest; the chunks are the same whether they run here or on Dask, so are the results.
+CHUNK = 100
+
+_SOLVE_LOCK = threading.Lock()  # the cached CasADi solvers are not safe across threads
+
+
 def run_sweep(spec: Spec, axes: list[Axis], starts: int = DEFAULT_STARTS,
               progress: Callable[[int, int], None] | None = None,
-              warm: bool = True) -> list[SweepPoint]:
+              warm: bool = True, workers: int | None = None, scheduler: str | None = None,
+              processes: bool = True) -> list[SweepPoint]:
     """Optimize the spec at every point of the grid (infeasible points are marked).
 
     Parameters
@@ -132,15 +145,45 @@ def run_sweep(spec: Spec, axes: list[Axis], starts: int = DEFAULT_STARTS,
     progress : callable, optional  ``progress(done, total)``
     warm : bool                    warm-start from the neighbour (see the module notes);
                                    False: an independent full solve at every point
+    workers, scheduler, processes : where the chunks of :data:`CHUNK` points run
+                                   (:func:`brushdesign.parallel.map_chunks`)
     """
     settings_list = grid_settings(axes)
-    return solve_points(spec, settings_list, starts, progress, warm)
+    chunks = [settings_list[i:i + CHUNK] for i in range(0, len(settings_list), CHUNK)]
+    if workers is None and scheduler is None:
+        points: list[SweepPoint] = []
+        for chunk in chunks:
+            def chunk_progress(done: int, _total: int, offset: int = len(points)) -> None:
+                if progress is not None:
+                    progress(offset + done, len(settings_list))
+
+            points += solve_points(spec, chunk, starts, chunk_progress, warm)
+        return points
+    from brushdesign.parallel import map_chunks
+
+    jobs = [(spec, chunk, starts, warm) for chunk in chunks]
+    parts = map_chunks(_solve_job, jobs, workers=workers, scheduler=scheduler,
+                       processes=processes)
+    if progress is not None:
+        progress(len(settings_list), len(settings_list))
+    return [point for part in parts for point in part]
+
+
+def _solve_job(job: tuple) -> list[SweepPoint]:
+    spec, chunk, starts, warm = job
+    return solve_points(spec, chunk, starts, None, warm)
 
 
 def solve_points(spec: Spec, settings_list: list[dict], starts: int = DEFAULT_STARTS,
                  progress: Callable[[int, int], None] | None = None,
                  warm: bool = True) -> list[SweepPoint]:
     """:func:`run_sweep` over an explicit list of settings (one chunk of a sweep)."""
+    with _SOLVE_LOCK:
+        return _solve_points(spec, settings_list, starts, progress, warm)
+
+
+def _solve_points(spec: Spec, settings_list: list[dict], starts: int,
+                  progress: Callable[[int, int], None] | None, warm: bool) -> list[SweepPoint]:
     points: list[SweepPoint] = []
     seed: _Seed | None = None
     total = len(settings_list)

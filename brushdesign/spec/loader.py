@@ -257,6 +257,10 @@ class _Reader:
             return self.material(raw, path)
         if kind == "section":
             return self.section(raw, path)
+        if kind == "tolerances":
+            from brushdesign.spec.tolerances import read_tolerances
+
+            return read_tolerances(self, raw, path)
         if isinstance(raw, dict) and set(raw) & {"min", "max"}:
             if not spec_field.variable:
                 raise self.error(path, "cannot be a range {min, max}: give one value")
@@ -438,6 +442,7 @@ def _build(v: dict, source: str, text: str) -> Spec:
         limits=Limits(**v["limits"]),
         control=Control(**v["control"]),
         cad=Cad(**v["cad"]),
+        tolerances=v["tolerances"] or (),
         source=source,
         text=text,
     )

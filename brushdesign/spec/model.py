@@ -238,6 +238,24 @@ VARIABLE_PATHS: dict[str, str] = {
 
 
 @dataclass(frozen=True)
+class Tolerance:
+    """The spread of one spec number over built robots (the ``tolerances`` group).
+
+    Attributes
+    ----------
+    path : str     dotted spec path (``brush.length``)
+    kind : {"std", "relative_std", "half_width"}
+        normal with this standard deviation (SI), normal with this std relative to
+        the value, or uniform on value +- this half width (SI)
+    value : float
+    """
+
+    path: str
+    kind: str
+    value: float
+
+
+@dataclass(frozen=True)
 class Spec:
     """A validated spec, in SI.
 
@@ -266,6 +284,7 @@ class Spec:
     model: Literal["quasi-static", "resonant"] = "quasi-static"
     source: str = ""
     text: str = ""
+    tolerances: tuple[Tolerance, ...] = ()
 
     def get(self, path: str) -> object:
         """The value at a dotted path such as ``brush.length``."""

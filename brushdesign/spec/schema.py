@@ -18,7 +18,7 @@ class Field:
     ----------
     kind : str
         ``quantity`` (with ``dimension``), ``number``, ``integer``, ``bool``,
-        ``choice``, ``string``, ``group``, ``material`` or ``section``.
+        ``choice``, ``string``, ``group``, ``material``, ``section`` or ``tolerances``.
     dimension : str
         Unit dimension for quantities (see :mod:`brushdesign.spec.units`).
     required : bool
@@ -145,6 +145,8 @@ SCHEMA: dict[str, Field] = {
         "clearance": Field("quantity", "length", default="0.2 mm", lower=0.0, lower_open=False),
         "density": _positive("density", "print material density", default="1240 kg/m^3"),
     }),
+    "tolerances": Field("tolerances", doc="manufacturing spread of spec numbers: "
+                        "PATH: {std | relative_std | half_width}"),
 }
 
 MATERIAL_FIELDS: dict[str, Field] = {
