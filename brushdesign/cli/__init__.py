@@ -33,13 +33,25 @@ class _Parser(argparse.ArgumentParser):
         raise _UsageError(f"{self.prog}: {message}")
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The full argument parser with every available sub-command."""
+def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
+    """The argument parser with every available sub-command.
+
+    With ``argv``, only the sub-command it names is imported (the others are listed
+    by their help line, read by :func:`brushdesign.cli.lazy.summary`), so ``--help``
+    and each command load only what they use.
+    """
+    from brushdesign.cli.lazy import command_in, summary
+
     parser = _Parser(prog="brushdesign", description=__doc__.splitlines()[0])
     parser.add_argument("--version", action="version", version=f"brushdesign {__version__}")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     subparsers.required = True
+    wanted = None if argv is None else command_in(list(argv), COMMANDS)
     for name in COMMANDS:
+        line = summary(name) if argv is not None and name != wanted else None
+        if line is not None:
+            subparsers.add_parser(name, help=line)
+            continue
         try:
             module = importlib.import_module(f"brushdesign.cli.{name}")
         except ModuleNotFoundError as exc:
@@ -67,7 +79,7 @@ def _located(exc: InputError, args: argparse.Namespace) -> InputError:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status (never raises for user errors)."""
     args_list = list(sys.argv[1:] if argv is None else argv)
-    parser = build_parser()
+    parser = build_parser(args_list)
     try:
         args = parser.parse_args(args_list)
     except _UsageError as exc:

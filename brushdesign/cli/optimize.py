@@ -34,6 +34,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     parser.add_argument("--no-report", action="store_true", help="do not build report.html")
     parser.add_argument("--no-cad", action="store_true", help="do not build the parts")
+    parser.add_argument("--slice", action="store_true",
+                        help="also check every part with prusa-slicer (as cad does)")
     parser.add_argument("--force", action="store_true",
                         help="write into a folder holding files brushdesign did not write")
     parser.add_argument("--starts", type=int, default=DEFAULT_STARTS, metavar="N",
@@ -98,7 +100,8 @@ def write_outputs(result: OptimizationResult, outdir: OutputDir, cad_dir: Path,
 
         parts = OutputDir(cad_dir, force=args.force) if args.output is None else outdir.subdir(
             "cad")
-        summary = write_parts(result.fixed_spec, parts)
+        summary = write_parts(result.fixed_spec, parts,
+                              slice_with_slicer=bool(getattr(args, "slice", False)))
         printed = float(summary.get("total_mass_kg") or 0.0)
         if printed > result.fixed_spec.robot.mass:
             print(f"warning: the printed parts alone weigh {printed * 1e3:.3g} g, more than the "
