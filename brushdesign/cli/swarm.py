@@ -44,6 +44,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--seed", type=int, default=0, help="seed of the start positions (0)")
     parser.add_argument("--set", action="append", metavar="KEY=VALUE", dest="sets",
                         help="fix a spec field, e.g. --set brush.length=6mm (repeatable)")
+    parser.add_argument("--heterogeneous", action="store_true",
+                        help="robots differ as built: per-robot speed gains drawn from the "
+                        "spec's tolerances (seeded by --seed), as in brushdesign tolerance")
     parser.add_argument("--json", action="store_true", help="print one JSON object in SI")
     parser.add_argument("-o", "--output", metavar="DIR", help="folder for swarm.json")
     parser.add_argument("--force", action="store_true",
@@ -129,8 +132,13 @@ def run(args: argparse.Namespace) -> int:
     if spec.robot.layout != "differential":
         raise SpecError(f"is {spec.robot.layout!r}; a swarm needs 'differential' robots",
                         path="robot.layout", file=spec.source or None)
+    gains = None
+    if getattr(args, "heterogeneous", False):
+        from brushdesign.tolerance import robot_speed_gains
+
+        gains = robot_speed_gains(spec, args.robots, seed=args.seed)
     config = SwarmConfig(robots=args.robots, width=width, height=height, density=density,
-                         steps=args.steps, seed=args.seed)
+                         steps=args.steps, seed=args.seed, speed_gains=gains)
     result = run_swarm(Design.from_spec(spec), config)
     folder = OutputDir(output_folder(args, spec.name), force=args.force)
     path = folder.write_json("swarm.json", result.to_json())

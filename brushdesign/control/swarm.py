@@ -109,6 +109,11 @@ class SwarmConfig:
     step : float or None  [s]       sample time; default the spec's ``control.step``
     contact_tolerance : float [m]   overlap counted as a collision
     frame_budget : int              largest number of saved frames of the paths
+    speed_gains : tuple of float or None
+        per-robot speed over the nominal design's (built robots differ, see
+        :mod:`brushdesign.tolerance`): robot ``i`` moves at ``speed_gains[i]`` times
+        the side speeds it is commanded, while the controller plans with the
+        nominal limits; None: identical robots
     """
 
     robots: int = 26
@@ -124,6 +129,7 @@ class SwarmConfig:
     step: float | None = None
     contact_tolerance: float = 1e-3
     frame_budget: int = 100
+    speed_gains: tuple[float, ...] | None = None
 
     @property
     def centroid_tolerance(self) -> float:
@@ -219,6 +225,8 @@ class SwarmResult:
             "lookahead_m": self.lookahead,
             "gain_1_s": self.config.gain,
         }
+        if self.config.speed_gains is not None:
+            out["robot"]["speed_gains"] = [float(g) for g in self.config.speed_gains]
         out["stop_rule"] = {"tolerance_m": self.config.centroid_tolerance,
                             "max_steps": self.config.max_steps,
                             "fixed_steps": self.config.steps}
@@ -261,6 +269,11 @@ def check_config(config: SwarmConfig, body_radius: float) -> None:
                         "robots or a larger --domain", file="--robots")
     if config.steps is not None and config.steps < 0:
         raise SpecError(f"must be >= 0, got {config.steps}", file="--steps")
+    gains = config.speed_gains
+    if gains is not None and (len(gains) != config.robots
+                              or not all(math.isfinite(g) and g >= 0 for g in gains)):
+        raise SpecError(f"needs one finite speed gain >= 0 per robot ({config.robots})",
+                        file="--heterogeneous")
 
 
 def initial_state(config: SwarmConfig, body_radius: float) -> tuple[np.ndarray, np.ndarray]:
@@ -466,6 +479,8 @@ class SwarmStepper:
         config, radius = self.config, self.radius
         commands = coverage_commands(points, headings, centroids, self.limits, config.gain,
                                      self.lookahead, config.centroid_tolerance)
+        if config.speed_gains is not None:  # each built robot answers its commands differently
+            commands = commands * np.asarray(config.speed_gains)[:, None]
         axles, headings, sides = advance(axles, headings, sides, commands, self.limits, self.dt)
         axles, contacts = resolve_contacts(axles, radius, config.width, config.height,
                                            neighbours=self.neighbours)

@@ -249,3 +249,26 @@ def _sobol(spec: Spec, samples: int, seed: int, speed_tolerance: float,
     for i, name in enumerate(names):
         out[name] = {"first": float(indices["S1"][i]), "total": float(indices["ST"][i])}
     return out
+
+
+def robot_speed_gains(spec: Spec, robots: int, seed: int = 0) -> tuple[float, ...]:
+    """Speed of ``robots`` built robots over the nominal design's (0: the model refuses it).
+
+    The robots are drawn from the spec's ``tolerances`` with the spreads of
+    :func:`run_tolerance`.
+
+    Raises
+    ------
+    InputError
+        The spec has no tolerances (every robot would be the nominal one).
+    """
+    if not spec.tolerances:
+        raise InputError("--heterogeneous: the spec has no tolerances group to draw robots from")
+    if spec.free_variables():
+        raise InputError(f"{', '.join(spec.free_variables())} still a range: run optimize first")
+    values = draw(spec, robots, np.random.default_rng(seed))
+    speed = _run(spec, values, robots, SPEED_TOLERANCE, None, None, True)["velocity"]
+    nominal = _run(spec, {}, 1, SPEED_TOLERANCE, None, None, True)["velocity"][0]
+    if not nominal > 0:
+        raise InputError("--heterogeneous: the nominal design has no regime I speed")
+    return tuple(float(g) for g in np.where(np.isfinite(speed), speed, 0.0) / nominal)
