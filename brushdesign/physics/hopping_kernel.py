@@ -279,7 +279,7 @@ def hop_many(unbalance, omega, mass, motor_arm, gravity_arm, pivot_inertia, pivo
     """
     arrays = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (
         unbalance, omega, mass, motor_arm, gravity_arm, pivot_inertia, pivot_height)))
-    flat = [np.ascontiguousarray(v).ravel() for v in arrays]
+    flat = [np.array(v, dtype=float).ravel() for v in arrays]  # owned, contiguous copies
     out = np.empty((flat[0].size, 8))
     _hop_loop(*flat, int(revolutions), int(settle_revolutions), float(tip_angle), out)
     return out
