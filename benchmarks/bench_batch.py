@@ -7,7 +7,7 @@ by side: ``design_terms`` on the arrays (regime I: every speed and margin, the
 baseline), ``evaluate_batch(..., hopping=False)`` (plus brush sets, validity and
 the regime label), ``evaluate_batch`` with regime II, and, for scale, the scalar
 ``evaluate`` on 300 of the designs.  Goal: the full batch under 100x the regime I
-arrays.  The last line is ``RESULT ...``.
+arrays.  Times are CPU times.  The last line is ``RESULT ...``.
 """
 
 from __future__ import annotations
@@ -29,11 +29,12 @@ GOAL = 100.0
 
 
 def median_time(function, repeats=3):
+    """Median CPU time [s] (the machine may be shared: wall time would count the others)."""
     times = []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = time.process_time()
         value = function()
-        times.append(time.perf_counter() - start)
+        times.append(time.process_time() - start)
     return sorted(times)[len(times) // 2], value
 
 
@@ -62,7 +63,7 @@ def main() -> None:
                                                       inclination=alpha, motor_speed=omega),
                                repeats=1)
     count = 300
-    start = time.perf_counter()
+    start = time.process_time()
     for i in range(count):
         try:
             evaluate(Design.from_spec(fixed.with_values({
@@ -70,7 +71,7 @@ def main() -> None:
                 "motor.speed": float(omega[i])})))
         except Exception:  # noqa: BLE001 - refused designs count as evaluated
             pass
-    scalar = (time.perf_counter() - start) / count
+    scalar = (time.process_time() - start) / count
     regimes = {name: int(np.sum(result.regime == name)) for name in ("I", "transition", "II")}
     ratio = full / base
     print(f"{N} designs: regimes {regimes}, {int(np.sum(~result.valid))} refused (tip-over)")

@@ -209,5 +209,8 @@ def build_context(inputs: ReportInputs) -> dict:
     context = physics_context(inputs)
     context["tracking"] = tracking_context(inputs)
     context["swarm"] = swarm_context(inputs)
+    from brushdesign.report.tolerance import tolerance_context
+
+    context["tolerance"] = tolerance_context(inputs.design_path, inputs.spec.target.velocity)
     context["parts"] = parts_context(inputs, context["brush_mass_kg"])
     return context

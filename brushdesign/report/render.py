@@ -68,7 +68,8 @@ def _asset(name: str) -> str:
 
 def _embed_figures(context: dict) -> None:
     groups = [context["physics_figures"], context["tracking"]["figures"],
-              context["swarm"]["figures"], context["parts"]["figures"]]
+              context["swarm"]["figures"], context["parts"]["figures"],
+              context.get("tolerance", {}).get("figures", [])]
     for group in groups:
         for item in group:
             text = pio.to_json(item.pop("figure"), validate=False, pretty=False, engine="json")
