@@ -6,8 +6,8 @@ Run: ``python benchmarks/bench_sweep.py``.  The sweep is
 every point independently with the full multi-start (``run_sweep(...,
 warm=False)``: 8 cold starts and the staged search per point), on every 4th
 point of the same grid; the two agree there (largest relative difference in any
-design variable printed).  The last line is ``RESULT ...`` with the goal of
-500 designs/s.
+design variable printed).  Rates are per CPU second (the machine may be shared).  The
+last line is ``RESULT ...`` with the goal of 500 designs/s.
 """
 
 from __future__ import annotations
@@ -27,13 +27,13 @@ def main() -> None:
     axis = parse_axis(spec, "target.velocity=1cm/s:8cm/s:200")
     run_sweep(spec, [Axis(axis.path, axis.values[:1])])  # build the solvers
     run_sweep(spec, [Axis(axis.path, axis.values[:2])])
-    start = time.perf_counter()
+    start, wall = time.process_time(), time.perf_counter()
     warm = run_sweep(spec, [axis])
-    warm_time = time.perf_counter() - start
+    warm_time, warm_wall = time.process_time() - start, time.perf_counter() - wall
     subset = Axis(axis.path, axis.values[::4])
-    start = time.perf_counter()
+    start = time.process_time()
     cold = run_sweep(spec, [subset], warm=False)
-    cold_time = time.perf_counter() - start
+    cold_time = time.process_time() - start
     warm_rate = len(axis.values) / warm_time
     cold_rate = len(subset.values) / cold_time
     worst = 0.0
@@ -44,8 +44,10 @@ def main() -> None:
             worst = max(worst, abs(a.design[key] - value) / max(abs(value), 1e-300))
     optimal = sum(p.status == "optimal" for p in warm)
     print(f"spec: {SPEC.name}, {len(axis.values)} points ({optimal} optimal)")
-    print(f"warm-started sweep: {warm_rate:8.1f} designs/s ({warm_time * 1e3:.0f} ms)")
-    print(f"independent 8-start solves on every 4th point: {cold_rate:8.1f} designs/s")
+    print(f"warm-started sweep: {warm_rate:8.1f} designs per CPU second ({warm_time * 1e3:.0f} ms "
+          f"CPU, {warm_wall * 1e3:.0f} ms wall)")
+    print(f"independent 8-start solves on every 4th point: {cold_rate:8.1f} designs per CPU "
+          "second")
     print(f"speed-up {warm_rate / cold_rate:.1f}x; largest relative difference in a design "
           f"variable {worst:.2e}; same status everywhere: {same_status}")
     agree = same_status and worst <= 1e-6

@@ -46,9 +46,27 @@ _SUCCESS = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 
 Progress = Callable[[str, int, int], None]
 
-#: IPOPT settings of a warm-started solve: start from the given primal and dual point, with
-#: a small barrier parameter and small pushes off the bounds so it is not pushed away.
+#: Settings of a warm-started solve: CasADi's SQP method with the active-set QP solver
+#: qrqp.  From a neighbour's primal and dual solution the active set is (nearly) known,
+#: so a few full Newton steps converge, each far cheaper than an interior-point
+#: iteration, and without the barrier's offset from active bounds.
 WARM_OPTIONS = {
+    "qpsol": "qrqp",
+    "qpsol_options": {"print_iter": False, "print_header": False, "error_on_fail": False},
+    "print_iteration": False,
+    "print_header": False,
+    "print_status": False,
+    "print_time": False,
+    "record_time": True,
+    "tol_pr": 1e-10,
+    "tol_du": 1e-10,
+    "max_iter": 50,
+    "error_on_fail": False,
+}
+
+#: IPOPT settings of the fallback warm start (when the SQP steps fail): start from the
+#: given primal and dual point with a small barrier parameter and small bound pushes.
+WARM_IPOPT_OPTIONS = {
     **IPOPT_OPTIONS,
     "ipopt.warm_start_init_point": "yes",
     "ipopt.mu_init": 1e-7,
@@ -60,17 +78,21 @@ WARM_OPTIONS = {
 _WARM_SOLVERS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
-def warm_solver(problem: DesignProblem) -> casadi.Function:
-    """An IPOPT solver of the problem's own NLP with :data:`WARM_OPTIONS` (built once)."""
-    solver = _WARM_SOLVERS.get(problem)
-    if solver is None:
+def warm_solver(problem: DesignProblem, method: str = "sqpmethod") -> casadi.Function:
+    """A solver of the problem's own NLP for warm starts, built once per method.
+
+    ``sqpmethod`` (:data:`WARM_OPTIONS`) or ``ipopt`` (:data:`WARM_IPOPT_OPTIONS`).
+    """
+    solvers = _WARM_SOLVERS.setdefault(problem, {})
+    if method not in solvers:
         oracle = problem.solver.oracle()
         x = casadi.SX.sym("x", oracle.size1_in(0))
         p = casadi.SX.sym("p", oracle.size1_in(1))
         f, g = oracle(x, p)
-        solver = _WARM_SOLVERS[problem] = casadi.nlpsol(
-            "brushdesign_warm", "ipopt", {"x": x, "p": p, "f": f, "g": g}, WARM_OPTIONS)
-    return solver
+        options = WARM_OPTIONS if method == "sqpmethod" else WARM_IPOPT_OPTIONS
+        solvers[method] = casadi.nlpsol(f"brushdesign_warm_{method}", method,
+                                        {"x": x, "p": p, "f": f, "g": g}, options)
+    return solvers[method]
 
 
 @dataclass(frozen=True)
@@ -191,7 +213,8 @@ class Solver:
 
         ``warm``: a :class:`Solution` of the same stage at a nearby parameter vector
         (a neighbouring sweep point); its primal and dual values start the solve
-        (``u0`` is then ignored) on the :func:`warm_solver`.
+        (``u0`` is then ignored) on the :func:`warm_solver` (SQP, then IPOPT if SQP
+        fails).
         """
         from brushdesign.optimize.result import Solution
 
@@ -207,9 +230,12 @@ class Solver:
             out = solver(x0=x0, p=p_all, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
         else:
             x0 = np.clip(np.concatenate([warm.u, [warm.log_min_margin], warm.slack]), lbx, ubx)
-            solver = warm_solver(self.problem)
-            out = solver(x0=x0, lam_x0=warm.lam_x, lam_g0=warm.lam_g, p=p_all, lbx=lbx,
-                         ubx=ubx, lbg=lbg, ubg=ubg)
+            for method in ("sqpmethod", "ipopt"):  # SQP steps first, IPOPT if they fail
+                solver = warm_solver(self.problem, method)
+                out = solver(x0=x0, lam_x0=warm.lam_x, lam_g0=warm.lam_g, p=p_all, lbx=lbx,
+                             ubx=ubx, lbg=lbg, ubg=ubg)
+                if solver.stats().get("success"):
+                    break
         stats = solver.stats()
         self.solves += 1
         self.iterations += int(stats.get("iter_count", 0))
