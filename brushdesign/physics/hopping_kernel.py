@@ -227,11 +227,10 @@ def _hop_one(unbalance, omega, mass, motor_arm, gravity_arm, pivot_inertia, pivo
         if status != OK:
             _store(out, math.nan, math.nan, math.nan, math.nan, math.nan, 0.0, 1.0, status)
             return
-        peak = _peak(a, b, omega, t, s0, c0, touch, dt)
-        if t >= start_measure:
+        if t >= start_measure:  # the settling flights' peaks are never used
             if count == 0:
                 first_time = t
-            peaks[count] = peak
+            peaks[count] = _peak(a, b, omega, t, s0, c0, touch, dt)
             last_time = t
             count += 1
         if t >= end_measure and count > 10:
