@@ -22,7 +22,7 @@ from brushdesign.errors import BrushDesignError, InfeasibleError, InputError, Sp
 
 COMMANDS = ("analyze", "optimize", "sweep", "track", "cad", "report", "swarm", "spec",
             "completion")
-COMMANDS += ("mjcf", "simulate", "calibrate")
+COMMANDS += ("mjcf", "simulate", "calibrate", "tolerance")
 
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT, EXIT_INFEASIBLE = 0, 1, 2, 3
 EXIT_INTERRUPTED, EXIT_BROKEN_PIPE = 130, 141
@@ -42,13 +42,25 @@ class _Parser(argparse.ArgumentParser):
         raise _UsageError(f"{self.prog}: {message}")
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The full argument parser with every available sub-command."""
+def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
+    """The argument parser with every available sub-command.
+
+    With ``argv``, only the sub-command it names is imported (the others are listed
+    by their help line, read by :func:`brushdesign.cli.lazy.summary`), so ``--help``
+    and each command load only what they use.
+    """
+    from brushdesign.cli.lazy import command_in, summary
+
     parser = _Parser(prog="brushdesign", description=__doc__.splitlines()[0])
     parser.add_argument("--version", action="version", version=f"brushdesign {__version__}")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     subparsers.required = True
+    wanted = None if argv is None else command_in(list(argv), COMMANDS)
     for name in COMMANDS:
+        line = summary(name) if argv is not None and name != wanted else None
+        if line is not None:
+            subparsers.add_parser(name, help=line)
+            continue
         try:
             module = importlib.import_module(f"brushdesign.cli.{name}")
         except ModuleNotFoundError as exc:
@@ -131,7 +143,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _main(args_list: list[str]) -> int:
-    parser = build_parser()
+    parser = build_parser(args_list)
     try:
         args = parser.parse_args(args_list)
     except _UsageError as exc:

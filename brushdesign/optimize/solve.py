@@ -18,14 +18,21 @@ solved with the count fixed and the better kept.
 from __future__ import annotations
 
 import math
+import weakref
 from collections.abc import Callable
 from dataclasses import dataclass
 
+import casadi
 import numpy as np
 from scipy.stats import qmc
 
 from brushdesign import interrupts
-from brushdesign.optimize.problem import LOG_MARGIN_BOUND, WEIGHT_NAMES, DesignProblem
+from brushdesign.optimize.problem import (
+    IPOPT_OPTIONS,
+    LOG_MARGIN_BOUND,
+    WEIGHT_NAMES,
+    DesignProblem,
+)
 
 #: Default number of starting points (the box centre plus scrambled Sobol points).
 DEFAULT_STARTS = 8
@@ -39,6 +46,54 @@ TARGET_TOLERANCE = 1e-6
 _SUCCESS = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 
 Progress = Callable[[str, int, int], None]
+
+#: Settings of a warm-started solve: CasADi's SQP method with the active-set QP solver
+#: qrqp.  From a neighbour's primal and dual solution the active set is (nearly) known,
+#: so a few full Newton steps converge, each far cheaper than an interior-point
+#: iteration, and without the barrier's offset from active bounds.
+WARM_OPTIONS = {
+    "qpsol": "qrqp",
+    "qpsol_options": {"print_iter": False, "print_header": False, "error_on_fail": False},
+    "print_iteration": False,
+    "print_header": False,
+    "print_status": False,
+    "print_time": False,
+    "record_time": True,
+    "tol_pr": 1e-10,
+    "tol_du": 1e-10,
+    "max_iter": 50,
+    "error_on_fail": False,
+}
+
+#: IPOPT settings of the fallback warm start (when the SQP steps fail): start from the
+#: given primal and dual point with a small barrier parameter and small bound pushes.
+WARM_IPOPT_OPTIONS = {
+    **IPOPT_OPTIONS,
+    "ipopt.warm_start_init_point": "yes",
+    "ipopt.mu_init": 1e-7,
+    "ipopt.warm_start_bound_push": 1e-9,
+    "ipopt.warm_start_slack_bound_push": 1e-9,
+    "ipopt.warm_start_mult_bound_push": 1e-9,
+}
+
+_WARM_SOLVERS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def warm_solver(problem: DesignProblem, method: str = "sqpmethod") -> casadi.Function:
+    """A solver of the problem's own NLP for warm starts, built once per method.
+
+    ``sqpmethod`` (:data:`WARM_OPTIONS`) or ``ipopt`` (:data:`WARM_IPOPT_OPTIONS`).
+    """
+    solvers = _WARM_SOLVERS.setdefault(problem, {})
+    if method not in solvers:
+        oracle = problem.solver.oracle()
+        x = casadi.SX.sym("x", oracle.size1_in(0))
+        p = casadi.SX.sym("p", oracle.size1_in(1))
+        f, g = oracle(x, p)
+        options = WARM_OPTIONS if method == "sqpmethod" else WARM_IPOPT_OPTIONS
+        solvers[method] = casadi.nlpsol(f"brushdesign_warm_{method}", method,
+                                        {"x": x, "p": p, "f": f, "g": g}, options)
+    return solvers[method]
 
 
 @dataclass(frozen=True)
@@ -153,20 +208,40 @@ class Solver:
             slack[3] = min(max(error - self.tolerance, 0.0), cap_r)
         return np.concatenate([u0, [t0], slack])
 
-    def solve(self, mode: Mode, u0: np.ndarray, fixed: dict[int, float] | None = None):
-        """One IPOPT solve of a stage from ``u0``; returns a :class:`Solution`."""
+    def solve(self, mode: Mode, u0: np.ndarray, fixed: dict[int, float] | None = None,
+              warm=None):
+        """One IPOPT solve of a stage from ``u0``; returns a :class:`Solution`.
+
+        ``warm``: a :class:`Solution` of the same stage at a nearby parameter vector
+        (a neighbouring sweep point); its primal and dual values start the solve
+        (``u0`` is then ignored) on the :func:`warm_solver` (SQP, then IPOPT if SQP
+        fails).
+        """
         from brushdesign.optimize.result import Solution
 
         fixed = fixed or {}
-        u0 = np.clip(np.asarray(u0, dtype=float), 0.0, 1.0)
-        for index, value in fixed.items():
-            u0[index] = value
         lbx, ubx, lbg, ubg = self.bounds(mode, fixed)
-        x0 = np.clip(self.initial(u0, mode), lbx, ubx)
         p_all = np.concatenate([self.p, mode.weights()])
-        with interrupts.native_call():
-            out = self.problem.solver(x0=x0, p=p_all, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
-        stats = self.problem.solver.stats()
+        if warm is None:
+            u0 = np.clip(np.asarray(u0, dtype=float), 0.0, 1.0)
+            for index, value in fixed.items():
+                u0[index] = value
+            x0 = np.clip(self.initial(u0, mode), lbx, ubx)
+            solver = self.problem.solver
+            with interrupts.native_call():
+                out = solver(x0=x0, p=p_all, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+        else:
+            x0 = np.clip(np.concatenate([warm.u, [warm.log_min_margin], warm.slack]), lbx, ubx)
+            for method in ("sqpmethod", "ipopt"):  # SQP steps first, IPOPT if they fail
+                solver = warm_solver(self.problem, method)
+                with interrupts.native_call():
+                    out = solver(x0=x0, lam_x0=warm.lam_x, lam_g0=warm.lam_g, p=p_all,
+                                 lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+                if solver.stats().get("return_status") == "User_Requested_Stop":
+                    raise KeyboardInterrupt
+                if solver.stats().get("success"):
+                    break
+        stats = solver.stats()
         if stats.get("return_status") == "User_Requested_Stop":
             raise KeyboardInterrupt  # CasADi ends IPOPT on Ctrl-C and swallows the signal
         interrupts.check()

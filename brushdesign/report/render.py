@@ -69,7 +69,8 @@ def _asset(name: str) -> str:
 def _embed_figures(context: dict) -> None:
     groups = [context["physics_figures"], context["tracking"]["figures"],
               context["swarm"]["figures"], context["parts"]["figures"],
-              context.get("sweep", {}).get("figures", [])]
+              context.get("sweep", {}).get("figures", []),
+              context.get("tolerance", {}).get("figures", [])]
     groups.append(context["calibration"]["figures"])
     for group in groups:
         for item in group:

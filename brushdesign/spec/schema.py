@@ -18,7 +18,7 @@ class Field:
     ----------
     kind : str
         ``quantity`` (with ``dimension``), ``number``, ``integer``, ``bool``,
-        ``choice``, ``string``, ``group``, ``material`` or ``section``.
+        ``choice``, ``string``, ``group``, ``material``, ``section`` or ``tolerances``.
     dimension : str
         Unit dimension for quantities (see :mod:`brushdesign.spec.units`).
     required : bool
@@ -170,6 +170,8 @@ SCHEMA: dict[str, Field] = {
                            doc="gap left between fitting parts"),
         "density": _positive("density", "print material density", default="1240 kg/m^3"),
     }),
+    "tolerances": Field("tolerances", doc="manufacturing spread of spec numbers: "
+                        "PATH: {std | relative_std | half_width}"),
 }
 
 MATERIAL_FIELDS: dict[str, Field] = {
