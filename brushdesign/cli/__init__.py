@@ -200,7 +200,7 @@ def _wide_when_piped():
 
     Returns the function that puts COLUMNS back.
     """
-    if os.environ.get("COLUMNS") or sys.stdout.isatty():
+    if os.environ.get("COLUMNS") or getattr(sys.stdout, "isatty", lambda: False)():
         return lambda: None
     os.environ["COLUMNS"] = "160"
 

@@ -57,7 +57,7 @@ from brushdesign.spec.units import UnitParseError, parse_quantity
 #: Largest built-in trajectory size [m].
 MAX_SIZE_M = 100.0
 #: Smallest built-in trajectory size [m] (a robot is a few centimetres across).
-MIN_SIZE_M = 0.01
+MIN_SIZE_M = 1e-6
 #: Most controller steps one reference speed simulates.
 MAX_STEPS = 20000
 #: Most reference speeds one ``track`` run takes.
@@ -90,7 +90,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                         "(one run each), e.g. 3.5cm/s (default: the design's target speed and "
                         "twice it, capped at what the design reaches)")
     parser.add_argument("--size", default="25 cm", help="radius / half-width of a built-in "
-                        "trajectory, from 1 cm to 100 m (default 25 cm)")
+                        "trajectory, from 1 um to 100 m (default 25 cm)")
     parser.add_argument("--controller", choices=tuple(CONTROLLER_CHOICES), default="all",
                         help="mpc (model only), offset-free (MPC with online estimation), "
                         "point (the paper's law), both (mpc and point) or all (default)")
@@ -169,7 +169,7 @@ def _trajectories(args: argparse.Namespace, spec: Spec) -> list[Trajectory]:
     """The reference of each run, checked against the step limit."""
     size = _quantity(args.size, "length", "--size")
     if not MIN_SIZE_M <= size <= MAX_SIZE_M:
-        raise SpecError(f"{args.size!r} is out of range: must be from {MIN_SIZE_M * 100:g} cm "
+        raise SpecError(f"{args.size!r} is out of range: must be from {MIN_SIZE_M * 1e6:g} um "
                         f"to {MAX_SIZE_M:g} m", path="--size")
     if args.trajectory in SHAPES:
         speeds = parse_speeds(args.speed or DEFAULT_SPEEDS)

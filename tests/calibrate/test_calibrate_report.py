@@ -15,6 +15,7 @@ import pytest
 from brushdesign import __version__
 from brushdesign.cli import main
 from brushdesign.io import OutputDir
+from brushdesign.optimize.optimizer import fixed_margins
 from brushdesign.physics.evaluate import evaluate
 from brushdesign.report.render import render_report
 from brushdesign.spec import Design, parse_spec
@@ -30,8 +31,9 @@ MODULUS = "brush.material.youngs_modulus"
 def _design_file(folder: Path) -> Path:
     """A design.json (format 1) of the bench robot at 5000 rpm and 45 deg."""
     spec = parse_spec(bench.BENCH_YAML, source="bench.yaml")
-    predicted = evaluate(Design.from_spec(spec)).to_json()
-    margins = predicted["margins"]
+    performance = evaluate(Design.from_spec(spec))
+    predicted = performance.to_json()
+    margins = fixed_margins(spec, performance)  # what optimize stores (the loader recomputes)
     document = {
         "tool": "brushdesign", "version": __version__, "format": 1, "status": "optimal",
         "name": spec.name, "design": Design.from_spec(spec).values(), "values": {},
