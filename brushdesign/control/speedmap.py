@@ -171,11 +171,10 @@ class SpeedMap:
 
 
 def _speed(params: tuple, omega, inclination):
-    spec, model, length, stiffness, mass, damping, _ = params
-    args = (spec.motor.unbalance, omega, length, inclination, stiffness)
-    if model == "resonant":
-        return r1.velocity_resonant(*args, mass, damping)
-    return r1.velocity_quasi_static(*args)
+    spec, model, length, stiffness, mass, _, fiber = params
+    with np.errstate(all="ignore"):
+        return design_terms(spec, length, inclination, omega, stiffness, mass, fiber,
+                            model=model)["velocity"]
 
 
 def _margin(params: tuple, omega, inclination) -> np.ndarray:

@@ -22,12 +22,19 @@ ACTIVE_TOLERANCE = 1e-5
 ELASTICITY_FLOOR = 1e-6
 
 _MARGIN_WORDS = {
-    "liftoff": "lift-off (M g against the limit times m r w^2: regime I needs the body on "
-               "the ground)",
+    "liftoff": "lift-off (the weight's moment about the pivot, or the weight, against the "
+               "limit times the motor's: regime I needs the body on the ground)",
     "bend_static": "static bend angle against max_bend_angle",
     "bend_dynamic": "dynamic bend amplitude against max_bend_angle",
     "stress": "root bending stress against yield_strength / stress_safety_factor",
     "brush_length": "brush length against max_length_to_body times the body length",
+    "sag": "static bend under the robot's weight against max_bend_angle",
+    "slip": "peak tip force against the floor's friction hold (the tips must slip once a "
+            "cycle for the robot to travel)",
+    "contact": "robot weight against the swing of the floor's normal force (the tips stay on "
+               "the floor)",
+    "quasi_static": "first mode of the body on its brushes over quasi_static_ratio against the "
+                    "motor speed (where the quasi-static model holds)",
     "mount_packing": "tuft or rod holes against those the mount holds at printable spacing",
     "mount_packing_inner": "tuft or rod holes against a mount no wider than the track width",
     "mount_packing_outer": "tuft or rod holes against a mount inside the body beside the track",
@@ -92,11 +99,11 @@ def _target_bindings(problem, p, solution, lam, terms, met, resonance,
     lam_resonance = float(lam.lam_g[n_margins + 1])
     if not met and solution.slack[2] + solution.slack[3] > 1e-6:
         out.append(Binding("target.resonance", "target", ratio, 1.0, abs(lam_resonance),
-                           f"motor speed / natural frequency is {number(ratio, 3)}, outside "
+                           f"motor speed / first mode is {number(ratio, 3)}, outside "
                            f"1 +- {number(tolerance, 3)}"))
     elif abs(abs(ratio - 1.0) - tolerance) < 1e-6 and abs(lam_resonance) > ELASTICITY_FLOOR:
         out.append(Binding("target.resonance", "target", ratio, 1.0, abs(lam_resonance),
-                           f"motor speed / natural frequency at the edge of the band "
+                           f"motor speed / first mode at the edge of the band "
                            f"({number(ratio, 4)})"))
     return out
 

@@ -26,7 +26,7 @@ from brushdesign.optimize.solve import (
     starting_points,
 )
 from brushdesign.optimize.units import number, show
-from brushdesign.physics.evaluate import Performance, evaluate
+from brushdesign.physics.evaluate import Performance, evaluate, resonance_tolerance
 from brushdesign.spec.model import Design, Spec
 
 
@@ -143,7 +143,7 @@ def _optimize(spec: Spec, problem: DesignProblem, starts: int, progress: Progres
     clock = time.perf_counter()
     built = time.perf_counter()
     p = problem.parameter_values(spec)
-    solver = Solver(problem, p, spec.target.resonance, spec.target.resonance_tolerance)
+    solver = Solver(problem, p, spec.target.resonance, float(resonance_tolerance(spec)))
     points = starting_points(problem.n_free, starts)
     relaxed, met, (count, successful) = solver.pipeline(points, progress=progress)
     final, met, candidates = solve_integer(solver, relaxed, met, progress)
@@ -160,7 +160,7 @@ def _optimize(spec: Spec, problem: DesignProblem, starts: int, progress: Progres
     margins = fixed_margins(fixed_spec, performance, ranges, problem.exact_layout)
     unbuildable = exact_violations(fixed_spec)
     solved_met, met = met, met and not unbuildable
-    resonance, tolerance = spec.target.resonance, spec.target.resonance_tolerance
+    resonance, tolerance = spec.target.resonance, float(resonance_tolerance(spec))
     binding = explain.bindings(problem, p, final, met, resonance, tolerance, goal_solution)
     sensitivity = explain.sensitivities(problem, p, goal_solution)
     lines = explain.summary_lines(met, binding, margins)

@@ -39,7 +39,7 @@ from brushdesign.optimize.buildability import (
     mount_margins,
 )
 from brushdesign.physics.brush import brush_properties
-from brushdesign.physics.evaluate import MARGIN_NAMES, design_terms
+from brushdesign.physics.evaluate import design_terms, margin_names
 from brushdesign.spec.model import VARIABLE_PATHS, Spec
 
 #: Fixed spec numbers that enter the physics, always parameters.
@@ -60,6 +60,8 @@ FIXED_PARAMETER_PATHS = (
     "cad.clearance",
     "cad.min_wall",
     "cad.nozzle",
+    "floor.friction",
+    "limits.quasi_static_ratio",
 )
 
 #: Free variables that make the mount rule piecewise constant: while any is free the NLP
@@ -159,7 +161,7 @@ class DesignProblem:
                             "{min, max}", file=spec.source or None)
         self.layout = spec.robot.layout
         self.parameter_names = parameter_names(spec)
-        self.margin_names = tuple(MARGIN_NAMES) + BUILDABILITY_NAMES[self.layout]
+        self.margin_names = margin_names(spec.model) + BUILDABILITY_NAMES[self.layout]
         self.n_free = len(self.free_paths)
         self.bristle_index = (self.free_paths.index("brush.bristles")
                               if "brush.bristles" in self.free_paths else None)

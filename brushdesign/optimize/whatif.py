@@ -30,6 +30,8 @@ ADJUSTABLE: dict[str, tuple[float, float]] = {
     "limits.stress_safety_factor": (1.0, 1e3),
     "limits.max_bend_angle": (0.0, math.pi / 4),
     "limits.max_length_to_body": (0.0, 10.0),
+    "limits.quasi_static_ratio": (1.0, 1e3),
+    "floor.friction": (0.0, 5.0),
 }
 #: Largest factor tried on one number.
 MAX_FACTOR = 1000.0

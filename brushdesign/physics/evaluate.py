@@ -13,6 +13,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from brushdesign.errors import SpecError
+from brushdesign.physics import coupled
 from brushdesign.physics import regime1 as r1
 from brushdesign.physics.brush import BrushSet, brush_set
 from brushdesign.physics.mathns import namespace
@@ -20,78 +21,157 @@ from brushdesign.physics.regime2 import TIP_ANGLE, HoppingResult, simulate_hoppi
 from brushdesign.physics.regimes import RegimeClassification, classify
 from brushdesign.spec.model import Design, Spec
 
-#: Names of the margins; each is "allowed over actual", >= 1 when satisfied.
-MARGIN_NAMES = ("liftoff", "bend_static", "bend_dynamic", "stress", "brush_length")
+#: Names of the margins every model has; each is "allowed over actual", >= 1 when satisfied.
+MARGIN_NAMES = ("liftoff", "bend_static", "bend_dynamic", "stress", "brush_length", "sag",
+                "slip", "contact")
+#: Extra margins of one model: the quasi-static model holds only well below the first mode.
+MODEL_MARGIN_NAMES = {"quasi-static": ("quasi_static",), "resonant": ()}
+
+
+def margin_names(model: str) -> tuple[str, ...]:
+    """The margins of a model, in the order :func:`design_terms` forms them."""
+    return MARGIN_NAMES + MODEL_MARGIN_NAMES[model]
 
 
 def design_terms(spec: Spec, length, inclination, omega, bending_stiffness, brush_mass,
-                 fiber_distance):
+                 fiber_distance, *, model: str | None = None, unbalance=None, mass=None,
+                 damping_ratio=None, friction=None):
     """Design quantities and margins, numeric or symbolic.
+
+    Every spec number that enters (``motor.unbalance``, ``robot.mass``, the
+    material, ``floor.friction``, the limits) may be a float, a numpy array or a
+    CasADi expression: nothing here branches on them.
 
     Parameters
     ----------
     spec : Spec
-        Supplies the fixed parameters (motor, material, mass, limits).
+        Supplies the fixed parameters (motor, material, mass, limits, floor).
     length : [m], inclination : [rad], omega : [rad/s]
     bending_stiffness : [N m^2], brush_mass : [kg], fiber_distance : [m]
         Brush-set properties (they depend on the bristle variables).
+    model : {"quasi-static", "resonant"}, optional
+        The speed model of ``velocity`` and the model margins (default the spec's).
+    unbalance, mass, damping_ratio, friction : optional
+        Replace ``motor.unbalance`` [kg m], ``robot.mass`` [kg],
+        ``brush.material.damping_ratio`` and ``floor.friction`` of the spec.
 
     Returns
     -------
     dict
-        ``theta_static``, ``theta_dynamic``, ``omega_n``, ``velocity_quasi_static``,
-        ``velocity_resonant``, ``velocity`` (the spec's model), ``liftoff_ratio``,
-        ``resonance_error`` (``omega / omega_n - 1``) and ``margins`` (a dict over
-        :data:`MARGIN_NAMES`, each ``allowed / actual``).
+        ``theta_static`` (``eq:vertdisp`` / l, the brush load bounded by the ground
+        reaction past lift-off), ``theta_dynamic`` (the coupled model's amplitude),
+        ``amplification`` (their ratio), ``omega_n`` (first mode of the body on its
+        brushes, the resonance), ``omega_body`` (the same), ``omega_second`` (the
+        chain's second mode), ``omega_brush`` (the brush's own mode),
+        ``omega_body_rayleigh``, ``frequency_ratio`` (``omega / omega_n``),
+        ``velocity_quasi_static``, ``velocity_resonant``, ``velocity`` (the model's),
+        ``liftoff_ratio`` (moments about the pivot with the regime II geometry,
+        else forces; each set with its share of the weight), ``liftoff_force_ratio``,
+        ``sag`` [rad], ``inclination_loaded`` [rad], ``slip_ratio``,
+        ``contact_ratio``, ``resonance_error`` (``omega / omega_n - 1``), ``stress``
+        and ``margins`` (a dict over :func:`margin_names`, each ``allowed / actual``).
     """
     ns = namespace(length, inclination, omega, bending_stiffness, brush_mass, fiber_distance)
+    model = model or spec.model
     material = spec.brush.material
-    unbalance = spec.motor.unbalance
-    theta_s = r1.bend_angle_static(unbalance, omega, length, inclination, bending_stiffness)
-    omega_n = r1.natural_frequency(length, inclination, bending_stiffness, brush_mass)
-    gain = r1.amplification(omega, omega_n, material.damping_ratio)
-    theta_d = theta_s * gain
-    v_qs = omega / (2 * math.pi) * r1.step_length(theta_s, length, inclination)
-    v_res = omega / (2 * math.pi) * r1.step_length(theta_d, length, inclination)
-    liftoff = r1.liftoff_ratio(unbalance, omega, spec.robot.mass)
+    robot = spec.robot
+    unbalance = spec.motor.unbalance if unbalance is None else unbalance
+    mass = robot.mass if mass is None else mass
+    zeta = material.damping_ratio if damping_ratio is None else damping_ratio
+    mu = spec.floor.friction if friction is None else friction
     limits = spec.limits
-    stress_d = r1.root_stress(ns.maximum(theta_s, theta_d), length, material.youngs_modulus,
-                              fiber_distance)
+    share = mass / robot.brush_sets  # each set carries its share of the body, with its motor
+    force = r1.excitation_force(unbalance, omega)
+    force_ratio = force / (share * r1.GRAVITY)
+    if robot.has_regime2_geometry:
+        liftoff = r1.liftoff_ratio_moments(unbalance, omega, share, robot.motor_arm,
+                                           robot.gravity_arm)
+    else:
+        liftoff = force_ratio
+    # past lift-off the floor can push the brushes no harder than at lift-off
+    bounded = unbalance / ns.maximum(1.0, liftoff)
+    load = r1.excitation_force(bounded, omega)
+    theta_s = r1.bend_angle_static(bounded, omega, length, inclination, bending_stiffness)
+    spring = r1.body_spring(length, bending_stiffness)
+    omega_body, omega_second = coupled.modes(share, brush_mass, spring)
+    omega_brush = r1.natural_frequency(length, inclination, bending_stiffness, brush_mass)
+    gain = coupled.gain(omega, share, brush_mass, spring, zeta)
+    theta_d = theta_s * gain
+    sag = r1.sag_angle(share * r1.GRAVITY, length, inclination, bending_stiffness)
+    loaded = inclination - sag
+    v_qs = omega / (2 * math.pi) * r1.step_length(theta_s, length, loaded)
+    v_res = omega / (2 * math.pi) * r1.step_length(theta_d, length, loaded)
+    slip = coupled.slip_ratio(load, omega, inclination, share, brush_mass, spring, zeta, mu,
+                              r1.GRAVITY)
+    contact = coupled.contact_ratio(load, omega, inclination, share, brush_mass, spring, zeta,
+                                    r1.GRAVITY)
+    stress_d = r1.root_stress(ns.maximum(theta_s, theta_d) + sag, length,
+                              material.youngs_modulus, fiber_distance)
     margins = {
         "liftoff": 1.0 / (liftoff * limits.liftoff_margin),
         "bend_static": limits.max_bend_angle / theta_s,
         "bend_dynamic": limits.max_bend_angle / theta_d,
         "stress": material.yield_strength / (stress_d * limits.stress_safety_factor),
-        "brush_length": limits.max_length_to_body * spec.robot.body.length / length,
+        "brush_length": limits.max_length_to_body * robot.body.length / length,
+        "sag": limits.max_bend_angle / sag,
+        "slip": slip,
+        "contact": 1.0 / contact,
     }
+    if model == "quasi-static":
+        margins["quasi_static"] = omega_body / (limits.quasi_static_ratio * omega)
     return {
         "theta_static": theta_s,
         "theta_dynamic": theta_d,
         "amplification": gain,
-        "omega_n": omega_n,
+        "omega_n": omega_body,
+        "omega_body": omega_body,
+        "omega_body_rayleigh": coupled.body_mode_rayleigh(share, brush_mass, spring),
+        "omega_second": omega_second,
+        "omega_brush": omega_brush,
+        "frequency_ratio": omega / omega_body,
         "velocity_quasi_static": v_qs,
         "velocity_resonant": v_res,
-        "velocity": v_res if spec.model == "resonant" else v_qs,
+        "velocity": v_res if model == "resonant" else v_qs,
         "liftoff_ratio": liftoff,
-        "resonance_error": omega / omega_n - 1.0,
+        "liftoff_force_ratio": force_ratio,
+        "sag": sag,
+        "inclination_loaded": loaded,
+        "slip_ratio": slip,
+        "contact_ratio": contact,
+        "resonance_error": omega / omega_body - 1.0,
         "stress": stress_d,
         "margins": margins,
     }
+
+
+def resonance_tolerance(spec: Spec):
+    """The resonance band ``|omega / omega_n - 1| <= tolerance`` of a spec [-].
+
+    ``target.resonance_tolerance`` when the spec sets it, else the band in which
+    the damped amplification is at least 90 % of its peak
+    (:func:`brushdesign.physics.coupled.resonance_band` of the material's damping).
+    """
+    if spec.target.resonance_tolerance is not None:
+        return spec.target.resonance_tolerance
+    return coupled.resonance_band(spec.brush.material.damping_ratio)
 
 
 @dataclass(frozen=True)
 class Performance:
     """Predicted performance of a design (SI).
 
-    ``velocity_m_s`` is the regime I speed of the spec's ``model``; both regime I
-    models are in ``regime1``; ``regime2`` is present when the spec has the
-    pivot geometry.
+    ``velocity_m_s`` is the regime I speed of the spec's ``model``, None when the
+    design is outside that model (``outside_model_reason`` says why) and 0 when
+    the tips never slip (``slips`` false).  Both regime I models are in
+    ``regime1``; ``regime2`` is present when the spec has the pivot geometry.
+    ``natural_frequency_rad_s`` is the first mode of the body on its brushes,
+    ``modes`` holds it and the brush's own first mode.
     """
 
     name: str
     model: str
     regime: str
-    velocity_m_s: float
+    velocity_m_s: float | None
     natural_frequency_rad_s: float
     liftoff_ratio: float
     stress_safety_factor: float
@@ -103,13 +183,28 @@ class Performance:
     margins: dict
     design: dict
     layout: dict
+    modes: dict
+    frequency_ratio: float
+    above_first_mode: bool
+    within_model: bool
+    outside_model_reason: str | None
+    slips: bool
+    notes: tuple[str, ...] = ()
 
     def to_json(self) -> dict:
         """A JSON-ready dict with the public field names."""
         out = asdict(self)
+        out["notes"] = list(self.notes)
         if out["regime2"] is None:
             del out["regime2"]
         return out
+
+
+#: The note shown for a design above the body-on-brush mode.
+ABOVE_FIRST_MODE_NOTE = (
+    "the motor runs above the first mode of the body on its brushes: the body's motion lags "
+    "the force by more than 90 deg there and the direction of travel can reverse; only a "
+    "time-domain simulation decides the sign")
 
 
 def evaluate(design: Design, hopping: bool = True) -> Performance:
@@ -147,23 +242,50 @@ def evaluate(design: Design, hopping: bool = True) -> Performance:
         step2 = (hop.velocity_m_s / hop.steps_per_second) if hop.steps_per_second > 0 else 0.0
     regime = classify(float(terms["liftoff_ratio"]), spec.limits.liftoff_margin, step1, step2)
     material = spec.brush.material
+    validity = _model_validity(design, terms)
+    slips = float(terms["slip_ratio"]) >= 1.0
+    velocity: float | None = float(terms["velocity"])
+    notes = []
+    if validity["outside_model_reason"] is not None:
+        velocity = None
+    elif not slips:
+        velocity = 0.0
+        notes.append(SLIP_NOTE.format(ratio=float(terms["slip_ratio"])))
+    above = float(terms["frequency_ratio"]) > 1.0
+    if above:
+        notes.append(ABOVE_FIRST_MODE_NOTE)
     return Performance(
         name=spec.name,
         model=spec.model,
         regime=regime.regime,
-        velocity_m_s=float(terms["velocity"]),
+        velocity_m_s=velocity,
         natural_frequency_rad_s=float(terms["omega_n"]),
         liftoff_ratio=float(terms["liftoff_ratio"]),
         stress_safety_factor=float(material.yield_strength / terms["stress"]),
         resonance_ratio=float(omega / terms["omega_n"]),
-        liftoff_speed_rad_s=r1.liftoff_speed(spec.motor.unbalance, spec.robot.mass),
-        regime1=_regime1_json(design, brush, terms),
+        liftoff_speed_rad_s=float(omega / math.sqrt(float(terms["liftoff_ratio"]))),
+        regime1=_regime1_json(design, brush, terms, validity),
         regime2=_regime2_json(hop) if hop is not None else None,
         regime_detail=_regime_json(regime),
         margins={k: float(v) for k, v in terms["margins"].items()},
         design=design.values(),
-        layout=_layout_json(design, float(terms["velocity"])),
+        layout=_layout_json(design, velocity),
+        modes={"body_rad_s": float(terms["omega_body"]),
+               "brush_rad_s": float(terms["omega_brush"]),
+               "second_rad_s": float(terms["omega_second"])},
+        frequency_ratio=float(terms["frequency_ratio"]),
+        above_first_mode=above,
+        within_model=validity["outside_model_reason"] is None,
+        outside_model_reason=validity["outside_model_reason"],
+        slips=slips,
+        notes=tuple(notes),
     )
+
+
+#: Why a design whose tips never slip is reported as not moving.
+SLIP_NOTE = ("the tips never slip: the floor's friction holds them through the whole cycle "
+             "(slip ratio {ratio:.3g} < 1), so the robot does not travel; run near the first "
+             "mode of the body on its brushes or raise the unbalance")
 
 
 def _check_finite_terms(design: Design, terms: dict) -> None:
@@ -191,58 +313,89 @@ def _out_of_model(design: Design, what: str) -> SpecError:
                      "what the models cover")
 
 
+def hopping_inputs(spec: Spec) -> dict:
+    """Arguments of :func:`simulate_hopping` for one brush set and its motor.
+
+    Each set lifts its share of the body (mass and pivot inertia), so the hop
+    starts exactly where the lift-off ratio of :func:`design_terms` reaches 1.
+    """
+    robot = spec.robot
+    sets = robot.brush_sets
+    return dict(unbalance=spec.motor.unbalance, mass=robot.mass / sets,
+                motor_arm=robot.motor_arm, gravity_arm=robot.gravity_arm,
+                pivot_inertia=robot.pivot_inertia / sets, pivot_height=robot.pivot_height)
+
+
 def _hopping(design: Design) -> HoppingResult:
-    robot = design.spec.robot
-    return simulate_hopping(
-        unbalance=design.spec.motor.unbalance,
-        omega=design.motor_speed,
-        mass=robot.mass,
-        motor_arm=robot.motor_arm,  # type: ignore[arg-type]
-        gravity_arm=robot.gravity_arm,  # type: ignore[arg-type]
-        pivot_inertia=robot.pivot_inertia,
-        pivot_height=robot.pivot_height,  # type: ignore[arg-type]
-        tip_angle=TIP_ANGLE,
-    )
+    return simulate_hopping(omega=design.motor_speed, tip_angle=TIP_ANGLE,
+                            **hopping_inputs(design.spec))
 
 
-def _regime1_json(design: Design, brush: BrushSet, terms: dict) -> dict:
+def _regime1_json(design: Design, brush: BrushSet, terms: dict, validity: dict) -> dict:
     return {
         "velocity_quasi_static_m_s": float(terms["velocity_quasi_static"]),
         "velocity_resonant_m_s": float(terms["velocity_resonant"]),
         "bend_angle_rad": float(terms["theta_static"]),
         "bend_amplitude_rad": float(terms["theta_dynamic"]),
+        "bend_angle_dynamic_rad": float(terms["theta_dynamic"]),
         "amplification": float(terms["amplification"]),
         "tip_deflection_m": float(terms["theta_static"] * design.brush_length),
-        "return_time_s": float(math.pi / (2 * terms["omega_n"])),
+        "return_time_s": float(math.pi / (2 * terms["omega_brush"])),
         "lumped_stiffness_n_per_rad": float(
             r1.lumped_stiffness(design.brush_length, design.inclination, brush.bending_stiffness)),
         "lumped_inertia_kg_m": float(r1.lumped_inertia(brush.brush_mass, design.brush_length)),
+        "lumped_inertia_kg_m2": float(r1.lumped_inertia(brush.brush_mass, design.brush_length)),
+        "body_spring_n_per_m": float(r1.body_spring(design.brush_length,
+                                                    brush.bending_stiffness)),
         "bending_stiffness_n_m2": brush.bending_stiffness,
         "brush_mass_kg": brush.brush_mass,
         "root_stress_pa": float(terms["stress"]),
-        **_model_validity(design, terms),
+        "sag_angle_rad": float(terms["sag"]),
+        "inclination_loaded_rad": float(terms["inclination_loaded"]),
+        "slip_ratio": float(terms["slip_ratio"]),
+        "contact_ratio": float(terms["contact_ratio"]),
+        "within_model": validity["outside_model_reason"] is None,
+        "model_note": validity["outside_model_reason"] or "",
     }
 
 
 def _model_validity(design: Design, terms: dict) -> dict:
-    """Whether the regime I step formula is inside its geometric validity.
+    """Whether the design is inside the spec's regime I model, and if not, why.
 
-    ``delta = l cos(a - theta) - l cos(a)`` grows with ``theta`` only up to
-    ``theta = a`` (the bent brush vertical); past it the formula gives shrinking and
-    then negative steps that mean nothing.  The bend-angle limit of the spec keeps a
-    valid design far from this; the flag tells when a fixed design is beyond it.
+    The step ``delta = l cos(a_L - theta) - l cos(a_L)`` (``a_L`` the loaded
+    inclination) grows with ``theta`` only up to ``theta = a_L`` (the bent brush
+    vertical); past it the formula gives shrinking and then negative steps that
+    mean nothing, so no speed is given there.  The other reasons are the limits
+    of the model: the body on the ground, small bends, the tips on the floor,
+    and for the quasi-static model a motor well below the first mode.
     """
-    model_angle = terms["theta_dynamic"] if design.spec.model == "resonant" else terms[
-        "theta_static"]
+    spec = design.spec
+    margins = {k: float(v) for k, v in terms["margins"].items()}
+    loaded = float(terms["inclination_loaded"])
+    model_angle = terms["theta_dynamic"] if spec.model == "resonant" else terms["theta_static"]
     angle = max(float(terms["theta_static"]), float(model_angle))
-    if angle >= design.inclination:
-        return {"within_model": False,
-                "model_note": "the bend angle passes the brush inclination: the step formula "
-                              "is outside its validity and the speed is meaningless"}
-    if min(float(terms["margins"]["bend_static"]), float(terms["margins"]["bend_dynamic"])) < 1:
-        return {"within_model": False,
-                "model_note": "the bend angle exceeds the spec's small-angle limit"}
-    return {"within_model": True, "model_note": ""}
+    reason = None
+    if loaded <= 0.0:
+        reason = (f"the weight bends the brushes flat (sag {math.degrees(float(terms['sag'])):.3g}"
+                  f" deg at {math.degrees(design.inclination):.3g} deg inclination)")
+    elif float(terms["liftoff_ratio"]) >= 1.0:
+        reason = "the body lifts off the ground, so the regime I step does not apply"
+    elif angle >= loaded:
+        reason = ("the bend angle passes the loaded brush inclination: the step formula is "
+                  "outside its validity")
+    elif min(margins["bend_static"], margins["bend_dynamic"]) < 1.0:
+        reason = "the bend angle exceeds the spec's small-angle limit (limits.max_bend_angle)"
+    elif margins["sag"] < 1.0:
+        reason = ("the weight alone bends the brushes past the spec's small-angle limit "
+                  "(limits.max_bend_angle)")
+    elif margins["contact"] < 1.0:
+        reason = ("the floor's normal force on the tips turns negative in the cycle: the tips "
+                  "leave the floor and the stick-slip step does not apply")
+    elif margins.get("quasi_static", math.inf) < 1.0:
+        reason = (f"the motor runs at {float(terms['frequency_ratio']):.3g} times the first mode "
+                  "of the body on its brushes, above 1 / limits.quasi_static_ratio: the "
+                  "quasi-static model does not hold there (model: resonant covers it)")
+    return {"outside_model_reason": reason}
 
 
 def _regime2_json(hop: HoppingResult) -> dict:
@@ -266,10 +419,10 @@ def _regime_json(regime: RegimeClassification) -> dict:
     }
 
 
-def _layout_json(design: Design, velocity: float) -> dict:
+def _layout_json(design: Design, velocity: float | None) -> dict:
     robot = design.spec.robot
     out: dict = {"layout": robot.layout, "brush_sets": robot.brush_sets}
-    if robot.layout == "differential" and design.track_width:
+    if robot.layout == "differential" and design.track_width and velocity is not None:
         out["forward_speed_m_s"] = velocity
         out["max_turn_rate_rad_s"] = velocity / design.track_width
     return out
@@ -277,6 +430,9 @@ def _layout_json(design: Design, velocity: float) -> dict:
 
 def speed_curve(design: Design, omegas, inclination: float | None = None, model: str | None = None):
     """Regime I body speed over motor speeds at an inclination [m/s] (vectorized).
+
+    The speed of :func:`design_terms` (the coupled model for ``resonant``), with
+    no validity or slip check: see :func:`speed_validity` for where it holds.
 
     Parameters
     ----------
@@ -288,8 +444,34 @@ def speed_curve(design: Design, omegas, inclination: float | None = None, model:
     brush = brush_set(design)
     alpha = design.inclination if inclination is None else inclination
     omegas = np.asarray(omegas, dtype=float)
-    args = (design.spec.motor.unbalance, omegas, design.brush_length, alpha,
-            brush.bending_stiffness)
-    if (model or design.spec.model) == "resonant":
-        return r1.velocity_resonant(*args, brush.brush_mass, brush.damping_ratio)
-    return r1.velocity_quasi_static(*args)
+    with np.errstate(all="ignore"):
+        terms = design_terms(design.spec, design.brush_length, alpha, omegas,
+                             brush.bending_stiffness, brush.brush_mass, brush.fiber_distance,
+                             model=model or design.spec.model)
+    return np.asarray(terms["velocity"], dtype=float)
+
+
+def speed_validity(design: Design, omegas, inclination: float | None = None,
+                   model: str | None = None) -> np.ndarray:
+    """Where the speed of :func:`speed_curve` is inside its model (bool array).
+
+    Lift-off, bend, sag, contact and (quasi-static) the first-mode ratio margins
+    all >= 1, and the bend below the loaded inclination.
+    """
+    brush = brush_set(design)
+    alpha = design.inclination if inclination is None else inclination
+    omegas = np.asarray(omegas, dtype=float)
+    model = model or design.spec.model
+    with np.errstate(all="ignore"):
+        terms = design_terms(design.spec, design.brush_length, alpha, omegas,
+                             brush.bending_stiffness, brush.brush_mass, brush.fiber_distance,
+                             model=model)
+    margins = terms["margins"]
+    names = ("liftoff", "bend_static", "bend_dynamic", "sag", "contact",
+             *MODEL_MARGIN_NAMES[model])
+    ok = np.ones(np.shape(omegas), dtype=bool)
+    for name in names:
+        ok &= np.asarray(margins[name]) >= 1.0
+    angle = terms["theta_dynamic"] if model == "resonant" else terms["theta_static"]
+    ok &= np.asarray(angle) < np.asarray(terms["inclination_loaded"])
+    return ok

@@ -4,13 +4,14 @@ Every formula is written once against a tiny math namespace (:mod:`numpy` or
 :mod:`casadi`), so the optimizer differentiates the very code the simulator
 evaluates.  Arguments are SI floats, numpy arrays or CasADi expressions.
 
-Convention for ``cos(alpha)`` (NOTES.md item 3): the force ``F`` of the motor
-acts vertically; its component normal to a brush inclined at ``alpha`` from the
-ground is ``F cos(alpha)``.  This factor appears once, in the lumped stiffness
-``k_theta = 3 E I / (l^2 cos(alpha))``, and the lumped model is forced with
-``F`` itself, so its static angle ``F / k_theta`` equals ``eq:vertdisp``
-divided by ``l``.  ``E I`` is the bending stiffness of the whole brush set
-(``bristles`` bristles in parallel).
+Convention for ``cos(alpha)``: the force ``F`` of the motor acts vertically; its
+component normal to a brush inclined at ``alpha`` from the ground is
+``F cos(alpha)``.  This factor belongs to the forcing only: the brush's own
+mode is that of a beam, which does not depend on how the beam is tilted
+(``k_theta = 3 E I / l``, ``I_theta = M_b l^2 / 2``, forced by the moment
+``F l cos(alpha)``), so the static angle ``F l cos(alpha) / k_theta`` equals
+``eq:vertdisp`` divided by ``l``.  ``E I`` is the bending stiffness of the whole
+brush set (``bristles`` bristles in parallel).
 """
 
 from __future__ import annotations
@@ -85,31 +86,32 @@ def velocity_quasi_static(unbalance, omega, length, inclination, bending_stiffne
 
 
 def lumped_stiffness(length, inclination, bending_stiffness):
-    """``k_theta = 3 E I / (l^2 cos a)`` [N/rad] (``eq:lumpedk``)."""
-    ns = namespace(length, inclination, bending_stiffness)
-    return 3.0 * bending_stiffness / (length**2 * ns.cos(inclination))
+    """``k_theta = 3 E I / l`` [N m/rad]: moment about the tip per radian of brush rotation.
+
+    The paper's ``eq:lumpedk`` divides by ``l^2 cos(a)``; that is neither a
+    torque stiffness nor tilt-independent.  ``inclination`` is accepted for the
+    callers' sake and does not enter: ``cos(a)`` belongs to the forcing.
+    """
+    return 3.0 * bending_stiffness / length
 
 
 def lumped_inertia(brush_mass, length):
-    """``I_theta = M_b l / 2`` [kg m], the dimensionally consistent ``eq:lumpedm``.
-
-    The paper's ``M_b l^2 / 2`` does not match a stiffness in N/rad
-    (NOTES.md item 1); ``M_b`` is the mass of the brush set.
-    """
-    return brush_mass * length / 2.0
+    """``I_theta = M_b l^2 / 2`` [kg m^2] (``eq:lumpedm``), ``M_b`` the brush set's mass."""
+    return brush_mass * length**2 / 2.0
 
 
 def natural_frequency(length, inclination, bending_stiffness, brush_mass):
-    """``omega_n = sqrt(6 E I / (M_b l^3 cos a))`` [rad/s].
+    """The brush's own first mode ``omega_n = sqrt(6 E I / (M_b l^3))`` [rad/s].
 
-    The consistent form of ``eq:natfrebrush``.  For ``a -> 0`` it is within
-    1 % of the exact first guided-pinned Euler-Bernoulli mode
-    ``(pi/2)^2 sqrt(E I / (rho A l^4))``.
+    ``sqrt(k_theta / I_theta)`` of :func:`lumped_stiffness` and
+    :func:`lumped_inertia`: within 0.7 % of the exact first mode of a
+    guided-pinned Euler-Bernoulli beam, ``(pi/2)^2 sqrt(E I / (rho A l^4))``, at
+    every inclination (``inclination`` does not enter).
 
     Examples
     --------
     >>> EI, rhoA, l = 1.0, 1.0, 1.0
-    >>> round(float(natural_frequency(l, 0.0, EI, rhoA * l)) / (math.pi / 2) ** 2, 4)
+    >>> round(float(natural_frequency(l, 1.3, EI, rhoA * l)) / (math.pi / 2) ** 2, 4)
     0.9927
     """
     ns = namespace(length, inclination, bending_stiffness, brush_mass)
@@ -126,7 +128,8 @@ def amplification(omega, omega_n, damping_ratio):
     """Steady amplitude over static amplitude of a damped oscillator [-].
 
     ``1 / sqrt((1 - s^2)^2 + (2 zeta s)^2)``, ``s = omega / omega_n``.  At
-    resonance it is ``1 / (2 zeta)`` (NOTES.md item 2).
+    resonance it is ``1 / (2 zeta)`` (the paper's ``eq:forcedsol`` is undamped
+    and unbounded there).
     """
     ns = namespace(omega, omega_n, damping_ratio)
     s = omega / omega_n
@@ -135,7 +138,12 @@ def amplification(omega, omega_n, damping_ratio):
 
 def bend_angle_dynamic(unbalance, omega, length, inclination, bending_stiffness, brush_mass,
                        damping_ratio):
-    """Steady amplitude of ``I_th th'' + c th' + k_th th = F0 sin(w t)`` [rad]."""
+    """Brush alone (massless body): steady amplitude of
+    ``I_th th'' + c th' + k_th th = F l cos(a) sin(w t)`` [rad].
+
+    The design model is the body on its brushes,
+    :func:`brushdesign.physics.coupled.gain`; this is its massless-body limit.
+    """
     static = bend_angle_static(unbalance, omega, length, inclination, bending_stiffness)
     omega_n = natural_frequency(length, inclination, bending_stiffness, brush_mass)
     return static * amplification(omega, omega_n, damping_ratio)
@@ -143,13 +151,30 @@ def bend_angle_dynamic(unbalance, omega, length, inclination, bending_stiffness,
 
 def velocity_resonant(unbalance, omega, length, inclination, bending_stiffness, brush_mass,
                       damping_ratio):
-    """Body speed with the dynamic bend amplitude in place of the static angle [m/s].
+    """Body speed with the brush-alone dynamic bend in place of the static angle [m/s].
 
-    Its static limit (``omega << omega_n``) is :func:`velocity_quasi_static`.
+    Its static limit (``omega << omega_n``) is :func:`velocity_quasi_static`.  The
+    spec's ``model: resonant`` is the coupled model of
+    :func:`brushdesign.physics.evaluate.design_terms`, not this one.
     """
     theta = bend_angle_dynamic(unbalance, omega, length, inclination, bending_stiffness,
                                brush_mass, damping_ratio)
     return omega / (2.0 * math.pi) * step_length(theta, length, inclination)
+
+
+def body_spring(length, bending_stiffness):
+    """``K = 3 E I / l^3`` [N/m]: the brush set as a spring along its normal."""
+    return 3.0 * bending_stiffness / length**3
+
+
+def sag_angle(weight, length, inclination, bending_stiffness):
+    """Static bend under the set's share of the weight, ``W l^2 cos(a) / (3 E I)`` [rad].
+
+    The same cantilever as ``eq:vertdisp`` with the weight ``W`` [N] in place of
+    the motor force; the loaded inclination is ``a - sag``.
+    """
+    ns = namespace(weight, length, inclination, bending_stiffness)
+    return weight * length**2 * ns.cos(inclination) / (3.0 * bending_stiffness)
 
 
 def root_stress(angle, length, youngs_modulus, fiber_distance):
@@ -172,6 +197,14 @@ def root_stress(angle, length, youngs_modulus, fiber_distance):
 def liftoff_ratio(unbalance, omega, mass):
     """``m r omega^2 / (M g)`` [-]: above 1 the body leaves the ground (regime I fails)."""
     return excitation_force(unbalance, omega) / (mass * GRAVITY)
+
+
+def liftoff_ratio_moments(unbalance, omega, mass, motor_arm, gravity_arm):
+    """``m r omega^2 w / (M g w_G)`` [-]: moments about the pivot of ``eq:regime2``.
+
+    Above 1 the body rotates off its pivot; ``mass`` is the weight share the motor lifts.
+    """
+    return excitation_force(unbalance, omega) * motor_arm / (mass * GRAVITY * gravity_arm)
 
 
 def liftoff_speed(unbalance, mass):

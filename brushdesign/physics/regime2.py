@@ -4,7 +4,8 @@
 plastic impact (``th' = 0`` on touch-down).  Between impacts the angular
 acceleration does not depend on the angle, so every flight has a closed form;
 touch-downs are found by bracketing and root finding, not by small steps, and
-flights may last several motor revolutions (NOTES.md item 4).
+flights may last several motor revolutions (the paper's one step per revolution
+does not hold when gravity is weak against the vibration).
 """
 
 from __future__ import annotations

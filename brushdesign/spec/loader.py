@@ -23,6 +23,7 @@ from brushdesign.spec.model import (
     Brush,
     Cad,
     Control,
+    Floor,
     Limits,
     Material,
     Motor,
@@ -380,6 +381,8 @@ def _build(v: dict, source: str, text: str) -> Spec:
             f"max bend angle ({math.degrees(v['limits']['max_bend_angle']):g} deg) must be below "
             f"the smallest brush inclination ({math.degrees(smallest):g} deg): past it the "
             "bent brush would cross the vertical", path="limits.max_bend_angle")
+    if v["model"] is None:
+        v["model"] = "resonant" if v["target"]["resonance"] else "quasi-static"
     if v["target"]["resonance"] and v["model"] == "quasi-static":
         raise SpecError(
             "target.resonance needs model: resonant (the quasi-static model ignores the brush "
@@ -438,6 +441,7 @@ def _build(v: dict, source: str, text: str) -> Spec:
         limits=Limits(**v["limits"]),
         control=Control(**v["control"]),
         cad=Cad(**v["cad"]),
+        floor=Floor(**v["floor"]),
         source=source,
         text=text,
     )

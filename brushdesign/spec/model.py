@@ -194,7 +194,7 @@ class Target:
 
     velocity: float
     resonance: bool = False
-    resonance_tolerance: float = 0.05
+    resonance_tolerance: float | None = None
 
 
 @dataclass(frozen=True)
@@ -205,6 +205,14 @@ class Limits:
     max_bend_angle: float = math.radians(8.0)
     stress_safety_factor: float = 2.0
     max_length_to_body: float = 1.0
+    quasi_static_ratio: float = 3.0
+
+
+@dataclass(frozen=True)
+class Floor:
+    """The floor the robot runs on."""
+
+    friction: float = 0.6
 
 
 @dataclass(frozen=True)
@@ -263,6 +271,7 @@ class Spec:
     limits: Limits = field(default_factory=Limits)
     control: Control = field(default_factory=Control)
     cad: Cad = field(default_factory=Cad)
+    floor: Floor = field(default_factory=Floor)
     model: Literal["quasi-static", "resonant"] = "quasi-static"
     source: str = ""
     text: str = ""

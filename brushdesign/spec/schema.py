@@ -75,8 +75,9 @@ BODY = {
 SCHEMA: dict[str, Field] = {
     "name": Field("string", required=True, doc="design name; used for output folders"),
     "model": Field(
-        "choice", choices=("quasi-static", "resonant"), default="quasi-static",
-        doc="regime I speed model reported as velocity_m_s",
+        "choice", choices=("quasi-static", "resonant"),
+        doc="regime I speed model reported as velocity_m_s (default quasi-static, or "
+            "resonant when target.resonance is true)",
     ),
     "robot": Field("group", required=True, children={
         "layout": Field("choice", required=True, choices=("single", "differential", "holonomic")),
@@ -115,7 +116,9 @@ SCHEMA: dict[str, Field] = {
         "velocity": _positive("velocity", "target body speed", required=True),
         "resonance": Field("bool", default=False),
         "resonance_tolerance": Field(
-            "number", default=0.05, lower=0.0, upper=1.0, doc="relative |omega/omega_n - 1|"
+            "number", lower=0.0, upper=1.0,
+            doc="relative |omega/omega_n - 1|; default: the band where the damped "
+                "amplification is at least 90 % of its peak"
         ),
     }),
     "limits": Field("group", children={
@@ -130,7 +133,12 @@ SCHEMA: dict[str, Field] = {
             "number", default=1.0, lower=0.0, upper=10.0,
             doc="brush length at most this times the body length",
         ),
+        "quasi_static_ratio": Field(
+            "number", default=3.0, lower=1.0, lower_open=False, upper=1e3,
+            doc="model quasi-static holds for motor speeds up to the first mode over this",
+        ),
     }),
+    "floor": Field("group", children={"friction": Field("number", default=0.6, lower=0.0, lower_open=False, upper=5.0, doc="Coulomb friction coefficient of the brush tips on the floor")}),
     "control": Field("group", children={
         "horizon": Field("integer", default=20, lower=1.0, lower_open=False, upper=500.0),
         "step": _positive("time", "controller sample time", default="50 ms"),
