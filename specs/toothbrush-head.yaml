@@ -11,8 +11,8 @@ robot:
   gravity_arm: 10 mm
   body: {length: 30 mm, width: 14 mm, height: 10 mm}
 motor:
-  unbalance: 2e-8 kg*m
-  speed: {min: 3000 rpm, max: 16000 rpm}
+  unbalance: 4e-7 kg*m
+  speed: {min: 1000 rpm, max: 12000 rpm}
   time_constant: 25 ms
   shape: coin
   diameter: 10 mm
@@ -24,9 +24,8 @@ brush:
   length: {min: 6 mm, max: 14 mm}
   inclination: {min: 20 deg, max: 80 deg}
 target:
-  velocity: 2 cm/s
+  velocity: 1 cm/s
   resonance: true
-  resonance_tolerance: 0.1
 limits:
   liftoff_margin: 1.5
   max_bend_angle: 10 deg
