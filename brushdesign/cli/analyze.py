@@ -48,15 +48,20 @@ def print_table(p: Performance, console: Console | None = None) -> None:
         ("inclination", f"{math.degrees(d['inclination_rad']):.3g} deg"),
         ("motor speed", f"{d['motor_speed_rad_s'] * 60 / (2 * math.pi):.5g} rpm"),
         ("bristles per set", f"{d['bristle_count']}"),
-        ("velocity (" + p.model + ")", f"{p.velocity_m_s * 100:.4g} cm/s"
-         + ("" if p.regime1["within_model"] else "  (outside the model)")),
+        ("velocity (" + p.model + ")",
+         f"{p.velocity_m_s * 100:.4g} cm/s" if p.velocity_m_s is not None
+         else f"outside the model: {p.outside_model_reason}"),
         ("  quasi-static", f"{p.regime1['velocity_quasi_static_m_s'] * 100:.4g} cm/s"),
-        ("  resonant", f"{p.regime1['velocity_resonant_m_s'] * 100:.4g} cm/s"),
-        ("natural frequency", f"{p.natural_frequency_rad_s * 60 / (2 * math.pi):.5g} rpm"),
-        ("motor / natural frequency", f"{p.resonance_ratio:.3g}"),
+        ("  resonant (body on brushes)", f"{p.regime1['velocity_resonant_m_s'] * 100:.4g} cm/s"),
+        ("first mode (body on brushes)", f"{p.modes['body_rad_s'] * 60 / (2 * math.pi):.5g} rpm"),
+        ("brush's own mode", f"{p.modes['brush_rad_s'] * 60 / (2 * math.pi):.5g} rpm"),
+        ("motor / first mode", f"{p.frequency_ratio:.3g}"),
         ("static bend angle", f"{math.degrees(p.regime1['bend_angle_rad']):.3g} deg"),
         ("dynamic bend amplitude", f"{math.degrees(p.regime1['bend_amplitude_rad']):.3g} deg"),
-        ("lift-off ratio m r w^2 / M g", f"{p.liftoff_ratio:.3g}"),
+        ("sag under the weight", f"{math.degrees(p.regime1['sag_angle_rad']):.3g} deg"),
+        ("tips slip", f"{'yes' if p.slips else 'no'} (slip ratio "
+                      f"{p.regime1['slip_ratio']:.3g})"),
+        ("lift-off ratio (per set)", f"{p.liftoff_ratio:.3g}"),
         ("stress safety factor", f"{p.stress_safety_factor:.3g}"),
     ]
     if p.regime2 is not None:
@@ -66,11 +71,13 @@ def print_table(p: Performance, console: Console | None = None) -> None:
             ("regime II velocity", f"{p.regime2['velocity_m_s'] * 100:.4g} cm/s"),
         ]
     rows.append(("regime", f"{p.regime}: {p.regime_detail['reason']}"))
-    if not p.regime1["within_model"]:
-        rows.append(("regime I model", p.regime1["model_note"]))
     for name, value in rows:
         table.add_row(name, value)
     console.print(table)
+    if p.outside_model_reason is not None:
+        console.print(f"outside the model: {p.outside_model_reason}")
+    for note in p.notes:
+        console.print(f"note: {note}")
     failing = [k for k, v in p.margins.items() if v < 1.0]
     if failing:
         console.print("[yellow]margins not met:[/yellow] " + ", ".join(

@@ -146,10 +146,12 @@ def print_summary(result: OptimizationResult, files: dict[str, Path],
     for path, value in result.values.items():
         table.add_row(path, show(path, value) if path != "brush.bristles" else str(value))
     p = result.predicted
-    table.add_row(f"velocity ({p['model']})", show("target.velocity", p["velocity_m_s"]))
+    table.add_row(f"velocity ({p['model']})",
+                  f"outside the model: {p.get('outside_model_reason')}"
+                  if p["velocity_m_s"] is None else show("target.velocity", p["velocity_m_s"]))
     table.add_row("target velocity", show("target.velocity", result.spec.target.velocity))
-    table.add_row("natural frequency", show("motor.speed", p["natural_frequency_rad_s"]))
-    table.add_row("motor / natural frequency", number(p["resonance_ratio"], 4))
+    table.add_row("first mode (body on brushes)", show("motor.speed", p["natural_frequency_rad_s"]))
+    table.add_row("motor / first mode", number(p["resonance_ratio"], 4))
     table.add_row("regime", p["regime"])
     for name, value in result.margins.items():
         mark = "" if value >= 1.0 else " [red](not met)[/red]"

@@ -200,10 +200,18 @@ def load_design_file(path: str | os.PathLike[str],
 
 def _check_predicted(spec: Spec, data: dict, source: str) -> None:
     predicted = data.get("predicted")
-    stored = predicted.get("velocity_m_s") if isinstance(predicted, dict) else None
-    if not isinstance(stored, (int, float)) or isinstance(stored, bool):
+    if not isinstance(predicted, dict) or "velocity_m_s" not in predicted:
+        raise DesignFileError("missing", path="predicted.velocity_m_s", file=source)
+    stored = predicted["velocity_m_s"]
+    if stored is not None and (not isinstance(stored, (int, float)) or isinstance(stored, bool)):
         raise DesignFileError("missing", path="predicted.velocity_m_s", file=source)
     fresh = evaluate(Design.from_spec(spec), hopping=False).velocity_m_s
+    if fresh is None or stored is None:
+        if fresh is not stored:
+            raise DesignFileError(
+                f"is {stored!r} but the stored values give {fresh!r}: the file was edited "
+                "into inconsistency", path="predicted.velocity_m_s", file=source)
+        return
     if abs(fresh - stored) > VELOCITY_RTOL * max(abs(fresh), 1e-300):
         raise DesignFileError(
             f"is {stored!r} but the stored values give {fresh!r}: the file was edited into "

@@ -25,6 +25,9 @@ def _consistency(document: dict, fresh: dict) -> str:
     """A warning when re-evaluating the design disagrees with the stored prediction."""
     stored = document["predicted"].get("velocity_m_s")
     now = fresh["velocity_m_s"]
+    if now is None or stored is None:
+        return "" if now is stored else ("the design file and a fresh evaluation disagree on "
+                                         "whether the design is inside its model")
     if not isinstance(stored, (int, float)) or isinstance(stored, bool):
         return "the design file holds no predicted speed; the values shown are re-evaluated"
     if abs(stored - now) > 1e-6 * max(abs(now), 1e-12):
@@ -49,7 +52,9 @@ def physics_context(inputs: ReportInputs) -> dict:
         "status": document["status"],
         "regime": fresh["regime"],
         "regime_reason": detail["reason"],
-        "velocity_cm_s": sections.fmt(predicted.get("velocity_m_s", 0.0) * 100.0, 3),
+        "velocity_cm_s": (sections.fmt(predicted["velocity_m_s"] * 100.0, 3)
+                          if predicted.get("velocity_m_s") is not None
+                          else "outside the model"),
         "target_cm_s": sections.fmt(spec.target.velocity * 100.0, 3),
         "motor_rpm": sections.fmt(design.motor_speed * 60.0 / (2.0 * math.pi), 4),
         "smallest_margin": sections.fmt(smallest, 3),
@@ -75,7 +80,7 @@ def physics_context(inputs: ReportInputs) -> dict:
         "solver_rows": sections.flat_rows(document.get("solver")),
         "objective_rows": sections.flat_rows(document.get("objective")),
         "physics_figures": [
-            _figure("fig-speed", figures.speed_figure(design, original, fresh["velocity_m_s"]),
+            _figure("fig-speed", figures.speed_figure(design, original, fresh["velocity_m_s"] or 0.0),
                     "Solid: the model holds with the spec's margins; dotted: it does not (bend "
                     "angle over the limit). Shaded: the lift-off margin is not met (amber) and "
                     "the body lifts off (red). Star: the design (filled on its own model)."),
