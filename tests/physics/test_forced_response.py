@@ -1,4 +1,5 @@
-"""The damped forced response of the lumped brush against a numerical integration."""
+"""The damped forced response of the brush alone (massless body) against a numerical
+integration."""
 
 from __future__ import annotations
 
@@ -20,16 +21,17 @@ UNBALANCE = 1e-7
 
 
 def _lumped_parameters() -> tuple[float, float, float]:
-    """``k_theta = 3 E I / (l^2 cos a)``, ``I_theta = M_b l / 2``, ``c = 2 zeta sqrt(k I)``."""
-    stiffness = 3 * BENDING_STIFFNESS / (LENGTH**2 * math.cos(INCLINATION))
-    inertia = BRUSH_MASS * LENGTH / 2
+    """``k_theta = 3 E I / l``, ``I_theta = M_b l^2 / 2``, ``c = 2 zeta sqrt(k I)``."""
+    stiffness = 3 * BENDING_STIFFNESS / LENGTH
+    inertia = BRUSH_MASS * LENGTH**2 / 2
     return stiffness, inertia, 2 * DAMPING * math.sqrt(stiffness * inertia)
 
 
 def _integrated_amplitude(omega: float) -> float:
-    """Steady amplitude of ``I th'' + c th' + k th = m r w^2 sin(w t)`` from rest (DOP853)."""
+    """Steady amplitude of ``I th'' + c th' + k th = m r w^2 l cos(a) sin(w t)`` from rest
+    (DOP853)."""
     stiffness, inertia, damping = _lumped_parameters()
-    force = UNBALANCE * omega**2
+    force = UNBALANCE * omega**2 * LENGTH * math.cos(INCLINATION)
     omega_n = math.sqrt(stiffness / inertia)
     settle = 16.0 / (DAMPING * omega_n)  # transient down by exp(-16)
     period = 2 * math.pi / omega
@@ -64,10 +66,10 @@ def test_dynamic_amplitude_matches_ode_integration(ratio):
 
 def test_resonant_amplitude_is_static_over_two_zeta():
     """Reference: the integrated amplitude at ``s = 1`` is ``1 / (2 zeta)`` times the
-    static angle ``F / k_theta`` (NOTES.md item 2); the undamped paper formula diverges."""
+    static angle ``F l cos(a) / k_theta``; the paper's undamped formula diverges there."""
     stiffness, inertia, _ = _lumped_parameters()
     omega_n = math.sqrt(stiffness / inertia)
-    static = UNBALANCE * omega_n**2 / stiffness
+    static = UNBALANCE * omega_n**2 * LENGTH * math.cos(INCLINATION) / stiffness
     assert _integrated_amplitude(omega_n) == pytest.approx(static / (2 * DAMPING), rel=2e-4)
     assert float(r1.amplification(omega_n, omega_n, DAMPING)) == pytest.approx(1 / (2 * DAMPING))
 

@@ -70,13 +70,13 @@ def test_lumped_natural_frequency_matches_exact_first_mode(bending_stiffness, ma
     """Reference: exact first mode of a guided-pinned Euler-Bernoulli beam.
 
     ``omega_1 = (beta_1 l)^2 / l^2 * sqrt(E I / (rho A))`` with ``beta_1 l`` the first
-    root of the frequency equation (computed above).  The lumped model
-    (``alpha -> 0``) must be within 1 % (NOTES.md item 1).
+    root of the frequency equation (computed above).  The lumped model must be within
+    1 % at every inclination.
     """
     beta_l = _first_guided_pinned_root()
     exact = beta_l**2 / length**2 * math.sqrt(bending_stiffness / mass_per_length)
     brush_mass = mass_per_length * length
-    for inclination in (0.0, 1e-6):
+    for inclination in (0.0, 1e-6, 0.8, 1.4):
         lumped = float(r1.natural_frequency(length, inclination, bending_stiffness, brush_mass))
         assert abs(lumped / exact - 1.0) < 0.01
     # and it is not the paper's dimensionally broken eq:natfrebrush, whose value
@@ -87,12 +87,13 @@ def test_lumped_natural_frequency_matches_exact_first_mode(bending_stiffness, ma
 
 
 def test_natural_frequency_inclination_convention():
-    """Reference: ``k_theta = 3 E I / (l^2 cos a)`` of ``eq:lumpedk``, so ``omega_n``
-    grows as ``1 / sqrt(cos a)``; ``t_bar = pi / (2 omega_n)``."""
+    """Reference: a beam's bending mode does not depend on its tilt (the exact
+    guided-pinned mode has no ``a`` in it), so ``omega_n`` is the same at 0 and 60 deg;
+    ``t_bar = pi / (2 omega_n)``."""
     args = (0.01, PAPER_EI, STEEL_DENSITY * PAPER_AREA * 0.01)
     base = float(r1.natural_frequency(args[0], 0.0, *args[1:]))
     tilted = float(r1.natural_frequency(args[0], math.radians(60), *args[1:]))
-    assert tilted / base == pytest.approx(1.0 / math.sqrt(0.5), rel=1e-12)
+    assert tilted == base
     assert float(r1.return_time(args[0], 0.0, *args[1:])) == pytest.approx(math.pi / (2 * base))
 
 
@@ -160,14 +161,14 @@ def test_tip_deflection_against_numerical_bvp():
 
 
 def test_static_angle_of_lumped_model_is_vertdisp():
-    """Reference: NOTES.md item 3 -- the lumped spring forced with ``F`` has the static
-    angle ``F / k_theta = F l^2 cos a / (3 E I)``, i.e. ``eq:vertdisp / l`` (one ``cos a``,
-    not ``cos^2 a``)."""
+    """Reference: ``eq:vertdisp`` -- the torque spring ``k_theta = 3 E I / l`` forced by the
+    moment ``F l cos a`` has the static angle ``F l^2 cos a / (3 E I)``, i.e.
+    ``eq:vertdisp / l`` (one ``cos a``, not ``cos^2 a``)."""
     mr, omega, l, alpha, EI = PAPER_UNBALANCE, 800.0, PAPER_LENGTH, math.radians(40), PAPER_EI
     force = mr * omega**2
     spring = float(r1.lumped_stiffness(l, alpha, EI))
     vertdisp = force * l**3 * math.cos(alpha) / (3 * EI)
-    assert force / spring == pytest.approx(vertdisp / l, rel=1e-13)
+    assert force * l * math.cos(alpha) / spring == pytest.approx(vertdisp / l, rel=1e-13)
     assert float(r1.bend_angle_static(mr, omega, l, alpha, EI)) == pytest.approx(vertdisp / l)
 
 

@@ -57,7 +57,7 @@ def test_hybrid_matches_fine_step_integration(push_over_gravity, revolutions_per
 
     Peak angle, steps per second and speed agree; the flights last the expected
     number of revolutions, and the paper's one-step-per-revolution speed overstates
-    the real one by about that factor (NOTES.md item 4).  (At 100 times gravity the
+    the real one by about that factor.  (At 100 times gravity the
     peak is 2.5 rad: far outside the small-angle model, kept as a numerical case.)
     """
     unbalance = _unbalance(push_over_gravity)
