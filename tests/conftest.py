@@ -43,28 +43,30 @@ def head_spec():
 
 @pytest.fixture(scope="session")
 def paper_design(paper_spec) -> Design:
-    """The paper's robot at 15000 rpm and 75 deg (inside the platform's workspace)."""
+    """The paper's robot at 8000 rpm and 75 deg (inside the platform's workspace; it hops)."""
     return Design.from_spec(paper_spec.with_values(
-        {"motor.speed": 15000 * 2 * math.pi / 60, "brush.inclination": math.radians(75)}))
+        {"motor.speed": 8000 * 2 * math.pi / 60, "brush.inclination": math.radians(75)}))
 
 
 @pytest.fixture(scope="session")
 def diffdrive_design(diffdrive_spec) -> Design:
-    """The differential-drive robot at 10000 rpm, 45 deg, 6 mm brushes (regime I)."""
+    """The differential-drive robot at 2100 rpm, 75 deg, 6.8 mm brushes (regime I, just
+    above the first mode of the body on its brushes)."""
     return Design.from_spec(diffdrive_spec.with_values({
-        "motor.speed": 10000 * 2 * math.pi / 60,
-        "brush.inclination": math.radians(45),
-        "brush.length": 0.006,
+        "motor.speed": 2100 * 2 * math.pi / 60,
+        "brush.inclination": math.radians(75),
+        "brush.length": 0.0068,
     }))
 
 
 @pytest.fixture(scope="session")
 def head_design(head_spec) -> Design:
-    """The toothbrush head at 9000 rpm, 40 deg, 10 mm, 600 bristles of 0.2 mm."""
+    """The toothbrush head at 2950 rpm, 74 deg, 6.2 mm, 750 bristles of 0.17 mm (regime I,
+    near the first mode of the body on its brushes)."""
     return Design.from_spec(head_spec.with_values({
-        "motor.speed": 9000 * 2 * math.pi / 60,
-        "brush.inclination": math.radians(40),
-        "brush.length": 0.010,
-        "brush.section.diameter": 0.0002,
-        "brush.bristles": 600,
+        "motor.speed": 2950 * 2 * math.pi / 60,
+        "brush.inclination": math.radians(74),
+        "brush.length": 0.0062,
+        "brush.section.diameter": 0.00017,
+        "brush.bristles": 750,
     }))
