@@ -80,7 +80,8 @@ def physics_context(inputs: ReportInputs) -> dict:
         "solver_rows": sections.flat_rows(document.get("solver")),
         "objective_rows": sections.flat_rows(document.get("objective")),
         "physics_figures": [
-            _figure("fig-speed", figures.speed_figure(design, original, fresh["velocity_m_s"] or 0.0),
+            _figure("fig-speed", figures.speed_figure(design, original,
+                                                      fresh["velocity_m_s"] or 0.0),
                     "Solid: the model holds with the spec's margins; dotted: it does not (bend "
                     "angle over the limit). Shaded: the lift-off margin is not met (amber) and "
                     "the body lifts off (red). Star: the design (filled on its own model)."),

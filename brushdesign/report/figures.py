@@ -12,9 +12,10 @@ import numpy as np
 import plotly.graph_objects as go
 from plotly.subplots import make_subplots
 
+from brushdesign.physics import coupled
 from brushdesign.physics import regime1 as r1
 from brushdesign.physics.brush import brush_set
-from brushdesign.physics.evaluate import design_terms, speed_curve
+from brushdesign.physics.evaluate import design_terms, speed_curve, speed_validity
 from brushdesign.report.style import BAD, INK, MUTED, RPM, SERIES, TEMPLATE, WARN, new_figure
 from brushdesign.spec import Design, Range, Spec
 
@@ -41,12 +42,31 @@ def plot_inclinations(design: Design, original: Spec | None) -> list[float]:
 
 
 def _validity(design: Design, omegas: np.ndarray, inclination: float, model: str) -> np.ndarray:
-    """Where regime I holds with the spec's margins (lift-off and bend angle)."""
+    """Where the regime I model holds with the spec's margins (lift-off, bend, sag, contact
+    and, for the quasi-static model, the first-mode ratio)."""
+    return speed_validity(design, omegas, inclination, model)
+
+
+def first_modes(design: Design, inclination: float | None = None) -> tuple[float, float]:
+    """``(w_b, w_n)`` [rad/s]: the body on its brushes and the brush's own first mode."""
     brush = brush_set(design)
-    terms = design_terms(design.spec, design.brush_length, inclination, omegas,
+    alpha = design.inclination if inclination is None else inclination
+    terms = design_terms(design.spec, design.brush_length, alpha, design.motor_speed,
                          brush.bending_stiffness, brush.brush_mass, brush.fiber_distance)
-    bend = terms["margins"]["bend_dynamic" if model == "resonant" else "bend_static"]
-    return (np.asarray(bend) >= 1.0) & (np.asarray(terms["margins"]["liftoff"]) >= 1.0)
+    return float(terms["omega_body"]), float(terms["omega_brush"])
+
+
+def _mark_modes(fig: go.Figure, design: Design, low: float, high: float, **where) -> None:
+    """Vertical lines at the first mode, the brush's own mode and the quasi-static limit."""
+    body, brush = first_modes(design)
+    limit = body / design.spec.limits.quasi_static_ratio
+    for value, text, dash in ((body, "first mode (body on brushes)", "dash"),
+                              (brush, "brush's own mode", "dashdot"),
+                              (limit, "quasi-static limit", "dot")):
+        if low <= value <= high:
+            fig.add_vline(x=value * RPM, line=dict(color=MUTED, dash=dash, width=1),
+                          annotation_text=text, annotation_position="top",
+                          annotation_font=dict(color=MUTED, size=10), **where)
 
 
 def _split(values: np.ndarray, valid: np.ndarray) -> tuple[list, list]:
@@ -65,8 +85,15 @@ def _split(values: np.ndarray, valid: np.ndarray) -> tuple[list, list]:
 
 
 def liftoff_speeds(spec: Spec) -> tuple[float, float]:
-    """``(omega_margin, omega_liftoff)`` [rad/s]: regime I with margin ends, the body lifts."""
-    lift = r1.liftoff_speed(spec.motor.unbalance, spec.robot.mass)
+    """``(omega_margin, omega_liftoff)`` [rad/s]: regime I with margin ends, the body lifts.
+
+    The lift-off of :func:`brushdesign.physics.evaluate.design_terms`: each set lifts its
+    share of the weight, by moments about the pivot when the spec has that geometry.
+    """
+    robot = spec.robot
+    share = robot.mass / robot.brush_sets
+    arms = robot.gravity_arm / robot.motor_arm if robot.has_regime2_geometry else 1.0
+    lift = r1.liftoff_speed(spec.motor.unbalance, share * arms)
     return lift / math.sqrt(spec.limits.liftoff_margin), lift
 
 
@@ -94,7 +121,7 @@ def speed_figure(design: Design, original: Spec | None, velocity: float) -> go.F
     models = ("quasi-static", "resonant")
     fig = make_subplots(rows=1, cols=2, shared_yaxes=True, horizontal_spacing=0.06,
                         subplot_titles=("quasi-static model (paper eq. motorrobotspeeds)",
-                                        "resonant model (damped lumped brush)"))
+                                        "resonant model (body on its brushes)"))
     top = 0.0
     for index, alpha in enumerate(plot_inclinations(design, original)):
         own = abs(alpha - design.inclination) < 1e-12
@@ -125,6 +152,7 @@ def speed_figure(design: Design, original: Spec | None, velocity: float) -> go.F
             hovertemplate="design: %{x:.0f} rpm, %{y:.3g} cm/s<extra></extra>"),
             row=1, col=col)
         _shade_liftoff(fig, design.spec, low, high, row=1, col=col)
+        _mark_modes(fig, design, low, high, row=1, col=col)
     top = max(top, velocity * 100.0)
     fig.update_layout(template=TEMPLATE, height=470,
                       title=dict(text="Speed against motor speed", x=0.0),
@@ -137,27 +165,28 @@ def speed_figure(design: Design, original: Spec | None, velocity: float) -> go.F
 
 
 def resonance_figure(design: Design, original: Spec | None) -> go.Figure:
-    """Brush resonance: amplification and bend amplitude against motor speed.
+    """Resonance of the body on its brushes: amplification and bend amplitude.
 
-    Top panel: ``1 / sqrt((1 - s^2)^2 + (2 zeta s)^2)``; bottom panel: the static
-    angle and the damped dynamic amplitude [deg] against the bend limit.
+    Top panel: the coupled model's dynamic over static bend; bottom panel: the static
+    angle and the damped dynamic amplitude [deg] against the bend limit, with the first
+    mode, the brush's own mode and the quasi-static limit marked.
     """
     spec = design.spec
     brush = brush_set(design)
-    omega_n = float(r1.natural_frequency(design.brush_length, design.inclination,
-                                         brush.bending_stiffness, brush.brush_mass))
+    body, own = first_modes(design)
     low, high = speed_range(design, original)
-    low, high = 0.5 * low, 2.0 * max(high, omega_n)
+    low, high = 0.5 * min(low, body / spec.limits.quasi_static_ratio), 2.0 * max(high, body)
     omegas = np.geomspace(low, high, 2 * _POINTS)
-    args = (spec.motor.unbalance, omegas, design.brush_length, design.inclination,
-            brush.bending_stiffness)
-    static = np.degrees(r1.bend_angle_static(*args))
-    dynamic = np.degrees(r1.bend_angle_dynamic(*args, brush.brush_mass, brush.damping_ratio))
-    gain = np.asarray(r1.amplification(omegas, omega_n, brush.damping_ratio))
-    own_gain = float(r1.amplification(design.motor_speed, omega_n, brush.damping_ratio))
-    current = float(np.degrees(r1.bend_angle_dynamic(
-        spec.motor.unbalance, design.motor_speed, design.brush_length, design.inclination,
-        brush.bending_stiffness, brush.brush_mass, brush.damping_ratio)))
+    with np.errstate(all="ignore"):
+        terms = design_terms(spec, design.brush_length, design.inclination, omegas,
+                             brush.bending_stiffness, brush.brush_mass, brush.fiber_distance)
+        here = design_terms(spec, design.brush_length, design.inclination, design.motor_speed,
+                            brush.bending_stiffness, brush.brush_mass, brush.fiber_distance)
+    static = np.degrees(np.asarray(terms["theta_static"]))
+    dynamic = np.degrees(np.asarray(terms["theta_dynamic"]))
+    gain = np.asarray(terms["amplification"])
+    own_gain = float(here["amplification"])
+    current = float(np.degrees(here["theta_dynamic"]))
     fig = make_subplots(rows=2, cols=1, shared_xaxes=True, vertical_spacing=0.06,
                         row_heights=[0.4, 0.6])
     rpm = omegas * RPM
@@ -173,19 +202,25 @@ def resonance_figure(design: Design, original: Spec | None) -> go.Figure:
                                  marker=dict(symbol="star", size=15, color=INK)), row=row, col=1)
     limit = math.degrees(spec.limits.max_bend_angle)
     fig.add_hline(y=limit, line=dict(color=BAD, dash="dot"), row=2, col=1)
-    fig.add_vline(x=omega_n * RPM, line=dict(color=MUTED, dash="dash"))
     # log axes: annotation coordinates are log10 of the values
     fig.add_annotation(x=math.log10(low * RPM), y=math.log10(limit), xref="x2", yref="y2",
                        text=f"bend limit {limit:g} deg", showarrow=False, xanchor="left",
                        yanchor="bottom", font=dict(color=BAD))
-    fig.add_annotation(x=math.log10(omega_n * RPM), y=1.0, yref="paper",
-                       text=f"natural frequency {omega_n * RPM:,.0f} rpm ", showarrow=False,
-                       xanchor="right", yanchor="top", font=dict(color=MUTED))
+    for value, text, dash in ((body, "first mode", "dash"), (own, "brush's own mode", "dashdot"),
+                              (body / spec.limits.quasi_static_ratio, "quasi-static limit",
+                               "dot")):
+        if low <= value <= high:
+            fig.add_vline(x=value * RPM, line=dict(color=MUTED, dash=dash))
+            fig.add_annotation(x=math.log10(value * RPM), y=1.0, yref="paper",
+                               text=f"{text} {value * RPM:,.0f} rpm ", showarrow=False,
+                               xanchor="right", yanchor="top", textangle=-90,
+                               font=dict(color=MUTED))
     _shade_liftoff(fig, spec, low, high, row="all", col=1)
+    positive = static[np.isfinite(static) & (static > 0)]
     top = min(max(3.0 * limit, 2.0 * current), 180.0)
-    bottom = max(min(float(static.min()), current / 10.0), 1e-6)
+    bottom = max(min(float(positive.min()) if positive.size else 1e-6, current / 10.0), 1e-6)
     fig.update_layout(template=TEMPLATE, height=560, title=dict(
-        text="Brush resonance: amplitude against motor speed", x=0.0))
+        text="Resonance of the body on its brushes: amplitude against motor speed", x=0.0))
     fig.update_xaxes(type="log")
     fig.update_xaxes(title_text="motor speed [rpm]", row=2, col=1)
     fig.update_yaxes(type="log", title_text="amplification [-]", row=1, col=1)
@@ -208,7 +243,9 @@ def regime_map_figure(design: Design, original: Spec | None, step_ratio: float |
     mass = spec.robot.mass
     masses = np.geomspace(mass / 10.0, mass * 10.0, 60)
     unbalance, margin = spec.motor.unbalance, spec.limits.liftoff_margin
-    lift = np.sqrt(masses * r1.GRAVITY / unbalance) * RPM
+    robot = spec.robot
+    arms = robot.gravity_arm / robot.motor_arm if robot.has_regime2_geometry else 1.0
+    lift = np.sqrt(masses / robot.brush_sets * arms * r1.GRAVITY / unbalance) * RPM
     with_margin = lift / math.sqrt(margin)
     low, high = speed_range(design, original)
     y_low = min(low * RPM, float(with_margin.min())) / 2.0
@@ -221,6 +258,14 @@ def regime_map_figure(design: Design, original: Spec | None, step_ratio: float |
     _region(fig, grams, lift, y_high, "rgba(214,69,69,0.28)",
             "body lifts off: regime II if the hop dominates, else transition")
     brush = brush_set(design)
+    spring = r1.body_spring(design.brush_length, brush.bending_stiffness)
+    body_modes = np.asarray(coupled.modes(masses / robot.brush_sets, brush.brush_mass,
+                                          spring)[0]) * RPM
+    fig.add_trace(go.Scatter(x=grams, y=body_modes, mode="lines", name="first mode (body on "
+                             "brushes)", line=dict(color=INK, dash="dash")))
+    fig.add_trace(go.Scatter(x=grams, y=body_modes / spec.limits.quasi_static_ratio,
+                             mode="lines", name="quasi-static limit", line=dict(color=MUTED,
+                                                                                dash="dot")))
     bend_speed = math.sqrt(spec.limits.max_bend_angle * 3.0 * brush.bending_stiffness / (
         unbalance * design.brush_length**2 * math.cos(design.inclination)))
     fig.add_hline(y=bend_speed * RPM, line=dict(color=INK, dash="dot"))

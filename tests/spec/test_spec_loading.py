@@ -85,14 +85,14 @@ def test_range_left_names_path_and_line(specs_dir):
 @pytest.mark.parametrize(
     ("replace", "by", "path", "words"),
     [
-        ("mass: 60 g", "mass: 60 g\n  mass: 70 g", "robot.mass", "given twice"),
+        ("mass: 40 g", "mass: 40 g\n  mass: 70 g", "robot.mass", "given twice"),
         ("name: toothbrush-diffdrive", "name: ''", "name", "empty"),
         ("layout: differential", "layout: diferential", "robot.layout", "did you mean"),
         ("  track_width: 40 mm\n", "", "robot.track_width", "layout .differential."),
-        ("mass: 60 g", "mass: {min: 50 g, max: 70 g}", "robot.mass", "cannot be a range"),
-        ("bristles: 40", "bristles: 0", "brush.bristles", "out of range"),
+        ("mass: 40 g", "mass: {min: 30 g, max: 70 g}", "robot.mass", "cannot be a range"),
+        ("bristles: 100", "bristles: 0", "brush.bristles", "out of range"),
         ("shape: circle", "shape: hexagon", "brush.section.shape", "not one of"),
-        ("resonance: false", "resonance: 3", "target.resonance", "true or false"),
+        ("resonance: true", "resonance: 3", "target.resonance", "true or false"),
         ("max_bend_angle: 8 deg", "max_bend_angle: 60 deg", "limits.max_bend_angle",
          "out of range"),
     ],
