@@ -10,8 +10,8 @@ import pytest
 from brushdesign.cli import main
 from brushdesign.physics.regime1 import GRAVITY
 
-FIXED = ["--set", "motor.speed=10000rpm", "--set", "brush.inclination=45deg",
-         "--set", "brush.length=6mm"]
+FIXED = ["--set", "motor.speed=2100rpm", "--set", "brush.inclination=75deg",
+         "--set", "brush.length=6.8mm"]
 
 
 def _line_of(text: str, needle: str) -> int:
@@ -37,20 +37,20 @@ def _assert_one_line_error(status, err, *words):
 
 # (name, text replaced, replacement, field path, words in the message, line marker or None)
 CATALOGUE = [
-    ("unknown-key", "  mass: 60 g", "  mas: 60 g", "robot.mas", "did you mean 'mass'", "mas:"),
-    ("wrong-dimension", "mass: 60 g", "mass: 60 mm", "robot.mass", "expected mass", "mass:"),
-    ("negative-mass", "mass: 60 g", "mass: -60 g", "robot.mass", "out of range", "mass:"),
-    ("bare-number", "mass: 60 g", "mass: 60", "robot.mass", "has no unit", "mass:"),
+    ("unknown-key", "  mass: 40 g", "  mas: 40 g", "robot.mas", "did you mean 'mass'", "mas:"),
+    ("wrong-dimension", "mass: 40 g", "mass: 40 mm", "robot.mass", "expected mass", "mass:"),
+    ("negative-mass", "mass: 40 g", "mass: -40 g", "robot.mass", "out of range", "mass:"),
+    ("bare-number", "mass: 40 g", "mass: 40", "robot.mass", "has no unit", "mass:"),
     ("inclination-0", "inclination: {min: 15 deg, max: 75 deg}", "inclination: 0 deg",
      "brush.inclination", "out of range", "inclination:"),
     ("inclination-90", "inclination: {min: 15 deg, max: 75 deg}", "inclination: 90 deg",
      "brush.inclination", "out of range", "inclination:"),
     ("min-above-max", "length: {min: 4 mm, max: 25 mm}", "length: {min: 25 mm, max: 4 mm}",
      "brush.length", "greater than max", "length: {min"),
-    ("missing-field", "  mass: 60 g\n", "", "robot", "missing field 'robot.mass'", "robot:"),
-    ("ambiguous-hz", "speed: {min: 2000 rpm, max: 14000 rpm}", "speed: 200 Hz", "motor.speed",
+    ("missing-field", "  mass: 40 g\n", "", "robot", "missing field 'robot.mass'", "robot:"),
+    ("ambiguous-hz", "speed: {min: 600 rpm, max: 6000 rpm}", "speed: 200 Hz", "motor.speed",
      "ambiguous", "speed:"),
-    ("duplicate-key", "  mass: 60 g", "  mass: 60 g\n  mass: 70 g", "robot.mass", "twice",
+    ("duplicate-key", "  mass: 40 g", "  mass: 40 g\n  mass: 70 g", "robot.mass", "twice",
      "mass: 70 g"),
     ("unknown-material", "material: nylon-6", "material: nylon6", "brush.material",
      "did you mean 'nylon-6'", "material:"),
@@ -166,42 +166,65 @@ REQUIRED = ["velocity_m_s", "natural_frequency_rad_s", "liftoff_ratio", "stress_
 
 
 def test_json_fields_and_consistency(capsys, specs_dir):
-    """Reference: the issue's --json fields, and hand formulas for the differential robot
-    (M = 60 g, m r = 1e-7 kg m, 40 nylon-6 bristles of 0.2 mm, l = 6 mm, 45 deg, 10000 rpm):
-    ``m r w^2 / (M g)``, ``sqrt(6 E I / (M_b l^3 cos a))``, ``F l^2 cos a / (3 E I)``."""
+    """Reference: the --json contract, and hand formulas for the differential robot
+    (M = 40 g on two sets, m r = 1e-6 kg m, 100 nylon-6 bristles of 0.3 mm, l = 6.8 mm,
+    75 deg, 2100 rpm): ``m r w^2 / (M_s g)``, ``sqrt(6 E I / (M_b l^3))``,
+    ``sqrt(K / (M_s + 17/35 M_b))``, ``F l^2 cos a / (3 E I)``, the sag under ``M_s g`` and
+    the step at the loaded inclination."""
     data = _analyze_json(capsys, specs_dir / "toothbrush-diffdrive.yaml", *FIXED[1::2])
-    for key in REQUIRED:
+    for key in (*REQUIRED, "modes", "frequency_ratio", "above_first_mode", "within_model",
+                "outside_model_reason", "slips"):
         assert key in data
     regime1 = data["regime1"]
-    for key in ("velocity_quasi_static_m_s", "velocity_resonant_m_s", "bend_angle_rad"):
+    for key in ("velocity_quasi_static_m_s", "velocity_resonant_m_s", "bend_angle_rad",
+                "bend_angle_dynamic_rad", "sag_angle_rad"):
         assert key in regime1
     for key in ("peak_angle_rad", "steps_per_second", "velocity_m_s"):
         assert key in data["regime2"]
-    assert data["model"] == "quasi-static"
-    assert data["velocity_m_s"] == regime1["velocity_quasi_static_m_s"]
+    assert {"sag", "slip", "contact"} <= set(data["margins"])
+    assert data["model"] == "resonant" and data["within_model"] and data["slips"]
+    assert data["outside_model_reason"] is None
+    assert data["velocity_m_s"] == regime1["velocity_resonant_m_s"]
     assert data["regime"] in ("I", "II", "transition")
-    omega = 10000 * 2 * math.pi / 60
-    alpha = math.pi / 4
-    EI = 40 * 2.5e9 * math.pi * 0.2e-3**4 / 64
-    brush_mass = 40 * 1140 * math.pi * 0.1e-3**2 * 0.006
-    assert data["liftoff_ratio"] == pytest.approx(1e-7 * omega**2 / (0.060 * GRAVITY))
-    assert data["natural_frequency_rad_s"] == pytest.approx(
-        math.sqrt(6 * EI / (brush_mass * 0.006**3 * math.cos(alpha))))
-    theta = 1e-7 * omega**2 * 0.006**2 * math.cos(alpha) / (3 * EI)
+    omega = 2100 * 2 * math.pi / 60
+    alpha, length = math.radians(75), 0.0068
+    EI = 100 * 2.5e9 * math.pi * 0.3e-3**4 / 64
+    brush_mass = 100 * 1140 * math.pi * 0.15e-3**2 * length
+    share = 0.020
+    assert data["liftoff_ratio"] == pytest.approx(1e-6 * omega**2 / (share * GRAVITY))
+    assert data["modes"]["brush_rad_s"] == pytest.approx(
+        math.sqrt(6 * EI / (brush_mass * length**3)))
+    body = math.sqrt(3 * EI / length**3 / (share + 17 / 35 * brush_mass))
+    assert data["natural_frequency_rad_s"] == pytest.approx(body, rel=1e-3)
+    assert data["modes"]["body_rad_s"] == data["natural_frequency_rad_s"]
+    assert data["frequency_ratio"] == pytest.approx(omega / data["natural_frequency_rad_s"])
+    theta = 1e-6 * omega**2 * length**2 * math.cos(alpha) / (3 * EI)
+    sag = share * GRAVITY * length**2 * math.cos(alpha) / (3 * EI)
     assert regime1["bend_angle_rad"] == pytest.approx(theta)
+    assert regime1["sag_angle_rad"] == pytest.approx(sag)
+    assert data["margins"]["sag"] == pytest.approx(math.radians(8) / sag)
+    loaded = alpha - sag
     assert regime1["velocity_quasi_static_m_s"] == pytest.approx(
-        omega / (2 * math.pi) * 0.006 * (math.cos(alpha - theta) - math.cos(alpha)))
-    assert data["stress_safety_factor"] == pytest.approx(70e6 / (3 * 2.5e9 * 1e-4 * max(
-        theta, regime1["bend_amplitude_rad"]) / 0.006))
+        omega / (2 * math.pi) * length * (math.cos(loaded - theta) - math.cos(loaded)))
+    assert data["stress_safety_factor"] == pytest.approx(70e6 / (3 * 2.5e9 * 1.5e-4 * (max(
+        theta, regime1["bend_angle_dynamic_rad"]) + sag) / length))
 
 
 def test_json_model_switch(capsys, specs_dir):
-    """Reference: ``model: resonant`` makes velocity_m_s the resonant regime I value."""
+    """Reference: the quasi-static model's validity ``w <= w_b / 3``: switched to it, the
+    design at its first mode is outside the model, with no speed and the reason."""
     spec = specs_dir / "toothbrush-diffdrive.yaml"
-    data = _analyze_json(capsys, spec, *FIXED[1::2], "model=resonant")
-    assert data["model"] == "resonant"
-    assert data["velocity_m_s"] == data["regime1"]["velocity_resonant_m_s"]
-    assert data["velocity_m_s"] != data["regime1"]["velocity_quasi_static_m_s"]
+    data = _analyze_json(capsys, spec, *FIXED[1::2], "model=quasi-static",
+                         "target.resonance=false")
+    assert data["model"] == "quasi-static"
+    assert data["velocity_m_s"] is None and data["within_model"] is False
+    assert "quasi_static_ratio" in data["outside_model_reason"]
+    assert data["margins"]["quasi_static"] < 1
+    assert data["regime1"]["velocity_quasi_static_m_s"] != data["regime1"][
+        "velocity_resonant_m_s"]
+    status, out, _ = _run(capsys, ["analyze", str(spec), *FIXED, "--set", "model=quasi-static",
+                                   "--set", "target.resonance=false"])
+    assert status == 0 and "outside the model:" in out
 
 
 def test_json_regime2_only_with_its_geometry(capsys, tmp_path, specs_dir):
@@ -220,18 +243,22 @@ def test_json_regime2_only_with_its_geometry(capsys, tmp_path, specs_dir):
 @pytest.mark.parametrize(
     ("name", "sets"),
     [
-        ("paper-fully-actuated.yaml", ["motor.speed=15000rpm", "brush.inclination=45deg"]),
+        ("paper-fully-actuated.yaml", ["motor.speed=8000rpm", "brush.inclination=75deg"]),
         ("toothbrush-diffdrive.yaml", FIXED[1::2]),
-        ("toothbrush-head.yaml", ["motor.speed=9000rpm", "brush.inclination=40deg",
-                                  "brush.length=10mm", "brush.section.diameter=0.2mm",
-                                  "brush.bristles=600"]),
+        ("toothbrush-head.yaml", ["motor.speed=2950rpm", "brush.inclination=74deg",
+                                  "brush.length=6.2mm", "brush.section.diameter=0.17mm",
+                                  "brush.bristles=750"]),
     ],
 )
 def test_bundled_specs_give_sane_numbers(capsys, specs_dir, name, sets):
-    """Reference: physical plausibility -- speeds of mm/s to dm/s, natural frequencies
-    above the motor band's order, finite margins; and the table prints."""
+    """Reference: physical plausibility -- speeds of mm/s to dm/s (or no speed with a
+    reason: the paper's robot hops), first modes above the motor band's order, finite
+    margins; and the table prints."""
     data = _analyze_json(capsys, specs_dir / name, *sets)
-    assert 1e-4 < data["velocity_m_s"] < 0.5
+    if data["velocity_m_s"] is None:
+        assert data["outside_model_reason"] and data["regime2"]["velocity_m_s"] > 0
+    else:
+        assert 1e-4 < data["velocity_m_s"] < 0.5
     assert data["natural_frequency_rad_s"] > 100
     assert data["liftoff_ratio"] > 0 and data["stress_safety_factor"] > 0
     assert all(math.isfinite(v) and v > 0 for v in data["margins"].values())

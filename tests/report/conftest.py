@@ -20,11 +20,12 @@ from brushdesign.spec import Design, parse_spec
 
 ROOT = Path(__file__).resolve().parents[2]
 
-#: The differential-drive robot at 10000 rpm, 45 deg, 6 mm brushes (regime I).
+#: The differential-drive robot at 2100 rpm, 75 deg, 6.8 mm brushes (regime I, at the
+#: first mode of the body on its brushes).
 DIFFDRIVE_VALUES = {
-    "motor.speed": 10000 * 2 * math.pi / 60,
-    "brush.inclination": math.radians(45),
-    "brush.length": 0.006,
+    "motor.speed": 2100 * 2 * math.pi / 60,
+    "brush.inclination": math.radians(75),
+    "brush.length": 0.0068,
 }
 
 
