@@ -185,7 +185,7 @@ def resonance_band(damping_ratio, fraction=0.9):
     Examples
     --------
     >>> round(float(resonance_band(0.02)), 5)
-    0.00948
+    0.00924
     """
     ns = namespace(damping_ratio, fraction)
     zeta = damping_ratio

@@ -35,9 +35,11 @@ def test_console_script_analyze_json(specs_dir):
     """Reference: --json prints exactly one JSON object (parsed back here)."""
     run = subprocess.run(
         [_script(), "analyze", str(specs_dir / "paper-fully-actuated.yaml"), "--json",
-         "--set", "motor.speed=15000rpm", "--set", "brush.inclination=45deg"],
+         "--set", "motor.speed=1000rpm", "--set", "brush.inclination=75deg"],
         capture_output=True, text=True, timeout=120, check=False)
     assert run.returncode == 0, run.stderr
     data = json.loads(run.stdout)
     assert data["name"] == "paper-fully-actuated"
-    assert data["velocity_m_s"] == data["regime1"]["velocity_resonant_m_s"]  # model: resonant
+    assert data["model"] == "resonant"
+    # the steel rods lift the 250 g body off at 1000 rpm already: no regime I speed
+    assert data["velocity_m_s"] is None and data["outside_model_reason"]

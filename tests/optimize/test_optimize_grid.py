@@ -10,7 +10,7 @@ import pytest
 from brushdesign.optimize import get_problem, optimize_spec
 from brushdesign.optimize.buildability import bristle_outer_diameter, buildability_margins
 from brushdesign.physics.brush import brush_properties
-from brushdesign.physics.evaluate import design_terms, evaluate
+from brushdesign.physics.evaluate import design_terms, evaluate, resonance_tolerance
 from brushdesign.spec import Design, parse_spec
 
 
@@ -34,50 +34,17 @@ def grid_terms(spec, length, inclination, omega):
     return terms["velocity"], margins, terms["resonance_error"]
 
 
-def test_diffdrive_optimum_matches_brute_force_grid(diffdrive_spec):
-    """Reference: a 120 x 120 grid over (length, inclination), the motor speed that meets the
-    target found by vectorized bisection (the quasi-static speed grows with omega)."""
-    spec = diffdrive_spec
-    result = optimize_spec(spec)
-    assert result.status == "optimal"
+def _resonance_grid_best(spec, lengths: int, inclinations: int, band_points: int) -> float:
+    """Largest smallest margin on a dense grid over (length, inclination) x the resonance
+    band ``omega = omega_n (1 + s)``, ``|s| <= tolerance``: grid points within 0.3 % of the
+    target velocity and inside the motor range count."""
     free = spec.free_variables()
-    length, inclination = np.meshgrid(
-        np.linspace(free["brush.length"].min, free["brush.length"].max, 120),
-        np.linspace(free["brush.inclination"].min, free["brush.inclination"].max, 120))
-    low = np.full(length.shape, free["motor.speed"].min)
-    high = np.full(length.shape, free["motor.speed"].max)
-    target = spec.target.velocity
-    reachable = (grid_terms(spec, length, inclination, high)[0] >= target) & (
-        grid_terms(spec, length, inclination, low)[0] <= target)
-    for _ in range(60):
-        middle = 0.5 * (low + high)
-        fast = grid_terms(spec, length, inclination, middle)[0] >= target
-        high = np.where(fast, middle, high)
-        low = np.where(fast, low, middle)
-    velocity, margins, _ = grid_terms(spec, length, inclination, high)
-    grid_best = float(np.max(np.where(reachable, margins, -np.inf)))
-    assert np.all(np.abs(velocity[reachable] / target - 1) < 1e-6)
-    # no grid point that meets the target beats the optimum ...
-    assert grid_best <= result.min_margin * (1 + 1e-6)
-    # ... and the optimum is no better than the grid by more than the grid resolution
-    assert result.min_margin <= grid_best * 1.02
-
-
-def test_resonant_head_optimum_matches_brute_force_grid(head_spec):
-    """Reference: a dense grid over (length, inclination) x the resonance band
-    omega = omega_n (1 + s), |s| <= tolerance, with the bristles fixed; grid points within
-    0.3 % of the target velocity and inside the motor range count.  The fixed bristles
-    (1500 of 0.12 mm, 10 tufts) are ones the exact mount rule can hold; the mount margin
-    moves about 4 % per degree, hence the 1/3 deg inclination grid."""
-    spec = head_spec.with_values({"brush.bristles": 1500, "brush.section.diameter": 0.00012})
-    result = optimize_spec(spec)
-    assert result.status == "optimal"
-    free = spec.free_variables()
-    tolerance = spec.target.resonance_tolerance
+    tolerance = float(resonance_tolerance(spec))
     length, inclination, band = np.meshgrid(
-        np.linspace(free["brush.length"].min, free["brush.length"].max, 33),
-        np.linspace(free["brush.inclination"].min, free["brush.inclination"].max, 181),
-        np.linspace(-tolerance, tolerance, 401), indexing="ij")
+        np.linspace(free["brush.length"].min, free["brush.length"].max, lengths),
+        np.linspace(free["brush.inclination"].min, free["brush.inclination"].max,
+                    inclinations),
+        np.linspace(-tolerance, tolerance, band_points), indexing="ij")
     _, _, error = grid_terms(spec, length, inclination, np.ones_like(length))
     omega_n = 1.0 / (error + 1.0)
     omega = omega_n * (1.0 + band)
@@ -86,10 +53,31 @@ def test_resonant_head_optimum_matches_brute_force_grid(head_spec):
     ok = (np.abs(velocity / spec.target.velocity - 1) < 3e-3) & (omega >= speed.min) & (
         omega <= speed.max)
     assert ok.sum() > 10
-    grid_best = float(np.max(margins[ok]))
+    return float(np.max(margins[ok]))
+
+
+def test_diffdrive_optimum_matches_brute_force_grid(diffdrive_spec):
+    """Reference: a dense grid over (length, inclination) x the resonance band (see
+    ``_resonance_grid_best``); the optimum is no worse than any grid point and no better
+    than the grid by more than its resolution."""
+    result = optimize_spec(diffdrive_spec)
+    assert result.status == "optimal"
+    grid_best = _resonance_grid_best(diffdrive_spec, 61, 121, 201)
     assert grid_best <= result.min_margin * 1.01
     assert result.min_margin <= grid_best * 1.03
-    assert abs(result.resonance_ratio - 1) <= tolerance + 1e-6
+    assert abs(result.resonance_ratio - 1) <= float(resonance_tolerance(diffdrive_spec)) + 1e-6
+
+
+def test_resonant_head_optimum_matches_brute_force_grid(head_spec):
+    """Reference: the same dense grid with the bristles fixed (750 of 0.17 mm, a count the
+    exact mount rule can hold)."""
+    spec = head_spec.with_values({"brush.bristles": 750, "brush.section.diameter": 0.00017})
+    result = optimize_spec(spec)
+    assert result.status == "optimal"
+    grid_best = _resonance_grid_best(spec, 33, 181, 201)
+    assert grid_best <= result.min_margin * 1.01
+    assert result.min_margin <= grid_best * 1.03
+    assert abs(result.resonance_ratio - 1) <= float(resonance_tolerance(spec)) + 1e-6
 
 
 def test_optimum_agrees_with_analysis_and_regime2(diffdrive_spec):
@@ -121,17 +109,21 @@ def test_objective_gradient_matches_finite_differences(head_spec):
 
 
 def test_sensitivity_matches_finite_difference_resolve(diffdrive_spec):
-    """Reference: re-optimizing with the bend limit moved +-0.5 % (finite difference of the
-    optimal log smallest margin) against the multiplier-based gain."""
+    """Reference: re-optimizing with the lift-off margin moved +0.5 % and -0.5 % (one-sided
+    finite differences of the optimal log smallest margin) against the multiplier-based
+    gain.  The robust optimum balances slip against lift-off at the edge of the resonance
+    band, where the active set changes with the parameter: the optimal value has a kink, and
+    the multiplier is the derivative on one side of it."""
     result = optimize_spec(diffdrive_spec)
-    gain = {s.parameter: s.gain for s in result.sensitivities}["limits.max_bend_angle"]
-    limit = diffdrive_spec.limits.max_bend_angle
+    gain = {s.parameter: s.gain for s in result.sensitivities}["limits.liftoff_margin"]
+    limit = diffdrive_spec.limits.liftoff_margin
     step = 0.005 * limit
-    outs = []
+    centre = math.log(result.min_margin)
+    sides = []
     for sign in (1, -1):
-        spec = diffdrive_spec.with_values({"limits.max_bend_angle": limit + sign * step})
-        outs.append(math.log(optimize_spec(spec).min_margin))
-    assert gain == pytest.approx((outs[0] - outs[1]) / (2 * step), rel=2e-2)
+        spec = diffdrive_spec.with_values({"limits.liftoff_margin": limit + sign * step})
+        sides.append(sign * (math.log(optimize_spec(spec).min_margin) - centre) / step)
+    assert min(abs(gain / side - 1) for side in sides) < 2e-2
 
 
 def test_whole_bristle_count_and_neighbours(head_spec):
@@ -149,15 +141,17 @@ def test_whole_bristle_count_and_neighbours(head_spec):
 
 
 def test_paper_robot_is_infeasible_and_says_why(paper_spec):
-    """Reference: the paper's own numbers (NOTES.md item 5): lift-off caps the motor at
-    sqrt(M g / (1.5 m r)) and the 2.4 mm steel rod resonates far above the motor range."""
+    """Reference: the paper's own numbers and the lift-off balance written out: each of the
+    three sets lifts a third of the body at sqrt(M g / (3 m r)), below the motor's lowest
+    speed, and the 2.4 mm steel rods put the first mode far above the motor range."""
     result = optimize_spec(paper_spec)
     assert result.status == "infeasible"
     assert "liftoff" in result.binding_names
     assert "target.velocity" in result.binding_names
     assert "target.resonance" in result.binding_names
-    cap = math.sqrt(paper_spec.robot.mass * 9.80665 / (1.5 * paper_spec.motor.unbalance))
-    assert result.values["motor.speed"] == pytest.approx(cap, rel=1e-2)
+    cap = math.sqrt(paper_spec.robot.mass / 3 * 9.80665 / paper_spec.motor.unbalance)
+    assert cap < paper_spec.motor.speed.min
+    assert result.values["motor.speed"] == pytest.approx(paper_spec.motor.speed.min, rel=1e-6)
     assert result.reachable["max_velocity_m_s"] < paper_spec.target.velocity
     assert result.reachable["natural_frequency_rad_s"] > paper_spec.motor.speed.max
     text = " ".join(result.explanation)
@@ -174,5 +168,5 @@ def test_spec_without_free_variable_is_an_input_error(diffdrive_design):
 
 def test_parse_spec_round_trip_keeps_problem_cached(diffdrive_spec):
     """Reference: the structure key -- a spec with new numbers reuses the built solver."""
-    other = parse_spec(diffdrive_spec.text.replace("mass: 60 g", "mass: 80 g"))
+    other = parse_spec(diffdrive_spec.text.replace("mass: 40 g", "mass: 80 g"))
     assert get_problem(other) is get_problem(diffdrive_spec)
