@@ -36,7 +36,7 @@ def test_same_spec_gives_byte_identical_design_json(tmp_path, specs_dir):
 def test_infeasible_spec_exits_3_and_names_the_binding_constraint(tmp_path, specs_dir, capsys):
     """Reference: the lift-off bound sqrt(M g / (1.5 m r)) of a spec whose target needs more."""
     text = (specs_dir / "toothbrush-diffdrive.yaml").read_text().replace(
-        "velocity: 3 cm/s", "velocity: 300 cm/s")
+        "velocity: 1 cm/s", "velocity: 300 cm/s")
     spec = tmp_path / "fast.yaml"
     spec.write_text(text)
     out = tmp_path / "out"

@@ -14,11 +14,11 @@ def test_sweep_marks_infeasible_points_and_exits_0(tmp_path, specs_dir, capsys):
     """Reference: the single-point optimizer at the same target (each sweep row is one)."""
     out = tmp_path / "sweep"
     assert main(["sweep", str(specs_dir / "toothbrush-diffdrive.yaml"), "--vary",
-                 "target.velocity=2cm/s:300cm/s:2", "-o", str(out), "--json"]) == 0
+                 "target.velocity=1cm/s:300cm/s:2", "-o", str(out), "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     statuses = [p["status"] for p in data["points"]]
     assert statuses == ["optimal", "infeasible"]
-    assert data["points"][0]["velocity_m_s"] == pytest.approx(0.02, rel=1e-6)
+    assert data["points"][0]["velocity_m_s"] == pytest.approx(0.01, rel=1e-6)
     assert data["points"][0]["binding"]
     rows = list(csv.DictReader((out / "sweep.csv").open()))
     assert [r["status"] for r in rows] == statuses
