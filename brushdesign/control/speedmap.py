@@ -5,7 +5,7 @@ design is used on ``0 <= omega <= omega_max(inclination)``, where
 ``omega_max`` is the smallest of
 
 * the motor's largest speed (when the spec gave the motor speed as a range),
-* the lift-off bound ``sqrt(M g / (liftoff_margin m r))``,
+* the lift-off bound (each set lifting its share of the weight) over ``sqrt(liftoff_margin)``,
 * the bend-angle limit and the stress limit (the margins of
   :func:`brushdesign.physics.evaluate.design_terms` reaching 1; the static
   bend for the quasi-static model, the dynamic one for the resonant model),
@@ -25,9 +25,8 @@ import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
 from brushdesign.errors import SpecError
-from brushdesign.physics import regime1 as r1
 from brushdesign.physics.brush import brush_set
-from brushdesign.physics.evaluate import design_terms
+from brushdesign.physics.evaluate import design_terms, liftoff_speed
 from brushdesign.spec.loader import parse_spec
 from brushdesign.spec.model import Design, Range, Spec
 
@@ -35,8 +34,9 @@ LIMIT_NAMES = ("motor", "liftoff", "bend", "stress", "speed_peak")
 
 
 def liftoff_valid_speed(spec: Spec) -> float:
-    """``sqrt(M g / (liftoff_margin m r))`` [rad/s]: the largest regime-I-valid motor speed."""
-    return r1.liftoff_speed(spec.motor.unbalance * spec.limits.liftoff_margin, spec.robot.mass)
+    """The lift-off speed over ``sqrt(liftoff_margin)`` [rad/s]: the largest regime-I-valid
+    motor speed (the lift-off of :func:`brushdesign.physics.evaluate.liftoff_speed`)."""
+    return float(liftoff_speed(spec)) / math.sqrt(spec.limits.liftoff_margin)
 
 
 def motor_range_max(spec: Spec) -> float | None:

@@ -144,6 +144,19 @@ def design_terms(spec: Spec, length, inclination, omega, bending_stiffness, brus
     }
 
 
+def liftoff_speed(spec: Spec):
+    """Motor speed at which the ``liftoff_ratio`` of :func:`design_terms` reaches 1 [rad/s].
+
+    ``sqrt(M_s g w_G / (m r w))`` with the regime II geometry, ``sqrt(M_s g / (m r))``
+    without, ``M_s`` the weight share of one brush set.
+    """
+    robot = spec.robot
+    ns = namespace(spec.motor.unbalance, robot.mass)
+    share = robot.mass / robot.brush_sets
+    arms = robot.gravity_arm / robot.motor_arm if robot.has_regime2_geometry else 1.0
+    return ns.sqrt(share * arms * r1.GRAVITY / spec.motor.unbalance)
+
+
 def resonance_tolerance(spec: Spec):
     """The resonance band ``|omega / omega_n - 1| <= tolerance`` of a spec [-].
 

@@ -15,7 +15,12 @@ from plotly.subplots import make_subplots
 from brushdesign.physics import coupled
 from brushdesign.physics import regime1 as r1
 from brushdesign.physics.brush import brush_set
-from brushdesign.physics.evaluate import design_terms, speed_curve, speed_validity
+from brushdesign.physics.evaluate import (
+    design_terms,
+    liftoff_speed,
+    speed_curve,
+    speed_validity,
+)
 from brushdesign.report.style import BAD, INK, MUTED, RPM, SERIES, TEMPLATE, WARN, new_figure
 from brushdesign.spec import Design, Range, Spec
 
@@ -90,10 +95,7 @@ def liftoff_speeds(spec: Spec) -> tuple[float, float]:
     The lift-off of :func:`brushdesign.physics.evaluate.design_terms`: each set lifts its
     share of the weight, by moments about the pivot when the spec has that geometry.
     """
-    robot = spec.robot
-    share = robot.mass / robot.brush_sets
-    arms = robot.gravity_arm / robot.motor_arm if robot.has_regime2_geometry else 1.0
-    lift = r1.liftoff_speed(spec.motor.unbalance, share * arms)
+    lift = float(liftoff_speed(spec))
     return lift / math.sqrt(spec.limits.liftoff_margin), lift
 
 

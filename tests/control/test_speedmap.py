@@ -47,10 +47,11 @@ def test_limit_is_valid_and_on_the_increasing_branch(diffdrive_design):
 
 
 def test_paper_robot_is_liftoff_limited(paper_design):
-    """Reference: the closed form sqrt(M g / (margin m r)) (NOTES.md item 5)."""
+    """Reference: the closed form sqrt(M_s g w_G / (margin m r w)), each of the three sets
+    lifting a third of the body (equal arms here)."""
     spec = paper_design.spec
     speed_map = SpeedMap.build(paper_design, np.radians([60.0, 75.0]))
-    expected = math.sqrt(spec.robot.mass * 9.80665 / (1.5 * spec.motor.unbalance))
+    expected = math.sqrt(spec.robot.mass / 3 * 9.80665 / (1.5 * spec.motor.unbalance))
     assert np.allclose(speed_map.omega_max, expected, rtol=1e-4)
     assert speed_map.binding == ("liftoff", "liftoff")
     assert np.all(speed_map.speed_max < 0.035 / 100)
