@@ -10,7 +10,7 @@ from brushdesign.cli import main
 
 PAPER = "specs/paper-fully-actuated.yaml"
 DIFF = "specs/toothbrush-diffdrive.yaml"
-FIXED = ["--set", "brush.length=6mm", "--set", "brush.inclination=45deg"]
+FIXED = ["--set", "brush.length=6.8mm", "--set", "brush.inclination=75deg"]
 
 
 def _run_json(capsys, argv) -> dict:
@@ -19,7 +19,8 @@ def _run_json(capsys, argv) -> dict:
 
 
 def test_paper_robot_reports_out_of_reach_reference(capsys, specs_dir, tmp_path):
-    """Reference: NOTES.md item 5, lift-off caps regime I far below 3.5 cm/s."""
+    """Reference: the lift-off balance written out: the paper's robot lifts off at its
+    lowest motor speed, so regime I caps the speed far below 3.5 cm/s."""
     out = _run_json(capsys, ["track", str(specs_dir.parent / PAPER), "--size", "2cm",
                              "--speed", "3.5cm/s", "--json", "-o", str(tmp_path)])
     assert out["limits"]["reference_exceeds_reachable"] is True
@@ -37,7 +38,7 @@ def test_paper_robot_reports_out_of_reach_reference(capsys, specs_dir, tmp_path)
 def test_saved_files_are_reproducible(capsys, specs_dir, tmp_path):
     """Reference: a second run of the same command (byte-identical outputs)."""
     argv = ["track", str(specs_dir.parent / DIFF), *FIXED, "--trajectory", "circle",
-            "--size", "6cm", "--speed", "3cm/s"]
+            "--size", "6cm", "--speed", "0.5cm/s"]
     assert main([*argv, "-o", str(tmp_path / "a")]) == 0
     assert main([*argv, "-o", str(tmp_path / "b")]) == 0
     capsys.readouterr()

@@ -61,8 +61,8 @@ def design_document(spec_text: str, values: dict, status: str = "optimal",
 
 
 #: The small tracking experiment the report fixtures run through ``brushdesign track``:
-#: the paper's two speeds (the default) on a 5 cm circle.
-TRACK_OPTIONS = ("--size", "5cm")
+#: two speeds the design reaches (half and all of its 1 cm/s) on a 5 cm circle.
+TRACK_OPTIONS = ("--size", "5cm", "--speed", "0.5cm/s,1cm/s")
 #: The small swarm run of the fixtures, through ``brushdesign swarm``.
 SWARM_OPTIONS = ("--robots", "5", "--steps", "40", "--seed", "1")
 

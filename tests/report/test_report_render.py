@@ -34,7 +34,7 @@ def test_full_report_shows_every_section(make_design):
     for text in ("Design variables against their bounds", "Constraints", "Sensitivities",
                  "Bill of materials", "unit cost estimate", "body.stl", "brush-mount.stl",
                  "Solve_Succeeded", "spec SHA-256", "body: {length: 45 mm",
-                 "speed: {min: 2000 rpm"):
+                 "speed: {min: 600 rpm"):
         assert text in html, text
     assert 'class="tag tag-binding">binding' in html
     assert "no tracking experiment yet" not in html
@@ -107,12 +107,12 @@ def test_broken_design_file_is_refused(make_design, damage):
     if damage == "drop-predicted":
         del document["predicted"]
     elif damage == "edit-spec":
-        document["spec"]["text"] = document["spec"]["text"].replace("60 g", "90 g")
+        document["spec"]["text"] = document["spec"]["text"].replace("40 g", "90 g")
     elif damage == "format":
         document["format"] = 2
     text = json.dumps(document)
     if damage == "nan-value":
-        text = text.replace('"brush.length": 0.006', '"brush.length": NaN')
+        text = text.replace('"brush.length": 0.0068', '"brush.length": NaN')
     path.write_text(text)
     with pytest.raises(DesignFileError) as info:
         render_report(path)
@@ -120,30 +120,43 @@ def test_broken_design_file_is_refused(make_design, damage):
 
 
 def test_speed_curve_validity_matches_the_closed_form(make_design, diffdrive_design):
-    """Reference: eq:vertdisp, theta = m r w^2 l^2 cos(a) / (3 E I), against the limit.
+    """Reference: eq:vertdisp, theta = m r w^2 l^2 cos(a) / (3 E I), against the limit, the
+    per-set lift-off bound sqrt(M_s g / (margin m r)) and the quasi-static limit
+    w <= w_b / 3 with w_b = sqrt(K / (M_s + 17/35 M_b)) (Rayleigh, to 0.1 %).
 
-    A point of the quasi-static curve is drawn solid exactly where that angle is
-    within the bend limit and the lift-off margin holds.
+    A point of the quasi-static curve is drawn solid exactly where these hold (below w_b / 3
+    the dynamic bend is within 12.5 % of the static one and the floor's normal force stays
+    positive, so those limits add nothing here; the sag is checked once).
     """
     design = diffdrive_design
     spec = design.spec
     fig = speed_figure(design, None, 0.03)
     brush = brush_set(design)
-    liftoff_speed = math.sqrt(spec.robot.mass * 9.80665 / (spec.limits.liftoff_margin
-                                                            * spec.motor.unbalance))
+    share = spec.robot.mass / 2
+    liftoff_speed = math.sqrt(share * 9.80665 / (spec.limits.liftoff_margin
+                                                 * spec.motor.unbalance))
+    spring = 3 * brush.bending_stiffness / design.brush_length**3
+    body = math.sqrt(spring / (share + 17 / 35 * brush.brush_mass))
     checked = 0
     for trace in fig.data:
         if trace.xaxis != "x" or trace.mode != "lines" or "not valid" in trace.name:
             continue
+        if not trace.name.split()[0].replace(".", "").isdigit():
+            continue
         alpha = math.radians(float(trace.name.split()[0]))
+        sag = share * 9.80665 * design.brush_length**2 * math.cos(alpha) / (
+            3 * brush.bending_stiffness)
+        assert sag < spec.limits.max_bend_angle
         for rpm, value in zip(trace.x, trace.y, strict=True):
             omega = rpm * 2 * math.pi / 60
             theta = spec.motor.unbalance * omega**2 * design.brush_length**2 * math.cos(
                 alpha) / (3 * brush.bending_stiffness)
-            inside = theta <= spec.limits.max_bend_angle and omega <= liftoff_speed
-            assert (value is not None) == inside
-            checked += 1
-    assert checked > 1000
+            inside = (theta <= spec.limits.max_bend_angle and omega <= liftoff_speed
+                      and omega <= body / 3)
+            if abs(omega / (body / 3) - 1) > 2e-3:  # the Rayleigh estimate's resolution
+                assert (value is not None) == inside
+                checked += 1
+    assert checked > 500
 
 
 def test_decimate_keeps_the_shape_and_is_deterministic():

@@ -21,11 +21,11 @@ from .conftest import SWARM_OPTIONS, run_companions
 
 
 def test_tracking_reader_takes_every_run_track_writes(companions):
-    """Reference: the default speed list of ``track`` (3.5 and 7 cm/s) and its step count."""
+    """Reference: the fixture's speed list of ``track`` (0.5 and 1 cm/s) and its step count."""
     tracking, _ = companions
     runs = tracking_runs(tracking)
     # the speed is the sampled path's length over its duration (a polygon inside the arc)
-    assert [run["speed_m_s"] for run in runs] == pytest.approx([0.035, 0.07], rel=1e-4)
+    assert [run["speed_m_s"] for run in runs] == pytest.approx([0.005, 0.01], rel=1e-4)
     for run in runs:
         n = len(run["t"])
         assert n > 10 and len(run["reference"][0]) == n
@@ -73,14 +73,14 @@ def test_saved_timings_are_shown(tmp_path):
 
 def test_report_shows_both_speeds_and_says_timings_are_not_saved(make_design):
     html = render_report(make_design())
-    assert "reference speeds 3.5 and 7 cm/s" in html
+    assert "reference speeds 0.5 and 1 cm/s" in html
     assert 'id="fig-solve-times"' not in html
     assert "printed by &#39;brushdesign track&#39; and not saved" in html
     rows = re.findall(r"<tr><td class=\"num\">([0-9.]+)</td><td class=\"\">(\w+)</td>", html)
-    assert rows == [("3.5", "mpc"), ("3.5", "point"), ("7", "mpc"), ("7", "point")]
+    assert rows == [("0.5", "mpc"), ("0.5", "point"), ("1", "mpc"), ("1", "point")]
     (paths,) = re.findall(r'data-target="fig-tracking-paths">(.*?)</script>', html, re.DOTALL)
     titles = [a["text"] for a in json.loads(paths)["layout"]["annotations"]]
-    assert titles == ["reference speed 3.5 cm/s", "reference speed 7 cm/s"]
+    assert titles == ["reference speed 0.5 cm/s", "reference speed 1 cm/s"]
 
 
 @pytest.mark.parametrize("damage, named", [
