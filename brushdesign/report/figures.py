@@ -70,7 +70,7 @@ def _mark_modes(fig: go.Figure, design: Design, low: float, high: float, **where
                               (limit, "quasi-static limit", "dot")):
         if low <= value <= high:
             fig.add_vline(x=value * RPM, line=dict(color=MUTED, dash=dash, width=1),
-                          annotation_text=text, annotation_position="top",
+                          annotation_text=text, annotation_position="bottom right",
                           annotation_font=dict(color=MUTED, size=10), **where)
 
 
