@@ -61,12 +61,11 @@ def diffdrive_design(diffdrive_spec) -> Design:
 
 @pytest.fixture(scope="session")
 def head_design(head_spec) -> Design:
-    """The toothbrush head at 2950 rpm, 74 deg, 6.2 mm, 750 bristles of 0.17 mm (regime I,
-    near the first mode of the body on its brushes)."""
+    """The toothbrush head at 9000 rpm, 40 deg, 10 mm, 600 bristles of 0.2 mm."""
     return Design.from_spec(head_spec.with_values({
-        "motor.speed": 2950 * 2 * math.pi / 60,
-        "brush.inclination": math.radians(74),
-        "brush.length": 0.0062,
-        "brush.section.diameter": 0.00017,
-        "brush.bristles": 750,
+        "motor.speed": 9000 * 2 * math.pi / 60,
+        "brush.inclination": math.radians(40),
+        "brush.length": 0.010,
+        "brush.section.diameter": 0.0002,
+        "brush.bristles": 600,
     }))
