@@ -186,13 +186,13 @@ def test_huge_values_inside_the_schema_are_a_clear_error(diffdrive_spec) -> None
 
 def test_optimize_whose_closest_design_tips_over_is_out_of_reach(tmp_path: Path,
                                                                  run_cli) -> None:
-    """A 5 g robot with a 1e-4 kg m unbalance tips over at every speed of its range.
+    """A 5 g robot with a 1e-3 kg m unbalance tips over at every speed of its range.
 
-    Reference: the lift-off ratio ``m r w^2 / (M g)`` is about 90 already at the
-    range's lowest speed (2000 rpm), far past lift-off; exit 3, nothing written.
+    Reference: the lift-off ratio per set ``m r w^2 / (M_s g)`` is about 160 already at
+    the range's lowest speed (600 rpm), far past lift-off; exit 3, nothing written.
     """
-    text = support.DIFFDRIVE.read_text("utf-8").replace("mass: 60 g", "mass: 5 g").replace(
-        "unbalance: 1e-7 kg*m", "unbalance: 1e-4 kg*m")
+    text = support.DIFFDRIVE.read_text("utf-8").replace("mass: 40 g", "mass: 5 g").replace(
+        "unbalance: 1e-6 kg*m", "unbalance: 1e-3 kg*m")
     spec = tmp_path / "tips.yaml"
     spec.write_text(text, "utf-8")
     status, _, err = run_cli("optimize", spec, "-o", tmp_path / "out", "--no-cad", "--no-report",
