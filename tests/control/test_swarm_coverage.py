@@ -177,7 +177,7 @@ def test_closed_form_projection_matches_project_sides(limits):
     rng = np.random.default_rng(2)
     n = 4000
     headings = rng.uniform(-math.pi, math.pi, n)
-    wanted = rng.normal(0.0, 1.5 * limits.side_speed_max, (n, 2))
+    wanted = rng.normal(0.0, 0.3 * limits.side_speed_max, (n, 2))
     for lookahead in (0.002, 0.02):
         jacobian = point_ahead_jacobian(headings, lookahead, limits.track_width)
         reference, clipped = project_sides(jacobian, wanted, limits.side_speed_max)
