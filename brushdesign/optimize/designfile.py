@@ -302,8 +302,10 @@ def check_record(fixed: Spec, original: Spec, data: dict, source: str) -> None:
         Naming the first field that differs.
     """
     predicted = data.get("predicted")
-    stored = predicted.get("velocity_m_s") if isinstance(predicted, dict) else None
-    if not isinstance(stored, (int, float)) or isinstance(stored, bool):
+    if not isinstance(predicted, dict) or "velocity_m_s" not in predicted:
+        raise DesignFileError("missing", path="predicted.velocity_m_s", file=source)
+    stored = predicted["velocity_m_s"]
+    if stored is not None and (not isinstance(stored, (int, float)) or isinstance(stored, bool)):
         raise DesignFileError("missing", path="predicted.velocity_m_s", file=source)
     fresh = recomputed_record(fixed, original)
     found = _difference(stored, fresh["predicted"]["velocity_m_s"],  # type: ignore[index]

@@ -194,7 +194,7 @@ class Target:
 
     velocity: float
     resonance: bool = False
-    resonance_tolerance: float = 0.05
+    resonance_tolerance: float | None = None
 
 
 @dataclass(frozen=True)
@@ -205,6 +205,7 @@ class Limits:
     max_bend_angle: float = math.radians(8.0)
     stress_safety_factor: float = 2.0
     max_length_to_body: float = 1.0
+    quasi_static_ratio: float = 3.0
 
 
 @dataclass(frozen=True)

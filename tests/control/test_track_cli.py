@@ -10,7 +10,7 @@ from brushdesign.cli import main
 
 PAPER = "specs/paper-fully-actuated.yaml"
 DIFF = "specs/toothbrush-diffdrive.yaml"
-FIXED = ["--set", "brush.length=6mm", "--set", "brush.inclination=45deg"]
+FIXED = ["--set", "brush.length=6.8mm", "--set", "brush.inclination=75deg"]
 
 
 def _run_json(capsys, argv, status: int = 0) -> dict:
@@ -40,7 +40,7 @@ def test_paper_robot_reports_out_of_reach_reference(capsys, specs_dir, tmp_path)
 def test_saved_files_are_reproducible(capsys, specs_dir, tmp_path):
     """Reference: a second run of the same command (byte-identical outputs)."""
     argv = ["track", str(specs_dir.parent / DIFF), *FIXED, "--trajectory", "circle",
-            "--size", "6cm", "--speed", "3cm/s"]
+            "--size", "6cm", "--speed", "0.5cm/s"]
     assert main([*argv, "-o", str(tmp_path / "a")]) == 0
     assert main([*argv, "-o", str(tmp_path / "b")]) == 0
     capsys.readouterr()

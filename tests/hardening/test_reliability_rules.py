@@ -517,7 +517,7 @@ def test_a_real_ctrl_c_stops_at_any_stage(command: list[str], delay: float, tmp_
 
 @pytest.mark.parametrize("argv,option", [
     (["track", "--size", "1e-300m"], "--size"),
-    (["track", "--size", "1 um"], "--size"),
+    (["track", "--size", "0.1 um"], "--size"),
     (["track", "--size", "1e300 m"], "--size"),
     (["swarm", "--domain", "1e300 m x 1e300 m"], "--domain"),
     (["swarm", "--domain", "1e-300 m x 1 m"], "--domain"),

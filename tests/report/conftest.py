@@ -21,11 +21,12 @@ from brushdesign.spec import Design, parse_spec
 
 ROOT = Path(__file__).resolve().parents[2]
 
-#: The differential-drive robot at 10000 rpm, 45 deg, 6 mm brushes (regime I).
+#: The differential-drive robot at 2100 rpm, 75 deg, 6.8 mm brushes (regime I, at the
+#: first mode of the body on its brushes).
 DIFFDRIVE_VALUES = {
-    "motor.speed": 10000 * 2 * math.pi / 60,
-    "brush.inclination": math.radians(45),
-    "brush.length": 0.006,
+    "motor.speed": 2100 * 2 * math.pi / 60,
+    "brush.inclination": math.radians(75),
+    "brush.length": 0.0068,
 }
 
 
@@ -62,8 +63,9 @@ def design_document(spec_text: str, values: dict, status: str = "optimal",
 
 
 #: The small tracking experiment the report fixtures run through ``brushdesign track``:
-#: the paper's two speeds on a 5 cm circle, the plain MPC and the point tracker.
-TRACK_OPTIONS = ("--size", "5cm", "--speed", "3.5cm/s,7cm/s", "--controller", "both")
+#: two speeds the design reaches (half and all of its 1 cm/s) on a 5 cm circle, the plain
+#: MPC and the point tracker.
+TRACK_OPTIONS = ("--size", "5cm", "--speed", "0.5cm/s,1cm/s", "--controller", "both")
 #: The small swarm run of the fixtures, through ``brushdesign swarm``.
 SWARM_OPTIONS = ("--robots", "5", "--steps", "40", "--seed", "1")
 
