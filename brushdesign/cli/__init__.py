@@ -16,7 +16,7 @@ from collections.abc import Sequence
 from brushdesign import __version__
 from brushdesign.errors import BrushDesignError, InfeasibleError, InputError, SpecError
 
-COMMANDS = ("analyze", "optimize", "sweep", "track", "cad", "report", "swarm")
+COMMANDS = ("analyze", "optimize", "sweep", "track", "cad", "report", "swarm", "components")
 
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT, EXIT_INFEASIBLE = 0, 1, 2, 3
 

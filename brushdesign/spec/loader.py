@@ -7,6 +7,7 @@ file, the line and the field path.
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import math
 import os
@@ -22,6 +23,7 @@ from brushdesign.spec.model import (
     Body,
     Brush,
     Cad,
+    Components,
     Control,
     Limits,
     Material,
@@ -257,6 +259,8 @@ class _Reader:
             return self.material(raw, path)
         if kind == "section":
             return self.section(raw, path)
+        if kind == "component":
+            return self.component(raw, path)
         if isinstance(raw, dict) and set(raw) & {"min", "max"}:
             if not spec_field.variable:
                 raise self.error(path, "cannot be a range {min, max}: give one value")
@@ -331,6 +335,14 @@ class _Reader:
             return {"name": "custom", **self.group(raw, MATERIAL_FIELDS, path)}
         raise self.error(path, f"expected a material name or a mapping, got {_kind(raw)}")
 
+    def component(self, raw: object, path: str) -> object:
+        from brushdesign.components import lookup  # the catalogue reads the units module
+
+        try:
+            return lookup(path.rsplit(".", 1)[-1], raw, path)
+        except SpecError as exc:
+            raise self.error(exc.path or path, exc.message) from None
+
     def section(self, raw: object, path: str) -> dict[str, object]:
         if not isinstance(raw, dict):
             raise self.error(path, f"expected a mapping with 'shape', got {_kind(raw)}")
@@ -385,6 +397,9 @@ def _build(v: dict, source: str, text: str) -> Spec:
             "target.resonance needs model: resonant (the quasi-static model ignores the brush "
             "dynamics, so the speed it predicts at resonance would be wrong)", path="model")
     motor_defaults = {"cylinder": (0.007, 0.020), "coin": (0.010, 0.0034)}[motor_raw["shape"]]
+    named_motor = v["components"]["motor"]
+    if named_motor is not None:
+        motor_defaults = (named_motor.size[1], named_motor.size[0])
     motor = Motor(
         unbalance=motor_raw["unbalance"],
         speed=motor_raw["speed"],
@@ -403,7 +418,9 @@ def _build(v: dict, source: str, text: str) -> Spec:
     body_radius = robot_raw["body_radius"] or 0.5 * math.hypot(body.length, body.width)
     robot = Robot(
         layout=layout,
-        mass=robot_raw["mass"],
+        mass=robot_raw["mass"] or 1.0,
+        mass_source="spec" if robot_raw["mass"] is not None else "built",
+        mass_tolerance=robot_raw["mass_tolerance"],
         body=body,
         body_radius=body_radius,
         track_width=robot_raw["track_width"],
@@ -428,7 +445,7 @@ def _build(v: dict, source: str, text: str) -> Spec:
         inclination=brush_raw["inclination"],
     )
     target = Target(**v["target"])
-    return Spec(
+    spec = Spec(
         name=v["name"],
         model=v["model"],
         robot=robot,
@@ -437,10 +454,23 @@ def _build(v: dict, source: str, text: str) -> Spec:
         target=target,
         limits=Limits(**v["limits"]),
         control=Control(**v["control"]),
-        cad=Cad(**v["cad"]),
+        cad=_cad(v["cad"]),
+        components=Components(**v["components"]),
         source=source,
         text=text,
     )
+    if robot_raw["mass"] is None:
+        from brushdesign.components import provisional_mass
+
+        spec = dataclasses.replace(spec, robot=dataclasses.replace(
+            robot, mass=provisional_mass(spec)))
+    return spec
+
+
+def _cad(raw: dict) -> Cad:
+    values = dict(raw)
+    bed = values.pop("bed")
+    return Cad(**values, bed_length=bed["length"], bed_width=bed["width"])
 
 
 def _body(robot_raw: dict, motor: Motor, layout: str) -> Body:

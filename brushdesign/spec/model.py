@@ -123,6 +123,10 @@ class Robot:
     body : Body
     body_radius : float [m]            radius used for collisions in swarms
     stewart : Stewart or None          holonomic layout only
+    mass_source : {"spec", "built"}    ``mass`` as written in the spec, or (spec without
+        ``robot.mass``) a provisional value that ``optimize`` replaces by the built mass
+    mass_tolerance : float [-]         largest relative difference between ``mass`` and
+        the built mass before the design fails ``mass_closure``
     """
 
     layout: Literal["single", "differential", "holonomic"]
@@ -135,6 +139,8 @@ class Robot:
     gravity_arm: float | None = None
     inertia_about_pivot: float | None = None
     stewart: Stewart | None = None
+    mass_source: Literal["spec", "built"] = "spec"
+    mass_tolerance: float = 0.10
 
     @property
     def brush_sets(self) -> int:
@@ -218,12 +224,67 @@ class Control:
 
 @dataclass(frozen=True)
 class Cad:
-    """Printing settings for the parts."""
+    """Printing settings for the parts.
+
+    ``infill`` (fraction), ``perimeters``, ``top_layers``, ``bottom_layers`` and
+    ``layer_height`` [m] are the print profile the printed mass is computed at
+    (and the slicer is run with); ``bed_length`` x ``bed_width`` [m] is the bed
+    the parts are arranged on.
+    """
 
     nozzle: float = 0.0004
     min_wall: float = 0.0008
     clearance: float = 0.0002
     density: float = 1240.0
+    infill: float = 0.2
+    perimeters: int = 2
+    top_layers: int = 5
+    bottom_layers: int = 4
+    layer_height: float = 0.0002
+    material: str = "PLA"
+    bed_length: float = 0.250
+    bed_width: float = 0.210
+
+
+@dataclass(frozen=True)
+class Component:
+    """A bought part (motor, battery, board or servo), in SI.
+
+    Attributes
+    ----------
+    name : str              catalogue name, or ``"custom"`` for one given inline
+    kind : {"motor", "battery", "board", "servo"}
+    mass : float  [kg]
+    size : tuple of float [m]  ``(length, width, height)``; coin/cylinder shapes give
+        ``(length, diameter, diameter)`` with ``length`` the thickness of a coin
+    shape : {"box", "coin", "cylinder"}
+    price_usd : float or None
+    source : str            where the numbers come from
+    data : tuple of (key, value)  further published figures (rated speed, voltage, ...)
+    """
+
+    name: str
+    kind: str
+    mass: float
+    size: tuple[float, float, float]
+    shape: str = "box"
+    price_usd: float | None = None
+    source: str = ""
+    data: tuple[tuple[str, object], ...] = ()
+
+    def get(self, key: str, default: object = None) -> object:
+        """A further figure by name (``rated_speed``, ``voltage``, ...)."""
+        return dict(self.data).get(key, default)
+
+
+@dataclass(frozen=True)
+class Components:
+    """The components a spec names or gives inline (None: chosen by default)."""
+
+    motor: Component | None = None
+    battery: Component | None = None
+    board: Component | None = None
+    servo: Component | None = None
 
 
 #: The paths of the quantities a spec may leave open, and their dimension.
@@ -263,6 +324,7 @@ class Spec:
     limits: Limits = field(default_factory=Limits)
     control: Control = field(default_factory=Control)
     cad: Cad = field(default_factory=Cad)
+    components: Components = field(default_factory=Components)
     model: Literal["quasi-static", "resonant"] = "quasi-static"
     source: str = ""
     text: str = ""

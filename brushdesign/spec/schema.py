@@ -80,7 +80,11 @@ SCHEMA: dict[str, Field] = {
     ),
     "robot": Field("group", required=True, children={
         "layout": Field("choice", required=True, choices=("single", "differential", "holonomic")),
-        "mass": _positive("mass", "robot mass M", required=True),
+        "mass": _positive("mass", "robot mass M; omitted: the built mass (optimize)"),
+        "mass_tolerance": Field(
+            "number", default=0.10, lower=0.0, upper=1.0,
+            doc="largest relative difference between robot.mass and the built mass",
+        ),
         "track_width": _positive("length", "W between the two brush sets", variable=True),
         "pivot_height": _positive("length", "h, regime II"),
         "motor_arm": _positive("length", "w, regime II lever arm of the vibration force"),
@@ -144,7 +148,24 @@ SCHEMA: dict[str, Field] = {
         "min_wall": _positive("length", "thinnest printable wall", default="0.8 mm"),
         "clearance": Field("quantity", "length", default="0.2 mm", lower=0.0, lower_open=False),
         "density": _positive("density", "print material density", default="1240 kg/m^3"),
+        "infill": Field("number", default=0.2, lower=0.0, lower_open=False, upper=1.0,
+                        doc="infill fraction of the print profile"),
+        "perimeters": Field("integer", default=2, lower=1.0, lower_open=False, upper=20.0),
+        "top_layers": Field("integer", default=5, lower=0.0, lower_open=False, upper=50.0),
+        "bottom_layers": Field("integer", default=4, lower=0.0, lower_open=False, upper=50.0),
+        "layer_height": _positive("length", "print layer height", default="0.2 mm"),
+        "material": Field("string", default="PLA", doc="filament name (shown in the BOM)"),
+        "bed": Field("group", children={
+            "length": _positive("length", "bed size along x", default="250 mm"),
+            "width": _positive("length", "bed size along y", default="210 mm"),
+        }, doc="printer bed the parts are arranged on"),
     }),
+    "components": Field("group", children={
+        "motor": Field("component", doc="catalogue name or {mass, diameter, length, shape}"),
+        "battery": Field("component", doc="catalogue name or {mass, size | diameter, length}"),
+        "board": Field("component", doc="catalogue name or {mass, size}"),
+        "servo": Field("component", doc="catalogue name or {mass, size}"),
+    }, doc="bought parts (brushdesign components lists the catalogue)"),
 }
 
 MATERIAL_FIELDS: dict[str, Field] = {
