@@ -162,7 +162,9 @@ def resolve(spec, bay: tuple[float, float] | None = None) -> Components:  # noqa
     if battery is None:
         cells = catalogue()["batteries"].values()
         if layout == "single":
-            beside = (room[0] - motor.size[1], room[1])
+            wall, gap = 1.5 * spec.cad.min_wall, 2.0 * spec.cad.clearance
+            along = motor.size[1] if motor.shape == "coin" else motor.size[0]
+            beside = (room[0] - along - 3 * wall - 2 * gap, room[1] - 2 * wall - gap)
             candidates = [c for c in cells if c.shape == "coin" and fits(c, *beside)]
             fallback = min((c for c in cells if c.shape == "coin"), key=lambda c: c.mass)
         else:

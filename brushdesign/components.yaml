@@ -79,6 +79,15 @@ motors:
     price_usd: 2.5
     source: "Precision Microdrives 312-101 12 mm vibration motor datasheet (12 mm x 25 mm with mass, 3 V, 9000 rpm, 14 g)"
 batteries:
+  cr1025:
+    shape: coin
+    diameter: 10 mm
+    length: 2.5 mm
+    mass: 0.7 g
+    voltage: 3 V
+    capacity: 30 mAh
+    price_usd: 0.5
+    source: "Energizer CR1025 product datasheet (10 mm x 2.5 mm, 3 V, 30 mAh, 0.7 g)"
   cr1220:
     shape: coin
     diameter: 12.5 mm

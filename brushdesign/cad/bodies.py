@@ -7,14 +7,19 @@ pockets open at the top (no overhangs):
   cylinder motor lies along ``x`` in a U-shaped trough (its axis at
   ``height - r``), a coin motor sits in a round pocket as deep as it is thick;
 * the differential body puts its two motors over the brush sets at
-  ``y = +-W/2`` and a **battery/PCB bay** between them; the brush mounts glue
-  under the body, centred under the motors.
+  ``y = +-W/2`` and a **cell and board bay** between them, the single body its
+  motor at the front and its coin cell at the rear; **wire channels** join the
+  pockets;
+* the brush mounts **locate** on pins that go into recesses in the body's
+  underside (no glue-only joint).
 
 Walls and floors keep ``WALL_FACTOR * min_wall``; a body too small for its
 pockets is a :class:`~brushdesign.errors.GeometryError` naming the spec field.
 """
 
 from __future__ import annotations
+
+import dataclasses
 
 from brushdesign.cad.solids import (
     CIRCLE_SIDES,
@@ -28,6 +33,7 @@ from brushdesign.cad.solids import (
 )
 from brushdesign.errors import GeometryError
 from brushdesign.spec import Design
+from brushdesign.spec.model import Component, Components
 
 #: Walls and floors, in units of the spec's min_wall.
 WALL_FACTOR = 1.5
@@ -35,31 +41,55 @@ WALL_FACTOR = 1.5
 MIN_BAY_WIDTH = 0.008
 
 
-def motor_pocket_size(design: Design) -> tuple[float, float, float]:
-    """``(length along x, width across, depth)`` of one motor pocket [m]."""
-    motor, clearance = design.spec.motor, design.spec.cad.clearance
-    diameter = motor.diameter + 2.0 * clearance
-    if motor.shape == "coin":
-        return diameter, diameter, motor.length + clearance
-    return motor.length + 2.0 * clearance, diameter, diameter
+#: Wire channels: width and depth in units of the spec's nozzle.
+CHANNEL_FACTOR = 4.0
+#: Extra depth of a component pocket over the component's height [m] (a finger gap).
+POCKET_SLACK = 0.0003
 
 
-def motor_pocket(design: Design, x: float, y: float, part: str) -> Manifold:
+def _motor_size(design: Design, motor: Component | None) -> tuple[str, float, float]:
+    """``(shape, diameter, length)`` of the motor the pocket is for [m]."""
+    if motor is not None:
+        return motor.shape, motor.size[1], motor.size[0]
+    m = design.spec.motor
+    return m.shape, m.diameter, m.length
+
+
+def motor_pocket_size(design: Design, motor: Component | None = None
+                      ) -> tuple[float, float, float]:
+    """``(length along x, width across, depth)`` of one motor pocket [m].
+
+    The motor's catalogue size (or the spec's ``motor.diameter``/``length``)
+    plus the spec's clearance on every side.
+    """
+    shape, diameter, length = _motor_size(design, motor)
+    clearance = design.spec.cad.clearance
+    d = diameter + 2.0 * clearance
+    if shape == "coin":
+        return d, d, length + clearance
+    return length + 2.0 * clearance, d, d
+
+
+def motor_pocket(design: Design, x: float, y: float, part: str,
+                 motor: Component | None = None) -> Manifold:
     """The cutter of one motor pocket centred at ``(x, y)`` on the body top [m]."""
     body = design.spec.robot.body
-    length, width, depth = motor_pocket_size(design)
+    length, width, depth = motor_pocket_size(design, motor)
+    shape = _motor_size(design, motor)[0]
     wall = WALL_FACTOR * design.spec.cad.min_wall
     if depth > body.height - wall:
-        field = "motor.length" if design.spec.motor.shape == "coin" else "motor.diameter"
+        field = "motor.length" if shape == "coin" else "motor.diameter"
         raise GeometryError(part, field, f"a {depth:.3g} m deep motor pocket leaves less than "
-                            f"{wall:.3g} m of floor in a {body.height:.3g} m high body")
+                            f"{wall:.3g} m of floor in a {body.height:.3g} m high body "
+                            f"(a body {depth + wall:.3g} m high fits it)")
     if length > body.length - 2 * wall or width > body.width - 2 * wall:
-        raise GeometryError(part, "motor.length" if length > body.length - 2 * wall
-                            else "motor.diameter",
+        raise GeometryError(part, "robot.body.length" if length > body.length - 2 * wall
+                            else "robot.body.width",
                             f"a {length:.3g} x {width:.3g} m motor pocket does not fit in the "
-                            f"{body.length:.3g} x {body.width:.3g} m body with {wall:.3g} m walls")
+                            f"{body.length:.3g} x {body.width:.3g} m body with {wall:.3g} m walls"
+                            f" (needs {length + 2 * wall:.3g} x {width + 2 * wall:.3g} m)")
     top = body.height
-    if design.spec.motor.shape == "coin":
+    if shape == "coin":
         return cylinder((x, y, top - 0.5 * depth + 0.5 * wall), (0, 0, 1), depth + wall,
                         0.5 * width, CIRCLE_SIDES)
     radius = 0.5 * width
@@ -70,41 +100,176 @@ def motor_pocket(design: Design, x: float, y: float, part: str) -> Manifold:
     return trough + above
 
 
-def single_body(design: Design) -> Part:
-    """The body of a one-brush robot: a box with the motor pocket on top."""
+def component_pocket(component: Component, x: float, y: float, top: float, floor: float,
+                     clearance: float) -> tuple[Manifold, tuple[float, float, float]]:
+    """A pocket open at the top for a battery or board lying flat, and its centre [m].
+
+    Round for a coin cell, rectangular otherwise; the component's own size plus
+    the clearance on every side, ``POCKET_SLACK`` deeper than the component.
+    Returns the cutter and where the component's centre sits.
+    """
+    height = component.size[2] if component.shape == "box" else component.size[0]
+    bottom = max(floor, top - height - POCKET_SLACK)
+    if component.shape == "coin":
+        r = 0.5 * component.size[1] + clearance
+        cutter = cylinder((x, y, 0.5 * (bottom + top) + 0.001), (0, 0, 1),
+                          top - bottom + 0.002, r, CIRCLE_SIDES)
+    else:
+        half = (0.5 * component.size[0] + clearance, 0.5 * component.size[1] + clearance)
+        cutter = box_between((x - half[0], y - half[1], bottom), (x + half[0], y + half[1],
+                                                                   top + 0.001))
+    return cutter, (x, y, bottom + 0.5 * height)
+
+
+def _footprint(component: Component, clearance: float) -> tuple[float, float]:
+    if component.shape == "coin":
+        return (component.size[1] + 2 * clearance,) * 2
+    return component.size[0] + 2 * clearance, component.size[1] + 2 * clearance
+
+
+def _height(component: Component) -> float:
+    return component.size[2] if component.shape == "box" else component.size[0]
+
+
+def channel(start: tuple[float, float], end: tuple[float, float], top: float,
+            design: Design) -> Manifold:
+    """A wire channel: a groove in the top face from ``start`` to ``end`` (along x or y) [m]."""
+    side = CHANNEL_FACTOR * design.spec.cad.nozzle
+    low = (min(start[0], end[0]) - 0.5 * side, min(start[1], end[1]) - 0.5 * side, top - side)
+    high = (max(start[0], end[0]) + 0.5 * side, max(start[1], end[1]) + 0.5 * side,
+            top + 0.001)
+    return box_between(low, high)
+
+
+def pin_recesses(design: Design, pins: list[tuple[float, float]], diameter: float,
+                 height: float) -> list[Manifold]:
+    """Blind holes in the body's underside for the mounts' locating pins [m]."""
+    clearance = design.spec.cad.clearance
+    depth = height + clearance
+    return [cylinder((x, y, 0.5 * depth - 0.0005), (0, 0, 1), depth + 0.001,
+                     0.5 * diameter + clearance, CIRCLE_SIDES) for x, y in pins]
+
+
+def single_body(design: Design, components: Components | None = None,
+                pins: list[tuple[float, float]] = (), pin_diameter: float = 0.0,  # type: ignore[assignment]
+                pin_height: float = 0.0) -> Part:
+    """The body of a one-brush robot: motor pocket, coin-cell pocket, wire channel.
+
+    The motor sits at the front end (``+x``), the cell at the rear; a wire
+    channel joins them; the brush mount's pins go into recesses underneath.
+    """
     body = design.spec.robot.body
+    cad = design.spec.cad
+    wall = WALL_FACTOR * cad.min_wall
+    motor = components.motor if components else None
+    length, width, _ = motor_pocket_size(design, motor)
+    x_motor = 0.5 * body.length - wall - 0.5 * length
+    cutters = [motor_pocket(design, x_motor, 0.0, "body", motor)]
+    layout: dict[str, object] = {"motor_pocket_m": list(motor_pocket_size(design, motor)),
+                                 "motor_centre_m": [x_motor, 0.0,
+                                                    body.height - 0.5 * _motor_thickness(
+                                                        design, motor)]}
+    battery = components.battery if components else None
+    if battery is not None:
+        bl, bw = _footprint(battery, cad.clearance)
+        x_cell = -0.5 * body.length + wall + 0.5 * bl
+        room = (body.length - 3 * wall - length, body.width - 2 * wall)
+        if bl > room[0] or bw > room[1] or _height(battery) + wall > body.height:
+            raise GeometryError("body", "robot.body.length",
+                                f"the {battery.name} cell ({bl:.3g} x {bw:.3g} m with "
+                                f"clearance) does not fit beside the motor: a body of "
+                                f"{length + bl + 3 * wall:.3g} x {max(width, bw) + 2 * wall:.3g}"
+                                f" x {_height(battery) + wall:.3g} m does")
+        cutter, centre = component_pocket(battery, x_cell, 0.0, body.height, wall, cad.clearance)
+        cutters += [cutter, channel((x_cell, 0.0), (x_motor, 0.0), body.height, design)]
+        layout["battery_centre_m"] = list(centre)
+    cutters += pin_recesses(design, list(pins), pin_diameter, pin_height)
     solid = box((body.length, body.width, body.height), (0, 0, 0.5 * body.height))
-    solid = on_bed(solid - motor_pocket(design, 0.0, 0.0, "body"))
+    solid = on_bed(solid - union(cutters))
     return Part(name="body", solid=solid, quantity=1,
-                description="body with the motor pocket; glue the brush mount underneath",
-                layout={"motor_pocket_m": list(motor_pocket_size(design))})
+                description="body: motor pocket, coin-cell pocket and wire channel on top, "
+                            "recesses for the brush mount's locating pins underneath",
+                layout={**layout, "pin_recesses_m": [list(p) for p in pins]})
 
 
-def differential_body(design: Design) -> Part:
-    """The differential-drive body: two motor pockets at ``+-W/2`` and a battery bay."""
+def _motor_thickness(design: Design, motor: Component | None) -> float:
+    shape, diameter, length = _motor_size(design, motor)
+    return length if shape == "coin" else diameter
+
+
+def differential_body(design: Design, components: Components | None = None,
+                      pins: list[tuple[float, float]] = (), pin_diameter: float = 0.0,  # type: ignore[assignment]
+                      pin_height: float = 0.0) -> Part:
+    """The differential-drive body: motor pockets at ``+-W/2``, a cell and board bay between.
+
+    The bay is two steps: the cell's pocket at the bottom and, above it, the
+    board's (as large as the larger of the two, so the board lies on the cell
+    or on the ledge around it).  Wire channels run from each motor pocket to
+    the bay; the brush mounts' pins go into recesses underneath.
+    """
     spec = design.spec
-    body, wall = spec.robot.body, WALL_FACTOR * spec.cad.min_wall
+    cad = spec.cad
+    body, wall = spec.robot.body, WALL_FACTOR * cad.min_wall
     track = design.track_width
     if track is None:
         raise GeometryError("body", "robot.track_width", "the differential layout needs it")
-    length, width, depth = motor_pocket_size(design)
+    motor = components.motor if components else None
+    length, width, depth = motor_pocket_size(design, motor)
     if 0.5 * track + 0.5 * width + wall > 0.5 * body.width:
         raise GeometryError("body", "robot.track_width",
                             f"motor pockets at +-{0.5 * track:.3g} m reach past the "
-                            f"{body.width:.3g} m wide body")
+                            f"{body.width:.3g} m wide body (the widest track that fits is "
+                            f"{body.width - width - 2 * wall:.3g} m)")
     bay_width = track - width - 2.0 * wall
-    if bay_width < MIN_BAY_WIDTH:
+    bay_length = body.length - 2 * wall
+    battery = components.battery if components else None
+    board = components.board if components else None
+    needed = [_footprint(c, cad.clearance) for c in (battery, board) if c is not None]
+    need_w = max([MIN_BAY_WIDTH, *(min(f) for f in needed)])
+    need_l = max([0.0, *(max(f) for f in needed)])
+    if bay_width < need_w or bay_length < need_l:
+        smallest = need_w + width + 2.0 * wall
         raise GeometryError("body", "robot.track_width",
-                            f"only {bay_width:.3g} m between the motor pockets for the battery "
-                            f"bay (needs {MIN_BAY_WIDTH:.3g} m)")
-    bay_depth = body.height - wall
-    bay = box_between((-0.5 * body.length + wall, -0.5 * bay_width, body.height - bay_depth),
-                      (0.5 * body.length - wall, 0.5 * bay_width, body.height + wall))
-    cutters = [motor_pocket(design, 0.0, side * 0.5 * track, "body") for side in (-1, 1)]
+                            f"only {bay_width:.3g} x {bay_length:.3g} m between the motor pockets;"
+                            f" the cell and board need {need_w:.3g} x {need_l:.3g} m: the "
+                            f"smallest track width that fits them is {smallest:.3g} m "
+                            f"(body at least {smallest + width + 2 * wall:.3g} m wide and "
+                            f"{need_l + 2 * wall:.3g} m long)")
+    layout: dict[str, object] = {"track_width_m": track, "motor_pocket_m": [length, width, depth]}
+    cutters = [motor_pocket(design, 0.0, side * 0.5 * track, "body", motor) for side in (-1, 1)]
+    layout["motor_centres_m"] = [[0.0, side * 0.5 * track,
+                                  body.height - 0.5 * _motor_thickness(design, motor)]
+                                 for side in (-1, 1)]
+    top = body.height
+    stack = sum(_height(c) + POCKET_SLACK for c in (battery, board) if c is not None)
+    if stack > body.height - wall:
+        raise GeometryError("body", "robot.body.height",
+                            f"the cell and board stack {stack:.3g} m high; a body "
+                            f"{stack + wall:.3g} m high holds them")
+    if board is not None:
+        fl, fw = (max(f[0] for f in needed), max(f[1] for f in needed))
+        grown = dataclasses.replace(board, size=(fl - 2 * cad.clearance, fw - 2 * cad.clearance,
+                                                 board.size[2]), shape="box")
+        fl, fw = _footprint(grown, 0.0)
+        if fw > bay_width:
+            grown = dataclasses.replace(grown, size=(grown.size[0], bay_width, grown.size[2]))
+        cutter, centre = component_pocket(grown, 0.0, 0.0, top, wall, cad.clearance)
+        cutters.append(cutter)
+        layout["board_centre_m"] = list(centre)
+        top = top - _height(board) - POCKET_SLACK
+    if battery is not None:
+        cutter, centre = component_pocket(battery, 0.0, 0.0, top, wall, cad.clearance)
+        cutters.append(cutter)
+        layout["battery_centre_m"] = list(centre)
+    for side in (-1, 1):
+        cutters.append(channel((0.0, side * (0.5 * track - 0.5 * width)),
+                               (0.0, side * 0.25 * bay_width), body.height, design))
+    cutters += pin_recesses(design, list(pins), pin_diameter, pin_height)
+    layout["battery_bay_m"] = [bay_length, bay_width, body.height - top]
     solid = box((body.length, body.width, body.height), (0, 0, 0.5 * body.height))
-    solid = on_bed(solid - union([*cutters, bay]))
+    solid = on_bed(solid - union(cutters))
     return Part(name="body", solid=solid, quantity=1,
-                description="differential-drive body: two motor pockets over the brush sets "
-                            "and a battery/PCB bay; glue the brush mounts underneath",
-                layout={"track_width_m": track, "motor_pocket_m": [length, width, depth],
-                        "battery_bay_m": [body.length - 2 * wall, bay_width, bay_depth]})
+                description="differential-drive body: two motor pockets over the brush sets, "
+                            "a cell and board bay between them, wire channels, and recesses "
+                            "for the brush mounts' locating pins",
+                layout={**layout, "pin_recesses_m": [list(p) for p in pins]})

@@ -39,7 +39,7 @@ from brushdesign.spec import Design
 
 __all__ = [
     "ENGAGEMENT", "MIN_PLATE_FACTOR", "PACKING", "ROD_DIAMETER", "TUFT_DIAMETER", "WALL_FACTOR",
-    "MountLayout", "brush_mount", "hole_centres", "mount_layout",
+    "MountLayout", "brush_mount", "hole_centres", "mount_layout", "pin_positions", "tip_offset",
 ]
 
 
@@ -102,7 +102,8 @@ def _bundle(design: Design, part: str) -> Bundle:
 
 
 def mount_layout(design: Design, max_length: float, max_width: float,
-                 part: str = "brush-mount", min_width: float = 0.0) -> MountLayout:
+                 part: str = "brush-mount", min_width: float = 0.0, min_rows: int = 1,
+                 min_columns: int = 1, spread: bool = False) -> MountLayout:
     """The hole layout of a brush mount inside a footprint.
 
     Parameters
@@ -115,6 +116,14 @@ def mount_layout(design: Design, max_length: float, max_width: float,
     min_width : float  [m]
         Make the plate at least this wide (at most ``max_width``); otherwise it
         is as wide as its holes need.
+    min_rows, min_columns : int
+        At least this many rows (along the tilt) and columns (across): the
+        stance rule asks for tufts front and rear (and, for a robot on one
+        brush set, left and right), so the set's bristles are split over more
+        holes when they would fill fewer (same bristles in total).
+    spread : bool
+        Space the rows and columns out to the plate edges (widest stance)
+        instead of packing them at the smallest printable pitch.
 
     Raises
     ------
@@ -125,7 +134,21 @@ def mount_layout(design: Design, max_length: float, max_width: float,
     brush = _bundle(design, part)
     kind, per_hole, holes = brush.kind, brush.bristles_per_hole, brush.holes
     count = design.bristle_count
-    hole = brush.diameter + cad.clearance
+    wanted = min_rows * min_columns
+    diameter = brush.diameter
+    if holes < wanted:
+        if count < wanted:
+            raise GeometryError(part, "brush.bristles",
+                                f"the robot stands on at least {wanted} tufts per brush set "
+                                f"(front and rear{', left and right' if min_columns > 1 else ''})"
+                                f"; {count} bristles cannot be split into {wanted}")
+        holes = wanted
+        per_hole = math.ceil(count / holes)
+        single = diameter / math.sqrt(brush.bristles_per_hole / PACKING) if kind == "tufts" \
+            else diameter
+        kind = "tufts" if per_hole > 1 else kind
+        diameter = single * math.sqrt(per_hole / PACKING) if per_hole > 1 else single
+    hole = diameter + cad.clearance
     parameter = "brush.section.diameter" if design.bristle_diameter is not None else "brush.section"
     if hole < 2.0 * cad.nozzle:
         raise GeometryError(part, parameter, f"hole of {hole:.3g} m is below the printable "
@@ -141,16 +164,78 @@ def mount_layout(design: Design, max_length: float, max_width: float,
             f"{count} bristles need {holes} {kind[:-1]} holes of {hole:.3g} m at "
             f"{math.degrees(a):.1f} deg; a {max_length:.3g} x {max_width:.3g} m footprint "
             f"holds {grid.capacity} at printable spacing")
-    columns = min(columns_max, holes)
+    if rows_max < min_rows or columns_max < min_columns:
+        raise GeometryError(
+            part, "robot.body.length" if rows_max < min_rows else "robot.body.width",
+            f"the stance needs {min_rows} rows x {min_columns} columns of {hole:.3g} m holes "
+            f"at {math.degrees(a):.1f} deg; a {max_length:.3g} x {max_width:.3g} m footprint "
+            f"holds {rows_max} x {columns_max}")
+    columns = max(min(columns_max, holes), min_columns)
+    if min_rows > 1:
+        columns = max(min(columns, math.ceil(holes / min_rows)), min_columns)
     rows = math.ceil(holes / columns)
-    columns = math.ceil(holes / rows)
+    columns = max(math.ceil(holes / rows), min_columns)
     width = max((columns - 1) * grid.pitch_across + hole + 2 * grid.wall,
                 min(min_width, max_width))
+    pitch_along, pitch_across = grid.pitch_along, grid.pitch_across
+    if spread:
+        extent = grid.thickness / math.tan(a) + hole / math.sin(a)
+        if rows > 1:
+            pitch_along = max(pitch_along,
+                              (max_length - 2 * grid.wall - extent) / (rows - 1))
+        if columns > 1:
+            pitch_across = max(pitch_across, (width - 2 * grid.wall - hole) / (columns - 1))
     return MountLayout(kind=kind, holes=holes, bristles_per_hole=per_hole,
-                       bundle_diameter=brush.diameter, hole_diameter=hole, rows=rows,
-                       columns=columns, pitch_along=grid.pitch_along,
-                       pitch_across=grid.pitch_across, wall=grid.wall,
+                       bundle_diameter=diameter, hole_diameter=hole, rows=rows,
+                       columns=columns, pitch_along=pitch_along,
+                       pitch_across=pitch_across, wall=grid.wall,
                        thickness=grid.thickness, length=max_length, width=width, inclination=a)
+
+
+def tip_offset(layout: MountLayout, brush_length: float) -> float:
+    """How far behind its hole's mid-thickness centre a tuft touches the floor, along x [m].
+
+    The hole leaves the plate's lower face ``t / (2 tan a)`` behind its
+    mid-thickness centre, and the free length ``l`` runs on along the axis.
+    """
+    a = layout.inclination
+    return 0.5 * layout.thickness / math.tan(a) + brush_length * math.cos(a)
+
+
+def pin_positions(layout: MountLayout, pin_diameter: float, x_range: tuple[float, float]
+                  ) -> list[tuple[float, float]]:
+    """Two locating-pin centres on the mount's top face, as far apart as the holes allow.
+
+    Candidates lie on a grid inside ``x_range`` (mount frame; the part of the
+    plate under the body) and keep a wall from every hole's upper opening and
+    from the plate edges.  Empty when no two fit.
+    """
+    a, wall = layout.inclination, layout.wall
+    pin_r, hole_r = 0.5 * pin_diameter, 0.5 * layout.hole_diameter
+    low = max(x_range[0], -0.5 * layout.length + wall + pin_r)
+    high = min(x_range[1], 0.5 * layout.length - wall - pin_r)
+    openings = [(x + 0.5 * layout.thickness / math.tan(a), y) for x, y in hole_centres(layout)]
+    half_x = hole_r / math.sin(a) + wall + pin_r
+    half_y = hole_r + wall + pin_r
+    ys = sorted({0.0, *(y for _, y in hole_centres(layout))}, key=abs)
+    ys = [y for y in ys if abs(y) <= 0.5 * layout.width - wall - pin_r] or [0.0]
+    step = 0.25 * pin_diameter
+    candidates = []
+    for y in ys + [0.5 * (ys[i] + ys[i + 1]) for i in range(len(ys) - 1)]:
+        n = int((high - low) / step) + 1 if high >= low else 0
+        for k in range(n):
+            x = low + k * step
+            if all(abs(x - ox) >= half_x or abs(y - oy) >= half_y for ox, oy in openings):
+                candidates.append((x, y))
+    if len(candidates) < 2:
+        return []
+    best, pair = -1.0, []
+    for i, p in enumerate(candidates):
+        for q in candidates[i + 1:]:
+            d = math.hypot(p[0] - q[0], p[1] - q[1])
+            if d > best + 1e-12:
+                best, pair = d, [p, q]
+    return pair if best >= pin_diameter + wall else []
 
 
 def hole_centres(layout: MountLayout) -> list[tuple[float, float]]:
@@ -170,7 +255,9 @@ def hole_centres(layout: MountLayout) -> list[tuple[float, float]]:
 
 
 def brush_mount(design: Design, max_length: float, max_width: float, name: str = "brush-mount",
-                quantity: int = 1, min_width: float = 0.0) -> Part:
+                quantity: int = 1, min_width: float = 0.0, layout: MountLayout | None = None,
+                pins: tuple[tuple[float, float], ...] = (), pin_diameter: float = 0.0,
+                pin_height: float = 0.0) -> Part:
     """The plate holding one brush set, flat on the bed.
 
     Parameters
@@ -180,12 +267,15 @@ def brush_mount(design: Design, max_length: float, max_width: float, name: str =
     name : str
     quantity : int                       identical mounts to print
     min_width : float  [m]               see :func:`mount_layout`
+    layout : MountLayout, optional       a layout already made (stance rule)
+    pins : ((x, y), ...) [m]             locating pins on the top face (mount frame)
+    pin_diameter, pin_height : float [m]
 
     Returns
     -------
     Part
     """
-    layout = mount_layout(design, max_length, max_width, name, min_width)
+    layout = layout or mount_layout(design, max_length, max_width, name, min_width)
     a, t = layout.inclination, layout.thickness
     axis = (math.cos(a), 0.0, math.sin(a))
     radius = 0.5 * layout.hole_diameter
@@ -194,7 +284,9 @@ def brush_mount(design: Design, max_length: float, max_width: float, name: str =
     cutters = [cylinder((x, y, 0.5 * t), axis, cutter_length, radius)
                for x, y in hole_centres(layout)]
     plate = box((layout.length, layout.width, t), (0.0, 0.0, 0.5 * t))
-    solid = on_bed(plate - union(cutters))
+    bosses = [cylinder((x, y, t + 0.5 * pin_height - 1e-5), (0, 0, 1), pin_height + 2e-5,
+                       0.5 * pin_diameter) for x, y in pins]
+    solid = on_bed(union([plate, *bosses]) - union(cutters))
     holes = tuple(Hole(f"{layout.kind[:-1]} {i}", c.original_id(), layout.hole_diameter, a)
                   for i, c in enumerate(cutters))
     return Part(
@@ -202,4 +294,6 @@ def brush_mount(design: Design, max_length: float, max_width: float, name: str =
         description=f"brush mount: {layout.holes} {layout.kind[:-1]} "
                     f"hole{'s' if layout.holes != 1 else ''} at {math.degrees(a):.1f} deg "
                     f"for {design.bristle_count} bristle{'s' if design.bristle_count != 1 else ''}",
-        holes=holes, layout=layout.to_json())
+        holes=holes, layout={**layout.to_json(),
+                             "pins_m": [[x, y] for x, y in pins],
+                             "pin_diameter_m": pin_diameter, "pin_height_m": pin_height})

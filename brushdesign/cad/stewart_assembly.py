@@ -1,0 +1,90 @@
+"""Assembly of the fully-actuated robot: main body, servos, Stewart platform, rods.
+
+Robot frame as in :mod:`.assembly`.  The rods run through the main body's
+guides to the floor, ``l`` of free length below the body; the main body's top
+face is the servo-axis plane of :class:`brushdesign.control.stewart.StewartGeometry`
+(the crank pivots lie on it, on the joint circle at the joint angles), the
+platform's joint plane ``height`` above it.  Each servo sits on the main body
+with its output shaft on a crank pivot, its axis tangent to the joint circle;
+each motor on the platform over its rod; cell and board at the centre of the
+main body.  The contacts are the three rod tips.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from brushdesign.cad import assembly as asm
+from brushdesign.cad.stewart_parts import (
+    PLATE_FACTOR,
+    ROD_RADIUS_FRACTION,
+    _geometry,
+    holonomic_parts,
+)
+from brushdesign.components import resolve
+from brushdesign.control.stewart import JOINT_ANGLES
+from brushdesign.spec import Design
+
+
+def assemble_holonomic(design: Design) -> asm.Assembly:
+    """Parts, placements and stance of the holonomic robot."""
+    spec = design.spec
+    geometry = _geometry(design)
+    parts = holonomic_parts(design)
+    chosen = resolve(spec)
+    cad = spec.cad
+    thickness = PLATE_FACTOR * cad.min_wall
+    a, l = design.inclination, design.brush_length
+    z_bottom = l * math.sin(a)
+    z_top = z_bottom + thickness
+    z_platform = z_top + geometry.height
+    unit = np.stack([np.cos(JOINT_ANGLES), np.sin(JOINT_ANGLES)], 1)
+    rod_r = ROD_RADIUS_FRACTION * geometry.joint_radius
+    pivots = geometry.joint_radius * unit
+    placements: dict[str, list[tuple[float, float, float]]] = {}
+    for part in parts:
+        if part.name == "main-body":
+            placements[part.name] = [(0.0, 0.0, z_bottom)]
+        elif part.name == "stewart-platform":
+            placements[part.name] = [(0.0, 0.0, z_platform - 0.5 * thickness)]
+        elif part.name == "crank":
+            placements[part.name] = [(float(p[0]), float(p[1]), z_top) for p in pivots]
+        else:  # links stand between crank tips and platform joints
+            placements[part.name] = [(float(p[0]), float(p[1]), z_top + 0.5 * geometry.height)
+                                     for p in pivots]
+    placed = []
+    servo = chosen.servo
+    for i, p in enumerate(pivots):
+        if servo is not None:
+            placed.append(asm.Placed(f"{servo.name} #{i + 1}", "servo", servo.mass,
+                                     (float(p[0]), float(p[1]), z_top + 0.5 * servo.size[2]),
+                                     servo.size))
+    motor = chosen.motor
+    for i, u in enumerate(unit):
+        if motor is not None:
+            placed.append(asm.Placed(f"{motor.name} #{i + 1}", "motor", motor.mass,
+                                     (float(rod_r * u[0]), float(rod_r * u[1]),
+                                      z_platform + thickness + 0.5 * motor.size[1]),
+                                     motor.size, motor.shape))
+    level = z_top
+    for kind in ("battery", "board"):
+        item = getattr(chosen, kind)
+        if item is not None:
+            height = item.size[2] if item.shape == "box" else item.size[0]
+            placed.append(asm.Placed(item.name, kind, item.mass, (0.0, 0.0, level + 0.5 * height),
+                                     item.size, item.shape))
+            level += height
+    rod = design.bristle_diameter or 0.0
+    rod_length = l + z_platform + thickness
+    rod_mass = 0.25 * math.pi * rod**2 * rod_length * spec.brush.material.density
+    tips = []
+    for i, u in enumerate(unit):
+        x, y = float(rod_r * u[0]), float(rod_r * u[1])
+        tips.append((x - l * math.cos(a), y))
+        placed.append(asm.Placed(f"rod {i + 1}", "bristles", rod_mass,
+                                 (x, y, 0.5 * rod_length)))
+    assembly = asm._finish(design, parts, placements, placed, np.array(tips), chosen)
+    asm._check_stance(assembly, "holonomic")
+    return assembly
