@@ -17,17 +17,17 @@ import tempfile
 from pathlib import Path
 
 from brushdesign.cad import export, slicer
-from brushdesign.cad.bodies import differential_body, motor_pocket_size, single_body
+from brushdesign.cad.arrange import arrange
+from brushdesign.cad.assembly import MIN_STANCE_MARGIN, Assembly, assemble
 from brushdesign.cad.checks import PartCheck, check_part
-from brushdesign.cad.mounts import brush_mount
+from brushdesign.cad.printmass import printed_mass
 from brushdesign.cad.solids import Part
-from brushdesign.cad.stewart_parts import holonomic_parts
 from brushdesign.errors import GeometryError
 from brushdesign.io import OutputDir
-from brushdesign.optimize.buildability import mount_footprint
 from brushdesign.spec import Design, Spec
 
-__all__ = ["Part", "PartCheck", "build_parts", "check_parts", "parts_summary", "write_parts"]
+__all__ = ["Assembly", "Part", "PartCheck", "assemble", "build_parts", "check_parts",
+           "parts_summary", "write_parts"]
 
 #: Format number of parts.json.
 PARTS_FORMAT = 1
@@ -39,30 +39,16 @@ def build_parts(design: Design) -> list[Part]:
     ``single``: brush mount + body; ``differential``: body + two brush mounts;
     ``holonomic``: Stewart platform, three links, three cranks, main body.  Each
     mount's footprint is :func:`brushdesign.optimize.buildability.mount_footprint`
-    (the one the optimizer's margins use).
+    (the one the optimizer's margins use); the layout of the tufts, the pockets
+    and the pins come from :func:`brushdesign.cad.assembly.assemble`.
 
     Raises
     ------
     GeometryError
         When a part cannot be built (bristles that do not fit, pockets larger
-        than the body, ...).
+        than the body, a robot that would not stand, ...).
     """
-    spec = design.spec
-    body = spec.robot.body
-    layout = spec.robot.layout
-    if layout == "single":
-        return [brush_mount(design, *mount_footprint(layout, body.length, body.width),
-                            min_width=body.width),
-                single_body(design)]
-    if layout == "differential":
-        track = design.track_width
-        if track is None:
-            raise GeometryError("body", "robot.track_width", "the differential layout needs it")
-        under_motor = motor_pocket_size(design)[1] + 2.0 * spec.cad.min_wall
-        return [differential_body(design),
-                brush_mount(design, *mount_footprint(layout, body.length, body.width, track),
-                            quantity=2, min_width=under_motor)]
-    return holonomic_parts(design)
+    return assemble(design).parts
 
 
 def check_parts(parts: list[Part], spec: Spec) -> list[tuple[Part, PartCheck, object]]:
@@ -80,7 +66,7 @@ def _part_entry(part: Part, check: PartCheck, file: str) -> dict[str, object]:
     return {
         "name": part.name, "file": file, "quantity": part.quantity,
         "description": part.description,
-        "volume_m3": check.volume, "mass_kg": check.mass,
+        "volume_m3": check.volume, "mass_kg": None, "solid_mass_kg": check.mass,
         "bounding_box_m": _box(check),
         "thinnest_wall_m": check.thinnest_wall, "thinnest_wall_kind": check.thinnest_wall_kind,
         "thinnest_wall_height_m": check.thinnest_wall_height,
@@ -95,28 +81,90 @@ def _part_entry(part: Part, check: PartCheck, file: str) -> dict[str, object]:
     }
 
 
+def _placement(offset: tuple[float, float, float]) -> dict[str, list[float]]:
+    return {"translation_m": [float(v) for v in offset], "rotation": "none"}
+
+
+def assembly_json(assembly: Assembly) -> dict[str, object]:
+    """The ``assembly`` object of parts.json (SI, robot frame)."""
+    return {
+        "frame": "x along the brushes' tilt, z up, floor at z = 0, body centred on the z axis",
+        "parts": [{"name": name, "copy": k + 1, "placement": _placement(offset)}
+                  for name, offsets in assembly.placements.items()
+                  for k, offset in enumerate(offsets)],
+        "components": [{"name": c.name, "kind": c.kind, "mass_kg": c.mass,
+                        "size_m": [float(v) for v in c.size], "shape": c.shape,
+                        "placement": _placement(c.position)} for c in assembly.components],
+        "center_of_mass_m": [float(v) for v in assembly.center_of_mass],
+        "contacts_m": [[float(x), float(y)] for x, y in assembly.contacts],
+        "stance_margin_m": float(assembly.stance_margin),
+        "min_stance_margin_m": MIN_STANCE_MARGIN,
+        "mass_kg": {"printed": assembly.printed_mass, "components": assembly.components_mass,
+                    "total": assembly.total_mass},
+        "chosen_components": {kind: (None if (c := getattr(assembly.chosen, kind)) is None else
+                                     {"name": c.name, "mass_kg": c.mass, "source": c.source,
+                                      "price_usd": c.price_usd,
+                                      "given": getattr(assembly.given, kind) is not None})
+                              for kind in ("motor", "battery", "board", "servo")},
+        "steps": assembly_steps(assembly),
+    }
+
+
+def assembly_steps(assembly: Assembly) -> list[str]:
+    """Numbered build steps in words."""
+    kinds = {c.kind for c in assembly.components}
+    names = sorted({p.name for p in assembly.parts})
+    steps = [f"Print the parts ({', '.join(names)}) at the print profile in parts.json.",
+             "Insert the tufts (or rods) into the brush mount holes, the bundle ends flush "
+             "with the top face; fix them with a drop of cyanoacrylate."]
+    if "motor" in kinds:
+        steps.append("Fit the vibration motors into their pockets (press fit; the pocket "
+                     "clearance is in print.clearance_m).")
+    if "servo" in kinds:
+        steps.append("Fit the servos, cranks and links; pin the links to the platform joints.")
+    steps.append("Wire: lay the motor leads in the wire channels to the "
+                 f"{'board and ' if 'board' in kinds else ''}cell; solder.")
+    steps.append("Close: press each brush mount's locating pins into the body's recesses, "
+                 "fit the cell, and check the robot stands level on all its tufts.")
+    return steps
+
+
 def parts_summary(spec: Spec, checked: list[tuple[Part, PartCheck, object]],
-                  files: dict[str, str]) -> dict[str, object]:
+                  files: dict[str, str], assembly: Assembly | None = None,
+                  plates: list[dict[str, object]] | None = None) -> dict[str, object]:
     """The parts.json object (SI; the mesh files are in millimetres)."""
     design = Design.from_spec(spec)
     entries = [_part_entry(part, check, files[part.name]) for part, check, _ in checked]
-    return {
+    for entry, (_, _, mesh) in zip(entries, checked, strict=True):
+        entry["mass_kg"] = printed_mass(mesh, spec.cad).mass  # type: ignore[arg-type]
+    cad = spec.cad
+    summary: dict[str, object] = {
         "tool": "brushdesign", "format": PARTS_FORMAT, "name": spec.name,
         "layout": spec.robot.layout,
         "units": {"json": "SI (m, m^3, kg, s, rad)", "mesh_files": "millimetre"},
         "design": design.values(),
-        "print_settings": {"nozzle_m": spec.cad.nozzle, "min_wall_m": spec.cad.min_wall,
-                           "clearance_m": spec.cad.clearance, "density_kg_m3": spec.cad.density},
+        "print_settings": {"nozzle_m": cad.nozzle, "min_wall_m": cad.min_wall,
+                           "clearance_m": cad.clearance, "density_kg_m3": cad.density},
+        "print": {"infill": cad.infill, "material": cad.material,
+                  "density_kg_m3": cad.density, "layer_height_m": cad.layer_height,
+                  "perimeters": cad.perimeters, "top_layers": cad.top_layers,
+                  "bottom_layers": cad.bottom_layers, "nozzle_m": cad.nozzle,
+                  "clearance_m": cad.clearance,
+                  "bed_m": [cad.bed_length, cad.bed_width]},
         "total_mass_kg": math.fsum(e["mass_kg"] * e["quantity"] for e in entries),  # type: ignore[operator]
         "parts": entries,
-        "files": {"3mf": "parts.3mf", "parts": "parts.json"},
+        "files": {"3mf": plates[0]["file"] if plates else "parts.3mf", "parts": "parts.json"},
+        "plates": plates or [],
         "slicer": None,
     }
+    if assembly is not None:
+        summary["assembly"] = assembly_json(assembly)
+    return summary
 
 
 def _slice(summary: dict[str, object], meshes: list[tuple[str, object, int]],
-           spec: Spec) -> None:
-    """Check every STL with PrusaSlicer and record its printing time (in place)."""
+           spec: Spec, plate_bytes: list[bytes]) -> None:
+    """Check every STL with PrusaSlicer, time each part and slice each plate (in place)."""
     entries = {e["name"]: e for e in summary["parts"]}  # type: ignore[union-attr,index]
     with tempfile.TemporaryDirectory(prefix="brushdesign-parts-") as folder:
         for name, mesh, _ in meshes:
@@ -126,9 +174,18 @@ def _slice(summary: dict[str, object], meshes: list[tuple[str, object, int]],
             if not info.manifold or info.parts != 1:
                 raise GeometryError(name, "geometry", f"PrusaSlicer reports manifold = "
                                     f"{'yes' if info.manifold else 'no'}, {info.parts} parts")
-            entries[name]["print_time_s"] = slicer.slice_part(path, spec.cad)
-    summary["slicer"] = {"name": "prusa-slicer", "checked": "manifold = yes, one part",
-                         "layer_height_m": 0.5 * spec.cad.nozzle}
+            result = slicer.slice_file(path, spec.cad)
+            entries[name]["print_time_s"] = result.print_time
+            entries[name]["slicer_filament_kg"] = result.filament_mass
+        for plate, data in zip(summary["plates"], plate_bytes, strict=True):  # type: ignore[arg-type]
+            path = Path(folder) / str(plate["file"])
+            path.write_bytes(data)
+            result = slicer.slice_file(path, spec.cad)
+            plate["print_time_s"] = result.print_time
+            plate["slicer_filament_kg"] = result.filament_mass
+    summary["slicer"] = {"name": "prusa-slicer", "checked": "manifold = yes, one part; "
+                         "every plate sliced", "layer_height_m": spec.cad.layer_height,
+                         "profile": slicer.profile_arguments(spec.cad)}
 
 
 def write_parts(spec: Spec, outdir: OutputDir, slice_with_slicer: bool | None = None
@@ -156,15 +213,29 @@ def write_parts(spec: Spec, outdir: OutputDir, slice_with_slicer: bool | None = 
         When a part cannot be built or fails a check.
     """
     design = Design.from_spec(spec)
-    checked = check_parts(build_parts(design), spec)
+    assembly = assemble(design)
+    checked = check_parts(assembly.parts, spec)
     files = {part.name: f"{part.name}.stl" for part, _, _ in checked}
-    summary = parts_summary(spec, checked, files)
     meshes = [(part.name, mesh, part.quantity) for part, _, mesh in checked]
+    footprints = [(part.name, float(check.bounding_box[1][0] - check.bounding_box[0][0]),
+                   float(check.bounding_box[1][1] - check.bounding_box[0][1]), part.quantity)
+                  for part, check, _ in checked]
+    arranged = arrange(footprints, spec.cad.bed_length, spec.cad.bed_width)
+    plate_files = (["parts.3mf"] if len(arranged) == 1 else
+                   [f"parts-plate-{k + 1}.3mf" for k in range(len(arranged))])
+    by_name = {name: mesh for name, mesh, _ in meshes}
+    plate_bytes = [export.plate_3mf_bytes(by_name, slots, f"{spec.name} plate {k + 1}")  # type: ignore[arg-type]
+                   for k, slots in enumerate(arranged)]
+    plates = [{"file": file, "parts": [{"name": s.name, "copy": s.copy,
+                                        "bed_position_m": [s.x, s.y], "turned": s.turned}
+                                       for s in slots], "print_time_s": None}
+              for file, slots in zip(plate_files, arranged, strict=True)]
+    summary = parts_summary(spec, checked, files, assembly, plates)
     if slice_with_slicer or (slice_with_slicer is None and slicer.find_slicer()):
-        _slice(summary, meshes, spec)
-    threemf = export.threemf_bytes(meshes, spec.name)  # type: ignore[arg-type]
+        _slice(summary, meshes, spec, plate_bytes)
     for name, mesh, _ in meshes:
         outdir.write_bytes(files[name], export.stl_bytes(mesh))  # type: ignore[arg-type]
-    outdir.write_bytes("parts.3mf", threemf)
+    for file, data in zip(plate_files, plate_bytes, strict=True):
+        outdir.write_bytes(file, data)
     outdir.write_json("parts.json", summary)
     return summary

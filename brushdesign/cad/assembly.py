@@ -93,6 +93,7 @@ class Assembly:
     printed_mass: float
     components_mass: float
     chosen: Components
+    given: Components = field(default_factory=Components)
     part_masses: dict[str, float] = field(default_factory=dict)
 
     @property
@@ -179,7 +180,8 @@ def _finish(design: Design, parts: list[Part], placements: dict, placed: list[Pl
     margin = stance_margin(contacts, com[:2])
     return Assembly(parts=parts, placements=placements, components=placed, contacts=contacts,
                     center_of_mass=com, stance_margin=margin, printed_mass=printed,
-                    components_mass=bought, chosen=chosen, part_masses=masses)
+                    components_mass=bought, chosen=chosen, given=spec.components,
+                    part_masses=masses)
 
 
 def _check_stance(assembly: Assembly, layout_name: str) -> None:
@@ -215,28 +217,27 @@ def assemble(design: Design) -> Assembly:
     wall = WALL_FACTOR * cad.min_wall
     pin_d = max(PIN_DIAMETER, 4.0 * cad.nozzle)
     pin_h = max(PIN_HEIGHT, 2.0 * cad.layer_height)
+    make_body = single_body if layout_name == "single" else differential_body
+    chosen = resolve(spec)
+    body0 = make_body(design, chosen)  # the body's own failures first
     if layout_name == "single":
         footprint = mount_footprint(layout_name, body.length, body.width)
         layout = mount_layout(design, *footprint, min_width=body.width, min_rows=2,
                               min_columns=2, spread=True)
         sides = [0.0]
-        chosen = resolve(spec)
     else:
         track = design.track_width
         if track is None:
             raise GeometryError("body", "robot.track_width", "the differential layout needs it")
         footprint = mount_footprint(layout_name, body.length, body.width, track)
-        chosen = resolve(spec)
         under_motor = motor_pocket_size(design, chosen.motor)[1] + 2.0 * cad.min_wall
         layout = mount_layout(design, *footprint, min_width=under_motor, min_rows=2,
                               min_columns=1, spread=True)
         sides = [-0.5 * track, 0.5 * track]
-    make_body = single_body if layout_name == "single" else differential_body
     offset = tip_offset(layout, design.brush_length)
     z_mount = design.brush_length * math.sin(layout.inclination)
     z_body = z_mount + layout.thickness
     # first pass without pins: where does the centre of mass of the rest sit?
-    body0 = make_body(design, chosen)
     mount0 = brush_mount(design, *footprint, layout=layout)
     bristles = _bristle_mass(design, layout)
     placed0 = _component_list(design, chosen, body0, z_body)

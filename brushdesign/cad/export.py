@@ -22,6 +22,8 @@ import trimesh
 from trimesh.exchange.stl import export_stl
 from trimesh.exchange.threemf import export_3MF
 
+from brushdesign.cad.units import to_millimetres
+
 #: Namespace of the name-based UUIDs written into 3MF files.
 UUID_NAMESPACE = uuid.UUID("6f2b1c1e-58a4-4b8e-9a8c-6b7d2f0e9a11")
 #: Gap between parts laid out on the 3MF build plate, in units of the largest part.
@@ -83,4 +85,29 @@ def threemf_bytes(meshes: Sequence[tuple[str, trimesh.Trimesh, int]], title: str
             scene.add_geometry(mesh, geom_name=name, node_name=f"{name}-{copy + 1}",
                                transform=transform)
             x += float(high[0] - low[0]) + gap
+    return _normalize_zip(export_3MF(scene))
+
+
+def plate_3mf_bytes(meshes: dict[str, trimesh.Trimesh], slots: Sequence[object], title: str
+                    ) -> bytes:
+    """One 3MF (millimetres) of one bed plate: each copy where :mod:`.arrange` put it.
+
+    Parameters
+    ----------
+    meshes : dict name -> millimetre mesh (flat on the bed, centred on x, y)
+    slots : sequence of :class:`~brushdesign.cad.arrange.Slot` (SI positions)
+    title : str
+    """
+    scene = trimesh.Scene(metadata={"Title": title, "Application": "brushdesign"})
+    for slot in slots:
+        mesh = meshes[slot.name]  # type: ignore[attr-defined]
+        low, high = mesh.bounds
+        transform = np.eye(4)
+        if slot.turned:  # type: ignore[attr-defined]
+            transform[:2, :2] = [[0.0, -1.0], [1.0, 0.0]]
+        centre = transform[:3, :3] @ (0.5 * (low + high))
+        x, y = to_millimetres(slot.x), to_millimetres(slot.y)  # type: ignore[attr-defined]
+        transform[:3, 3] = (x - centre[0], y - centre[1], 0.0)
+        scene.add_geometry(mesh, geom_name=slot.name,  # type: ignore[attr-defined]
+                           node_name=f"{slot.name}-{slot.copy}", transform=transform)  # type: ignore[attr-defined]
     return _normalize_zip(export_3MF(scene))

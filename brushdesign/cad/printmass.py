@@ -9,8 +9,8 @@ hole), ``top_layers`` solid layers under every upward face and
     V_shell = A_side * perimeters * w + A_up * top_layers * h + A_down * bottom_layers * h
 
 (``w`` the spacing of neighbouring extrusion lines, ``1.125 nozzle - h (1 -
-pi/4)`` in PrusaSlicer's flow model; ``h`` the layer height; a face counts as up/down when its normal is
-within 60 deg of vertical), capped at the part's volume, and
+pi/4)`` in PrusaSlicer's flow model; ``h`` the layer height; a face counts as
+up/down when its normal is within 60 deg of vertical), capped at the part's volume, and
 
     m = density * (V_shell + infill * (V - V_shell)).
 

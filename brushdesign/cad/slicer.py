@@ -112,3 +112,49 @@ def slice_part(path: str | os.PathLike[str], cad: Cad) -> float:
             raise SlicerError(f"prusa-slicer could not slice {path}: "
                               f"{(result.stderr or result.stdout).strip()[-300:]}")
         return parse_print_time(gcode.read_text("utf-8", errors="replace"))
+
+
+_GRAMS = re.compile(r";\s*(?:total )?filament used \[g\]\s*=\s*([0-9.]+)")
+
+
+@dataclass(frozen=True)
+class SliceResult:
+    """What one slicer run gives: printing time [s] and filament [kg]."""
+
+    print_time: float
+    filament_mass: float
+
+
+def profile_arguments(cad: Cad) -> list[str]:
+    """The print profile of the spec as PrusaSlicer options (millimetres, percent)."""
+    nozzle = units.to_millimetres(cad.nozzle)
+    layer = units.to_millimetres(cad.layer_height)
+    density = cad.density / 1000.0  # g/cm^3
+    bed_x, bed_y = units.to_millimetres(cad.bed_length), units.to_millimetres(cad.bed_width)
+    return ["--nozzle-diameter", f"{nozzle:g}", "--layer-height", f"{layer:g}",
+            "--first-layer-height", f"{layer:g}", "--fill-density", f"{100 * cad.infill:g}%",
+            "--perimeters", str(cad.perimeters), "--top-solid-layers", str(cad.top_layers),
+            "--bottom-solid-layers", str(cad.bottom_layers),
+            "--filament-density", f"{density:g}",
+            "--bed-shape", f"0x0,{bed_x:g}x0,{bed_x:g}x{bed_y:g},0x{bed_y:g}"]
+
+
+def slice_file(path: str | os.PathLike[str], cad: Cad) -> SliceResult:
+    """Slice an STL or a plate's 3MF at the spec's print profile.
+
+    Raises
+    ------
+    SlicerError
+        When PrusaSlicer exits non-zero (e.g. objects off the bed) or writes no G-code.
+    """
+    with tempfile.TemporaryDirectory(prefix="brushdesign-slice-") as folder:
+        gcode = Path(folder) / "plate.gcode"
+        result = _run(["--export-gcode", *profile_arguments(cad), "--output", str(gcode),
+                       str(path)])
+        if result.returncode != 0 or not gcode.is_file():
+            raise SlicerError(f"prusa-slicer could not slice {Path(path).name}: "
+                              f"{(result.stderr or result.stdout).strip()[-300:]}")
+        text = gcode.read_text("utf-8", errors="replace")
+        grams = _GRAMS.search(text)
+        return SliceResult(print_time=parse_print_time(text),
+                           filament_mass=float(grams.group(1)) * 1e-3 if grams else float("nan"))

@@ -36,7 +36,8 @@ def test_stl_is_millimetres_and_matches_parts_json(tmp_path, paper_design):
         size_mm = [v * 1e3 for v in entry["bounding_box_m"]["size"]]
         assert list(mesh.extents) == pytest.approx(size_mm, abs=1e-3)
         assert mesh.volume * 1e-9 == pytest.approx(entry["volume_m3"], rel=1e-5)
-        assert entry["mass_kg"] == pytest.approx(entry["volume_m3"] * 1240.0)
+        assert entry["solid_mass_kg"] == pytest.approx(entry["volume_m3"] * 1240.0)
+        assert 0 < entry["mass_kg"] <= entry["solid_mass_kg"]  # printed at 20 % infill
     total = math.fsum(e["mass_kg"] * e["quantity"] for e in summary["parts"])
     assert summary["total_mass_kg"] == pytest.approx(total)
 
