@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import math
 import os
-import sys
 from pathlib import Path
 
 from rich.console import Console
@@ -58,19 +57,29 @@ def run(args: argparse.Namespace) -> int:
     design_dir, cad_dir = output_folders(spec.name, args.output)
     outdir = OutputDir(design_dir, force=args.force)
     stderr = Console(stderr=True)
-    try:
+    def solve(current):  # noqa: ANN001, ANN202
         if args.json:
-            result = optimize_spec(spec, starts=args.starts)
+            return optimize_spec(current, starts=args.starts)
+        with stderr.status("multi-start ...") as status:
+            def progress(stage: str, done: int, total: int) -> None:
+                status.update(f"multi-start: stage {stage}, start {done}/{total}")
+            return optimize_spec(current, starts=args.starts, progress=progress)
+
+    closure = None
+    try:
+        if args.no_cad and spec.robot.mass_source == "spec":
+            result = solve(spec)
         else:
-            with stderr.status("multi-start ...") as status:
-                def progress(stage: str, done: int, total: int) -> None:
-                    status.update(f"multi-start: stage {stage}, start {done}/{total}")
-                result = optimize_spec(spec, starts=args.starts, progress=progress)
+            from brushdesign.cad.closure import close_mass
+
+            result, closure = close_mass(spec, solve)
     except TipOverError as exc:
         raise InfeasibleError(f"{spec.source}: the targets are out of reach: the closest design "
                               f"tips over ({exc.path}: {exc.message}); no design written",
                               (exc.path or "motor.speed",)) from None
-    files = write_outputs(result, outdir, cad_dir, args)
+    files = write_outputs(result, outdir, cad_dir, args, closure)
+    if closure is not None and not args.json:
+        stderr.print(closure.message())
     if args.json:
         print_json(json_summary(result, files))
     else:
@@ -85,30 +94,49 @@ def run(args: argparse.Namespace) -> int:
             f"the targets are out of reach (binding: {', '.join(result.binding_names)}); the "
             f"closest design, marked infeasible, is in {files['design']}",
             result.binding_names, result)
+    if closure is not None and closure.failure is not None:
+        failure = closure.failure
+        raise InfeasibleError(
+            f"the design is written to {files['design']} but its parts cannot be built: "
+            f"{failure}", (failure.parameter or "geometry",), result)
+    if closure is not None and not closure.closes:
+        raise InfeasibleError(f"{closure.message()}; the design is in {files['design']}",
+                              ("mass_closure",), result)
     return 0
 
 
 def write_outputs(result: OptimizationResult, outdir: OutputDir, cad_dir: Path,
-                  args: argparse.Namespace) -> dict[str, Path]:
-    """design.json, then the parts and the report unless switched off."""
+                  args: argparse.Namespace, closure: object = None) -> dict[str, Path]:
+    """design.json, then the parts and the report unless switched off.
+
+    ``closure`` (a :class:`brushdesign.cad.closure.MassClosure`) adds the
+    ``mass`` key, and, when the parts cannot be built, the ``build`` key naming
+    the failure; the parts are then left out and the rest is still written.
+    """
     written: dict[str, Path] = {}
     listed: dict[str, str] = {}
-    if not args.no_cad:
+    extra: dict[str, object] = {}
+    failure = getattr(closure, "failure", None)
+    if closure is not None:
+        extra["mass"] = closure.to_json()  # type: ignore[attr-defined]
+    else:
+        extra["mass"] = {"used_kg": result.fixed_spec.robot.mass, "built_kg": None,
+                         "source": result.fixed_spec.robot.mass_source}
+    if failure is not None:
+        extra["build"] = {"status": "not buildable", "part": failure.part,
+                          "parameter": failure.parameter, "message": str(failure)}
+    elif not args.no_cad:
         from brushdesign.cad import write_parts
 
         parts = OutputDir(cad_dir, force=args.force) if args.output is None else outdir.subdir(
             "cad")
-        summary = write_parts(result.fixed_spec, parts)
-        printed = float(summary.get("total_mass_kg") or 0.0)
-        if printed > result.fixed_spec.robot.mass:
-            print(f"warning: the printed parts alone weigh {printed * 1e3:.3g} g, more than the "
-                  f"spec's robot.mass ({result.fixed_spec.robot.mass * 1e3:.3g} g); the design "
-                  "assumes the lighter robot", file=sys.stderr)
+        write_parts(result.fixed_spec, parts)
+        extra["build"] = {"status": "built"}
         written["cad"] = parts.path
         listed["cad"] = os.path.relpath(parts.path, outdir.path).replace(os.sep, "/")
     if not args.no_report:
         listed["report"] = "report.html"
-    design_path = write_design_file(result, outdir, listed)
+    design_path = write_design_file(result, outdir, listed, extra)
     written["design"] = design_path
     if not args.no_report:
         from brushdesign.report import write_report
@@ -120,7 +148,7 @@ def write_outputs(result: OptimizationResult, outdir: OutputDir, cad_dir: Path,
         finally:
             if not reported:  # design.json must not list a report that was not written
                 listed.pop("report")
-                write_design_file(result, outdir, listed)
+                write_design_file(result, outdir, listed, extra)
     return written
 
 

@@ -60,7 +60,8 @@ def design_json(result: OptimizationResult, files: dict[str, str]) -> dict:
 
 
 def write_design_file(result: OptimizationResult, outdir: OutputDir,
-                      files: dict[str, str] | None = None) -> Path:
+                      files: dict[str, str] | None = None,
+                      extra: dict[str, object] | None = None) -> Path:
     """Write ``design.json`` into a guarded output folder (atomic).
 
     Parameters
@@ -69,9 +70,11 @@ def write_design_file(result: OptimizationResult, outdir: OutputDir,
     outdir : OutputDir
     files : dict, optional
         Other outputs, relative to the folder (``{"report": "report.html", "cad": "cad"}``).
+    extra : dict, optional
+        Further top-level keys (``mass``, ``build``) from the build stage.
     """
     listed = {"design": DESIGN_FILE, **(files or {})}
-    return outdir.write_json(DESIGN_FILE, design_json(result, listed))
+    return outdir.write_json(DESIGN_FILE, {**design_json(result, listed), **(extra or {})})
 
 
 def _version_tuple(text: str) -> tuple[int, ...]:
@@ -193,6 +196,13 @@ def load_design_file(path: str | os.PathLike[str],
                            data.get("values"), source)
     keep = {k: v for k, v in values.items() if k not in (overrides or {})}
     spec = spec.with_values(keep)
+    mass = data.get("mass")
+    if isinstance(mass, dict) and mass.get("source") == "built" and "robot.mass" not in (
+            overrides or {}):
+        used = mass.get("used_kg")
+        if not isinstance(used, (int, float)) or isinstance(used, bool) or not used > 0:
+            raise DesignFileError("expected a positive mass", path="mass.used_kg", file=source)
+        spec = spec.with_values({"robot.mass": float(used)})
     if not overrides and spec.is_fixed:
         _check_predicted(spec, data, source)
     return spec
