@@ -19,6 +19,7 @@ from pathlib import Path
 from brushdesign.cad import export, slicer
 from brushdesign.cad.arrange import arrange
 from brushdesign.cad.assembly import MIN_STANCE_MARGIN, Assembly, assemble
+from brushdesign.cad.bom import bill_of_materials
 from brushdesign.cad.checks import PartCheck, check_part
 from brushdesign.cad.printmass import printed_mass
 from brushdesign.cad.solids import Part
@@ -188,8 +189,8 @@ def _slice(summary: dict[str, object], meshes: list[tuple[str, object, int]],
                          "profile": slicer.profile_arguments(spec.cad)}
 
 
-def write_parts(spec: Spec, outdir: OutputDir, slice_with_slicer: bool | None = None
-                ) -> dict[str, object]:
+def write_parts(spec: Spec, outdir: OutputDir, slice_with_slicer: bool | None = None,
+                robots: int = 1) -> dict[str, object]:
     """Build, check and write a design's parts; returns the parts.json object.
 
     Writes ``<part>.stl`` (binary, millimetres) per part, ``parts.3mf`` with
@@ -204,6 +205,8 @@ def write_parts(spec: Spec, outdir: OutputDir, slice_with_slicer: bool | None = 
     slice_with_slicer : bool or None
         Check and time each part with PrusaSlicer; None (default) does so when
         the slicer is installed.
+    robots : int
+        Swarm size for the bill of materials' per-swarm quantities.
 
     Raises
     ------
@@ -233,6 +236,9 @@ def write_parts(spec: Spec, outdir: OutputDir, slice_with_slicer: bool | None = 
     summary = parts_summary(spec, checked, files, assembly, plates)
     if slice_with_slicer or (slice_with_slicer is None and slicer.find_slicer()):
         _slice(summary, meshes, spec, plate_bytes)
+    times = [plate["print_time_s"] for plate in plates]
+    print_time = None if None in times else math.fsum(times)  # type: ignore[arg-type]
+    summary["bom"] = bill_of_materials(spec, assembly, print_time, robots)
     for name, mesh, _ in meshes:
         outdir.write_bytes(files[name], export.stl_bytes(mesh))  # type: ignore[arg-type]
     for file, data in zip(plate_files, plate_bytes, strict=True):

@@ -1,4 +1,5 @@
-"""``brushdesign cad DESIGN_OR_SPEC [-o DIR] [--force] [--set KEY=VALUE ...] [--no-slice]``."""
+"""``brushdesign cad DESIGN_OR_SPEC [-o DIR] [--force] [--set KEY=VALUE ...] [--no-slice]
+[--robots N]``."""
 
 from __future__ import annotations
 
@@ -31,14 +32,24 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                         help="fix a field, e.g. --set brush.inclination=40deg (repeatable)")
     parser.add_argument("--no-slice", action="store_true",
                         help="skip the PrusaSlicer check and printing-time estimate")
+    parser.add_argument("--robots", type=int, default=1, metavar="N",
+                        help="swarm size for the bill of materials (default 1)")
     parser.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    from brushdesign.errors import GeometryError, InfeasibleError, InputError
+
+    if args.robots < 1:
+        raise InputError(f"--robots must be at least 1, got {args.robots}")
     spec = load_input(args.spec, overrides=parse_sets(args.sets))
     folder = Path(args.output) if args.output else Path("cad") / safe_name(spec.name)
     outdir = OutputDir(folder, force=args.force)
-    summary = write_parts(spec, outdir, slice_with_slicer=False if args.no_slice else None)
+    try:
+        summary = write_parts(spec, outdir, slice_with_slicer=False if args.no_slice else None,
+                              robots=args.robots)
+    except GeometryError as exc:  # a valid design whose parts do not build: out of reach
+        raise InfeasibleError(f"the parts cannot be built: {exc}", (exc.parameter,)) from None
     print_summary(summary, folder)
     return 0
 
@@ -58,5 +69,26 @@ def print_summary(summary: dict, folder: Path, console: Console | None = None) -
                       f"{to_millimetres(part['thinnest_wall_m']):.2f} mm",
                       "-" if time is None else f"{time / 60:.0f} min")
     console.print(table)
-    console.print(f"total printed mass {summary['total_mass_kg'] * 1e3:.2f} g; "
-                  f"all parts in {folder / 'parts.3mf'}")
+    console.print(f"total printed mass {summary['total_mass_kg'] * 1e3:.3g} g (at "
+                  f"{100 * summary['print']['infill']:.0f} % infill); plates: "
+                  + ", ".join(str(folder / p["file"]) for p in summary["plates"]))
+    assembly = summary.get("assembly")
+    if assembly:
+        chosen = [f"{kind} {c['name']}{'' if c['given'] else ' (default)'}"
+                  for kind, c in assembly["chosen_components"].items() if c]
+        mass = assembly["mass_kg"]
+        console.print(f"components: {', '.join(chosen)}")
+        console.print(f"robot as built: {mass['total'] * 1e3:.3g} g (printed "
+                      f"{mass['printed'] * 1e3:.3g} g + components and bristles "
+                      f"{mass['components'] * 1e3:.3g} g); stands on "
+                      f"{len(assembly['contacts_m'])} tufts, centre of mass "
+                      f"{assembly['stance_margin_m'] * 1e3:.3g} mm inside the support polygon")
+    bom = summary.get("bom")
+    if bom:
+        time = bom["build_time_s"]
+        console.print(f"cost {bom['cost_usd']:.2f} USD per robot, {bom['swarm_cost_usd']:.2f} "
+                      f"USD for {bom['robots']}; build time "
+                      + ("not estimated (not sliced)" if time is None else
+                         f"{time / 3600:.2g} h (print {bom['print_time_s'] / 3600:.2g} h + "
+                         f"assembly {bom['assembly_time_s'] / 3600:.2g} h)")
+                      + "; the paper: under 30 USD and 3 h")

@@ -81,7 +81,10 @@ def run(args: argparse.Namespace) -> int:
     if closure is not None and not args.json:
         stderr.print(closure.message())
     if args.json:
-        print_json(json_summary(result, files))
+        summary = json_summary(result, files)
+        if closure is not None:
+            summary["mass"] = closure.to_json()
+        print_json(summary)
     else:
         print_summary(result, files)
         stderr.print(f"solver built in {result.timing['build_s'] * 1e3:.1f} ms, solved in "
@@ -100,7 +103,8 @@ def run(args: argparse.Namespace) -> int:
             f"the design is written to {files['design']} but its parts cannot be built: "
             f"{failure}", (failure.parameter or "geometry",), result)
     if closure is not None and not closure.closes:
-        raise InfeasibleError(f"{closure.message()}; the design is in {files['design']}",
+        raise InfeasibleError(f"constraint mass_closure not met: {closure.message()}; the "
+                              f"design is in {files['design']}",
                               ("mass_closure",), result)
     return 0
 

@@ -199,9 +199,12 @@ def parts_context(inputs: ReportInputs, brush_mass_kg: float) -> dict:
     masses = [r["mass_g"] * r["quantity"] for r in rows if r["mass_g"] is not None]
     printed = sum(masses) / 1e3 if rows and len(masses) == len(rows) else None
     lines, total, notes = bill_of_materials(inputs.spec, brush_mass_kg, printed)
+    from brushdesign.report.build import build_context as built_robot
+
     return {"reason": reason, "rows": rows, "figures": shown, "unreadable": unreadable,
             "bom": lines, "bom_total": f"{total:.2f}", "bom_notes": notes,
-            "prices": UNIT_PRICES}
+            "prices": UNIT_PRICES,
+            "built": built_robot(inputs.document, inputs.parts.data, rows)}
 
 
 def build_context(inputs: ReportInputs) -> dict:

@@ -69,6 +69,7 @@ def _asset(name: str) -> str:
 def _embed_figures(context: dict) -> None:
     groups = [context["physics_figures"], context["tracking"]["figures"],
               context["swarm"]["figures"], context["parts"]["figures"]]
+    groups.append(context["parts"].get("built", {}).get("figures", []))
     for group in groups:
         for item in group:
             text = pio.to_json(item.pop("figure"), validate=False, pretty=False, engine="json")

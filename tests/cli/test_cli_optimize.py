@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 
+import pytest
+
 from brushdesign.cli import main
 
 FLAGS = ["--no-cad", "--no-report"]
@@ -72,17 +74,26 @@ def test_default_output_folder_uses_the_safe_name(tmp_path, specs_dir, monkeypat
 
 def test_printed_parts_heavier_than_the_robot_are_reported(tmp_path, specs_dir, capsys,
                                                           monkeypatch):
-    """Reference: ``parts.json`` ``total_mass_kg`` (volume x PLA density of the checked
-    meshes) against the spec's ``robot.mass``; a 4 g toothbrush head cannot carry its own
-    5.8 g of printed parts, and the tool says so."""
+    """Reference: the built mass in ``parts.json`` (printed parts at the print settings +
+    components + bristles) against the spec's ``robot.mass``; a 4 g toothbrush head cannot
+    carry its own parts, so the design fails the named constraint ``mass_closure`` (exit 3)
+    and design.json still holds both masses."""
+    import re
+
     import brushdesign.cad.slicer as slicer
 
     monkeypatch.setattr(slicer, "find_slicer", lambda: None)
     spec = tmp_path / "light.yaml"
-    spec.write_text((specs_dir / "toothbrush-head.yaml").read_text().replace(
-        "mass: 12 g", "mass: 4 g"))
+    spec.write_text(re.sub(r"^  mass: .*$", "  mass: 4 g",
+                           (specs_dir / "toothbrush-head.yaml").read_text(), count=1,
+                           flags=re.MULTILINE))
     code = main(["optimize", str(spec), "-o", str(tmp_path / "out"), "--no-report", "--json"])
-    assert code == 0
+    assert code == 3
     parts = json.loads((tmp_path / "out" / "cad" / "parts.json").read_text())
-    assert parts["total_mass_kg"] > 0.004
-    assert "printed parts alone weigh" in capsys.readouterr().err
+    design = json.loads((tmp_path / "out" / "design.json").read_text())
+    built = parts["assembly"]["mass_kg"]["total"]
+    assert built > 0.004 * 1.1
+    assert design["mass"] == pytest.approx({**design["mass"], "used_kg": 0.004,
+                                            "built_kg": built, "source": "spec"})
+    assert design["mass"]["closes"] is False
+    assert "mass_closure" in capsys.readouterr().err

@@ -146,11 +146,16 @@ def test_branch_follows_the_diameter_range():
 def test_optimize_head_writes_parts(tmp_path, monkeypatch, specs_dir):
     """Reference: the parts stage itself (write_parts raises GeometryError on a mount that
     does not fit): the optimized head design must build, and parts.json must hold the
-    design the optimizer wrote."""
+    design the optimizer wrote.  The spec's robot.mass is left out, so the physics uses
+    the built mass (a given mass would also have to match the built one)."""
+    import re
+
     monkeypatch.setattr("brushdesign.cad.slicer.find_slicer", lambda: None)
     out = tmp_path / "out"
-    code = main(["optimize", str(specs_dir / "toothbrush-head.yaml"), "-o", str(out),
-                 "--no-report", "--json"])
+    spec = tmp_path / "head.yaml"
+    spec.write_text(re.sub(r"^  mass: .*\n", "", (specs_dir / "toothbrush-head.yaml").read_text(),
+                           count=1, flags=re.MULTILINE))
+    code = main(["optimize", str(spec), "-o", str(out), "--no-report", "--json"])
     assert code == 0
     design = json.loads((out / "design.json").read_text())
     parts = json.loads((out / "cad" / "parts.json").read_text())
