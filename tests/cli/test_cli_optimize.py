@@ -93,7 +93,8 @@ def test_printed_parts_heavier_than_the_robot_are_reported(tmp_path, specs_dir, 
     design = json.loads((tmp_path / "out" / "design.json").read_text())
     built = parts["assembly"]["mass_kg"]["total"]
     assert built > 0.004 * 1.1
-    assert design["mass"] == pytest.approx({**design["mass"], "used_kg": 0.004,
-                                            "built_kg": built, "source": "spec"})
+    assert design["mass"]["source"] == "spec"
+    assert design["mass"]["used_kg"] == pytest.approx(0.004)
+    assert design["mass"]["built_kg"] == pytest.approx(built, rel=1e-12)
     assert design["mass"]["closes"] is False
     assert "mass_closure" in capsys.readouterr().err
