@@ -15,6 +15,7 @@ pytestmark = [
 
 
 @pytest.mark.parametrize("fixture", ["head_design", "diffdrive_design", "paper_design"])
+@pytest.mark.slow
 def test_slicer_accepts_every_part(fixture, request, tmp_path):
     design = request.getfixturevalue(fixture)
     summary = write_parts(design.spec, OutputDir(tmp_path), slice_with_slicer=True)
@@ -26,6 +27,21 @@ def test_slicer_accepts_every_part(fixture, request, tmp_path):
         assert info.facets == entry["triangles"]
         assert info.volume_mm3 * 1e-9 == pytest.approx(entry["volume_m3"], rel=1e-4)
         assert entry["print_time_s"] > 0
+    for plate in summary["plates"]:  # each plate's 3MF sliced (exit 0) at the bed size
+        assert plate["print_time_s"] > 0
+        assert (tmp_path / plate["file"]).is_file()
+    # Printed mass, reference: PrusaSlicer's own filament estimate ("filament used [g]")
+    # at the same print profile (infill, perimeters, top/bottom layers, layer height,
+    # density): the robot's printed mass within 10 %, each part within 15 % (small parts
+    # are mostly perimeters and gap fill, which the surface-times-shell estimate counts
+    # less exactly).
+    model = sum(e["mass_kg"] * e["quantity"] for e in summary["parts"])
+    sliced = sum(e["slicer_filament_kg"] * e["quantity"] for e in summary["parts"])
+    assert model == pytest.approx(sliced, rel=0.10)
+    for entry in summary["parts"]:
+        assert entry["mass_kg"] == pytest.approx(entry["slicer_filament_kg"], rel=0.15)
+    plate_total = sum(p["slicer_filament_kg"] for p in summary["plates"])
+    assert plate_total == pytest.approx(sliced, rel=0.02)
 
 
 def test_slicer_reports_a_broken_mesh(tmp_path):
