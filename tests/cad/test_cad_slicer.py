@@ -54,3 +54,17 @@ def test_slicer_reports_a_broken_mesh(tmp_path):
     path.write_bytes(trimesh.exchange.stl.export_stl(mesh))
     info = slicer.mesh_info(path)
     assert not info.manifold
+
+
+def test_parts_spread_over_several_plates_each_slice(head_design, tmp_path):
+    """Reference: PrusaSlicer itself, with its bed set to the spec's bed: on a bed that
+    holds one part at a time, each part gets its own plate and every plate slices (a part
+    off the bed makes PrusaSlicer fail, which write_parts reports)."""
+    spec = head_design.spec.with_values({"cad.bed_length": 0.042, "cad.bed_width": 0.026})
+    summary = write_parts(spec, OutputDir(tmp_path), slice_with_slicer=True)
+    plates = summary["plates"]
+    assert len(plates) == sum(e["quantity"] for e in summary["parts"]) >= 2
+    for plate in plates:
+        assert len(plate["parts"]) == 1
+        assert plate["print_time_s"] > 0
+        assert (tmp_path / plate["file"]).is_file()
