@@ -20,8 +20,10 @@ from brushdesign.cad import assembly as asm
 from brushdesign.cad.stewart_parts import (
     PLATE_FACTOR,
     ROD_RADIUS_FRACTION,
+    SERVO_PROTRUSION,
     _geometry,
     holonomic_parts,
+    servo_footprints,
 )
 from brushdesign.components import resolve
 from brushdesign.control.stewart import JOINT_ANGLES
@@ -32,35 +34,41 @@ def assemble_holonomic(design: Design) -> asm.Assembly:
     """Parts, placements and stance of the holonomic robot."""
     spec = design.spec
     geometry = _geometry(design)
-    parts = holonomic_parts(design)
     chosen = resolve(spec)
+    parts = holonomic_parts(design, chosen.servo)
+    main = next(p for p in parts if p.name == "main-body")
+    frame = main.layout["frame_offset_m"]
     cad = spec.cad
     thickness = PLATE_FACTOR * cad.min_wall
     a, l = design.inclination, design.brush_length
-    z_bottom = l * math.sin(a)
-    z_top = z_bottom + thickness
-    z_platform = z_top + geometry.height
+    z_bottom = l * math.sin(a) + thickness + float(frame[2])  # type: ignore[index]
+    z_axis = z_bottom - float(frame[2])  # type: ignore[index]  # the servo-axis plane
+    z_top = z_axis
+    z_platform = z_axis + geometry.height
     unit = np.stack([np.cos(JOINT_ANGLES), np.sin(JOINT_ANGLES)], 1)
     rod_r = ROD_RADIUS_FRACTION * geometry.joint_radius
     pivots = geometry.joint_radius * unit
     placements: dict[str, list[tuple[float, float, float]]] = {}
     for part in parts:
         if part.name == "main-body":
-            placements[part.name] = [(0.0, 0.0, z_bottom)]
+            placements[part.name] = [(float(frame[0]), float(frame[1]), z_bottom)]  # type: ignore[index]
         elif part.name == "stewart-platform":
             placements[part.name] = [(0.0, 0.0, z_platform - 0.5 * thickness)]
         elif part.name == "crank":
-            placements[part.name] = [(float(p[0]), float(p[1]), z_top) for p in pivots]
+            placements[part.name] = [(float(p[0]), float(p[1]), z_axis) for p in pivots]
         else:  # links stand between crank tips and platform joints
-            placements[part.name] = [(float(p[0]), float(p[1]), z_top + 0.5 * geometry.height)
+            placements[part.name] = [(float(p[0]), float(p[1]), z_axis + 0.5 * geometry.height)
                                      for p in pivots]
     placed = []
     servo = chosen.servo
-    for i, p in enumerate(pivots):
-        if servo is not None:
+    if servo is not None:
+        spacer = float(main.layout.get("horn_spacer_m", 0.0))  # type: ignore[arg-type]
+        shift = SERVO_PROTRUSION + spacer
+        for i, corners in enumerate(servo_footprints(geometry, servo, shift)):
+            c = corners.mean(0)
             placed.append(asm.Placed(f"{servo.name} #{i + 1}", "servo", servo.mass,
-                                     (float(p[0]), float(p[1]), z_top + 0.5 * servo.size[2]),
-                                     servo.size))
+                                     (float(c[0]), float(c[1]), z_axis),
+                                     (servo.size[0], servo.size[2], servo.size[1])))
     motor = chosen.motor
     for i, u in enumerate(unit):
         if motor is not None:

@@ -40,6 +40,7 @@ from brushdesign.control.stewart import (
 )
 from brushdesign.errors import GeometryError
 from brushdesign.spec import Design
+from brushdesign.spec.model import Component
 
 #: Pins / ball studs at the link and platform joints, and the servo horn screw [m].
 JOINT_PIN_DIAMETER = 2.0e-3
@@ -149,13 +150,61 @@ def guide_size(design: Design, geometry: StewartGeometry, top: float, bottom: fl
     return 2.0 * (wander + 0.5 * rod / math.cos(tilt)) + design.spec.cad.clearance
 
 
-def main_body(design: Design, geometry: StewartGeometry) -> Part:
-    """The main body plate under the platform, with the three rod guides."""
+#: Servo shaft and horn standing out of the servo's face [m]; the crank sits beyond it.
+SERVO_PROTRUSION = 0.004
+#: Longest shaft-to-crank distance (horn plus spacer) accepted [m].
+MAX_PROTRUSION = 0.020
+
+
+def servo_footprints(geometry: StewartGeometry, servo: Component,
+                     protrusion: float = SERVO_PROTRUSION) -> list[np.ndarray]:
+    """Each servo's footprint on the main body's top face, a (4, 2) corner array [m].
+
+    The servo lies on its side with its output shaft on the crank pivot and along the
+    servo axis (tangent to the joint circle, ``servo_axes``): its body runs back from
+    the shaft along ``-t``, its length radial with the shaft ``shaft_offset`` from
+    the outer end.
+    """
+    length, width, height = servo.size
+    offset = float(servo.get("shaft_offset") or 0.5 * width)
+    corners = []
+    for pivot, t in zip(geometry.crank_pivots()[:, :2], geometry.servo_axes()[:, :2],
+                        strict=True):
+        radial = pivot / np.linalg.norm(pivot)
+        r_low, r_high = -offset, length - offset
+        t_low, t_high = -(height + protrusion), -protrusion
+        corners.append(np.array([pivot + a * radial + b * t for a, b in
+                                 ((r_low, t_low), (r_high, t_low), (r_high, t_high),
+                                  (r_low, t_high))]))
+    return corners
+
+
+def _prism(corners: np.ndarray, low: float, high: float) -> Manifold:
+    import manifold3d
+
+    x, y = corners[:, 0], corners[:, 1]
+    if float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))) < 0.0:
+        corners = corners[::-1]  # counter-clockwise: a positive area
+    section = manifold3d.CrossSection([corners.tolist()])
+    return Manifold.extrude(section, high - low).translate((0.0, 0.0, low))
+
+
+def main_body(design: Design, geometry: StewartGeometry, servo: Component | None = None
+              ) -> Part:
+    """The main body: a plate with the three rod guides and, given a servo, three cradles.
+
+    The plate's top face is the servo-axis plane.  A servo lies on its side with its
+    shaft half a servo width up its side face, so it sits half in, half through the
+    plate: each cradle is a floor and a wall around the servo's footprint (clearance
+    inside) from half a servo width below the plane to as far above it, open at the
+    top and at the shaft face so the horn and crank turn freely.
+    """
     spec = design.spec
     body, cad = spec.robot.body, spec.cad
     thickness, wall = PLATE_FACTOR * cad.min_wall, WALL_FACTOR * cad.min_wall
     _rod_hole(design)
-    guide = guide_size(design, geometry, 0.0, -thickness)
+    top = 0.0
+    guide = guide_size(design, geometry, top, top - thickness)
     rod_radius = ROD_RADIUS_FRACTION * geometry.joint_radius
     unit = np.stack([np.cos(JOINT_ANGLES), np.sin(JOINT_ANGLES)], 1)
     centres = rod_radius * unit
@@ -165,21 +214,84 @@ def main_body(design: Design, geometry: StewartGeometry) -> Part:
         raise GeometryError("main-body", "robot.stewart.joint_radius",
                             f"rod guides of {guide:.3g} m do not fit {rod_radius:.3g} m from "
                             f"the centre of a {body.length:.3g} x {body.width:.3g} m body")
-    cutters = [cylinder((*c, -0.5 * thickness), (0, 0, 1), 2 * thickness, 0.5 * guide)
+    cutters = [cylinder((*c, top - 0.5 * thickness), (0, 0, 1), 2 * thickness, 0.5 * guide)
                for c in centres]
-    plate = box((body.length, body.width, thickness), (0, 0, -0.5 * thickness))
-    solid = on_bed(plate - union(cutters))
+    solids = [box((body.length, body.width, thickness), (0, 0, top - 0.5 * thickness))]
+    layout: dict[str, object] = {"guide_diameter_m": guide, "rod_radius_m": rod_radius,
+                                 "thickness_m": thickness}
+    pockets = []
+    if servo is not None:
+        import shapely
+
+        # move the servos back along their axes until their cradles clear the rod guides
+        # (the crank stays on the pivot; a horn spacer bridges the gap)
+        protrusion = SERVO_PROTRUSION
+        while True:
+            prints = servo_footprints(geometry, servo, protrusion)
+            near = min(shapely.Polygon(c).distance(shapely.Point(*x)) for c in prints
+                       for x in centres)
+            if near >= 0.5 * guide + cad.clearance + 2 * wall:
+                break
+            protrusion += 0.0005
+            if protrusion > MAX_PROTRUSION:
+                raise GeometryError("main-body", "robot.stewart.joint_radius",
+                                    f"the {servo.name} servos' cradles cannot clear the "
+                                    f"{guide:.3g} m rod guides at a joint radius of "
+                                    f"{geometry.joint_radius:.3g} m")
+        layout["horn_spacer_m"] = protrusion - SERVO_PROTRUSION
+        half = 0.5 * servo.size[1]  # the shaft is half a servo width up its side face
+        cradle_top, cradle_low = half, -half - wall
+        outlines = []
+        for corners in prints:
+            polygon = shapely.Polygon(corners)
+            inner = polygon.buffer(cad.clearance, join_style="mitre")
+            outer = polygon.buffer(cad.clearance + wall, join_style="mitre")
+            outlines.append(outer)
+            solids.append(_prism(np.asarray(outer.exterior.coords)[:-1], cradle_low,
+                                 cradle_top))
+            pockets.append(_prism(np.asarray(inner.exterior.coords)[:-1], -half,
+                                  cradle_top + 0.001))
+            # open the shaft face: cut the wall between the servo face and the crank
+            face = corners[2:4]
+            mid = 0.5 * (face[0] + face[1])
+            normal = mid - 0.5 * (corners[0] + corners[1])
+            normal = normal / np.linalg.norm(normal)
+            reach = wall + 2.0 * cad.clearance
+            slot = np.array([face[0], face[1], face[1] + reach * normal,
+                             face[0] + reach * normal])
+            slot = np.asarray(shapely.Polygon(slot).buffer(cad.clearance, join_style="mitre")
+                              .exterior.coords)[:-1]
+            pockets.append(_prism(slot, -half, cradle_top + 0.001))
+            for c in centres:
+                if polygon.distance(shapely.Point(*c)) < 0.5 * guide + wall:
+                    raise GeometryError("main-body", "robot.stewart.joint_radius",
+                                        f"a {servo.name} servo's cradle meets a rod guide at "
+                                        f"a joint radius of {geometry.joint_radius:.3g} m")
+        for i in range(3):
+            for j in range(i + 1, 3):
+                if outlines[i].intersects(shapely.Polygon(prints[j]).buffer(cad.clearance)):
+                    raise GeometryError("main-body", "robot.stewart.joint_radius",
+                                        f"the {servo.name} servos' cradles overlap at a joint "
+                                        f"radius of {geometry.joint_radius:.3g} m")
+        layout["servo_footprints_m"] = [c.tolist() for c in prints]
+        layout["servo"] = servo.name
+    solid = union(solids) - union(cutters + pockets)
+    low, high = np.asarray(solid.bounding_box()).reshape(2, 3)
+    # where the bed frame's origin sits in the platform frame (the servo-axis plane z = 0)
+    layout["frame_offset_m"] = [float(0.5 * (low[0] + high[0])),
+                                float(0.5 * (low[1] + high[1])), float(low[2])]
+    solid = on_bed(solid)
     holes = tuple(Hole(f"rod guide {i}", c.original_id(), guide, 0.5 * math.pi)
                   for i, c in enumerate(cutters))
     return Part(name="main-body", solid=solid, quantity=1,
                 description="main body plate with the three rod guides (clear over the "
-                            "platform workspace)",
-                holes=holes, layout={"guide_diameter_m": guide, "rod_radius_m": rod_radius,
-                                     "thickness_m": thickness})
+                            "platform workspace)" + (" and three servo cradles" if servo
+                                                     else ""),
+                holes=holes, layout=layout)
 
 
-def holonomic_parts(design: Design) -> list[Part]:
-    """All parts of the fully-actuated robot."""
+def holonomic_parts(design: Design, servo: Component | None = None) -> list[Part]:
+    """All parts of the fully-actuated robot (servo cradles on the main body given a servo)."""
     geometry = _geometry(design)
     linkage = linkage_parts(geometry)
     pin = JOINT_PIN_DIAMETER + design.spec.cad.clearance
@@ -197,5 +309,5 @@ def holonomic_parts(design: Design) -> list[Part]:
             "Stewart link: ball-joint pin holes at the link centre distance"),
         bar("crank", linkage.crank_length, (pin, pin), design, 3,
             "servo crank: horn screw hole and crank pin hole at the crank length d"),
-        main_body(design, geometry),
+        main_body(design, geometry, servo),
     ]

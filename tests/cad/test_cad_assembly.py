@@ -94,7 +94,13 @@ def _measured_contacts(fixed, folder, summary) -> np.ndarray:
     a, l = design.inclination, design.brush_length
     name = "main-body" if fixed.robot.layout == "holonomic" else "brush-mount"
     mesh_mm = _mesh(folder, summary, name)
-    loops, to_3d = _holes(mesh_mm, 1e-3)
+    z = 1e-3
+    if name == "main-body":  # the guides pass the plate; the servo cradles hang lower
+        layout = next(p for p in summary["parts"] if p["name"] == name)["layout"]
+        z += -1e3 * (layout["thickness_m"] + layout["frame_offset_m"][2])
+    loops, to_3d = _holes(mesh_mm, z)
+    if name == "main-body":  # round guides, not the servo pockets through the plate
+        loops = [p for p in loops if 4 * math.pi * p.area / p.length**2 > 0.9]
     holes = [np.array([p.centroid.x, p.centroid.y]) for p in loops]
     assert holes, "no hole outlines on the mount's lower face"
     centres = [trimesh.transform_points(np.array([[x, y, 0.0]]), to_3d)[0, :2] * 1e-3
