@@ -4,7 +4,7 @@ name: toothbrush-diffdrive
 model: quasi-static
 robot:
   layout: differential
-  mass: 60 g
+  mass: 37 g   # the built mass: printed parts at 20 % infill + motors, cell, board, bristles
   track_width: 40 mm
   pivot_height: 12 mm
   motor_arm: 15 mm
