@@ -5,9 +5,6 @@ model: quasi-static
 robot:
   layout: differential
   mass: 60 g
-  # the parts as built weigh about 37 g (printed at 20 % infill, motors, cell, board,
-  # bristles); the physics keeps 60 g until the spec is re-tuned, so the tolerance is wide
-  mass_tolerance: 0.7
   track_width: 40 mm
   pivot_height: 12 mm
   motor_arm: 15 mm
