@@ -22,7 +22,7 @@ from brushdesign.errors import BrushDesignError, InfeasibleError, InputError, Sp
 
 COMMANDS = ("analyze", "optimize", "sweep", "track", "cad", "report", "swarm", "spec",
             "completion")
-COMMANDS += ("mjcf", "simulate", "calibrate", "tolerance")
+COMMANDS += ("mjcf", "simulate", "calibrate", "tolerance", "components")
 
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT, EXIT_INFEASIBLE = 0, 1, 2, 3
 EXIT_INTERRUPTED, EXIT_BROKEN_PIPE = 130, 141

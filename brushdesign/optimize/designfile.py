@@ -64,7 +64,8 @@ def design_json(result: OptimizationResult, files: dict[str, str]) -> dict:
 
 
 def write_design_file(result: OptimizationResult, outdir: OutputDir,
-                      files: dict[str, str] | None = None) -> Path:
+                      files: dict[str, str] | None = None,
+                      extra: dict[str, object] | None = None) -> Path:
     """Write ``design.json`` into a guarded output folder (atomic).
 
     Parameters
@@ -73,9 +74,11 @@ def write_design_file(result: OptimizationResult, outdir: OutputDir,
     outdir : OutputDir
     files : dict, optional
         Other outputs, relative to the folder (``{"report": "report.html", "cad": "cad"}``).
+    extra : dict, optional
+        Further top-level keys (``mass``, ``build``) from the build stage.
     """
     listed = {"design": DESIGN_FILE, **(files or {})}
-    return outdir.write_json(DESIGN_FILE, design_json(result, listed))
+    return outdir.write_json(DESIGN_FILE, {**design_json(result, listed), **(extra or {})})
 
 
 def _version_tuple(text: str) -> tuple[int, ...]:
@@ -221,11 +224,28 @@ def load_design_file(path: str | os.PathLike[str],
         raise DesignFileError(exc.message, path=exc.path, file=exc.file, line=exc.line) from None
     original = parse_spec(text, source=f"{source} (spec.text)")
     values = _check_values(original, data.get("values"), source)
+    built = _built_mass(data, source)
     recorded = original.with_values(values)
+    if built is not None:  # the physics of the design used the mass of its built parts
+        recorded = recorded.with_values({"robot.mass": built})
     if recorded.is_fixed:
         check_record(recorded, original, data, source)
     keep = {k: v for k, v in values.items() if k not in (overrides or {})}
-    return spec.with_values(keep)
+    spec = spec.with_values(keep)
+    if built is not None and "robot.mass" not in (overrides or {}):
+        spec = spec.with_values({"robot.mass": built})
+    return spec
+
+
+def _built_mass(data: dict, source: str) -> float | None:
+    """The robot mass a design used when it came from its built parts (``mass.source``)."""
+    mass = data.get("mass")
+    if not isinstance(mass, dict) or mass.get("source") != "built":
+        return None
+    used = mass.get("used_kg")
+    if not isinstance(used, (int, float)) or isinstance(used, bool) or not used > 0:
+        raise DesignFileError("expected a positive mass", path="mass.used_kg", file=source)
+    return float(used)
 
 
 #: Relative agreement required between a stored number and its recomputed value.

@@ -228,6 +228,8 @@ def parts_context(inputs: ReportInputs, brush_mass_kg: float) -> dict:
     masses = [r["mass_g"] * r["quantity"] for r in rows if r["mass_g"] is not None]
     printed = sum(masses) / 1e3 if rows and len(masses) == len(rows) else None
     lines, total, notes = bill_of_materials(inputs.spec, brush_mass_kg, printed)
+    from brushdesign.report.build import build_context as built_robot
+
     mass_warning = ""
     if printed is not None and printed > inputs.spec.robot.mass:
         mass_warning = (f"The printed parts alone weigh {printed * 1e3:.3g} g, more than the "
@@ -237,6 +239,7 @@ def parts_context(inputs: ReportInputs, brush_mass_kg: float) -> dict:
     return {"reason": reason, "rows": rows, "figures": shown, "unreadable": unreadable,
             "bom": lines, "bom_total": f"{total:.2f}", "bom_notes": notes,
             "prices": UNIT_PRICES, "mass_warning": mass_warning,
+            "built": built_robot(inputs.document, inputs.parts.data, rows),
             "folder": _relative(inputs.cad_dir, inputs.design_path.parent)}
 
 

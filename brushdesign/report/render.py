@@ -72,6 +72,7 @@ def _embed_figures(context: dict) -> None:
               context.get("sweep", {}).get("figures", []),
               context.get("tolerance", {}).get("figures", [])]
     groups.append(context["calibration"]["figures"])
+    groups.append(context["parts"].get("built", {}).get("figures", []))
     for group in groups:
         for item in group:
             text = pio.to_json(item.pop("figure"), validate=False, pretty=False, engine="json")
