@@ -5,7 +5,8 @@ name: toothbrush-head
 model: resonant
 robot:
   layout: single
-  mass: 12 g
+  # no mass: the robot weighs what its printed head, motor and bristles weigh
+  # (optimize builds the parts and iterates until design and mass agree)
   pivot_height: 8 mm
   motor_arm: 10 mm
   gravity_arm: 10 mm
