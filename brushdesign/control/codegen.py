@@ -50,21 +50,17 @@ from brushdesign.control.mpc_holonomic import (
     holonomic_setup,
     qp_vectors,
 )
+from brushdesign.control.osqp_settings import osqp_settings
 from brushdesign.control.simulate import TrackingResult, record_mpc_states
 from brushdesign.errors import SpecError
 from brushdesign.io import OutputDir, OutputError
 from brushdesign.spec.model import Design
 
-#: OSQP settings of the checked solver (generated and Python alike): cold start,
-#: tolerances far below the 1e-6 agreement required, rho updated every 25 iterations
-#: (the differential drive's generated solver, with matrix updates, refactorizes).
-CHECK_SETTINGS = {"eps_abs": 1e-8, "eps_rel": 1e-8, "max_iter": 50000, "polishing": False,
-                  "verbose": False, "warm_starting": False, "alpha": 1.6,
-                  "adaptive_rho": True, "adaptive_rho_interval": 25, "check_termination": 5,
-                  "eps_prim_inf": 1e-12, "eps_dual_inf": 1e-12}
-#: The holonomic check: a fixed rho (the generated solver of the vector-update mode
-#: cannot refactorize, so Python keeps the same fixed rho), chosen for these QPs.
-HOLONOMIC_CHECK_SETTINGS = {**CHECK_SETTINGS, "adaptive_rho": False, "rho": 10.0}
+#: OSQP settings of the checked solver (generated and Python alike): ``check`` of
+#: :data:`~brushdesign.control.osqp_settings.OSQP_SETTINGS`.
+CHECK_SETTINGS = osqp_settings("check")
+#: The holonomic check: ``holonomic-check`` (a fixed rho).
+HOLONOMIC_CHECK_SETTINGS = osqp_settings("holonomic-check")
 #: Most recorded states written to check_input.txt.
 MAX_CHECK_STATES = 300
 #: OSQP stamps the generation time into its files; removed so outputs are reproducible.

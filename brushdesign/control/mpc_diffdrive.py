@@ -25,8 +25,10 @@ import numpy as np
 import osqp
 from scipy import sparse
 
+from brushdesign.control.angles import wrap_angle
 from brushdesign.control.mpc_holonomic import MPCWeights
 from brushdesign.control.osqp_direct import SOLVED_STATUS, DirectOSQP, StepResult
+from brushdesign.control.osqp_settings import osqp_settings
 from brushdesign.control.trajectories import Trajectory
 from brushdesign.physics.brush_sets import sides_from_unicycle
 
@@ -98,13 +100,9 @@ class DiffDriveMPC:
     matrix values) and a warm-started solve.
     """
 
-    #: As :attr:`HolonomicMPC.DEFAULT_SETTINGS`: eps 1e-5 in scaled units, no
-    #: polishing, no over-relaxation (about 8 iterations a step, against 30 with
-    #: ``alpha`` 1.6), the termination test every 4 iterations and a rho update only
-    #: after 40 (each step refactorizes for its new matrix anyway).
-    DEFAULT_SETTINGS = {"eps_abs": 1e-5, "eps_rel": 1e-5, "max_iter": 4000, "polishing": False,
-                        "verbose": False, "warm_starting": True, "alpha": 1.0,
-                        "check_termination": 4, "adaptive_rho_interval": 40}
+    #: ``loop`` of :data:`~brushdesign.control.osqp_settings.OSQP_SETTINGS` (about 8
+    #: iterations a step; each step refactorizes for its new matrix anyway).
+    DEFAULT_SETTINGS = osqp_settings("loop")
 
     def __init__(self, config: DiffDriveMPCConfig, settings: dict | None = None) -> None:
         self.config = config
@@ -238,7 +236,7 @@ class DiffDriveMPC:
         equality[:, 2] += c.turn_scale * (side_reference[:, 1] - side_reference[:, 0])
         # the first row also carries A_0 e_0
         error_x, error_y, error_psi = (pose - ref[0]).tolist()
-        error_psi = _wrap(error_psi)
+        error_psi = wrap_angle(error_psi)
         v_sin, v_cos = float(self._basis[2, 0]), float(self._basis[3, 0])
         first = equality[0]
         first += (error_x / c.length_scale - v_sin * error_psi,
@@ -314,7 +312,3 @@ def _reference_residual(ref: np.ndarray, sides_ref: np.ndarray, c: DiffDriveMPCC
                                  ref[:N, 2] + turn])
     actual = np.column_stack([ref[1:, 0] / L, ref[1:, 1] / L, ref[1:, 2]])
     return (predicted - actual).ravel()
-
-
-def _wrap(angle: float) -> float:
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi

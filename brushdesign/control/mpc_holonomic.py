@@ -41,6 +41,7 @@ from brushdesign.control.osqp_direct import (  # noqa: F401  (re-exported)
     StepResult,
     clip_infinite,
 )
+from brushdesign.control.osqp_settings import osqp_settings
 from brushdesign.control.point_tracking import (
     TILT_FRACTION,
     HolonomicActuation,
@@ -238,14 +239,9 @@ class HolonomicMPC:
     settings : dict, optional   OSQP settings over :attr:`DEFAULT_SETTINGS`
     """
 
-    #: eps 1e-5 in scaled units (1e-5 of the speed limit); no polishing in the loop;
-    #: no over-relaxation (``alpha`` 1: warm-started from the shifted plan, ADMM then
-    #: meets the tolerance in about 4 iterations, against about 8 with OSQP's 1.6);
-    #: the termination test every 4 iterations and a rho update only after 40, so an
-    #: ordinary step costs no refactorization while a hard one still adapts rho.
-    DEFAULT_SETTINGS = {"eps_abs": 1e-5, "eps_rel": 1e-5, "max_iter": 4000, "polishing": False,
-                        "verbose": False, "warm_starting": True, "alpha": 1.0,
-                        "check_termination": 4, "adaptive_rho_interval": 40}
+    #: ``loop`` of :data:`~brushdesign.control.osqp_settings.OSQP_SETTINGS` (about 4
+    #: iterations a step, warm-started from the shifted plan).
+    DEFAULT_SETTINGS = osqp_settings("loop")
 
     def __init__(self, config: HolonomicMPCConfig, settings: dict | None = None) -> None:
         self.config = config

@@ -37,6 +37,7 @@ from collections import deque
 
 import numpy as np
 
+from brushdesign.control.angles import wrap_angle
 from brushdesign.control.fill_kernels import kernel
 from brushdesign.control.mpc_diffdrive import DiffDriveMPC
 from brushdesign.control.mpc_holonomic import HolonomicMPC
@@ -137,7 +138,7 @@ class DiffDriveEstimator(_LaggedFilter):
 
     def _innovation(self, measurement, predicted):
         out = measurement - predicted
-        out[2] = (out[2] + math.pi) % (2.0 * math.pi) - math.pi
+        out[2] = wrap_angle(out[2])
         return out
 
     def _model(self, x, s):

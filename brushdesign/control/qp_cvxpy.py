@@ -14,6 +14,7 @@ import math
 import cvxpy as cp
 import numpy as np
 
+from brushdesign.control.angles import wrap_angle
 from brushdesign.control.mpc_diffdrive import DiffDriveMPCConfig
 from brushdesign.control.mpc_holonomic import (
     HolonomicMPCConfig,
@@ -133,7 +134,7 @@ class DiffDriveQP:
         residual[:, :2] += np.asarray(disturbance, dtype=float) * (c.step / L)
         self.residual.value = residual
         self.side_upper.value = np.tile(np.asarray(gains, dtype=float), (N, 1))
-        heading_error = (pose[2] - ref[0, 2] + math.pi) % (2.0 * math.pi) - math.pi
+        heading_error = wrap_angle(pose[2] - ref[0, 2])
         e0 = np.array([(pose[0] - ref[0, 0]) / L, (pose[1] - ref[0, 1]) / L, heading_error])
         self.start.value = e0 + np.array([-speed[0] * math.sin(psi[0]) * e0[2],
                                           speed[0] * math.cos(psi[0]) * e0[2], 0.0])

@@ -40,6 +40,7 @@ from functools import cached_property
 
 import numpy as np
 
+from brushdesign.control.angles import wrap_angle
 from brushdesign.errors import BrushDesignError
 from brushdesign.spec.model import Stewart
 
@@ -221,7 +222,7 @@ class StewartGeometry:
         ratio = k / np.maximum(rho, 1e-300)
         closes = np.abs(ratio) <= 1.0
         angles = np.arctan2(b, a) - np.arccos(np.clip(ratio, -1.0, 1.0))
-        angles = (angles + np.pi) % (2.0 * np.pi) - np.pi
+        angles = wrap_angle(angles)
         within = np.abs(angles) <= self.servo_range * (1.0 + 1e-12)
         return angles, closes & within
 
