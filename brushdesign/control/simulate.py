@@ -17,31 +17,23 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from brushdesign.control.diffdrive import DiffDriveLimits
-from brushdesign.control.mpc_diffdrive import DiffDriveMPC, DiffDriveMPCConfig, unicycle_reference
+from brushdesign.control.mpc_diffdrive import DiffDriveMPCConfig, unicycle_reference
 from brushdesign.control.mpc_holonomic import holonomic_setup
-from brushdesign.control.offset_free import (
-    DiffDriveEstimator,
-    HolonomicEstimator,
-    OffsetFreeDiffDriveMPC,
-    OffsetFreeHolonomicMPC,
-)
 from brushdesign.control.plant_perturbed import (
     PlantSettings,
     PoseSensor,
     make_diffdrive_plant,
     make_holonomic_plant,
 )
-from brushdesign.control.point_tracking import PointAheadTracker
+from brushdesign.control.registry import CONTROLLERS as REGISTRY
+from brushdesign.control.registry import LoopContext, controller_entry
 from brushdesign.control.trajectories import Trajectory
 from brushdesign.errors import SpecError
 from brushdesign.spec.model import Design, Range, Spec
 
-#: The controllers a tracking experiment runs: name -> (label, colour of its curves).
-CONTROLLER_TABLE = {
-    "mpc": ("MPC (model only)", "#0b6bcb"),
-    "offset-free": ("offset-free MPC (estimates gain error and disturbance)", "#2f9e44"),
-    "point": ("point tracking (the paper's baseline)", "#d9480f"),
-}
+#: The controllers a tracking experiment runs: name -> (label, colour of its curves),
+#: as registered in :data:`brushdesign.control.registry.CONTROLLERS`.
+CONTROLLER_TABLE = {key: (entry.label, entry.colour) for key, entry in REGISTRY.items()}
 CONTROLLERS = tuple(CONTROLLER_TABLE)
 
 
@@ -181,7 +173,7 @@ def _streams(plant: PlantSettings) -> tuple[np.random.Generator, np.random.Gener
 
 
 def simulate_tracking(design: Design, trajectory: Trajectory,
-                      controllers=CONTROLLERS, plant: PlantSettings | None = None
+                      controllers=None, plant: PlantSettings | None = None
                       ) -> TrackingResult:
     """Run each controller in closed loop on the simulated robot.
 
@@ -189,11 +181,13 @@ def simulate_tracking(design: Design, trajectory: Trajectory,
     ----------
     design : Design           from :func:`tracking_design`
     trajectory : Trajectory
-    controllers : sequence of names of :data:`CONTROLLER_TABLE`
+    controllers : sequence of keys of :data:`brushdesign.control.registry.CONTROLLERS`,
+        optional   default every registered controller, in the registry's order
     plant : PlantSettings, optional   default :func:`default_plant`
     """
     spec = design.spec
     plant = plant or default_plant(spec)
+    controllers = tuple(REGISTRY) if controllers is None else controllers
     dt = spec.control.step
     steps = max(int(math.ceil(trajectory.duration / dt - 1e-9)), 1)
     times = dt * np.arange(steps + 1)
@@ -201,9 +195,8 @@ def simulate_tracking(design: Design, trajectory: Trajectory,
     runner = _run_holonomic if spec.robot.layout == "holonomic" else _run_diffdrive
     runs, limits, quantization = {}, {}, 0.0
     for name in controllers:
-        if name not in CONTROLLER_TABLE:
-            raise SpecError(f"unknown controller {name!r}; one of {', '.join(CONTROLLER_TABLE)}",
-                            path="--controller")
+        controller_entry(name)  # an unknown key raises before any run
+    for name in controllers:
         runs[name], limits, step = runner(design, trajectory, name, times, plant)
         quantization = max(quantization, step)
     speed = trajectory.mean_speed()
@@ -219,58 +212,41 @@ def _run_holonomic(design: Design, trajectory: Trajectory, name: str, times,
                    settings: PlantSettings, recorder: list | None = None):
     spec = design.spec
     setup = holonomic_setup(design)
-    dt, N = spec.control.step, spec.control.horizon
+    dt = spec.control.step
     speed_rng, sensor_rng = _streams(settings)
     plant = make_holonomic_plant(setup.geometry, setup.speed_map, spec.motor.time_constant,
                                  settings, speed_rng, trajectory.position(0.0))
     sensor = PoseSensor(settings, sensor_rng)
+    context = LoopContext("holonomic", design, trajectory, settings, dt, spec.control.horizon,
+                          times, setup=setup, recorder=recorder)
+    controller = controller_entry(name).factory(context)
     n = len(times)
     positions, motor = np.zeros((n, 2)), np.zeros(n)
     wall, solver_time, iterations = np.zeros(n - 1), np.zeros(n - 1), np.zeros(n - 1, int)
-    saturated, direction = 0, 0.0
-    mpc, estimator = None, None
-    if name == "mpc":
-        mpc = setup.mpc()
-    elif name == "offset-free":
-        mpc = OffsetFreeHolonomicMPC(setup.config)
-        estimator = HolonomicEstimator(dt, spec.motor.time_constant, settings.latency_steps,
-                                       setup.config.speed_max, settings.pose_noise,
-                                       settings.speed_noise)
     for k, t in enumerate(times):
         positions[k], motor[k] = plant.position, plant.omega
         if k == n - 1:
             break
         measured = sensor.measure(plant.position)
         start = time.perf_counter()
-        if mpc is not None:
-            goals = trajectory.position(t + dt * np.arange(1, N + 1))
-            velocities = trajectory.velocity(t + dt * np.arange(N))
-            if estimator is None:
-                if recorder is not None:
-                    recorder.append((measured.copy(), goals, velocities,
-                                     mpc.last_input * setup.config.speed_max))
-                result = mpc.step(measured, goals, velocities)
-            else:
-                state = estimator.update(measured)
-                result = mpc.step_estimated(state[:2], goals, velocities, state[2], state[3:5])
-                estimator.applied(result.input)
-            omega, _, cranks, direction, _ = setup.actuation.command(result.input,
-                                                                     plant.heading, direction)
-            solver_time[k], iterations[k] = result.solver_time, result.iterations
-            wall[k] = result.wall_time if estimator is None else time.perf_counter() - start
-        else:
-            omega, _, cranks, limited = setup.point.command(measured, plant.heading,
-                                                            trajectory.position(t))
-            saturated += int(limited)
-            wall[k] = time.perf_counter() - start
-        plant.step(omega, cranks, dt)
+        command = controller.command(k, t, measured, plant.heading)
+        wall[k] = command.wall_time if command.wall_time is not None else (
+            time.perf_counter() - start)
+        solver_time[k], iterations[k] = command.solver_time, command.iterations
+        plant.step(command.omega, command.cranks, dt)
     errors = np.linalg.norm(positions - trajectory.position(times), axis=1)
-    run = ControllerRun(name, setup.describe(name), times, positions, errors, motor, wall,
-                        solver_time, iterations if mpc else None,
-                        infeasible_steps=mpc.infeasible_steps if mpc else 0,
-                        saturated_steps=mpc.saturated_steps if mpc else saturated,
-                        outside_validity_substeps=plant.invalid_substeps)
+    run = _controller_run(name, controller, times, positions, errors, motor, wall, solver_time,
+                          iterations, plant.invalid_substeps)
     return run, setup.limits_json(trajectory), getattr(plant, "largest_step", 0.0)
+
+
+def _controller_run(name, controller, times, positions, errors, motor, wall, solver_time,
+                    iterations, invalid_substeps) -> ControllerRun:
+    return ControllerRun(name, controller.description, times, positions, errors, motor, wall,
+                         solver_time, iterations if controller.solves_qp else None,
+                         infeasible_steps=controller.infeasible_steps,
+                         saturated_steps=controller.saturated_steps,
+                         outside_validity_substeps=invalid_substeps)
 
 
 def _run_diffdrive(design: Design, trajectory: Trajectory, name: str, times,
@@ -285,20 +261,14 @@ def _run_diffdrive(design: Design, trajectory: Trajectory, name: str, times,
     heading_noise = settings.pose_noise / (0.5 * limits.track_width)
     sensor = PoseSensor(settings, sensor_rng, heading_noise)
     config = DiffDriveMPCConfig(N, dt, limits.side_speed_max, limits.track_width)
-    mpc, estimator = None, None
-    if name == "mpc":
-        mpc = DiffDriveMPC(config)
-    elif name == "offset-free":
-        mpc = OffsetFreeDiffDriveMPC(config)
-        estimator = DiffDriveEstimator(dt, limits.time_constant, settings.latency_steps,
-                                       limits.track_width, limits.side_speed_max,
-                                       settings.pose_noise, heading_noise, settings.speed_noise)
-    ell = 0.5 * limits.track_width
-    point = PointAheadTracker(limits, ell, gain=1.0 / (0.25 * N * dt))
+    context = LoopContext("differential", design, trajectory, settings, dt, N, times,
+                          limits=limits, config=config, reference_states=ref_states,
+                          reference_sides=ref_sides, heading_noise=heading_noise,
+                          recorder=recorder)
+    controller = controller_entry(name).factory(context)
     n = len(times)
     positions, motor = np.zeros((n, 2)), np.zeros(n)
     wall, solver_time, iterations = np.zeros(n - 1), np.zeros(n - 1), np.zeros(n - 1, int)
-    saturated = 0
     for k in range(n):
         pose = plant.poses[0]
         positions[k], motor[k] = pose[:2], float(np.max(plant.omegas[0]))
@@ -306,43 +276,15 @@ def _run_diffdrive(design: Design, trajectory: Trajectory, name: str, times,
             break
         measured = sensor.measure(pose)
         start = time.perf_counter()
-        if mpc is not None:
-            if estimator is None:
-                if recorder is not None:
-                    recorder.append((measured.copy(), ref_states[k:k + N + 1].copy(),
-                                     ref_sides[k:k + N + 1].copy(),
-                                     mpc.last_sides * limits.side_speed_max))
-                result = mpc.step(measured, ref_states[k:k + N + 1], ref_sides[k:k + N + 1])
-            else:
-                state = estimator.update(measured)
-                result = mpc.step_estimated(state[:3], ref_states[k:k + N + 1],
-                                            ref_sides[k:k + N + 1], state[3:5], state[5:7])
-                estimator.applied(result.input)
-            sides = result.input
-            solver_time[k], iterations[k] = result.solver_time, result.iterations
-            wall[k] = result.wall_time if estimator is None else time.perf_counter() - start
-        else:
-            psi, sides_ref = ref_states[k, 2], ref_sides[k]
-            v, w = 0.5 * (sides_ref[0] + sides_ref[1]), (sides_ref[1] - sides_ref[0]) / (
-                limits.track_width)
-            goal = ref_states[k, :2] + ell * np.array([math.cos(psi), math.sin(psi)])
-            goal_velocity = v * np.array([math.cos(psi), math.sin(psi)]) + ell * w * np.array(
-                [-math.sin(psi), math.cos(psi)])
-            sides, clipped = point.command(measured, goal, goal_velocity)
-            saturated += int(clipped)
-            wall[k] = time.perf_counter() - start
-        omegas, _ = limits.motor_speeds(sides)
+        command = controller.command(k, times[k], measured, float(pose[2]))
+        wall[k] = command.wall_time if command.wall_time is not None else (
+            time.perf_counter() - start)
+        solver_time[k], iterations[k] = command.solver_time, command.iterations
+        omegas, _ = limits.motor_speeds(command.sides)
         plant.step(omegas[None, :], dt)
     errors = np.linalg.norm(positions - trajectory.position(times), axis=1)
-    descriptions = {
-        "mpc": "LTV MPC about the reference (OSQP)",
-        "offset-free": "LTV MPC with an EKF of the side gains and disturbance (OSQP)",
-        "point": f"point {ell:.3g} m ahead of the axle (near-identity diffeomorphism)"}
-    run = ControllerRun(name, descriptions[name], times, positions, errors, motor, wall,
-                        solver_time, iterations if mpc else None,
-                        infeasible_steps=mpc.infeasible_steps if mpc else 0,
-                        saturated_steps=mpc.saturated_steps if mpc else saturated,
-                        outside_validity_substeps=plant.invalid_substeps)
+    run = _controller_run(name, controller, times, positions, errors, motor, wall, solver_time,
+                          iterations, plant.invalid_substeps)
     sides_needed = ref_sides[: n]
     info = {
         "side_speed_max_m_s": limits.side_speed_max,
