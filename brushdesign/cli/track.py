@@ -3,10 +3,11 @@
 One run per reference speed (by default the design's target speed and twice
 it, capped at what the design reaches along the trajectory) on a simulated
 robot that is not the controllers' model (``--plant perturbed``, the default;
-see :mod:`brushdesign.control.plant_perturbed`).  ``tracking.json`` (format 2)
-holds every run and is byte-identical from run to run: per-step OSQP iteration
-counts are saved, wall-clock solve times are printed and saved only with
-``--save-timings``.  It carries the sha256 of the ``design.json`` it ran on
+see :mod:`brushdesign.control.plant_perturbed`).  ``tracking.json``
+(:mod:`brushdesign.formats.tracking`, format 2) holds every run and is
+byte-identical from run to run: per-step OSQP iteration counts are saved,
+wall-clock solve times are printed and saved only with ``--save-timings``.
+It carries the sha256 of the ``design.json`` it ran on
 (null for a spec), so that a report of another design refuses it.
 
 Exit status 3 (tracking.json still written) when the reference cannot be
@@ -39,9 +40,8 @@ from brushdesign.control.plant_perturbed import (
     check_plant_kind,
     ideal_settings,
 )
+from brushdesign.control.registry import CONTROLLERS, controller_choices
 from brushdesign.control.simulate import (
-    CONTROLLER_TABLE,
-    ControllerRun,
     TrackingResult,
     reachable_speed,
     simulate_tracking,
@@ -49,6 +49,7 @@ from brushdesign.control.simulate import (
 )
 from brushdesign.control.trajectories import SHAPES, Trajectory, resolve_trajectory
 from brushdesign.errors import SpecError
+from brushdesign.formats.tracking import TRACKING_FORMAT, tracking_document  # noqa: F401
 from brushdesign.io import OutputDir
 from brushdesign.spec import Spec
 from brushdesign.spec.units import UnitParseError, parse_quantity
@@ -66,10 +67,7 @@ REACH_FRACTION = 0.95
 #: Most control periods of pose latency.
 MAX_LATENCY_STEPS = 100
 #: ``--controller`` choices: each controller, the pair of the earlier versions, all.
-CONTROLLER_CHOICES = {**{name: (name,) for name in CONTROLLER_TABLE},
-                      "both": ("mpc", "point"), "all": tuple(CONTROLLER_TABLE)}
-#: Version of the tracking.json layout.
-TRACKING_FORMAT = 2
+CONTROLLER_CHOICES = controller_choices()
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -89,8 +87,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--size", default="25 cm", help="radius / half-width of a built-in "
                         "trajectory (default 25 cm)")
     parser.add_argument("--controller", choices=tuple(CONTROLLER_CHOICES), default="all",
-                        help="mpc (model only), offset-free (MPC with online estimation), "
-                        "point (the paper's law), both (mpc and point) or all (default)")
+                        help="; ".join(f"{key}: {entry.label}"
+                                       for key, entry in CONTROLLERS.items())
+                        + "; both (mpc and point) or all (default)")
     parser.add_argument("--plant", choices=tuple(PLANTS), default="perturbed",
                         help="the simulated robot: perturbed (default: gain error, noise, "
                         "stick-slip steps, latency), ideal (the controllers' model) or mujoco")
@@ -297,8 +296,9 @@ def run(args: argparse.Namespace) -> int:
                                       quiet=args.json)
     verdicts = [verdict(result, spec.control.tracking_tolerance) for result in results]
     output = OutputDir(output_folder(args, spec.name), force=args.force)
-    output.write_json("tracking.json", tracking_json(results, timings=args.save_timings,
-                                                     design_sha256=digest, verdicts=verdicts))
+    output.write_json("tracking.json", tracking_document(results, timings=args.save_timings,
+                                                         design_sha256=digest,
+                                                         verdicts=verdicts))
     if spec.robot.layout == "holonomic":
         setup = holonomic_setup(design)
         output.write_json("controller.json", holonomic_controller_json(setup))
@@ -369,52 +369,6 @@ def summary_json(results: list[TrackingResult], verdicts: list[dict] | None = No
     return {"name": first.name, "layout": first.layout, "step_s": first.step,
             "plant": first.plant, "design_sha256": design_sha256,
             "followed": all(o["followed"] for o in verdicts or []), **runs[0], "runs": runs}
-
-
-def _round(values) -> list:
-    return [float(f"{v:.9g}") for v in values]
-
-
-def _controller_json(run: ControllerRun, timings: bool) -> dict:
-    out = {"controller": run.description, **run.metrics(),
-           "x_m": _round(run.positions[:, 0]), "y_m": _round(run.positions[:, 1]),
-           "error_m": _round(run.errors), "motor_speed_rad_s": _round(run.motor_speeds)}
-    if run.iterations is not None:
-        out["solver_iterations"] = [int(v) for v in run.iterations]
-    if timings:
-        out.update(run.timing())
-        out["solve_times_s"] = _round(run.solve_times)
-    return out
-
-
-def tracking_json(results: list[TrackingResult], timings: bool = False,
-                  design_sha256: str | None = None, verdicts: list[dict] | None = None) -> dict:
-    """tracking.json (format 2): the shared fields and one entry per reference speed.
-
-    ``{"tool", "format", "name", "layout", "trajectory", "step_s", "timings",
-    "runs": [{"speed_m_s", "limits", "t_s", "reference_x_m", "reference_y_m",
-    "controllers": {name: {"controller", <metrics>, "x_m", "y_m", "error_m",
-    "motor_speed_rad_s", ["solver_iterations"], [<timing>, "solve_times_s"]}}}]}``;
-    ``solver_iterations`` (OSQP iterations per step) for a controller that
-    solves a QP; the wall-clock fields only with ``timings`` (then the file
-    differs from run to run).  Also ``design_sha256`` (of the design.json run
-    on, None for a spec), ``plant`` and, per run, ``verdict`` (:func:`verdict`).
-    """
-    runs = []
-    for index, result in enumerate(results):
-        first = result.runs[next(iter(result.runs))]
-        runs.append({"speed_m_s": result.speed, "limits": result.limits, "t_s": _round(first.t),
-                     "reference_x_m": _round(result.reference[:, 0]),
-                     "reference_y_m": _round(result.reference[:, 1]),
-                     "controllers": {name: _controller_json(run, timings)
-                                     for name, run in result.runs.items()}})
-        if verdicts:
-            runs[-1]["verdict"] = verdicts[index]
-    top = results[0]
-    return {"tool": "brushdesign", "format": TRACKING_FORMAT, "name": top.name,
-            "layout": top.layout, "trajectory": top.trajectory.name, "step_s": top.step,
-            "timings": bool(timings), "design_sha256": design_sha256, "plant": top.plant,
-            "runs": runs}
 
 
 def print_summary(result: TrackingResult, console: Console | None = None) -> None:

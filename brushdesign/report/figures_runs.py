@@ -8,14 +8,21 @@ from collections import Counter
 import plotly.graph_objects as go
 from plotly.subplots import make_subplots
 
+from brushdesign.control.registry import CONTROLLERS
 from brushdesign.report.runs import MAX_POINTS, thin
 from brushdesign.report.style import INK, MUTED, SERIES, TEMPLATE, new_figure
 
-_CONTROLLER_COLORS = {"mpc": SERIES[0], "point": SERIES[1], "offset-free": SERIES[2]}
-
 
 def _color(name: str, index: int) -> str:
-    return _CONTROLLER_COLORS.get(name, SERIES[(index + 2) % len(SERIES)])
+    """The registered colour of controller ``name`` (a series colour for another key)."""
+    entry = CONTROLLERS.get(name)
+    return entry.colour if entry is not None else SERIES[(index + 2) % len(SERIES)]
+
+
+def _label(name: str) -> str:
+    """The registered human label of controller ``name`` (the key itself for another key)."""
+    entry = CONTROLLERS.get(name)
+    return entry.label if entry is not None else name
 
 
 def _mm(values: list) -> list:
@@ -55,7 +62,7 @@ def tracking_paths_figure(runs: list[dict]) -> go.Figure:
                                  line=dict(color=INK, dash="dash", width=1.5)), **at)
         for index, (name, ctrl) in enumerate(run["controllers"].items()):
             xs, ys = ctrl["xy"]
-            fig.add_trace(go.Scatter(x=_cm(xs), y=_cm(ys), name=name, mode="lines",
+            fig.add_trace(go.Scatter(x=_cm(xs), y=_cm(ys), name=_label(name), mode="lines",
                                      legendgroup=name, showlegend=panel == 0,
                                      line=dict(color=_color(name, index), width=2)), **at)
         axis = "" if panel == 0 else str(panel + 1)
@@ -77,7 +84,8 @@ def tracking_error_figure(runs: list[dict]) -> go.Figure:
         at = _place(panel, columns)
         t = thin(run["t"], MAX_POINTS // 8)
         for index, (name, ctrl) in enumerate(run["controllers"].items()):
-            fig.add_trace(go.Scatter(x=t, y=_mm(ctrl["error"]), mode="lines", name=name,
+            fig.add_trace(go.Scatter(x=t, y=_mm(ctrl["error"]), mode="lines",
+                                     name=_label(name),
                                      legendgroup=name, showlegend=panel == 0,
                                      line=dict(color=_color(name, index), width=1.5)), **at)
         fig.update_xaxes(title_text="time [s]", **at)

@@ -1,6 +1,6 @@
 """Readers for the tracking and swarm results, exactly as their commands write them.
 
-``tracking.json`` is :func:`brushdesign.cli.track.tracking_json` (format 2) and
+``tracking.json`` is read by :func:`brushdesign.formats.tracking.read_tracking` and
 ``swarm.json`` is :meth:`brushdesign.control.swarm.SwarmResult.to_json`.  The
 readers take the keys those functions write and no others: a missing or
 malformed key raises :class:`~brushdesign.errors.DesignFileError` naming it,
@@ -12,75 +12,20 @@ from __future__ import annotations
 
 import math
 
-from brushdesign.errors import DesignFileError
+from brushdesign.formats.strict import StrictReader as _Reader
+from brushdesign.formats.tracking import (  # noqa: F401  (re-exported)
+    CONTROLLER_STATS,
+    TIMING_STATS,
+    TRACKING_FORMAT,
+    read_tracking,
+)
 
 #: Most points drawn per figure (longer series are thinned evenly).
 MAX_POINTS = 60_000
-#: The tracking.json layout these readers take.
-TRACKING_FORMAT = 2
-#: Controller figures every saved run carries.
-CONTROLLER_STATS = ("rms_error_m", "max_error_m", "final_error_m", "steps", "infeasible_steps",
-                    "saturated_steps", "outside_validity_substeps")
-#: Wall-clock figures saved only by ``track --save-timings``.
-TIMING_STATS = ("solve_time_median_s", "solve_time_p95_s")
 #: Scalars of swarm.json shown as the section's table.
 SWARM_STATS = ("robots", "steps", "stopped", "simulated_time_s", "step_s",
                "max_centroid_distance_m", "centroid_tolerance_m", "collisions", "contacts",
                "seed")
-
-
-class _Reader:
-    """Strict access to one JSON file; errors name the file and the key path."""
-
-    def __init__(self, file: str) -> None:
-        self.file = file
-
-    def fail(self, where: str, message: str) -> DesignFileError:
-        return DesignFileError(message, path=where, file=self.file)
-
-    def get(self, obj: dict, key: str, where: str, kind: type | tuple = object) -> object:
-        if not isinstance(obj, dict) or key not in obj:
-            raise self.fail(where, "is missing")
-        value = obj[key]
-        if not isinstance(value, kind):
-            raise self.fail(where, f"has the wrong type ({type(value).__name__})")
-        return value
-
-    def number(self, obj: dict, key: str, where: str) -> float:
-        value = self.get(obj, key, where)
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(
-                value):
-            raise self.fail(where, f"is not a finite number ({value!r})")
-        return value
-
-    def numbers(self, obj: dict, key: str, where: str, length: int | None = None) -> list:
-        values = self.get(obj, key, where, list)
-        if not values or (length is not None and len(values) != length):
-            raise self.fail(where, f"has {len(values)} values, expected "
-                            f"{length if length is not None else 'at least one'}")
-        for value in values:
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(
-                    value):
-                raise self.fail(where, f"holds {value!r}, not a finite number")
-        return [float(v) for v in values]
-
-    def polygons(self, value: object, where: str) -> list[tuple[list[float], list[float]]]:
-        """``[[[x, y], ...], ...]`` as a list of ``(xs, ys)``."""
-        if not isinstance(value, list):
-            raise self.fail(where, "is not a list of polygons")
-        out = []
-        for index, polygon in enumerate(value):
-            out.append(self.pairs(polygon, f"{where}[{index}]"))
-        return out
-
-    def pairs(self, value: object, where: str) -> tuple[list[float], list[float]]:
-        """``[[x, y], ...]`` as ``(xs, ys)``."""
-        if not isinstance(value, list) or not all(
-                isinstance(p, list) and len(p) == 2 for p in value):
-            raise self.fail(where, "is not a list of [x, y] pairs")
-        xs = self.numbers({"x": [p[0] for p in value]}, "x", where) if value else []
-        ys = self.numbers({"y": [p[1] for p in value]}, "y", where) if value else []
-        return xs, ys
 
 
 def number(value: object) -> float | None:
@@ -101,7 +46,8 @@ def thin(values: list, limit: int) -> list:
 
 
 def tracking_runs(data: dict) -> list[dict]:
-    """tracking.json as a list of runs, one per reference speed.
+    """tracking.json (read by :func:`~brushdesign.formats.tracking.read_tracking`) as a list
+    of runs, one per reference speed, in the shape the figures take.
 
     Returns
     -------
@@ -117,48 +63,21 @@ def tracking_runs(data: dict) -> list[dict]:
     DesignFileError
         Another format, or a key missing or malformed (named by its path).
     """
-    read = _Reader("tracking.json")
-    version = data.get("format") if isinstance(data, dict) else None
-    if version != TRACKING_FORMAT:
-        raise read.fail("format", f"is {version!r}, this report reads format "
-                        f"{TRACKING_FORMAT}: re-run 'brushdesign track'")
-    trajectory = read.get(data, "trajectory", "trajectory", str)
+    document = read_tracking(data)
     runs = []
-    for index, item in enumerate(read.get(data, "runs", "runs", list)):
-        runs.append(_tracking_run(read, item, f"runs[{index}]", trajectory))
-    if not runs:
-        raise read.fail("runs", "is empty")
+    for run in document.runs:
+        controllers = {name: {"xy": (list(ctrl.x), list(ctrl.y)), "error": list(ctrl.error),
+                              "iterations": (None if ctrl.iterations is None
+                                             else list(ctrl.iterations)),
+                              "solve_times": (None if ctrl.solve_times is None
+                                              else list(ctrl.solve_times)),
+                              "stats": dict(ctrl.stats)}
+                       for name, ctrl in run.controllers.items()}
+        runs.append({"speed_m_s": run.speed, "trajectory": document.trajectory,
+                     "limits": dict(run.limits), "t": list(run.t),
+                     "reference": (list(run.reference_x), list(run.reference_y)),
+                     "controllers": controllers})
     return runs
-
-
-def _tracking_run(read: _Reader, item: dict, where: str, trajectory: str) -> dict:
-    t = read.numbers(item, "t_s", f"{where}.t_s")
-    n = len(t)
-    reference = (read.numbers(item, "reference_x_m", f"{where}.reference_x_m", n),
-                 read.numbers(item, "reference_y_m", f"{where}.reference_y_m", n))
-    controllers = {}
-    for name, ctrl in read.get(item, "controllers", f"{where}.controllers", dict).items():
-        at = f"{where}.controllers.{name}"
-        stats = {key: read.number(ctrl, key, f"{at}.{key}") for key in CONTROLLER_STATS}
-        steps = int(stats["steps"])
-        stats.update({key: read.number(ctrl, key, f"{at}.{key}") for key in TIMING_STATS
-                      if key in ctrl})
-        controllers[str(name)] = {
-            "xy": (read.numbers(ctrl, "x_m", f"{at}.x_m", n),
-                   read.numbers(ctrl, "y_m", f"{at}.y_m", n)),
-            "error": read.numbers(ctrl, "error_m", f"{at}.error_m", n),
-            "iterations": (read.numbers(ctrl, "solver_iterations", f"{at}.solver_iterations",
-                                        steps) if "solver_iterations" in ctrl else None),
-            "solve_times": (read.numbers(ctrl, "solve_times_s", f"{at}.solve_times_s", steps)
-                            if "solve_times_s" in ctrl else None),
-            "stats": stats,
-        }
-    if not controllers:
-        raise read.fail(f"{where}.controllers", "is empty")
-    return {"speed_m_s": read.number(item, "speed_m_s", f"{where}.speed_m_s"),
-            "trajectory": trajectory,
-            "limits": read.get(item, "limits", f"{where}.limits", dict),
-            "t": t, "reference": reference, "controllers": controllers}
 
 
 def swarm_run(data: dict) -> dict:
