@@ -9,7 +9,6 @@ Every other design variable must be fixed.
 
 from __future__ import annotations
 
-import hashlib
 import math
 import time
 from dataclasses import dataclass, field
@@ -154,12 +153,6 @@ class TrackingResult:
     plant: dict = field(default_factory=dict)
 
 
-def noise_generator(spec: Spec, controller: str) -> np.random.Generator:
-    """A random generator seeded from the spec text and the controller name."""
-    digest = hashlib.sha256(f"{spec.name}\n{spec.text}\n{controller}".encode()).digest()
-    return np.random.default_rng(int.from_bytes(digest[:8], "little"))
-
-
 def default_plant(spec: Spec) -> PlantSettings:
     """The perturbed plant with its defaults; the spec's position noise when it is larger."""
     from brushdesign.control.plant_perturbed import DEFAULT_POSE_NOISE
@@ -202,10 +195,6 @@ def simulate_tracking(design: Design, trajectory: Trajectory,
     speed = trajectory.mean_speed()
     return TrackingResult(spec.name, spec.robot.layout, speed, dt, trajectory, reference, runs,
                           limits, plant.to_json(dt, quantization))
-
-
-def _noisy(position, sigma: float, rng: np.random.Generator) -> np.ndarray:
-    return np.asarray(position, dtype=float) + (rng.normal(0.0, sigma, 2) if sigma > 0 else 0.0)
 
 
 def _run_holonomic(design: Design, trajectory: Trajectory, name: str, times,

@@ -18,7 +18,6 @@ curve itself, so the map and the plant use the same formula.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -30,8 +29,6 @@ from brushdesign.physics.brush import brush_set
 from brushdesign.physics.evaluate import design_terms
 from brushdesign.spec.loader import parse_spec
 from brushdesign.spec.model import Design, Range, Spec
-
-LIMIT_NAMES = ("motor", "liftoff", "bend", "stress", "speed_peak")
 
 
 def liftoff_valid_speed(spec: Spec) -> float:
@@ -178,11 +175,6 @@ def _speed(params: tuple, omega, inclination):
     return r1.velocity_quasi_static(*args)
 
 
-def _margin(params: tuple, omega, inclination) -> np.ndarray:
-    """Smallest of the bend and stress margins minus 1 (>= 0 where valid)."""
-    return np.minimum(*_margins(params, omega, inclination)) - 1.0
-
-
 def _margins(params: tuple, omega, inclination):
     spec, model, length, stiffness, mass, _, fiber = params
     omega = np.maximum(np.asarray(omega, dtype=float), 1e-9)
@@ -222,17 +214,3 @@ def _omega_limit(params: tuple, alpha: float, bounds: dict, samples: int) -> tup
     function = lambda w: float(_margins(params, w, alpha)[which]) - 1.0  # noqa: E731
     low = grid[index - 1]
     return float(brentq(function, low, grid[index], xtol=1e-12 * max(top, 1.0))), first
-
-
-def valid_speed_disc_radius(speed_map: SpeedMap, inclination: float) -> float:
-    """Radius of the reachable body-velocity disc of the holonomic robot [m/s].
-
-    The three rods tilt together, so any direction is reachable at any speed up
-    to the valid maximum at the operating inclination.
-    """
-    return float(speed_map.max_speed(inclination))
-
-
-def rpm(omega: float) -> float:
-    """rad/s -> rpm, for messages."""
-    return omega * 60.0 / (2.0 * math.pi)

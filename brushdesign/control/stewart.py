@@ -355,17 +355,6 @@ class StewartGeometry:
                                   for v in (A_rate, B_rate, C_rate))
         return (-p[:, 0] * A_rate - p[:, 1] * B_rate - C_rate) / self.crank_length
 
-    def tilt_rate_polygon(self) -> tuple[np.ndarray, np.ndarray]:
-        """Limits on ``(A', B')`` from the servo rate (``C' = 0``), ``G [A', B'] <= g``.
-
-        From ``eq:servomotorinputs``: ``|x_i A' + y_i B'| <= d w_max`` for each
-        leg, a hexagon.  Returns ``G`` shape (6, 2) and ``g`` shape (6,) [1/s].
-        """
-        p = self.joint_points_nominal()[:, :2]
-        G = np.vstack([p, -p])
-        g = np.full(6, self.crank_length * self.servo_rate)
-        return G, g
-
     # -------------------------------------------------------------- workspace
     def max_tilt_in_direction(self, direction, C: float = 0.0, iterations: int = 60) -> np.ndarray:
         """Largest tilt reachable along body-frame tilt directions [rad].
