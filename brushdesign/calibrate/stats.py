@@ -87,7 +87,7 @@ def fit_statistics(jacobian: np.ndarray, residuals: np.ndarray, known_sigma: boo
     >>> J = np.array([[1.0, -1.0], [2.0, -2.0], [3.0, -3.0]])
     >>> st = fit_statistics(J, np.array([0.1, -0.1, 0.05]), known_sigma=True)
     >>> st.identifiable.tolist(), st.null.shape[1]
-    [False, False] 1
+    ([False, False], 1)
     """
     from scipy import stats as sps
 
