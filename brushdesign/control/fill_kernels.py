@@ -51,6 +51,7 @@ def _fill(ref, sides, pose, last, gain, disturbance, params, value_index, value_
         values[i] = value_coefficient[i] * basis[index // N, index % N]
     error_x = pose[0] - ref[0, 0]
     error_y = pose[1] - ref[0, 1]
+    # wrap_angle (control/angles.py) written out: the compiled loop cannot call Python
     error_psi = (pose[2] - ref[0, 2] + math.pi) % (2.0 * math.pi) - math.pi
     lower[0] += error_x * inverse_length - basis[2, 0] * error_psi
     lower[1] += error_y * inverse_length + basis[3, 0] * error_psi
