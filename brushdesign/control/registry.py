@@ -66,8 +66,8 @@ class LoopContext:
     setup: Any = None
     limits: Any = None
     config: Any = None
-    reference_states: np.ndarray | None = None
-    reference_sides: np.ndarray | None = None
+    reference_states: Any = None
+    reference_sides: Any = None
     heading_noise: float = 0.0
     recorder: list | None = None
 
@@ -82,9 +82,9 @@ class Command:
     step, None to let the loop time the call; ``saturated`` whether a limit acted.
     """
 
-    sides: np.ndarray | None = None
+    sides: Any = None
     omega: float = 0.0
-    cranks: np.ndarray | None = None
+    cranks: Any = None
     solver_time: float = 0.0
     iterations: int = 0
     wall_time: float | None = None

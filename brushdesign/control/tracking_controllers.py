@@ -9,6 +9,7 @@ paper's point tracking law (``point``, :mod:`brushdesign.control.point_tracking`
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
@@ -27,6 +28,8 @@ class _MPCBase:
     """Shared by the two MPCs: counters, the holonomic actuation and the horizon's reference."""
 
     solves_qp = True
+    mpc: Any
+    estimator: Any
 
     def __init__(self, context: LoopContext) -> None:
         self.context = context

@@ -14,6 +14,7 @@ brushdesign.errors.DesignFileError: tracking.json: step_s: is not a finite numbe
 from __future__ import annotations
 
 import math
+from typing import Any
 
 from brushdesign.errors import DesignFileError
 
@@ -27,7 +28,7 @@ class StrictReader:
     def fail(self, where: str, message: str) -> DesignFileError:
         return DesignFileError(message, path=where, file=self.file)
 
-    def get(self, obj: dict, key: str, where: str, kind: type | tuple = object) -> object:
+    def get(self, obj: Any, key: str, where: str, kind: type | tuple = object) -> Any:
         if not isinstance(obj, dict) or key not in obj:
             raise self.fail(where, "is missing")
         value = obj[key]
@@ -35,14 +36,14 @@ class StrictReader:
             raise self.fail(where, f"has the wrong type ({type(value).__name__})")
         return value
 
-    def number(self, obj: dict, key: str, where: str) -> float:
+    def number(self, obj: Any, key: str, where: str) -> float:
         value = self.get(obj, key, where)
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(
                 value):
             raise self.fail(where, f"is not a finite number ({value!r})")
         return value
 
-    def numbers(self, obj: dict, key: str, where: str, length: int | None = None) -> list:
+    def numbers(self, obj: Any, key: str, where: str, length: int | None = None) -> list:
         values = self.get(obj, key, where, list)
         if not values or (length is not None and len(values) != length):
             raise self.fail(where, f"has {len(values)} values, expected "
