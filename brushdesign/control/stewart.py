@@ -40,6 +40,7 @@ from functools import cached_property
 
 import numpy as np
 
+from brushdesign.control.angles import wrap_angle
 from brushdesign.errors import BrushDesignError
 from brushdesign.spec.model import Stewart
 
@@ -221,7 +222,7 @@ class StewartGeometry:
         ratio = k / np.maximum(rho, 1e-300)
         closes = np.abs(ratio) <= 1.0
         angles = np.arctan2(b, a) - np.arccos(np.clip(ratio, -1.0, 1.0))
-        angles = (angles + np.pi) % (2.0 * np.pi) - np.pi
+        angles = wrap_angle(angles)
         within = np.abs(angles) <= self.servo_range * (1.0 + 1e-12)
         return angles, closes & within
 
@@ -353,17 +354,6 @@ class StewartGeometry:
         A_rate, B_rate, C_rate = (np.asarray(v, dtype=float)[..., None]
                                   for v in (A_rate, B_rate, C_rate))
         return (-p[:, 0] * A_rate - p[:, 1] * B_rate - C_rate) / self.crank_length
-
-    def tilt_rate_polygon(self) -> tuple[np.ndarray, np.ndarray]:
-        """Limits on ``(A', B')`` from the servo rate (``C' = 0``), ``G [A', B'] <= g``.
-
-        From ``eq:servomotorinputs``: ``|x_i A' + y_i B'| <= d w_max`` for each
-        leg, a hexagon.  Returns ``G`` shape (6, 2) and ``g`` shape (6,) [1/s].
-        """
-        p = self.joint_points_nominal()[:, :2]
-        G = np.vstack([p, -p])
-        g = np.full(6, self.crank_length * self.servo_rate)
-        return G, g
 
     # -------------------------------------------------------------- workspace
     def max_tilt_in_direction(self, direction, C: float = 0.0, iterations: int = 60) -> np.ndarray:
