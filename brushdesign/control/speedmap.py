@@ -18,6 +18,7 @@ curve itself, so the map and the plant use the same formula.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
