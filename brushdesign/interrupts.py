@@ -46,19 +46,60 @@ def pending() -> bool:
     return _pending
 
 
+def _borrow_handler():
+    """Install the recording handler for one native call when Python's default one is in
+    place (library use, no :func:`install`); returns the handler to put back, or None."""
+    if signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
+        return None
+    try:
+        signal.signal(signal.SIGINT, _handler)
+    except ValueError:  # not the main thread
+        return None
+    return signal.default_int_handler
+
+
 @contextlib.contextmanager
 def native_call() -> Iterator[None]:
-    """Hold what a native solver prints to ``sys.stderr`` (CasADi writes its warnings
-    there) until it returns: printed then, dropped if the call was interrupted (CasADi's
-    own 'KeyboardInterruptException' warning would make the one-line message two)."""
+    """Run one native solver call so that a Ctrl-C during it always ends in
+    :class:`KeyboardInterrupt`, whatever the solver made of it.
+
+    CasADi runs the Python handler from inside its solvers; IPOPT then returns
+    'User_Requested_Stop' or 'NonIpopt_Exception_Thrown', ``sqpmethod`` some ordinary
+    failure status, and a solver or function evaluation may instead raise a
+    ``RuntimeError`` naming 'KeyboardInterrupt'.  None of those is a Ctrl-C to the
+    caller, so the call is judged by the handler's record: interrupted, it raises
+    :class:`KeyboardInterrupt` on the way out.  Without :func:`install` (library use)
+    the recording handler stands in for Python's default one during the call.
+
+    What the solver prints to ``sys.stderr`` (CasADi writes its warnings there) is held
+    until it returns: printed then, dropped if the call was interrupted (CasADi's own
+    'KeyboardInterruptException' warning would make the one-line message two).
+    """
+    global _pending
+    restore = _borrow_handler()
+    if restore is not None:
+        _pending = False  # a Ctrl-C caught by the caller earlier is not this call's
     saved, held = sys.stderr, io.StringIO()
     sys.stderr = held
     interrupted = True
     try:
-        yield
+        try:
+            yield
+        except KeyboardInterrupt:
+            raise
+        except Exception as exc:
+            if _pending or (isinstance(exc, RuntimeError) and "KeyboardInterrupt" in str(exc)):
+                raise KeyboardInterrupt from None
+            interrupted = False
+            raise
         interrupted = _pending
+        if interrupted:
+            raise KeyboardInterrupt
     finally:
         sys.stderr = saved
+        if restore is not None:
+            signal.signal(signal.SIGINT, restore)
+            _pending = False
         text = held.getvalue()
         if text and not interrupted:
             saved.write(text)

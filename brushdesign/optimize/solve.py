@@ -96,6 +96,22 @@ def warm_solver(problem: DesignProblem, method: str = "sqpmethod") -> casadi.Fun
     return solvers[method]
 
 
+def native_solve(solver: casadi.Function, **arguments) -> dict:
+    """``solver(**arguments)``, raising :class:`KeyboardInterrupt` if a Ctrl-C came during it.
+
+    Every solve goes through here: a solver interrupted by Ctrl-C returns or raises
+    something else (IPOPT 'User_Requested_Stop' or 'NonIpopt_Exception_Thrown',
+    ``sqpmethod`` an ordinary failure status, either a ``RuntimeError``), and a
+    failed SQP step would otherwise fall through to IPOPT and go on.
+    """
+    with interrupts.native_call():
+        out = solver(**arguments)
+    if solver.stats().get("return_status") == "User_Requested_Stop":
+        raise KeyboardInterrupt  # IPOPT's own stop, even when the handler was not ours
+    interrupts.check()
+    return out
+
+
 @dataclass(frozen=True)
 class Mode:
     """One stage: objective weights and the bounds on ``t`` and the slacks."""
@@ -228,23 +244,16 @@ class Solver:
                 u0[index] = value
             x0 = np.clip(self.initial(u0, mode), lbx, ubx)
             solver = self.problem.solver
-            with interrupts.native_call():
-                out = solver(x0=x0, p=p_all, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+            out = native_solve(solver, x0=x0, p=p_all, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
         else:
             x0 = np.clip(np.concatenate([warm.u, [warm.log_min_margin], warm.slack]), lbx, ubx)
             for method in ("sqpmethod", "ipopt"):  # SQP steps first, IPOPT if they fail
                 solver = warm_solver(self.problem, method)
-                with interrupts.native_call():
-                    out = solver(x0=x0, lam_x0=warm.lam_x, lam_g0=warm.lam_g, p=p_all,
-                                 lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
-                if solver.stats().get("return_status") == "User_Requested_Stop":
-                    raise KeyboardInterrupt
+                out = native_solve(solver, x0=x0, lam_x0=warm.lam_x, lam_g0=warm.lam_g,
+                                   p=p_all, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
                 if solver.stats().get("success"):
                     break
         stats = solver.stats()
-        if stats.get("return_status") == "User_Requested_Stop":
-            raise KeyboardInterrupt  # CasADi ends IPOPT on Ctrl-C and swallows the signal
-        interrupts.check()
         self.solves += 1
         self.iterations += int(stats.get("iter_count", 0))
         w = np.asarray(out["x"]).ravel()

@@ -39,7 +39,7 @@ from brushdesign.optimize import explain
 from brushdesign.optimize.optimizer import _values, exact_violations, fixed_margins, optimize_spec
 from brushdesign.optimize.problem import DesignProblem, get_problem
 from brushdesign.optimize.solve import DEFAULT_STARTS, ROBUST, Solver
-from brushdesign.physics.evaluate import evaluate
+from brushdesign.physics.evaluate import evaluate, resonance_tolerance
 from brushdesign.spec import Design, Spec, parse_spec
 from brushdesign.spec.loader import check_value
 
@@ -243,7 +243,7 @@ def _seed_from(point_spec: Spec, point: SweepPoint, values: dict | None) -> _See
         return None
     p = problem.parameter_values(point_spec)
     solver = Solver(problem, p, point_spec.target.resonance,
-                    point_spec.target.resonance_tolerance)
+                    float(resonance_tolerance(point_spec)))
     u = np.array([problem.to_unit(path, float(values[path]), p) for path in problem.free_paths])
     solution = solver.solve(ROBUST, u)
     if not solver.is_met(solution):
@@ -257,7 +257,7 @@ def _warm_point(point_spec: Spec, settings: dict, seed: _Seed) -> tuple:
     if not _warm_capable(problem):
         return None, None
     p = problem.parameter_values(point_spec)
-    resonance, tolerance = point_spec.target.resonance, point_spec.target.resonance_tolerance
+    resonance, tolerance = point_spec.target.resonance, float(resonance_tolerance(point_spec))
     solver = Solver(problem, p, resonance, tolerance)
     solution = solver.solve(ROBUST, seed.solution.u, warm=seed.solution)
     if not solver.is_met(solution):

@@ -450,6 +450,56 @@ def test_a_swallowed_ctrl_c_still_stops_optimize(tmp_path: Path, run_cli,
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
 
 
+class _InterruptedNative:
+    """Stands in for a CasADi solver interrupted by a real SIGINT: the handler runs inside
+    the call, then the solver returns a failure status (as ``sqpmethod`` does) or raises
+    the ``RuntimeError`` CasADi makes of the KeyboardInterrupt."""
+
+    def __init__(self, raises: bool) -> None:
+        self.raises, self.calls = raises, 0
+
+    def __call__(self, **kwargs):
+        self.calls += 1
+        try:
+            os.kill(os.getpid(), signal.SIGINT)
+            for _ in range(1000):
+                time.sleep(0.001)
+        except KeyboardInterrupt:
+            if self.raises:
+                raise RuntimeError("Error in Function::call for 'warm' [Sqpmethod]:\n"
+                                   "KeyboardInterrupt") from None
+        return {}
+
+    def stats(self):
+        return {"return_status": "Search_Direction_Becomes_Too_Small", "success": False}
+
+
+@pytest.mark.parametrize("raises", [False, True])
+@pytest.mark.parametrize("installed", [True, False])
+def test_an_interrupted_native_solve_raises_keyboard_interrupt(raises: bool,
+                                                               installed: bool) -> None:
+    """Reference: the solver stand-in above, with and without the command line's handler;
+    whatever status the solver returns, the solve ends in KeyboardInterrupt."""
+    from brushdesign.optimize.solve import native_solve
+
+    previous = signal.getsignal(signal.SIGINT)
+    solver = _InterruptedNative(raises)
+    try:
+        if installed:
+            interrupts.install()
+        else:
+            signal.signal(signal.SIGINT, signal.default_int_handler)
+        with pytest.raises(KeyboardInterrupt):
+            native_solve(solver)
+        assert solver.calls == 1
+        if not installed:  # the borrowed handler is put back and leaves nothing pending
+            assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+            assert not interrupts.pending()
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        interrupts._pending = False
+
+
 def test_interrupt_check_raises_only_after_a_sigint() -> None:
     previous = signal.getsignal(signal.SIGINT)
     try:
