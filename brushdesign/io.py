@@ -328,8 +328,11 @@ class OutputDir:
     @staticmethod
     def _digest(path: Path) -> str | None:
         try:
+            digest = hashlib.sha256()  # hashlib.file_digest is Python 3.11+
             with open(path, "rb") as handle:
-                return hashlib.file_digest(handle, "sha256").hexdigest()
+                for chunk in iter(lambda: handle.read(1 << 20), b""):
+                    digest.update(chunk)
+            return digest.hexdigest()
         except OSError:
             return None
 

@@ -20,6 +20,7 @@ from collections.abc import Sequence
 from brushdesign import __version__, interrupts
 from brushdesign.errors import BrushDesignError, InfeasibleError, InputError, SpecError
 
+COMMANDS: tuple[str, ...]
 COMMANDS = ("analyze", "optimize", "sweep", "track", "cad", "report", "swarm", "spec",
             "completion")
 COMMANDS += ("mjcf", "simulate", "calibrate", "tolerance", "components")

@@ -7,6 +7,7 @@ import json
 import sys
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 from brushdesign.errors import SpecError
 from brushdesign.spec import Spec, load_spec
@@ -61,7 +62,7 @@ def _shown(text: str) -> str:
     return printable(repr(shown))
 
 
-def parse_sets(items: list[str] | None) -> dict[str, str]:
+def parse_sets(items: list[str] | None) -> dict[str, Any]:
     """``["brush.length=12mm"]`` -> ``{"brush.length": "12mm"}``.
 
     Raises
@@ -69,7 +70,7 @@ def parse_sets(items: list[str] | None) -> dict[str, str]:
     SpecError
         For an item that is not ``KEY=VALUE`` (a key given twice: the last one wins).
     """
-    out: dict[str, str] = {}
+    out: dict[str, Any] = {}  # YAML scalars, read by the loader as it reads the file
     for item in items or []:
         key, sep, value = item.partition("=")
         if not sep or not key.strip() or not value.strip():

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass
+from typing import cast
 
 import numpy as np
 
@@ -153,7 +154,8 @@ def liftoff_speed(spec: Spec):
     robot = spec.robot
     ns = namespace(spec.motor.unbalance, robot.mass)
     share = robot.mass / robot.brush_sets
-    arms = robot.gravity_arm / robot.motor_arm if robot.has_regime2_geometry else 1.0
+    arms = (cast(float, robot.gravity_arm) / cast(float, robot.motor_arm)
+            if robot.has_regime2_geometry else 1.0)
     return ns.sqrt(share * arms * r1.GRAVITY / spec.motor.unbalance)
 
 

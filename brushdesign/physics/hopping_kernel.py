@@ -280,5 +280,6 @@ def hop_many(unbalance, omega, mass, motor_arm, gravity_arm, pivot_inertia, pivo
         unbalance, omega, mass, motor_arm, gravity_arm, pivot_inertia, pivot_height)))
     flat = [np.array(v, dtype=float).ravel() for v in arrays]  # owned, contiguous copies
     out = np.empty((flat[0].size, 8))
-    _hop_loop(*flat, int(revolutions), int(settle_revolutions), float(tip_angle), out)
+    _hop_loop(*flat, int(revolutions), int(settle_revolutions), float(tip_angle),  # type: ignore[call-arg]
+              out)
     return out

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 from scipy.optimize import brentq
@@ -172,8 +173,8 @@ def simulate_hopping(
         except _TipsOver:
             raise TipOverError(
                 f"at {omega:.4g} rad/s the unbalance throws the body past "
-                f"{math.degrees(tip_angle):.3g} deg about its pivot in regime II (drive "
-                f"{a / b:.3g} times what gravity holds): the robot tips over; lower the "
+                f"{math.degrees(cast(float, tip_angle)):.3g} deg about its pivot in regime II "
+                f"(drive {a / b:.3g} times what gravity holds): the robot tips over; lower the "
                 "motor speed or the unbalance",
                 path="motor.speed") from None
         if touch is None:  # the bound above makes this impossible; never guess a landing

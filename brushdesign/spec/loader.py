@@ -15,6 +15,7 @@ import re
 import unicodedata
 from functools import lru_cache
 from importlib import resources
+from typing import cast
 
 import yaml
 
@@ -234,7 +235,8 @@ def parse_spec(text: str, source: str = "<spec>", overrides: dict[str, str] | No
 
 def schema_field(path: str) -> Field | None:
     """The schema entry of a dotted spec path, or None when it is not a plain field."""
-    fields, found = SCHEMA, None
+    fields: dict[str, Field] | None = SCHEMA
+    found: Field | None = None
     for part in path.split("."):
         if fields is None or part not in fields:
             return None
@@ -352,8 +354,8 @@ class _Reader:
                 raise self.error(path, f"a range takes only 'min' and 'max', not {sorted(unknown)}")
             if "min" not in raw or "max" not in raw:
                 raise self.error(path, "a range needs both 'min' and 'max'")
-            low = self.scalar(raw["min"], spec_field, f"{path}.min")
-            high = self.scalar(raw["max"], spec_field, f"{path}.max")
+            low = cast(float, self.scalar(raw["min"], spec_field, f"{path}.min"))
+            high = cast(float, self.scalar(raw["max"], spec_field, f"{path}.max"))
             if low > high:
                 raise self.error(path, f"min ({raw['min']}) is greater than max ({raw['max']})")
             return Range(low, high)

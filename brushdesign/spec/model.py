@@ -10,7 +10,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Literal, cast
 
 from brushdesign.errors import SpecError
 
@@ -398,7 +398,7 @@ class Spec:
         """A copy with the given dotted paths replaced (ranges or fixed values)."""
         spec: Spec = self
         for path, value in values.items():
-            spec = _replace_path(spec, path.split("."), value)
+            spec = cast(Spec, _replace_path(spec, path.split("."), value))
         return spec
 
     @property

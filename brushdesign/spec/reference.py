@@ -159,7 +159,7 @@ _QUANTITY_PATTERN = (r"^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*[A-Za-z_*/^()
 
 
 def _value_schema(f: Field) -> dict:
-    doc = {"description": f.doc} if f.doc else {}
+    doc: dict[str, object] = {"description": f.doc} if f.doc else {}
     if f.default is not None:
         doc["default"] = f.default
     if f.kind == "group":
@@ -182,7 +182,7 @@ def _value_schema(f: Field) -> dict:
             options.append(shaped)
         return {**doc, "oneOf": options}
     if f.kind == "quantity":
-        one = {"type": "string", "pattern": _QUANTITY_PATTERN,
+        one: dict[str, object] = {"type": "string", "pattern": _QUANTITY_PATTERN,
                "examples": [display.example_for(f)]}
     elif f.kind == "integer":
         one = {"type": "integer"}
@@ -232,7 +232,8 @@ def bundled_spec_text(name: str) -> str:
     """The text of a bundled spec; KeyError when there is none of that name."""
     if name not in bundled_specs():
         raise KeyError(name)
-    return resources.files("brushdesign").joinpath("specs", f"{name}.yaml").read_text("utf-8")
+    folder = resources.files("brushdesign").joinpath("specs")
+    return folder.joinpath(f"{name}.yaml").read_text("utf-8")
 
 
 def defaults_filled(spec: object) -> list[tuple[str, str]]:

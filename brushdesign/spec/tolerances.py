@@ -33,7 +33,7 @@ def field_for(path: str) -> Field | None:
             if parts[2] in fields:
                 return fields[parts[2]]
         return None
-    fields: dict[str, Field] = SCHEMA
+    fields = SCHEMA
     found = None
     for part in parts:
         found = fields.get(part)

@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 import re
 from functools import lru_cache
+from typing import cast
 
 import pint
 
@@ -146,7 +147,7 @@ _RADIAN_POWER: dict[str, int] = {"angle": 1, "angular_velocity": 1}
 
 def _radian_power(units: pint.Unit) -> float:
     _, root = registry().get_root_units(units)
-    return dict(root._units).get("radian", 0)  # pint has no public accessor for this
+    return cast(float, dict(root._units).get("radian", 0))  # pint has no public accessor for this
 
 
 def _convert(number: float, units: pint.Unit, dimension: str, original: str) -> float:
