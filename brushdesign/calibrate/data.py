@@ -337,7 +337,7 @@ def _read_track(csv_path: Path, digest) -> tuple[np.ndarray, ...]:
     if len(rows) < 2:
         raise InputError(f"{csv_path}: holds no samples")
     columns = _track_columns(rows[0][1], str(csv_path))
-    out = {name: [] for name in columns}
+    out: dict[str, list[float]] = {name: [] for name in columns}
     for line, cells in rows[1:]:
         where = f"{csv_path}:{line}"
         if len(cells) != len(columns):
@@ -405,7 +405,8 @@ def read_tracks(folder: str | Path) -> Measurements:
     if len(tracks) > MAX_RUNS:
         raise InputError(f"{folder}: more than {MAX_RUNS} tracks")
     digest = hashlib.sha256()
-    runs, seen = [], {}
+    runs: list[Run] = []
+    seen: dict[tuple, str] = {}
     for index, csv_path in enumerate(tracks, start=1):
         yaml_path = next((csv_path.with_suffix(s) for s in (".yaml", ".yml")
                           if csv_path.with_suffix(s).is_file()), None)

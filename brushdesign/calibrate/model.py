@@ -15,6 +15,7 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass
+from typing import cast
 
 import casadi
 import numpy as np
@@ -133,8 +134,9 @@ def symbolic_velocity(fixed: Spec, params: tuple[Parameter, ...], q: casadi.SX) 
     one = casadi.SX(1.0)
     stiffness = brush.bending_stiffness * factors.get("brush.material.youngs_modulus", one)
     mass = brush.brush_mass * factors.get("brush.material.density", one)
-    terms = design_terms(_Proxy(fixed, overrides), design.brush_length, design.inclination,
-                         design.motor_speed, stiffness, mass, brush.fiber_distance)
+    proxy = cast(Spec, _Proxy(fixed, overrides))  # reads as a Spec, the paths replaced
+    terms = design_terms(proxy, design.brush_length, design.inclination, design.motor_speed,
+                         stiffness, mass, brush.fiber_distance)
     return casadi.SX(terms["velocity"])
 
 

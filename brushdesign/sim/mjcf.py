@@ -249,7 +249,7 @@ def robot_model(design: Design, friction: float | None = None,
             inclination=alpha, stiffness=link_k, damping=damping, mass=link_mass,
             inertia=link_inertia, armature=armature, tip_radius=tip_radius)
         for i, (s, x, y) in enumerate(tips))
-    rotor_positions = {}
+    rotor_positions: dict[int, list[tuple[float, float]]] = {}
     for s, x, y in tips:
         rotor_positions.setdefault(s, []).append((x, y))
     rotors = []

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Literal, cast
 
@@ -394,7 +395,7 @@ class Spec:
                 out[path] = value
         return out
 
-    def with_values(self, values: dict[str, float | Range]) -> Spec:
+    def with_values(self, values: Mapping[str, float | Range]) -> Spec:
         """A copy with the given dotted paths replaced (ranges or fixed values)."""
         spec: Spec = self
         for path, value in values.items():

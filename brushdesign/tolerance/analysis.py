@@ -192,7 +192,7 @@ def run_tolerance(spec: Spec, samples: int = 100_000, seed: int = 0,
     speed, met, regime = run["velocity"], run["met"], run["regime"]
     covered = np.isfinite(speed)
     nominal = _run(spec, {}, 1, speed_tolerance, None, None, True)["velocity"][0]
-    velocity = {"mean": None, "std": None, "p5": None, "p95": None}
+    velocity: dict[str, float | None] = {"mean": None, "std": None, "p5": None, "p95": None}
     histogram: dict = {"edges_m_s": [], "counts": []}
     if covered.any():
         v = speed[covered]
