@@ -61,7 +61,7 @@ CATALOGUE = [
 @pytest.mark.parametrize(("name", "old", "new", "path", "words", "marker"), CATALOGUE,
                          ids=[case[0] for case in CATALOGUE])
 def test_bad_field_catalogue(capsys, tmp_path, specs_dir, name, old, new, path, words, marker):
-    """Reference: the issue's bad-input list; file, line, field path, what is wrong."""
+    """Reference: the documented bad-input list; file, line, field path, what is wrong."""
     text = (specs_dir / "toothbrush-diffdrive.yaml").read_text()
     assert old in text
     bad = text.replace(old, new, 1)
@@ -94,7 +94,7 @@ def test_bad_field_catalogue(capsys, tmp_path, specs_dir, name, old, new, path, 
     ],
 )
 def test_bad_file_catalogue(capsys, tmp_path, name, content, words, line):
-    """Reference: the issue's bad-file list (and YAML's own hazards); never a traceback."""
+    """Reference: the documented bad-file list (and YAML's own hazards); never a traceback."""
     spec = tmp_path / f"{name}.yaml"
     spec.write_bytes(content)
     status, _, err = _run(capsys, ["analyze", str(spec)])
@@ -125,7 +125,7 @@ def test_directory_and_missing_path(capsys, tmp_path):
     ],
 )
 def test_bad_set_values(capsys, specs_dir, sets, words):
-    """Reference: the issue -- a bad --set value is bad input, reported on one line."""
+    """Reference: the CLI contract -- a bad --set value is bad input, reported on one line."""
     argv = ["analyze", str(specs_dir / "toothbrush-diffdrive.yaml"), *FIXED]
     for item in sets:
         argv += ["--set", item]
@@ -136,7 +136,7 @@ def test_bad_set_values(capsys, specs_dir, sets, words):
 
 
 def test_range_left_is_named(capsys, specs_dir):
-    """Reference: the issue -- analyze needs every variable fixed; the one left is named
+    """Reference: the CLI contract -- analyze needs every variable fixed; the one left is named
     with its line in the spec."""
     spec = specs_dir / "toothbrush-diffdrive.yaml"
     line = _line_of(spec.read_text(), "  length: {min")
@@ -229,7 +229,7 @@ def test_json_model_switch(capsys, specs_dir):
 
 
 def test_json_regime2_only_with_its_geometry(capsys, tmp_path, specs_dir):
-    """Reference: the issue -- regime2 is present when the spec has its geometry."""
+    """Reference: the CLI contract -- regime2 is present when the spec has its geometry."""
     text = (specs_dir / "toothbrush-diffdrive.yaml").read_text()
     for field in ("pivot_height: 12 mm", "motor_arm: 15 mm", "gravity_arm: 15 mm"):
         assert field in text

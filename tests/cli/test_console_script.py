@@ -18,7 +18,7 @@ def _script() -> str:
 
 
 def test_console_script_bad_input_is_one_line_exit_two(tmp_path):
-    """Reference: the issue -- bad input gives exit status 2 and one line naming the
+    """Reference: the CLI contract -- bad input gives exit status 2 and one line naming the
     file, line and field, without a traceback, from the real entry point."""
     spec = tmp_path / "bad.yaml"
     spec.write_text("name: x\nrobot:\n  layout: single\n  mass: 60 mm\n")

@@ -390,7 +390,7 @@ def test_bad_input_is_one_clear_line(case: Case, tmp_path: Path, design_file: Pa
 
 
 def test_catalogue_covers_every_command(tmp_path: Path, design_file: Path) -> None:
-    """At least 40 cases, and each command of the issue has several."""
+    """At least 40 cases, and each command of the tool has several."""
     inputs = Inputs(tmp_path, design_file)
     commands = [case.build(inputs)[0] for case in CASES]
     assert len(CASES) >= 40

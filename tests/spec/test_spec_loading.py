@@ -38,7 +38,7 @@ def test_paper_spec_has_the_published_parameters(paper_spec):
 
 
 def test_materials_library_is_complete_and_valid(specs_dir):
-    """Reference: the issue's list (steel, spring steel, nylon 6 and 6/6, PBT, PLA,
+    """Reference: the bundled materials list (steel, spring steel, nylon 6 and 6/6, PBT, PLA,
     PETG); each entry validates through a spec."""
     library = material_library()
     for name in ["steel", "spring-steel", "nylon-6", "nylon-6-6", "pbt", "pla", "petg"]:
@@ -98,7 +98,7 @@ def test_range_left_names_path_and_line(specs_dir):
     ],
 )
 def test_validation_errors_carry_the_field_path(specs_dir, replace, by, path, words):
-    """Reference: the schema of the issue (field names, ranges, layouts)."""
+    """Reference: the documented spec schema (field names, ranges, layouts)."""
     text = (specs_dir / "toothbrush-diffdrive.yaml").read_text()
     assert replace in text
     with pytest.raises(SpecError, match=words) as info:
