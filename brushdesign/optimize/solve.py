@@ -58,6 +58,7 @@ WARM_OPTIONS = {
     "print_header": False,
     "print_status": False,
     "print_time": False,
+    "show_eval_warnings": False,  # a trial step outside the model's domain is a failed step
     "record_time": True,
     "tol_pr": 1e-10,
     "tol_du": 1e-10,
