@@ -10,7 +10,7 @@ from rich.markup import escape
 from rich.table import Table
 
 from brushdesign.cli.common import load_input, parse_sets, print_json
-from brushdesign.physics.evaluate import Performance, evaluate
+from brushdesign.physics.evaluate import Performance, evaluate, model_speeds
 from brushdesign.spec import Design, display
 
 
@@ -36,7 +36,7 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print_json(performance.to_json())
     else:
-        print_table(performance)
+        print_table(performance, quasi_static_ratio=spec.limits.quasi_static_ratio)
         for line in failures:
             Console(highlight=False).print(f"[red]FAILS:[/red] {line}")
     if failures and getattr(args, "check", False):
@@ -74,13 +74,15 @@ def margin_failures(p: Performance, spec: object) -> list[str]:
     return lines
 
 
-def print_table(p: Performance, console: Console | None = None) -> None:
+def print_table(p: Performance, console: Console | None = None,
+                quasi_static_ratio: float = 3.0) -> None:
     """A readable summary of a :class:`Performance`."""
     console = console or Console()
     table = Table(title=f"{escape(p.name)}  (model: {escape(p.model)})", show_header=True)
     table.add_column("quantity")
     table.add_column("value", justify="right")
     d = p.design
+    speeds = model_speeds(p.to_json(), quasi_static_ratio)
     rows = [
         ("brush length", f"{d['brush_length_m'] * 1e3:.3g} mm"),
         ("inclination", f"{math.degrees(d['inclination_rad']):.3g} deg"),
@@ -89,8 +91,8 @@ def print_table(p: Performance, console: Console | None = None) -> None:
         ("velocity (" + p.model + ")",
          f"{p.velocity_m_s * 100:.4g} cm/s" if p.velocity_m_s is not None
          else f"outside the model: {p.outside_model_reason}"),
-        ("  quasi-static", f"{p.regime1['velocity_quasi_static_m_s'] * 100:.4g} cm/s"),
-        ("  resonant (body on brushes)", f"{p.regime1['velocity_resonant_m_s'] * 100:.4g} cm/s"),
+        ("  quasi-static", _speed(speeds["quasi-static"])),
+        ("  resonant (body on brushes)", _speed(speeds["resonant"])),
         ("first mode (body on brushes)", display.show("natural_frequency",
                                                       p.modes["body_rad_s"] / (2 * math.pi))
          + f" ({display.show('motor.speed', p.modes['body_rad_s'])})"),
@@ -124,3 +126,9 @@ def print_table(p: Performance, console: Console | None = None) -> None:
     if failing:
         console.print("[yellow]margins not met:[/yellow] " + ", ".join(
             f"{k} ({v:.3g})" for k, v in p.margins.items() if v < 1.0))
+
+
+def _speed(value: float | None) -> str:
+    """A model's speed in cm/s, or why none is shown."""
+    return "not given (outside that model)" if value is None else f"{value * 100:.4g} cm/s"
+

@@ -390,6 +390,37 @@ def _regime1_json(design: Design, brush: BrushSet, terms: dict, validity: dict) 
     }
 
 
+def model_speeds(predicted: dict, quasi_static_ratio: float = 3.0) -> dict[str, float | None]:
+    """The speed of each regime I model where that model holds, else None (for display).
+
+    ``predicted`` is :meth:`Performance.to_json`.  Outside the spec's model neither is
+    given; the quasi-static speed only while the motor runs below the first mode over
+    ``quasi_static_ratio``; a design whose tips never slip does not travel (0).
+
+    Examples
+    --------
+    >>> model_speeds({"within_model": False, "regime1": {}})
+    {'quasi-static': None, 'resonant': None}
+    >>> model_speeds({"within_model": True, "slips": True, "frequency_ratio": 1.0,
+    ...               "regime1": {"velocity_quasi_static_m_s": 0.5,
+    ...                           "velocity_resonant_m_s": 0.01}})
+    {'quasi-static': None, 'resonant': 0.01}
+    """
+    r1 = predicted.get("regime1") if isinstance(predicted.get("regime1"), dict) else {}
+    speeds: dict[str, float | None] = {"quasi-static": None, "resonant": None}
+    if predicted.get("within_model") is not True:
+        return speeds
+    moving = predicted.get("slips") is not False
+    ratio = predicted.get("frequency_ratio")
+    quasi = r1.get("velocity_quasi_static_m_s")
+    if isinstance(ratio, (int, float)) and ratio <= 1.0 / quasi_static_ratio and quasi is not None:
+        speeds["quasi-static"] = float(quasi) if moving else 0.0
+    resonant = r1.get("velocity_resonant_m_s")
+    if resonant is not None:
+        speeds["resonant"] = float(resonant) if moving else 0.0
+    return speeds
+
+
 def _model_validity(design: Design, terms: dict) -> dict:
     """Whether the design is inside the spec's regime I model, and if not, why.
 

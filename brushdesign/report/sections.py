@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 
 from brushdesign.optimize.explain import margin_words
+from brushdesign.physics.evaluate import model_speeds
 from brushdesign.spec import Range, Spec, display
 
 #: Display unit of each design variable: (label, unit, factor from SI).
@@ -220,11 +221,12 @@ def performance_rows(predicted: dict) -> list[tuple[str, str]]:
             return "not given"
         return f"{fmt(value * factor, digits)} {unit}".strip()
 
+    speeds = model_speeds(predicted)
     rows = [
         (f"body speed ({predicted.get('model', '?')} model)",
          scaled(predicted.get("velocity_m_s"), 100.0, "cm/s")),
-        ("  quasi-static model", scaled(r1.get("velocity_quasi_static_m_s"), 100.0, "cm/s")),
-        ("  resonant model", scaled(r1.get("velocity_resonant_m_s"), 100.0, "cm/s")),
+        ("  quasi-static model", scaled(speeds["quasi-static"], 100.0, "cm/s")),
+        ("  resonant model", scaled(speeds["resonant"], 100.0, "cm/s")),
         ("first mode (body on brushes)",
          scaled(predicted.get("natural_frequency_rad_s"), 1.0 / (2.0 * math.pi), "Hz")),
         ("brush's own mode", scaled((predicted.get("modes") or {}).get("brush_rad_s"),
