@@ -12,14 +12,15 @@ from brushdesign.spec import Design, parse_spec
 
 SPEC = """\
 name: views
-robot: {layout: single, mass: 40 g}
-motor: {unbalance: 1e-7 kg*m, speed: 9000 rpm}
+model: resonant
+robot: {layout: single, mass: 10 g}
+motor: {unbalance: 4e-7 kg*m, speed: 2000 rpm}
 brush:
   material: nylon-6
   section: {shape: circle, diameter: 0.2 mm}
-  bristles: 40
+  bristles: 400
   length: 8 mm
-  inclination: 45 deg
+  inclination: 70 deg
 target: {velocity: 2 cm/s}
 """
 
@@ -28,6 +29,8 @@ def test_spec_design_and_performance_have_short_views():
     spec = parse_spec(SPEC, source="views.yaml")
     design = Design.from_spec(spec)
     performance = evaluate(design)
+    # the design must sit inside its model, or there is no velocity to show
+    assert performance.within_model and performance.velocity_m_s > 0
     for obj in (spec, design, performance):
         text = repr(obj)
         assert len(text) < 400 and text.startswith("<") and "views" in text
