@@ -90,9 +90,11 @@ class MassClosure:
                     f"({self.built * 1e3:.4g} g) {state} after {self.iterations} optimize-and-"
                     f"build round{'s' if self.iterations != 1 else ''} ({diff:+.2g} %)")
         verdict = "within" if self.closes else "outside"
+        heavier = ("; the printed parts, components and bristles are heavier than robot.mass"
+                   if self.built > self.used and not self.closes else "")
         return (f"mass closure: the spec's robot.mass ({self.used * 1e3:.4g} g) is {diff:+.3g} % "
                 f"from the built mass ({self.built * 1e3:.4g} g), {verdict} the "
-                f"{100 * self.tolerance:.3g} % tolerance (robot.mass_tolerance)")
+                f"{100 * self.tolerance:.3g} % tolerance (robot.mass_tolerance){heavier}")
 
 
 def built_mass(fixed: Spec) -> float:

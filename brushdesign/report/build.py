@@ -44,6 +44,10 @@ def mass_rows(document: dict) -> list[tuple[str, str]]:
     if mass.get("closes") is not None:
         rows.append(("mass closure", "met" if mass.get("closes") else
                      "NOT met (constraint mass_closure)"))
+        if (mass.get("source") == "spec" and used is not None and built is not None
+                and built > used and not mass.get("closes")):
+            rows.append(("printed parts", "heavier than the spec's robot.mass: the physics "
+                         "assumed a lighter robot than the one built"))
     return rows
 
 

@@ -251,10 +251,13 @@ def test_mass_closes_without_robot_mass(specs_dir, tmp_path, monkeypatch):
     from brushdesign.cli import main
 
     monkeypatch.setattr(slicer, "find_slicer", lambda: None)
-    text = re.sub(r"^  mass: .*\n", "", (specs_dir / "rubber-legs.yaml").read_text(), count=1,
-                  flags=re.MULTILINE)
+    # the bundled head is the robot meant to be sized this way (its targets are reachable
+    # at the mass it closes on); drop a robot.mass should one ever be added to it
+    text = re.sub(r"^  mass: .*\n", "", (specs_dir / "toothbrush-head.yaml").read_text(),
+                  count=1, flags=re.MULTILINE)
     spec = tmp_path / "no-mass.yaml"
     spec.write_text(text)
+    assert load_spec(spec).robot.mass_source == "built"
     assert main(["optimize", str(spec), "-o", str(tmp_path / "out"), "--no-report",
                  "--starts", "4"]) == 0
     design = json.loads((tmp_path / "out" / "design.json").read_text())

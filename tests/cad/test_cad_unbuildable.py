@@ -8,20 +8,20 @@ from brushdesign.cli import main
 
 COIN = """\
 name: coin-narrow
-model: quasi-static
+model: resonant
 robot:
   layout: differential
   mass: 15 g
   track_width: {min: 20 mm, max: 26 mm}
   body: {length: 28 mm, width: 48 mm, height: 8.6 mm}
-motor: {unbalance: 2e-8 kg*m, speed: {min: 3000 rpm, max: 14000 rpm}, shape: coin}
+motor: {unbalance: 2e-7 kg*m, speed: {min: 3000 rpm, max: 14000 rpm}, shape: coin}
 brush:
   material: nylon-6-6
   section: {shape: circle, diameter: 0.2 mm}
-  bristles: 60
+  bristles: {min: 40, max: 600}
   length: {min: 4 mm, max: 12 mm}
   inclination: {min: 20 deg, max: 75 deg}
-target: {velocity: 2 cm/s}
+target: {velocity: 1 cm/s}
 components: {motor: coin-10x3.4, battery: cr2032, board: esp32-c3-supermini}
 """
 

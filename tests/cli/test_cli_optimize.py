@@ -84,9 +84,12 @@ def test_printed_parts_heavier_than_the_robot_are_reported(tmp_path, specs_dir, 
 
     monkeypatch.setattr(slicer, "find_slicer", lambda: None)
     spec = tmp_path / "light.yaml"
-    spec.write_text(re.sub(r"^  mass: .*$", "  mass: 4 g",
-                           (specs_dir / "toothbrush-head.yaml").read_text(), count=1,
-                           flags=re.MULTILINE))
+    # the bundled head leaves robot.mass out (mass closure); give it one, at 4 g
+    text = re.sub(r"^  mass: .*\n", "", (specs_dir / "toothbrush-head.yaml").read_text(),
+                  flags=re.MULTILINE)
+    text, count = re.subn(r"^robot:\n", "robot:\n  mass: 4 g\n", text, flags=re.MULTILINE)
+    assert count == 1
+    spec.write_text(text)
     code = main(["optimize", str(spec), "-o", str(tmp_path / "out"), "--no-report", "--json"])
     assert code == 3
     parts = json.loads((tmp_path / "out" / "cad" / "parts.json").read_text())
@@ -97,4 +100,8 @@ def test_printed_parts_heavier_than_the_robot_are_reported(tmp_path, specs_dir, 
     assert design["mass"]["used_kg"] == pytest.approx(0.004)
     assert design["mass"]["built_kg"] == pytest.approx(built, rel=1e-12)
     assert design["mass"]["closes"] is False
-    assert "mass_closure" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "mass_closure" in err and "heavier than robot.mass" in err
+    from brushdesign.report.build import mass_rows
+
+    assert any("heavier" in value for _, value in mass_rows(design))
