@@ -3,7 +3,7 @@
 Quantities per robot come from the assembly (motors per brush set, one cell,
 one board, three servos for the Stewart platform), prices from
 ``components.yaml``; the consumables (filament, bristle stock, motor drivers)
-from :data:`brushdesign.report.bom.UNIT_PRICES`.  Build time is the slicer's
+from :data:`brushdesign.prices.UNIT_PRICES`.  Build time is the slicer's
 printing time of every plate plus an assembly estimate of
 :data:`ASSEMBLY_MINUTES` per step (stated assumptions, shown in the report).
 Both are compared with the figures Notomista et al. 2019 (arXiv 1902.10830)
@@ -16,7 +16,7 @@ import math
 
 from brushdesign.cad.assembly import Assembly
 from brushdesign.components import quantities
-from brushdesign.report.bom import UNIT_PRICES
+from brushdesign.prices import UNIT_PRICES
 from brushdesign.spec import Spec
 
 #: The paper's cost and build-time figures for one brushbot.

@@ -7,42 +7,8 @@ in the report beside the estimate: small-quantity online prices in USD
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
+from brushdesign.prices import UNIT_PRICES, UnitPrice  # noqa: F401  (re-exported)
 from brushdesign.spec import Spec
-
-
-@dataclass(frozen=True)
-class UnitPrice:
-    """One assumed price.
-
-    Attributes
-    ----------
-    key : str
-    item : str       what is bought
-    unit : str       the unit the price is for
-    price_usd : float
-    """
-
-    key: str
-    item: str
-    unit: str
-    price_usd: float
-
-
-#: Every price the estimate uses (USD).
-UNIT_PRICES: tuple[UnitPrice, ...] = (
-    UnitPrice("pla", "PLA filament", "kg", 20.0),
-    UnitPrice("motor_cylinder", "cylindrical ERM vibration motor (pager)", "piece", 0.80),
-    UnitPrice("motor_coin", "coin ERM vibration motor", "piece", 0.60),
-    UnitPrice("bristle_polymer", "polymer bristle monofilament (nylon, PBT)", "kg", 40.0),
-    UnitPrice("bristle_metal", "steel rod or wire", "kg", 10.0),
-    UnitPrice("servo", "micro servo (9 g class)", "piece", 2.50),
-    UnitPrice("battery_lipo", "1S LiPo cell, about 150 mAh", "piece", 3.00),
-    UnitPrice("battery_coin", "CR2032 coin cell", "piece", 0.30),
-    UnitPrice("controller", "microcontroller board with radio", "piece", 4.00),
-    UnitPrice("driver", "motor driver transistor and diode", "motor", 0.20),
-)
 
 _PRICES = {p.key: p for p in UNIT_PRICES}
 _METALS = ("steel", "spring-steel")
