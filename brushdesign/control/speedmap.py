@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
-from brushdesign.errors import SpecError
+from brushdesign.errors import InfeasibleError, SpecError
 from brushdesign.physics.brush import brush_set
 from brushdesign.physics.evaluate import design_terms, liftoff_speed
 from brushdesign.spec.loader import parse_spec
@@ -204,6 +204,12 @@ def _omega_limit(params: tuple, alpha: float, bounds: dict, samples: int) -> tup
     if first == "end":
         return float(top), bind
     index = candidates[first]
+    if index == 0:  # bend or stress (a speed peak has index >= 1): broken at rest by sag
+        value = (bend if first == "bend" else stress)[0]
+        raise InfeasibleError(
+            f"the {first} margin is {value:.3g} < 1 with the motor at rest (the weight's sag "
+            f"alone) at inclination {math.degrees(alpha):.1f} deg: no motor speed is valid",
+            binding=(first,))
     low, high = grid[max(index - 1, 0)], grid[min(index + 1, samples - 1)]
     if first == "speed_peak":
         low = grid[max(index - 2, 0)]

@@ -28,7 +28,7 @@ motor:
 brush:
   material: nylon-6
   section: {shape: circle, diameter: 0.2 mm}
-  bristles: 40
+  bristles: 80  # 40 of them would overstress under the weight's sag alone
   length: 6 mm
   inclination: 45 deg
 target:

@@ -14,10 +14,48 @@ from brushdesign.cli import main
 from brushdesign.control.diffdrive import DiffDriveLimits
 from brushdesign.control.mpc_holonomic import holonomic_setup
 from brushdesign.control.simulate import tracking_design
-from brushdesign.spec.loader import load_spec, parse_spec
+from brushdesign.spec.loader import parse_spec
 
-ROOT = Path(__file__).resolve().parents[2]
 COMPILER = shutil.which("cc") or shutil.which("gcc")
+
+#: A fully-actuated brushbot in regime I (built here): the bundled paper robot is a regime II
+#: design whose regime I reach (below lift-off) is only micrometres per second.
+HOLONOMIC = """
+name: test-holonomic
+model: resonant
+robot:
+  layout: holonomic
+  mass: 250 g
+  pivot_height: 30 mm
+  motor_arm: 25 mm
+  gravity_arm: 25 mm
+  body: {length: 70 mm, width: 70 mm, height: 45 mm}
+  stewart:
+    crank_length: 10 mm
+    link_length: 20 mm
+    joint_radius: 22 mm
+    servo_range: 60 deg
+    servo_rate: 600 deg/s
+    height: 17 mm
+motor:
+  unbalance: 1e-5 kg*m
+  speed: {min: 1000 rpm, max: 20000 rpm}
+  diameter: 12 mm
+  length: 25 mm
+brush:
+  material: nylon-6
+  section: {shape: circle, diameter: 0.3 mm}
+  bristles: 100
+  length: 10 mm
+  inclination: {min: 73 deg, max: 88 deg}
+target:
+  velocity: 5 mm/s
+  resonance: true
+limits:
+  liftoff_margin: 1.5
+  max_bend_angle: 8 deg
+  stress_safety_factor: 2
+"""
 
 
 def _build_and_compare(folder: Path, bound: float) -> int:
@@ -54,12 +92,13 @@ def test_generated_c_matches_python_differential(diffdrive_text, tmp_path):
 @pytest.mark.skipif(COMPILER is None or shutil.which("make") is None, reason="no C compiler")
 def test_generated_c_matches_python_holonomic(diffdrive_text, tmp_path):
     """Reference: as above, for the holonomic QP (vector updates only)."""
-    spec = load_spec(ROOT / "specs" / "paper-fully-actuated.yaml")
-    setup = holonomic_setup(tracking_design(spec))
+    spec_file = tmp_path / "holonomic.yaml"
+    spec_file.write_text(HOLONOMIC)
+    setup = holonomic_setup(tracking_design(parse_spec(HOLONOMIC, source="<test>")))
     speed = 0.5 * setup.actuation.speed_max
     size = speed * 110 * 0.05 / (2 * math.pi)
     code = tmp_path / "c"
-    status = main(["track", str(ROOT / "specs" / "paper-fully-actuated.yaml"), "--controller",
+    status = main(["track", str(spec_file), "--controller",
                    "mpc", "--plant", "ideal", "--speed", f"{speed}m/s", "--size", f"{size}m",
                    "--codegen", str(code), "-o", str(tmp_path / "out")])
     assert status in (0, 3)
