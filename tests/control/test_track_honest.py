@@ -75,3 +75,23 @@ def test_plant_options_are_checked(diffdrive_text, tmp_path, capsys):
         err = capsys.readouterr().err
         assert message in err and "Traceback" not in err
         assert not out.exists()
+
+
+def test_design_overstressed_at_rest_exits_3_naming_the_margin(diffdrive_text, tmp_path, capsys):
+    """Reference: the stress margin of the physics at zero motor speed (the weight's sag
+    alone), read from ``design_terms``; half the bristles carry twice the load and break it."""
+    from brushdesign.physics.brush import brush_set
+    from brushdesign.physics.evaluate import design_terms
+
+    text = diffdrive_text.replace("bristles: 80", "bristles: 40")
+    design = tracking_design(parse_spec(text, source="<test>"))
+    brush = brush_set(design)
+    at_rest = design_terms(design.spec, design.brush_length, design.inclination, 1e-9,
+                           brush.bending_stiffness, brush.brush_mass, brush.fiber_distance)
+    assert float(at_rest["margins"]["stress"]) < 1.0  # the premise: no motor speed is valid
+    spec_file = tmp_path / "robot.yaml"
+    spec_file.write_text(text)
+    status = main(["track", str(spec_file), "--controller", "point", "-o", str(tmp_path / "o")])
+    err = capsys.readouterr().err
+    assert status == 3
+    assert "stress margin" in err and "at rest" in err and "Traceback" not in err
