@@ -95,7 +95,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                         + "; both (mpc and point) or all (default)")
     parser.add_argument("--plant", choices=tuple(PLANTS), default="perturbed",
                         help="the simulated robot: perturbed (default: gain error, noise, "
-                        "stick-slip steps, latency), ideal (the controllers' model) or mujoco")
+                        "stick-slip steps, latency) or ideal (the controllers' model)")
     parser.add_argument("--side-gain-error", type=float, metavar="E",
                         help="right brush set (holonomic: the set) at (1 - E) times the model's "
                         f"speed (default {DEFAULT_SIDE_GAIN_ERROR:g})")

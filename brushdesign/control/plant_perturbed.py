@@ -68,7 +68,7 @@ class PlantSettings:
 
     Attributes
     ----------
-    kind : {"perturbed", "ideal", "mujoco"}
+    kind : {"perturbed", "ideal"}
     side_gain_error : float      ``e``: the right set (holonomic: the set) runs at ``1 - e``
     pose_noise : float [m]       standard deviation of each measured position coordinate
     latency_steps : int          control periods between a pose and its measurement
@@ -102,18 +102,12 @@ def ideal_settings(position_noise: float, seed: int) -> PlantSettings:
     return PlantSettings("ideal", 0.0, position_noise, 0, 0.0, False, seed)
 
 
-def _mujoco(*_args, **_kwargs):
-    raise SpecError("the MuJoCo plant is not available in this version of track; use "
-                    "--plant perturbed or ideal", path="--plant")
-
-
-#: Plant kinds: name -> (description, builder check).  A kind whose builder raises is listed
-#: (so ``--plant`` offers it) but refused with exit status 2.
+#: Plant kinds: name -> description.  (The MuJoCo model of ``brushdesign simulate`` is not a
+#: tracking plant yet: ``brushdesign simulate`` runs it open loop.)
 PLANTS = {
     "perturbed": "the design's speed map with per-set gain error, speed noise, stick-slip "
                  "steps, pose noise and latency, motor lag",
     "ideal": "the controllers' own model (speed map, exact motor lag, no latency)",
-    "mujoco": "the MuJoCo model of the robot (not available in this version)",
 }
 
 
@@ -121,8 +115,6 @@ def check_plant_kind(kind: str) -> None:
     """Raise :class:`SpecError` (exit 2) for a kind this version cannot simulate."""
     if kind not in PLANTS:
         raise SpecError(f"unknown plant {kind!r}; one of {', '.join(PLANTS)}", path="--plant")
-    if kind == "mujoco":
-        _mujoco()
 
 
 def _release(pending: np.ndarray, step: np.ndarray) -> np.ndarray:

@@ -65,7 +65,7 @@ def test_plant_options_are_checked(diffdrive_text, tmp_path, capsys):
     """Reference: the exit-status convention (2, one line naming the option)."""
     spec_file = tmp_path / "robot.yaml"
     spec_file.write_text(diffdrive_text)
-    cases = [(["--plant", "mujoco"], "MuJoCo plant is not available"),
+    cases = [(["--plant", "mujoco"], "--plant"),
              (["--seed", "-1"], "--seed"), (["--pose-noise", "3kg"], "--pose-noise"),
              (["--latency", "-5ms"], "--latency"), (["--side-gain-error", "2"],
                                                     "--side-gain-error")]
