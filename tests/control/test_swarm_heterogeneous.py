@@ -46,8 +46,8 @@ def test_a_robot_with_zero_gain_stays_put(diffdrive_design):
                          speed_gains=(0.0, 1.0, 1.0, 1.0))
     result = run_swarm(diffdrive_design, config)
     start, _ = initial_state(config, float(diffdrive_design.spec.robot.body_radius))
-    if result.contacts == 0:
-        assert np.allclose(result.axles[0], start[0], atol=1e-12)
+    assert result.contacts == 0  # far apart: nobody pushes the robot that cannot move
+    assert np.allclose(result.axles[0], start[0], atol=1e-12)
     assert not np.allclose(result.axles[1], start[1])
 
 
