@@ -42,7 +42,9 @@ class BatchPerformance:
     Attributes
     ----------
     design : dict          the design values used (``brush_length_m``, ...)
-    velocity_m_s : ndarray the regime I speed of the spec's model
+    velocity_m_s : ndarray the regime I speed of the spec's model, as ``evaluate``
+                           gives it: NaN where the design is outside that model, 0
+                           where the tips never slip
     regime1 : dict         ``velocity_quasi_static_m_s``, ``velocity_resonant_m_s``,
                            ``bend_angle_rad``, ``bend_amplitude_rad``, ``amplification``,
                            ``root_stress_pa``, ``natural_frequency_rad_s``, ``liftoff_ratio``,
@@ -148,11 +150,13 @@ def evaluate_batch(spec, *, brush_length=None, inclination=None, motor_speed=Non
     if hopping and robot.has_regime2_geometry:
         hop = np.full((n, 8), np.nan)
         todo = np.flatnonzero(valid)
-        if todo.size:
+        if todo.size:  # each set lifts its share of the body, as in ``hopping_inputs``
+            sets = robot.brush_sets
             hop[todo] = hop_many(
-                _take(spec.motor.unbalance, todo, n), omega[todo], _take(robot.mass, todo, n),
+                _take(spec.motor.unbalance, todo, n), omega[todo],
+                _take(robot.mass, todo, n) / sets,
                 _take(robot.motor_arm, todo, n), _take(robot.gravity_arm, todo, n),
-                _take(robot.pivot_inertia, todo, n), _take(robot.pivot_height, todo, n),
+                _take(robot.pivot_inertia, todo, n) / sets, _take(robot.pivot_height, todo, n),
                 tip_angle=TIP_ANGLE)
         tip_over = hop[:, 7] == TIPS_OVER
         valid = valid & (np.isnan(hop[:, 7]) | (hop[:, 7] == OK))
@@ -176,13 +180,34 @@ def evaluate_batch(spec, *, brush_length=None, inclination=None, motor_speed=Non
               "bristle_count": count}
     if "brush.section.diameter" in x:
         design["bristle_diameter_m"] = x["brush.section.diameter"]
+    within = _within_model(spec, terms, margins)
+    slips = np.asarray(terms["slip_ratio"] >= 1.0)
+    velocity = np.where(within, np.where(slips, terms["velocity"], 0.0), np.nan) * nan
     return BatchPerformance(
-        design=design, velocity_m_s=terms["velocity"] * nan, regime1=regime1,
+        design=design, velocity_m_s=velocity, regime1=regime1,
         margins={k: v * nan for k, v in margins.items()}, regime=regime,
         regime1_margin=regime1_margin, step_ratio=step_ratio,
         regime2=(None if hop is None else
                  {name: hop[:, i] * nan for i, name in enumerate(REGIME2_NAMES)}),
         tip_over=tip_over, valid=valid)
+
+
+def _within_model(spec, terms: dict, margins: dict) -> np.ndarray:
+    """Where the design is inside the spec's regime I model (``evaluate``'s validity rule).
+
+    The reasons of :func:`brushdesign.physics.evaluate._model_validity`, as arrays:
+    brushes not bent flat, no lift-off, the bend below the loaded inclination, the
+    bend, sag and contact margins >= 1, and the quasi-static model's first-mode ratio.
+    """
+    loaded = terms["inclination_loaded"]
+    model_angle = terms["theta_dynamic"] if spec.model == "resonant" else terms["theta_static"]
+    angle = np.maximum(terms["theta_static"], model_angle)
+    with np.errstate(invalid="ignore"):
+        ok = (loaded > 0.0) & (terms["liftoff_ratio"] < 1.0) & (angle < loaded)
+        for name in ("bend_static", "bend_dynamic", "sag", "contact", "quasi_static"):
+            if name in margins:
+                ok &= margins[name] >= 1.0
+    return np.asarray(ok, dtype=bool)
 
 
 def _take(value, index: np.ndarray, n: int) -> np.ndarray:

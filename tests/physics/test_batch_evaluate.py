@@ -62,10 +62,16 @@ def _scalar(spec, designs: dict, i: int):
     return evaluate(Design.from_spec(spec.with_values(values)))
 
 
-def _close(a: float, b: float | None) -> bool:
+def _close(a: float, b: float | None, rel: float = 1e-12) -> bool:
     if b is None:  # the JSON of an infinite ratio
         return math.isinf(a)
-    return abs(a - b) <= 1e-12 * max(abs(a), abs(b)) or (math.isinf(a) and a == b)
+    return abs(a - b) <= rel * max(abs(a), abs(b)) or (math.isinf(a) and a == b)
+
+
+#: Regime I numbers: numpy's vectorised sin/cos may differ from libm's by an ulp, and
+#: the coupled model's response near its mode (a difference of nearly equal products)
+#: magnifies that to a few 1e-12; a real disagreement of the formulas is far larger.
+REGIME1_REL = 1e-9
 
 
 @pytest.mark.slow
@@ -73,30 +79,38 @@ def _close(a: float, b: float | None) -> bool:
 def test_batch_equals_evaluate_on_random_designs(model):
     """Reference: the scalar ``evaluate`` (regime II by the flight-by-flight Python
     solver with scipy's brentq) on each of 1000 random designs; every margin, both
-    regime I speeds, the regime label and the regime II numbers agree to 1e-12."""
+    regime I speeds and the regime label agree to 1e-9 (rounding of the coupled
+    response), the regime II numbers of the compiled kernel to 1e-12."""
     spec = _spec(model)
     n = 1000 if model == "quasi-static" else 200
     designs = _random_designs(n, seed=7 if model == "quasi-static" else 8)
     batch = evaluate_batch(spec, **designs)
     regimes = {"I": 0, "transition": 0, "II": 0}
+    outside = 0
     for i in range(n):
         performance = _scalar(spec, designs, i)
         assert batch.valid[i]
         assert batch.regime[i] == performance.regime
         regimes[performance.regime] += 1
-        assert _close(batch.velocity_m_s[i], performance.velocity_m_s)
+        if performance.velocity_m_s is None:  # outside the spec's regime I model
+            assert math.isnan(batch.velocity_m_s[i])
+            outside += 1
+        else:
+            assert _close(batch.velocity_m_s[i], performance.velocity_m_s, REGIME1_REL)
         for name, value in performance.margins.items():
-            assert _close(batch.margins[name][i], value), name
+            assert _close(batch.margins[name][i], value, REGIME1_REL), name
         r1 = performance.regime1
         for key in ("velocity_quasi_static_m_s", "velocity_resonant_m_s", "bend_angle_rad",
                     "bend_amplitude_rad", "root_stress_pa"):
-            assert _close(batch.regime1[key][i], r1[key]), key
-        assert _close(batch.regime1["liftoff_ratio"][i], performance.liftoff_ratio)
+            assert _close(batch.regime1[key][i], r1[key], REGIME1_REL), key
+        assert _close(batch.regime1["liftoff_ratio"][i], performance.liftoff_ratio,
+                      REGIME1_REL)
         for key in ("peak_angle_rad", "steps_per_second", "velocity_m_s",
                     "velocity_one_step_per_revolution_m_s", "revolutions_per_step"):
             assert _close(batch.regime2[key][i], performance.regime2[key]), key
         assert batch.regime2["flights"][i] == performance.regime2["flights"]
     assert regimes["II"] >= 10 and regimes["I"] >= 10  # both paths really compared
+    assert outside > 0  # the refusal of a speed outside the model is compared too
 
 
 def test_tip_over_is_flagged_not_raised():
