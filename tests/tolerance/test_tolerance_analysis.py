@@ -13,8 +13,11 @@ from brushdesign.physics.batch import evaluate_batch
 from brushdesign.spec.loader import parse_spec
 from brushdesign.tolerance import analysis, run_tolerance
 
+# a resonant design inside its model with every margin >= 1 (the smallest, slip, about
+# 1.5), so that small spreads keep most built robots covered
 SPEC = """
 name: tolerance-test
+model: resonant
 robot:
   layout: differential
   mass: 60 g
@@ -26,12 +29,12 @@ robot:
   body: {{length: 45 mm, width: 50 mm, height: 18 mm}}
 motor:
   unbalance: 1e-7 kg*m
-  speed: 6000 rpm
+  speed: 5000 rpm
 brush:
   material: nylon-6
-  section: {{shape: circle, diameter: 0.2 mm}}
-  bristles: 40
-  length: 8 mm
+  section: {{shape: circle, diameter: 0.4 mm}}
+  bristles: 60
+  length: 4 mm
   inclination: 45 deg
 target: {{velocity: {target}}}
 tolerances:
@@ -74,22 +77,26 @@ def test_zero_tolerances_give_no_spread_and_yield_zero_or_one(met):
 
 def test_doubling_small_tolerances_doubles_the_speed_std():
     """Reference: first-order propagation, ``std(v) ~ |grad v| std(x)``, linear in the
-    spreads when they are small: twice the spreads, twice the std (within 10 %)."""
-    one = run_tolerance(_spec(1.0), samples=20000, seed=5)
-    two = run_tolerance(_spec(2.0), samples=20000, seed=5)
+    spreads when they are small: twice the spreads, twice the std (within 10 %).  A
+    quarter of the spreads of ``SMALL`` keeps every robot slipping and inside the model
+    (at the full spreads some stick, a jump the linear estimate does not cover)."""
+    one = run_tolerance(_spec(0.25), samples=20000, seed=5)
+    two = run_tolerance(_spec(0.5), samples=20000, seed=5)
     assert one.velocity["std"] > 0
     assert two.velocity["std"] / one.velocity["std"] == pytest.approx(2.0, rel=0.1)
 
 
 def test_sobol_indices_single_input_and_inert_input():
     """Reference: with only one varied input all of the speed's variance is due to it
-    (first = total = 1), and the body mass does not enter the regime I speed (0)."""
+    (first = total = 1), and the material's yield strength enters only the stress margin,
+    never the regime I speed (0)."""
     text = SPEC.format(target="4 cm/s", tolerances="  brush.length: {std: 0.05 mm}\n"
-                                                     "  robot.mass: {std: 1 g}")
+                                                     "  brush.material.yield_strength: "
+                                                     "{relative_std: 0.1}")
     result = run_tolerance(parse_spec(text), samples=4000, seed=2)
     assert result.sobol["brush.length"]["first"] == pytest.approx(1.0, abs=0.05)
     assert result.sobol["brush.length"]["total"] == pytest.approx(1.0, abs=0.05)
-    assert abs(result.sobol["robot.mass"]["total"]) < 0.01
+    assert abs(result.sobol["brush.material.yield_strength"]["total"]) < 0.01
 
 
 def test_chunks_give_the_same_result(monkeypatch):
@@ -109,7 +116,7 @@ def test_chunks_give_the_same_result(monkeypatch):
 def test_a_design_with_ranges_is_refused():
     """A spec that still has design ranges is not a built robot."""
     text = SPEC.format(target="4 cm/s", tolerances="  brush.length: {std: 0.05 mm}").replace(
-        "length: 8 mm", "length: {min: 4 mm, max: 25 mm}")
+        "length: 4 mm", "length: {min: 4 mm, max: 25 mm}")
     with pytest.raises(InputError, match="brush.length"):
         run_tolerance(parse_spec(text), samples=100)
 
