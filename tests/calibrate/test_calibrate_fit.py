@@ -170,9 +170,20 @@ def test_symbolic_model_matches_the_float_model(tmp_path, bench_spec):
         return np.array(out)
 
     np.testing.assert_allclose(velocity, floats(q), rtol=1e-12)
-    h = 1e-4  # the step l (cos(a - th) - cos a) cancels: a smaller h only adds roundoff
-    for j in range(3):
+    # The step l (cos(a - th) - cos a) cancels, so each speed carries a roundoff of about
+    # eps l w / (2 pi); the mass moves the speed only through the small sag, a relative
+    # sensitivity near 1e-5.  Central differences at h and h / 2 combined by Richardson
+    # (truncation of order h^4) with a wide h keep that roundoff below the checked digits.
+    h = 1e-2
+
+    def central(j: int, width: float) -> np.ndarray:
         step = np.zeros(3)
-        step[j] = h
-        column = (floats(q + step) - floats(q - step)) / (2 * h)
-        np.testing.assert_allclose(jacobian[:, j], column, rtol=1e-5, atol=1e-9 * velocity.max())
+        step[j] = width
+        return (floats(q + step) - floats(q - step)) / (2 * width)
+
+    omega = np.array([run.settings["motor.speed"] for run in measurements.runs])
+    roundoff = 8 * np.finfo(float).eps * bench_spec.brush.length * omega / (2 * math.pi) / h
+    for j in range(3):
+        column = (4 * central(j, h / 2) - central(j, h)) / 3
+        np.testing.assert_allclose(jacobian[:, j], column, rtol=1e-5,
+                                   atol=float(roundoff.max()))
