@@ -20,7 +20,10 @@ def test_warm_sweep_matches_independent_solves():
     points (else the comparison would be vacuous).
     """
     spec = load_spec(SPEC)
-    axis = parse_axis(spec, "target.velocity=1cm/s:8cm/s:9")
+    # the bundled spec (resonant) reaches about 0.8 to 1.6 cm/s; from 1.1 cm/s up its
+    # optimum keeps one set of binding constraints (resonance, contact, speed), the
+    # stretch a warm start follows (below, the optimum changes branch)
+    axis = parse_axis(spec, "target.velocity=1.1cm/s:1.6cm/s:6")
     warm = run_sweep(spec, [axis])
     cold = run_sweep(spec, [axis], warm=False)
     assert sum(p.warm for p in warm) >= 4
@@ -39,10 +42,10 @@ def test_two_axis_grid_order_and_warm_rows():
     """Reference: ``itertools.product`` order of the axes (last axis fastest); a warm
     point's CSV row has the same keys as a fully solved one."""
     spec = load_spec(SPEC)
-    axes = [Axis("target.velocity", (0.03, 0.035)), Axis("robot.mass", (0.06, 0.061))]
+    axes = [Axis("target.velocity", (0.012, 0.014)), Axis("robot.mass", (0.04, 0.041))]
     points = run_sweep(spec, axes)
     order = [(p.settings["target.velocity"], p.settings["robot.mass"]) for p in points]
-    assert order == [(0.03, 0.06), (0.03, 0.061), (0.035, 0.06), (0.035, 0.061)]
+    assert order == [(0.012, 0.04), (0.012, 0.041), (0.014, 0.04), (0.014, 0.041)]
     rows = [p.row() for p in points]
     assert any(p.warm for p in points)
     assert all(r.keys() == rows[0].keys() for r in rows)
