@@ -68,13 +68,16 @@ def test_diffdrive_optimum_matches_brute_force_grid(diffdrive_spec):
     assert abs(result.resonance_ratio - 1) <= float(resonance_tolerance(diffdrive_spec)) + 1e-6
 
 
+@pytest.mark.slow
 def test_resonant_head_optimum_matches_brute_force_grid(head_spec):
     """Reference: the same dense grid with the bristles fixed (750 of 0.17 mm, a count the
-    exact mount rule can hold)."""
+    exact mount rule can hold).  The optimum sits at the longest, most inclined brush,
+    where the speed changes steeply with the length: 97 lengths put enough grid points
+    within 0.3 % of the target there."""
     spec = head_spec.with_values({"brush.bristles": 750, "brush.section.diameter": 0.00017})
     result = optimize_spec(spec)
     assert result.status == "optimal"
-    grid_best = _resonance_grid_best(spec, 33, 181, 201)
+    grid_best = _resonance_grid_best(spec, 97, 181, 201)
     assert grid_best <= result.min_margin * 1.01
     assert result.min_margin <= grid_best * 1.03
     assert abs(result.resonance_ratio - 1) <= float(resonance_tolerance(spec)) + 1e-6
