@@ -10,24 +10,27 @@ from brushdesign.errors import InputError, SpecError
 from brushdesign.spec.loader import parse_spec
 from brushdesign.tolerance import robot_speed_gains
 
+# a resonant design inside its model (every margin >= 1); near its mode the speed moves
+# some forty per cent per per cent of brush length, so the length spread is small
 SPEC = """
 name: hetero
+model: resonant
 robot:
   layout: differential
   mass: 60 g
   track_width: 40 mm
   body: {length: 45 mm, width: 50 mm, height: 18 mm}
-motor: {unbalance: 1e-7 kg*m, speed: 6000 rpm}
+motor: {unbalance: 1e-7 kg*m, speed: 5000 rpm}
 brush:
   material: nylon-6
-  section: {shape: circle, diameter: 0.2 mm}
-  bristles: 40
-  length: 8 mm
+  section: {shape: circle, diameter: 0.4 mm}
+  bristles: 60
+  length: 4 mm
   inclination: 45 deg
 target: {velocity: 4 cm/s}
 tolerances:
-  brush.length: {std: 0.2 mm}
-  motor.unbalance: {relative_std: 0.1}
+  brush.length: {std: 0.005 mm}
+  motor.unbalance: {relative_std: 0.03}
 """
 
 
