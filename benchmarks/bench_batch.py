@@ -40,35 +40,49 @@ def median_time(function, repeats=3):
 
 def main() -> None:
     spec = load_spec(SPEC)
-    fixed = spec.with_values({"brush.length": 0.01, "brush.inclination": 0.6,
-                              "motor.speed": 1000.0})
+    fixed = spec.with_values(
+        {"brush.length": 0.01, "brush.inclination": 0.6, "motor.speed": 1000.0}
+    )
     rng = np.random.default_rng(17)
     length = rng.uniform(0.004, 0.025, N)
     alpha = rng.uniform(math.radians(15), math.radians(75), N)
     omega = rng.uniform(200.0, 4000.0, N)
-    evaluate_batch(fixed, brush_length=length[:10], inclination=alpha[:10],
-                   motor_speed=omega[:10])  # load the compiled kernel
+    evaluate_batch(
+        fixed, brush_length=length[:10], inclination=alpha[:10], motor_speed=omega[:10]
+    )  # load the compiled kernel
 
     def regime1_arrays():
         section, material = fixed.brush.section, fixed.brush.material
-        stiffness, mass, fiber = brush_properties(section.shape, material, 40.0, length,
-                                                  diameter=section.diameter)
+        stiffness, mass, fiber = brush_properties(
+            section.shape, material, 40.0, length, diameter=section.diameter
+        )
         return design_terms(fixed, length, alpha, omega, stiffness, mass, fiber)
 
     base, _ = median_time(regime1_arrays)
-    no_hop, _ = median_time(lambda: evaluate_batch(fixed, brush_length=length,
-                                                   inclination=alpha, motor_speed=omega,
-                                                   hopping=False))
-    full, result = median_time(lambda: evaluate_batch(fixed, brush_length=length,
-                                                      inclination=alpha, motor_speed=omega),
-                               repeats=1)
+    no_hop, _ = median_time(
+        lambda: evaluate_batch(
+            fixed, brush_length=length, inclination=alpha, motor_speed=omega, hopping=False
+        )
+    )
+    full, result = median_time(
+        lambda: evaluate_batch(fixed, brush_length=length, inclination=alpha, motor_speed=omega),
+        repeats=1,
+    )
     count = 300
     start = time.process_time()
     for i in range(count):
         try:
-            evaluate(Design.from_spec(fixed.with_values({
-                "brush.length": float(length[i]), "brush.inclination": float(alpha[i]),
-                "motor.speed": float(omega[i])})))
+            evaluate(
+                Design.from_spec(
+                    fixed.with_values(
+                        {
+                            "brush.length": float(length[i]),
+                            "brush.inclination": float(alpha[i]),
+                            "motor.speed": float(omega[i]),
+                        }
+                    )
+                )
+            )
         except Exception:  # noqa: BLE001 - refused designs count as evaluated
             pass
     scalar = (time.process_time() - start) / count
@@ -78,11 +92,15 @@ def main() -> None:
     print(f"regime I arrays (design_terms): {base * 1e3:9.1f} ms")
     print(f"evaluate_batch without regime II: {no_hop * 1e3:9.1f} ms ({no_hop / base:.1f}x)")
     print(f"evaluate_batch with regime II:    {full * 1e3:9.1f} ms ({ratio:.1f}x)")
-    print(f"scalar evaluate: {scalar * 1e6:.0f} us per design -> {scalar * N:.0f} s for {N}; "
-          f"batch speed-up {scalar * N / full:.0f}x")
-    print(f"RESULT batch_over_regime1={ratio:.4g} batch_s={full:.4g} regime1_s={base:.4g} "
-          f"speedup_over_scalar={scalar * N / full:.4g} goal=100 "
-          f"met={'yes' if ratio < GOAL else 'no'}")
+    print(
+        f"scalar evaluate: {scalar * 1e6:.0f} us per design -> {scalar * N:.0f} s for {N}; "
+        f"batch speed-up {scalar * N / full:.0f}x"
+    )
+    print(
+        f"RESULT batch_over_regime1={ratio:.4g} batch_s={full:.4g} regime1_s={base:.4g} "
+        f"speedup_over_scalar={scalar * N / full:.4g} goal=100 "
+        f"met={'yes' if ratio < GOAL else 'no'}"
+    )
 
 
 if __name__ == "__main__":

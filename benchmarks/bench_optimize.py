@@ -65,15 +65,28 @@ class SlsqpNlp:
             return float(value), np.asarray(grad).ravel()
 
         constraints = [
-            {"type": "eq", "fun": lambda z: g_and_jac(z)[0][eq] - lbg[eq],
-             "jac": lambda z: g_and_jac(z)[1][eq]},
-            {"type": "ineq",
-             "fun": lambda z: np.concatenate([g_and_jac(z)[0][low] - lbg[low],
-                                              ubg[high] - g_and_jac(z)[0][high]]),
-             "jac": lambda z: np.vstack([g_and_jac(z)[1][low], -g_and_jac(z)[1][high]])},
+            {
+                "type": "eq",
+                "fun": lambda z: g_and_jac(z)[0][eq] - lbg[eq],
+                "jac": lambda z: g_and_jac(z)[1][eq],
+            },
+            {
+                "type": "ineq",
+                "fun": lambda z: np.concatenate(
+                    [g_and_jac(z)[0][low] - lbg[low], ubg[high] - g_and_jac(z)[0][high]]
+                ),
+                "jac": lambda z: np.vstack([g_and_jac(z)[1][low], -g_and_jac(z)[1][high]]),
+            },
         ]
-        return minimize(fun, x0, jac=True, method="SLSQP", bounds=list(zip(lbx, ubx, strict=True)),
-                        constraints=constraints, options={"maxiter": 200, "ftol": 1e-10})
+        return minimize(
+            fun,
+            x0,
+            jac=True,
+            method="SLSQP",
+            bounds=list(zip(lbx, ubx, strict=True)),
+            constraints=constraints,
+            options={"maxiter": 200, "ftol": 1e-10},
+        )
 
     def best(self, solver: Solver, starts: np.ndarray):
         """Best successful SLSQP solution over ``starts`` (lowest objective)."""
@@ -110,8 +123,9 @@ def main() -> None:
     slsqp_solve = statistics.median(t for t, _ in slsqp_runs)
     ipopt_margin = math.exp(ipopt_runs[0][1].log_min_margin)
     slsqp_margin = math.exp(-slsqp_runs[0][1].fun) if slsqp_runs[0][1] else float("nan")
-    full = statistics.median(timed(optimize_spec, spec, DEFAULT_STARTS, None, True, problem)[0]
-                             for _ in range(3))
+    full = statistics.median(
+        timed(optimize_spec, spec, DEFAULT_STARTS, None, True, problem)[0] for _ in range(3)
+    )
     build = statistics.median(builds)
 
     start = time.perf_counter()
@@ -124,20 +138,27 @@ def main() -> None:
     slsqp_rate = len(SWEEP) / (time.perf_counter() - start)
 
     ratio = slsqp_solve / ipopt_solve
-    print(f"spec: {SPEC.name}, {DEFAULT_STARTS} starts, median of {REPEATS}; same NLP, exact "
-          "CasADi derivatives for both")
-    print(f"smallest margin found: casadi/ipopt {ipopt_margin:.6f}, scipy slsqp "
-          f"{slsqp_margin:.6f}")
+    print(
+        f"spec: {SPEC.name}, {DEFAULT_STARTS} starts, median of {REPEATS}; same NLP, exact "
+        "CasADi derivatives for both"
+    )
+    print(f"smallest margin found: casadi/ipopt {ipopt_margin:.6f}, scipy slsqp {slsqp_margin:.6f}")
     print(f"build solver (casadi):      {build * 1e3:8.2f} ms")
-    print(f"robust multi-start solve: ipopt {ipopt_solve * 1e3:8.2f} ms, slsqp "
-          f"{slsqp_solve * 1e3:8.2f} ms, ratio slsqp/ipopt {ratio:.2f}")
+    print(
+        f"robust multi-start solve: ipopt {ipopt_solve * 1e3:8.2f} ms, slsqp "
+        f"{slsqp_solve * 1e3:8.2f} ms, ratio slsqp/ipopt {ratio:.2f}"
+    )
     print(f"full optimize_spec (stages, evaluation, explanations): {full * 1e3:8.2f} ms")
-    print(f"robust sweep throughput: ipopt {ipopt_rate:8.2f} designs/s, slsqp {slsqp_rate:8.2f} "
-          f"designs/s, ratio ipopt/slsqp {ipopt_rate / slsqp_rate:.2f}")
+    print(
+        f"robust sweep throughput: ipopt {ipopt_rate:8.2f} designs/s, slsqp {slsqp_rate:8.2f} "
+        f"designs/s, ratio ipopt/slsqp {ipopt_rate / slsqp_rate:.2f}"
+    )
     agree = abs(ipopt_margin - slsqp_margin) <= 1e-4 * ipopt_margin
-    print(f"RESULT optimize_slsqp_over_ipopt={ratio:.3g} sweep_ipopt_over_slsqp="
-          f"{ipopt_rate / slsqp_rate:.3g} same_optimum={'yes' if agree else 'no'} "
-          f"met={'yes' if ratio >= 1.0 and agree else 'no'}")
+    print(
+        f"RESULT optimize_slsqp_over_ipopt={ratio:.3g} sweep_ipopt_over_slsqp="
+        f"{ipopt_rate / slsqp_rate:.3g} same_optimum={'yes' if agree else 'no'} "
+        f"met={'yes' if ratio >= 1.0 and agree else 'no'}"
+    )
 
 
 if __name__ == "__main__":

@@ -48,9 +48,15 @@ def dop853_hopping() -> tuple[float, int]:
     peak.direction = -1
     t, peaks, times = phase, [], []
     while True:
-        sol = solve_ivp(lambda s, y: [y[1], a * math.sin(OMEGA * s) - b],
-                        (t + 1e-6 * period, t + 50 * period), [0.0, 0.0],
-                        events=(touch, peak), method="DOP853", rtol=1e-10, atol=1e-14)
+        sol = solve_ivp(
+            lambda s, y: [y[1], a * math.sin(OMEGA * s) - b],
+            (t + 1e-6 * period, t + 50 * period),
+            [0.0, 0.0],
+            events=(touch, peak),
+            method="DOP853",
+            rtol=1e-10,
+            atol=1e-14,
+        )
         land = float(sol.t_events[0][0])
         best = max([float(v[0]) for v in sol.y_events[1]], default=0.0)
         if t >= start:
@@ -59,19 +65,40 @@ def dop853_hopping() -> tuple[float, int]:
         if t >= end and len(peaks) > 10:
             break
         k = math.ceil((OMEGA * land - math.asin(b / a)) / (2 * math.pi))
-        t = land if math.sin(OMEGA * land) >= b / a else (math.asin(b / a)
-                                                          + 2 * math.pi * k) / OMEGA
+        t = (
+            land
+            if math.sin(OMEGA * land) >= b / a
+            else (math.asin(b / a) + 2 * math.pi * k) / OMEGA
+        )
     return float(np.mean(peaks[:-1])), len(peaks) - 1
 
 
 def scalar():
-    return simulate_hopping(UNBALANCE, OMEGA, MASS, ARM, ARM, INERTIA, HEIGHT,
-                            revolutions=MEASURE, settle_revolutions=SETTLE)
+    return simulate_hopping(
+        UNBALANCE,
+        OMEGA,
+        MASS,
+        ARM,
+        ARM,
+        INERTIA,
+        HEIGHT,
+        revolutions=MEASURE,
+        settle_revolutions=SETTLE,
+    )
 
 
 def kernel():
-    return hop_many(UNBALANCE, [OMEGA], MASS, ARM, ARM, INERTIA, HEIGHT,
-                    revolutions=MEASURE, settle_revolutions=SETTLE)
+    return hop_many(
+        UNBALANCE,
+        [OMEGA],
+        MASS,
+        ARM,
+        ARM,
+        INERTIA,
+        HEIGHT,
+        revolutions=MEASURE,
+        settle_revolutions=SETTLE,
+    )
 
 
 def timed(function):
@@ -85,8 +112,7 @@ def main() -> None:
     runs = {"dop853": [], "scalar": [], "kernel": []}
     values = {}
     for _ in range(5):
-        for name, function in (("dop853", dop853_hopping), ("scalar", scalar),
-                               ("kernel", kernel)):
+        for name, function in (("dop853", dop853_hopping), ("scalar", scalar), ("kernel", kernel)):
             elapsed, values[name] = timed(function)
             runs[name].append(elapsed)
     median = {name: statistics.median(times) for name, times in runs.items()}
@@ -94,17 +120,25 @@ def main() -> None:
     peak_scalar = values["scalar"].peak_angle_rad
     peak_kernel = float(values["kernel"][0, 0])
     agree = max(abs(peak_scalar - reference), abs(peak_kernel - reference)) <= 1e-6 * reference
-    print(f"{flights} measured flights; mean peak angle: dop853 {reference:.10f}, scalar "
-          f"{peak_scalar:.10f}, kernel {peak_kernel:.10f} rad")
+    print(
+        f"{flights} measured flights; mean peak angle: dop853 {reference:.10f}, scalar "
+        f"{peak_scalar:.10f}, kernel {peak_kernel:.10f} rad"
+    )
     print(f"dop853 with events: {median['dop853'] * 1e3:9.2f} ms per design")
-    print(f"scalar closed form: {median['scalar'] * 1e3:9.3f} ms "
-          f"({median['dop853'] / median['scalar']:.0f}x)")
-    print(f"compiled kernel:    {median['kernel'] * 1e3:9.4f} ms "
-          f"({median['dop853'] / median['kernel']:.0f}x)")
+    print(
+        f"scalar closed form: {median['scalar'] * 1e3:9.3f} ms "
+        f"({median['dop853'] / median['scalar']:.0f}x)"
+    )
+    print(
+        f"compiled kernel:    {median['kernel'] * 1e3:9.4f} ms "
+        f"({median['dop853'] / median['kernel']:.0f}x)"
+    )
     ratio = median["dop853"] / median["kernel"]
-    print(f"RESULT regime2_kernel_over_dop853={ratio:.4g} regime2_scalar_over_dop853="
-          f"{median['dop853'] / median['scalar']:.4g} same_peaks={'yes' if agree else 'no'} "
-          f"goal=1000 met={'yes' if ratio >= GOAL and agree else 'no'}")
+    print(
+        f"RESULT regime2_kernel_over_dop853={ratio:.4g} regime2_scalar_over_dop853="
+        f"{median['dop853'] / median['scalar']:.4g} same_peaks={'yes' if agree else 'no'} "
+        f"goal=1000 met={'yes' if ratio >= GOAL and agree else 'no'}"
+    )
 
 
 if __name__ == "__main__":

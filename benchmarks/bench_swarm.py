@@ -44,9 +44,13 @@ from brushdesign.spec import Design, load_spec
 
 
 def design() -> Design:
-    spec = load_spec("specs/toothbrush-diffdrive.yaml").with_values({
-        "motor.speed": 10000 * 2 * math.pi / 60, "brush.inclination": math.radians(45),
-        "brush.length": 0.006})
+    spec = load_spec("specs/toothbrush-diffdrive.yaml").with_values(
+        {
+            "motor.speed": 10000 * 2 * math.pi / 60,
+            "brush.inclination": math.radians(45),
+            "brush.length": 0.006,
+        }
+    )
     return Design.from_spec(spec)
 
 
@@ -57,8 +61,9 @@ def vector_step(state, setup):
     stepper = setup[-1]
     points = points_ahead(axles, headings, stepper.lookahead)
     _, moments = stepper.partition(points)
-    axles, headings, sides, _, overlapping = stepper.move(axles, headings, sides, points,
-                                                          moments.centroids)
+    axles, headings, sides, _, overlapping = stepper.move(
+        axles, headings, sides, points, moments.centroids
+    )
     return axles, headings, sides, collisions + overlapping
 
 
@@ -93,23 +98,35 @@ class LoopCells:
         return result
 
     def place(self, points):
-        return [(points[s][0] * gx + hx, points[s][1] * gy + hy)
-                for s, gx, gy, hx, hy in self.images]
+        return [
+            (points[s][0] * gx + hx, points[s][1] * gy + hy) for s, gx, gy, hx, hy in self.images
+        ]
 
     def rebuild(self, points):
         width, height, n = self.width, self.height, len(points)
         band = 2.5 * math.sqrt(width * height / n)
         images = [(i, 1.0, 1.0, 0.0, 0.0) for i in range(n)]
-        for wall, (gx, gy, hx, hy) in enumerate(((-1.0, 1.0, 0.0, 0.0),
-                                                 (-1.0, 1.0, 2 * width, 0.0),
-                                                 (1.0, -1.0, 0.0, 0.0),
-                                                 (1.0, -1.0, 0.0, 2 * height))):
+        for wall, (gx, gy, hx, hy) in enumerate(
+            (
+                (-1.0, 1.0, 0.0, 0.0),
+                (-1.0, 1.0, 2 * width, 0.0),
+                (1.0, -1.0, 0.0, 0.0),
+                (1.0, -1.0, 0.0, 2 * height),
+            )
+        ):
             for i, (x, y) in enumerate(points):
                 if (x, width - x, y, height - y)[wall] < band:
                     images.append((i, gx, gy, hx, hy))
         far = width + height
-        images += [(0, 0.0, 0.0, hx, hy) for hx, hy in (
-            (-far, -far), (width + far, -far), (width + far, height + far), (-far, height + far))]
+        images += [
+            (0, 0.0, 0.0, hx, hy)
+            for hx, hy in (
+                (-far, -far),
+                (width + far, -far),
+                (width + far, height + far),
+                (-far, height + far),
+            )
+        ]
         self.images = images
         augmented = self.place(points)
         triangulation = Delaunay(np.array(augmented))
@@ -131,8 +148,7 @@ class LoopCells:
         None when there are too many flips.
         """
         simplices, neighbors = self.simplices, self.neighbors
-        stack = [(t, k) for t in range(len(simplices)) for k in range(3)
-                 if neighbors[t][k] > t]
+        stack = [(t, k) for t in range(len(simplices)) for k in range(3) if neighbors[t][k] > t]
         limit = 30 * len(stack)
         flipped = 0
         changed = set()
@@ -190,8 +206,9 @@ class LoopCells:
                 if index not in centres:
                     centres[index] = circumcentre(augmented, *self.simplices[index])
                 x, y = centres[index]
-                if not (-tolerance <= x <= width + tolerance
-                        and -tolerance <= y <= height + tolerance):
+                if not (
+                    -tolerance <= x <= width + tolerance and -tolerance <= y <= height + tolerance
+                ):
                     return None
                 cell.append((min(max(x, 0.0), width), min(max(y, 0.0), height)))
             area = sx = sy = 0.0
@@ -216,7 +233,7 @@ def in_circle(augmented, a, b, c, d):
     vx, vy = augmented[b][0] - dx, augmented[b][1] - dy
     wx, wy = augmented[c][0] - dx, augmented[c][1] - dy
     lu, lv, lw = ux * ux + uy * uy, vx * vx + vy * vy, wx * wx + wy * wy
-    determinant = (ux * (vy * lw - lv * wy) - uy * (vx * lw - lv * wx) + lu * (vx * wy - vy * wx))
+    determinant = ux * (vy * lw - lv * wy) - uy * (vx * lw - lv * wx) + lu * (vx * wy - vy * wx)
     return determinant > 1e-12 * (lu + lv + lw) ** 2
 
 
@@ -231,8 +248,10 @@ def circumcentre(augmented, i, j, k):
 def loop_project(h, ux, uy, ell, width, cap):
     """The exact box QP of diffdrive.project_sides for one robot."""
     c, s = math.cos(h), math.sin(h)
-    J = ((0.5 * c + ell * s / width, 0.5 * c - ell * s / width),
-         (0.5 * s - ell * c / width, 0.5 * s + ell * c / width))
+    J = (
+        (0.5 * c + ell * s / width, 0.5 * c - ell * s / width),
+        (0.5 * s - ell * c / width, 0.5 * s + ell * c / width),
+    )
     det = J[0][0] * J[1][1] - J[0][1] * J[1][0]
     free = ((J[1][1] * ux - J[0][1] * uy) / det, (-J[1][0] * ux + J[0][0] * uy) / det)
     if all(0.0 <= v <= cap for v in free):
@@ -257,8 +276,10 @@ def loop_step(state, setup):
     axles, headings, sides, collisions = state
     limits, radius, width, height, dt, ell, tolerance, contact_tolerance, neighbours, cells = setup
     n = len(axles)
-    points = [(x + ell * math.cos(h), y + ell * math.sin(h))
-              for (x, y), h in zip(axles, headings, strict=True)]
+    points = [
+        (x + ell * math.cos(h), y + ell * math.sin(h))
+        for (x, y), h in zip(axles, headings, strict=True)
+    ]
     centroids = cells.centroids(points)
     cap, tau, track = limits.side_speed_max, limits.time_constant, limits.track_width
     decay = math.exp(-dt / tau)
@@ -282,19 +303,24 @@ def loop_step(state, setup):
         turn = omega * dt
         chord = v * dt * (math.sin(turn / 2) / (turn / 2) if turn else 1.0)
         middle = h + turn / 2
-        new_axles.append([axles[i][0] + chord * math.cos(middle),
-                          axles[i][1] + chord * math.sin(middle)])
+        new_axles.append(
+            [axles[i][0] + chord * math.cos(middle), axles[i][1] + chord * math.sin(middle)]
+        )
         new_headings.append((h + turn + math.pi) % (2 * math.pi) - math.pi)
     new_axles = loop_contacts(new_axles, radius, width, height, neighbours)
     limit = (2 * radius - contact_tolerance) ** 2
-    overlapping = sum(1 for i, j in neighbours.candidates(np.array(new_axles)).tolist()
-                      if (new_axles[j][0] - new_axles[i][0]) ** 2
-                      + (new_axles[j][1] - new_axles[i][1]) ** 2 <= limit)
+    overlapping = sum(
+        1
+        for i, j in neighbours.candidates(np.array(new_axles)).tolist()
+        if (new_axles[j][0] - new_axles[i][0]) ** 2 + (new_axles[j][1] - new_axles[i][1]) ** 2
+        <= limit
+    )
     return new_axles, new_headings, new_sides, collisions + overlapping
 
 
 def loop_contacts(axles, radius, width, height, neighbours):
     """Contact passes pair by pair over the same neighbour list (a KD-tree when rebuilt)."""
+
     def clamp(p):
         return [min(max(p[0], radius), width - radius), min(max(p[1], radius), height - radius)]
 
@@ -355,19 +381,31 @@ class Case:
 
     def loop(self):
         config = self.config
-        setup = (self.limits, self.radius, config.width, config.height, self.dt,
-                 self.lookahead, config.centroid_tolerance, config.contact_tolerance,
-                 contact_neighbours(self.radius), LoopCells(config.width, config.height))
-        state = (self.axles.tolist(), self.headings.tolist(),
-                 np.zeros((config.robots, 2)).tolist(), 0)
+        setup = (
+            self.limits,
+            self.radius,
+            config.width,
+            config.height,
+            self.dt,
+            self.lookahead,
+            config.centroid_tolerance,
+            config.contact_tolerance,
+            contact_neighbours(self.radius),
+            LoopCells(config.width, config.height),
+        )
+        state = (
+            self.axles.tolist(),
+            self.headings.tolist(),
+            np.zeros((config.robots, 2)).tolist(),
+            0,
+        )
         return state, setup
 
 
 def median_times(step, fresh, steps, repeats):
     """Median ``(CPU, wall)`` times of ``repeats`` runs, each from the start, fresh setup."""
     runs = [timed_both(step, *fresh(), steps) for _ in range(repeats)]
-    return (statistics.median(cpu for cpu, _ in runs),
-            statistics.median(wall for _, wall in runs))
+    return (statistics.median(cpu for cpu, _ in runs), statistics.median(wall for _, wall in runs))
 
 
 def case(the_design, robots, width, height, steps, loop_steps, repeats=5):
@@ -387,30 +425,42 @@ def case(the_design, robots, width, height, steps, loop_steps, repeats=5):
     vector_rate = robots * loop_steps / vector_time
     loop_rate = robots * loop_steps / loop_time
     real_time = steps * run.dt / run_time
-    print(f"{robots:5d} robots, {width:g} m x {height:g} m; loop agrees to {agreement:.1e} m "
-          f"after {check} steps ({tracker.rebuilds} triangulation, {tracker.flips} flips)")
-    print(f"      first {loop_steps} steps: vectorized {vector_rate:10.4g} robot-steps/s "
-          f"({vector_time / loop_steps * 1e3:.3g} ms/step), loop {loop_rate:10.4g} robot-steps/s "
-          f"({loop_time / loop_steps * 1e3:.3g} ms/step); speed-up {vector_rate / loop_rate:.1f}x "
-          f"(CPU), {loop_wall / vector_wall:.1f}x (wall)")
-    print(f"      first {steps} steps: vectorized {run_time / steps * 1e3:.3g} ms/step CPU, "
-          f"{run_wall / steps * 1e3:.3g} ms/step wall; real time x{real_time:.3g} (CPU), "
-          f"x{steps * run.dt / run_wall:.3g} (wall) at dt = {run.dt:g} s")
+    print(
+        f"{robots:5d} robots, {width:g} m x {height:g} m; loop agrees to {agreement:.1e} m "
+        f"after {check} steps ({tracker.rebuilds} triangulation, {tracker.flips} flips)"
+    )
+    print(
+        f"      first {loop_steps} steps: vectorized {vector_rate:10.4g} robot-steps/s "
+        f"({vector_time / loop_steps * 1e3:.3g} ms/step), loop {loop_rate:10.4g} robot-steps/s "
+        f"({loop_time / loop_steps * 1e3:.3g} ms/step); speed-up {vector_rate / loop_rate:.1f}x "
+        f"(CPU), {loop_wall / vector_wall:.1f}x (wall)"
+    )
+    print(
+        f"      first {steps} steps: vectorized {run_time / steps * 1e3:.3g} ms/step CPU, "
+        f"{run_wall / steps * 1e3:.3g} ms/step wall; real time x{real_time:.3g} (CPU), "
+        f"x{steps * run.dt / run_wall:.3g} (wall) at dt = {run.dt:g} s"
+    )
     return real_time, steps * run.dt / run_wall
 
 
 def main() -> None:
     the_design = design()
-    print(f"median CPU and wall time of 5 runs each; {os.cpu_count()} CPUs, load average "
-          f"{os.getloadavg()[0]:.2f}")
+    print(
+        f"median CPU and wall time of 5 runs each; {os.cpu_count()} CPUs, load average "
+        f"{os.getloadavg()[0]:.2f}"
+    )
     small, _ = case(the_design, 26, 1.2, 0.8, steps=2000, loop_steps=200)
     real_time, real_wall = case(the_design, 1000, 8.0, 6.0, steps=200, loop_steps=20)
-    print(f"Kilombo (Kilobot simulator): ~1000 robots at ~100x real time; here 1000 robots "
-          f"run at {real_time:.3g}x real time with a Voronoi partition every 50 ms step "
-          f"(Kilombo simulates local messaging, no global geometry).")
-    print(f"RESULT swarm_26_realtime_cpu={small:.4g} swarm_1000_realtime_cpu={real_time:.4g} "
-          f"swarm_1000_realtime_wall={real_wall:.4g} goal_1000=100 "
-          f"met={'yes' if real_time >= 100 else 'no'}")
+    print(
+        f"Kilombo (Kilobot simulator): ~1000 robots at ~100x real time; here 1000 robots "
+        f"run at {real_time:.3g}x real time with a Voronoi partition every 50 ms step "
+        f"(Kilombo simulates local messaging, no global geometry)."
+    )
+    print(
+        f"RESULT swarm_26_realtime_cpu={small:.4g} swarm_1000_realtime_cpu={real_time:.4g} "
+        f"swarm_1000_realtime_wall={real_wall:.4g} goal_1000=100 "
+        f"met={'yes' if real_time >= 100 else 'no'}"
+    )
 
 
 if __name__ == "__main__":

@@ -44,17 +44,22 @@ def main() -> None:
             worst = max(worst, abs(a.design[key] - value) / max(abs(value), 1e-300))
     optimal = sum(p.status == "optimal" for p in warm)
     print(f"spec: {SPEC.name}, {len(axis.values)} points ({optimal} optimal)")
-    print(f"warm-started sweep: {warm_rate:8.1f} designs per CPU second ({warm_time * 1e3:.0f} ms "
-          f"CPU, {warm_wall * 1e3:.0f} ms wall)")
-    print(f"independent 8-start solves on every 4th point: {cold_rate:8.1f} designs per CPU "
-          "second")
-    print(f"speed-up {warm_rate / cold_rate:.1f}x; largest relative difference in a design "
-          f"variable {worst:.2e}; same status everywhere: {same_status}")
+    print(
+        f"warm-started sweep: {warm_rate:8.1f} designs per CPU second ({warm_time * 1e3:.0f} ms "
+        f"CPU, {warm_wall * 1e3:.0f} ms wall)"
+    )
+    print(f"independent 8-start solves on every 4th point: {cold_rate:8.1f} designs per CPU second")
+    print(
+        f"speed-up {warm_rate / cold_rate:.1f}x; largest relative difference in a design "
+        f"variable {worst:.2e}; same status everywhere: {same_status}"
+    )
     agree = same_status and worst <= 1e-6
     met = warm_rate >= GOAL and agree
-    print(f"RESULT sweep_designs_per_s={warm_rate:.4g} independent_designs_per_s="
-          f"{cold_rate:.4g} speedup={warm_rate / cold_rate:.3g} same_optima="
-          f"{'yes' if agree else 'no'} goal=500 met={'yes' if met else 'no'}")
+    print(
+        f"RESULT sweep_designs_per_s={warm_rate:.4g} independent_designs_per_s="
+        f"{cold_rate:.4g} speedup={warm_rate / cold_rate:.3g} same_optima="
+        f"{'yes' if agree else 'no'} goal=500 met={'yes' if met else 'no'}"
+    )
 
 
 if __name__ == "__main__":

@@ -18,8 +18,9 @@ HERE = Path(__file__).resolve().parent
 def result_line(script: Path) -> str | None:
     """The last ``RESULT`` line a benchmark prints (None if it prints none or fails)."""
     env = {**os.environ, "PYTHONPATH": str(HERE.parent)}
-    run = subprocess.run([sys.executable, str(script)], capture_output=True, text=True,
-                         cwd=HERE.parent, env=env)
+    run = subprocess.run(
+        [sys.executable, str(script)], capture_output=True, text=True, cwd=HERE.parent, env=env
+    )
     lines = [line for line in run.stdout.splitlines() if line.startswith("RESULT ")]
     return lines[-1] if run.returncode == 0 and lines else None
 
@@ -34,8 +35,7 @@ def row(name: str, line: str | None) -> str:
 
 
 def main(argv: list[str]) -> None:
-    scripts = ([HERE / name for name in argv] if argv
-               else sorted(HERE.glob("bench_*.py")))
+    scripts = [HERE / name for name in argv] if argv else sorted(HERE.glob("bench_*.py"))
     print("| benchmark | measured | goal met |")
     print("|---|---|---|")
     for script in scripts:

@@ -35,10 +35,16 @@ from brushdesign.spec.units import parse_quantity
 #: Catalogue section of each component kind.
 SECTIONS = {"motor": "motors", "battery": "batteries", "board": "boards", "servo": "servos"}
 #: Fields read as quantities (dimension), the rest are kept as text.
-_QUANTITIES = {"diameter": "length", "length": "length", "mass": "mass",
-               "rated_speed": "angular_velocity", "unbalance": "unbalance",
-               "flange_height": "length", "shaft_offset": "length",
-               "speed": "angular_velocity"}
+_QUANTITIES = {
+    "diameter": "length",
+    "length": "length",
+    "mass": "mass",
+    "rated_speed": "angular_velocity",
+    "unbalance": "unbalance",
+    "flange_height": "length",
+    "shaft_offset": "length",
+    "speed": "angular_velocity",
+}
 _LISTS = {"size": "length", "flange": "length"}
 
 
@@ -75,16 +81,22 @@ def _component(kind: str, name: str, raw: dict, where: str) -> Component:
         size = (length, d, d)
         shape = shape if shape != "box" else "cylinder"
     else:
-        raise SpecError("needs size: [length, width, height] or diameter and length",
-                        path=where)
+        raise SpecError("needs size: [length, width, height] or diameter and length", path=where)
     if not all(float(v) > 0 for v in size):  # type: ignore[union-attr]
         raise SpecError("sizes must be positive", path=where)
     mass = values.pop("mass")
     price = values.pop("price_usd", None)
     source = str(values.pop("source", "given in the spec"))
-    return Component(name=name, kind=kind, mass=float(mass), size=tuple(size),  # type: ignore[arg-type]
-                     shape=shape, price_usd=price, source=source,  # type: ignore[arg-type]
-                     data=tuple(sorted(values.items())))
+    return Component(
+        name=name,
+        kind=kind,
+        mass=float(mass),
+        size=tuple(size),  # type: ignore[arg-type]
+        shape=shape,
+        price_usd=price,
+        source=source,  # type: ignore[arg-type]
+        data=tuple(sorted(values.items())),
+    )
 
 
 @lru_cache(maxsize=1)
@@ -94,8 +106,10 @@ def catalogue() -> dict[str, dict[str, Component]]:
     raw = yaml.safe_load(text)
     out: dict[str, dict[str, Component]] = {}
     for kind, section in SECTIONS.items():
-        out[section] = {name: _component(kind, name, entry, f"components.yaml:{section}.{name}")
-                        for name, entry in raw[section].items()}
+        out[section] = {
+            name: _component(kind, name, entry, f"components.yaml:{section}.{name}")
+            for name, entry in raw[section].items()
+        }
     return out
 
 
@@ -108,8 +122,9 @@ def lookup(kind: str, raw: object, path: str) -> Component:
 
             hint = difflib.get_close_matches(raw, list(entries), n=1)
             extra = f"; did you mean {hint[0]!r}?" if hint else ""
-            raise SpecError(f"unknown {kind} {raw!r}{extra} (catalogue: {', '.join(entries)})",
-                            path=path)
+            raise SpecError(
+                f"unknown {kind} {raw!r}{extra} (catalogue: {', '.join(entries)})", path=path
+            )
         return entries[raw]
     if isinstance(raw, dict):
         name = str(raw.get("name", "custom"))
@@ -119,8 +134,7 @@ def lookup(kind: str, raw: object, path: str) -> Component:
 
 def _closest_motor(shape: str, diameter: float, length: float) -> Component:
     motors = [m for m in catalogue()["motors"].values() if m.shape == shape]
-    return min(motors, key=lambda m: (abs(m.size[1] - diameter) + abs(m.size[0] - length),
-                                      m.name))
+    return min(motors, key=lambda m: (abs(m.size[1] - diameter) + abs(m.size[0] - length), m.name))
 
 
 def _footprint(component: Component) -> tuple[float, float]:
@@ -149,14 +163,15 @@ def resolve(spec, bay: tuple[float, float] | None = None) -> Components:  # noqa
     given = spec.components
     layout = spec.robot.layout
     body = spec.robot.body
-    motor = given.motor or _closest_motor(spec.motor.shape, spec.motor.diameter,
-                                          spec.motor.length)
+    motor = given.motor or _closest_motor(spec.motor.shape, spec.motor.diameter, spec.motor.length)
     if bay is None and layout == "differential" and spec.robot.track_width is not None:
         track = spec.robot.track_width
         track = getattr(track, "max", track)
         wall = 1.5 * spec.cad.min_wall
-        bay = (body.length - 2 * wall,
-               float(track) - motor.size[1] - 2 * spec.cad.clearance - 2 * wall)
+        bay = (
+            body.length - 2 * wall,
+            float(track) - motor.size[1] - 2 * spec.cad.clearance - 2 * wall,
+        )
     room = bay or (body.length, body.width)
     battery = given.battery
     if battery is None:
@@ -185,8 +200,12 @@ def resolve(spec, bay: tuple[float, float] | None = None) -> Components:  # noqa
 def quantities(spec) -> dict[str, int]:  # noqa: ANN001
     """How many of each component kind one robot of the spec's layout carries."""
     sets = spec.robot.brush_sets
-    return {"motor": sets, "battery": 1, "board": 1,
-            "servo": 3 if spec.robot.layout == "holonomic" else 0}
+    return {
+        "motor": sets,
+        "battery": 1,
+        "board": 1,
+        "servo": 3 if spec.robot.layout == "holonomic" else 0,
+    }
 
 
 #: Fraction of the body box taken as printed material by the first mass guess.
@@ -197,8 +216,9 @@ def components_mass(spec, components: Components | None = None) -> float:  # noq
     """Mass of the bought parts of one robot [kg]."""
     chosen = components or resolve(spec)
     counts = quantities(spec)
-    return sum(counts[kind] * part.mass for kind in SECTIONS
-               if (part := getattr(chosen, kind)) is not None)
+    return sum(
+        counts[kind] * part.mass for kind in SECTIONS if (part := getattr(chosen, kind)) is not None
+    )
 
 
 def provisional_mass(spec) -> float:  # noqa: ANN001

@@ -32,8 +32,17 @@ from pathlib import Path
 
 from brushdesign.errors import BusyError, NonFiniteOutputError, OutputError, printable
 
-__all__ = ["MANIFEST", "OutputDir", "atomic_write_bytes", "atomic_write_text", "dumps_json",
-           "printable", "read_limited", "safe_name", "sha256_bytes"]
+__all__ = [
+    "MANIFEST",
+    "OutputDir",
+    "atomic_write_bytes",
+    "atomic_write_text",
+    "dumps_json",
+    "printable",
+    "read_limited",
+    "safe_name",
+    "sha256_bytes",
+]
 
 MANIFEST = ".brushdesign-manifest.json"
 #: Version of the manifest layout (1 was a bare list of names, trusted no more).
@@ -45,8 +54,9 @@ _FOLDER = "folder"
 _SAFE = re.compile(r"[^A-Za-z0-9._-]+")
 
 
-def read_limited(path: str | os.PathLike[str], limit: int,
-                 fail: Callable[[str], Exception]) -> bytes:
+def read_limited(
+    path: str | os.PathLike[str], limit: int, fail: Callable[[str], Exception]
+) -> bytes:
     """The bytes of a regular file of at most ``limit`` bytes.
 
     The file is opened without blocking (a FIFO with no writer does not hang), checked
@@ -122,7 +132,8 @@ def _check_finite(obj: object, path: str = "") -> None:
     if isinstance(obj, float) and not math.isfinite(obj):
         raise NonFiniteOutputError(
             f"refusing to write a non-finite number ({obj!r}) at {path or 'top level'} "
-            "in JSON output")
+            "in JSON output"
+        )
     if isinstance(obj, dict):
         for key, value in obj.items():
             _check_finite(value, f"{path}.{key}" if path else str(key))
@@ -202,9 +213,10 @@ def _lock_folder(path: Path) -> str:
         except BlockingIOError:
             if time.monotonic() >= deadline:
                 os.close(fd)
-                raise BusyError(f"{printable(str(path))}: another brushdesign run is writing "
-                                "here; wait for it to finish or choose another folder with -o"
-                                ) from None
+                raise BusyError(
+                    f"{printable(str(path))}: another brushdesign run is writing "
+                    "here; wait for it to finish or choose another folder with -o"
+                ) from None
             time.sleep(0.1)
         except OSError:  # a file system without locks: go on unlocked
             break
@@ -263,8 +275,9 @@ class OutputDir:
             foreign = self.foreign_files()
         except OSError as exc:
             self.close()
-            raise OutputError(f"{shown}: cannot use the output folder: "
-                              f"{exc.strerror or exc}") from None
+            raise OutputError(
+                f"{shown}: cannot use the output folder: {exc.strerror or exc}"
+            ) from None
         except BaseException:
             self.close()
             raise
@@ -308,14 +321,16 @@ class OutputDir:
             data = json.loads(read_limited(manifest, 1 << 20, OutputError).decode("utf-8"))
         except (OutputError, ValueError):
             return {}
-        if (not isinstance(data, dict) or data.get("tool") != "brushdesign"
-                or data.get("format") != MANIFEST_FORMAT or not isinstance(data.get("files"),
-                                                                           dict)):
+        if (
+            not isinstance(data, dict)
+            or data.get("tool") != "brushdesign"
+            or data.get("format") != MANIFEST_FORMAT
+            or not isinstance(data.get("files"), dict)
+        ):
             return {}  # an old or hand-written manifest vouches for nothing
         out: dict[str, str] = {}
         for name, digest in data["files"].items():
-            if not isinstance(name, str) or name != safe_name(name) or not isinstance(digest,
-                                                                                     str):
+            if not isinstance(name, str) or name != safe_name(name) or not isinstance(digest, str):
                 continue
             entry = self.path / name
             if digest == _FOLDER:
@@ -355,8 +370,9 @@ class OutputDir:
             raise OutputError(f"{printable(repr(name))} is not a safe output file name")
         path = self.path / name
         if (path.exists() or path.is_symlink()) and name not in self.hashes:
-            raise OutputError(f"{printable(str(path))}: exists and was not written by "
-                              "brushdesign; not replaced")
+            raise OutputError(
+                f"{printable(str(path))}: exists and was not written by brushdesign; not replaced"
+            )
         return path
 
     def write_bytes(self, name: str, data: bytes) -> Path:
@@ -376,8 +392,9 @@ class OutputDir:
             atomic_write_bytes(path, data)
             self._record(name, sha256_bytes(data))
         except OSError as exc:
-            raise OutputError(f"{printable(str(path))}: cannot write: "
-                              f"{exc.strerror or exc}") from None
+            raise OutputError(
+                f"{printable(str(path))}: cannot write: {exc.strerror or exc}"
+            ) from None
         return path
 
     def write_text(self, name: str, text: str) -> Path:
@@ -397,14 +414,18 @@ class OutputDir:
         try:
             self._record(name, _FOLDER)
         except OSError as exc:
-            raise OutputError(f"{printable(str(self.path))}: cannot write: "
-                              f"{exc.strerror or exc}") from None
+            raise OutputError(
+                f"{printable(str(self.path))}: cannot write: {exc.strerror or exc}"
+            ) from None
         return sub
 
     def _record(self, name: str, digest: str) -> None:
         self.hashes[name] = digest
         if name not in self.written:
             self.written.append(name)
-        manifest = {"tool": "brushdesign", "format": MANIFEST_FORMAT,
-                    "files": dict(sorted(self.hashes.items()))}
+        manifest = {
+            "tool": "brushdesign",
+            "format": MANIFEST_FORMAT,
+            "files": dict(sorted(self.hashes.items())),
+        }
         atomic_write_text(self.path / MANIFEST, dumps_json(manifest))

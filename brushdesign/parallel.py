@@ -15,8 +15,13 @@ from collections.abc import Callable, Sequence
 from brushdesign.errors import BrushDesignError, InputError
 
 
-def map_chunks(function: Callable, chunks: Sequence, workers: int | None = None,
-               scheduler: str | None = None, processes: bool = True) -> list:
+def map_chunks(
+    function: Callable,
+    chunks: Sequence,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    processes: bool = True,
+) -> list:
     """``[function(chunk) for chunk in chunks]``, here or on Dask (see the module notes).
 
     Parameters
@@ -40,8 +45,9 @@ def map_chunks(function: Callable, chunks: Sequence, workers: int | None = None,
         if scheduler is not None:
             client = Client(scheduler, timeout=10)
         else:
-            cluster = LocalCluster(n_workers=workers, threads_per_worker=1,
-                                   processes=processes, dashboard_address=None)
+            cluster = LocalCluster(
+                n_workers=workers, threads_per_worker=1, processes=processes, dashboard_address=None
+            )
             client = Client(cluster)
     except OSError as exc:
         raise InputError(f"--scheduler {scheduler}: cannot connect ({exc})") from None

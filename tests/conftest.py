@@ -44,28 +44,39 @@ def head_spec():
 @pytest.fixture(scope="session")
 def paper_design(paper_spec) -> Design:
     """The paper's robot at 8000 rpm and 75 deg (inside the platform's workspace; it hops)."""
-    return Design.from_spec(paper_spec.with_values(
-        {"motor.speed": 8000 * 2 * math.pi / 60, "brush.inclination": math.radians(75)}))
+    return Design.from_spec(
+        paper_spec.with_values(
+            {"motor.speed": 8000 * 2 * math.pi / 60, "brush.inclination": math.radians(75)}
+        )
+    )
 
 
 @pytest.fixture(scope="session")
 def diffdrive_design(diffdrive_spec) -> Design:
     """The differential-drive robot at 2100 rpm, 75 deg, 6.8 mm brushes (regime I, just
     above the first mode of the body on its brushes)."""
-    return Design.from_spec(diffdrive_spec.with_values({
-        "motor.speed": 2100 * 2 * math.pi / 60,
-        "brush.inclination": math.radians(75),
-        "brush.length": 0.0068,
-    }))
+    return Design.from_spec(
+        diffdrive_spec.with_values(
+            {
+                "motor.speed": 2100 * 2 * math.pi / 60,
+                "brush.inclination": math.radians(75),
+                "brush.length": 0.0068,
+            }
+        )
+    )
 
 
 @pytest.fixture(scope="session")
 def head_design(head_spec) -> Design:
     """The toothbrush head at 9000 rpm, 40 deg, 10 mm, 600 bristles of 0.2 mm."""
-    return Design.from_spec(head_spec.with_values({
-        "motor.speed": 9000 * 2 * math.pi / 60,
-        "brush.inclination": math.radians(40),
-        "brush.length": 0.010,
-        "brush.section.diameter": 0.0002,
-        "brush.bristles": 600,
-    }))
+    return Design.from_spec(
+        head_spec.with_values(
+            {
+                "motor.speed": 9000 * 2 * math.pi / 60,
+                "brush.inclination": math.radians(40),
+                "brush.length": 0.010,
+                "brush.section.diameter": 0.0002,
+                "brush.bristles": 600,
+            }
+        )
+    )

@@ -20,8 +20,19 @@ import brushdesign
 SKIPPED = ("brushdesign.__main__",)
 #: Groups that hold examples: each must still run at least one (a group that
 #: drops to zero has lost its examples, or its modules are no longer found).
-GROUPS_WITH_EXAMPLES = ("brushdesign", "cad", "calibrate", "cli", "control", "formats",
-                        "optimize", "physics", "report", "sim", "spec")
+GROUPS_WITH_EXAMPLES = (
+    "brushdesign",
+    "cad",
+    "calibrate",
+    "cli",
+    "control",
+    "formats",
+    "optimize",
+    "physics",
+    "report",
+    "sim",
+    "spec",
+)
 
 
 def _modules() -> dict[str, list[str]]:

@@ -27,8 +27,16 @@ from brushdesign.errors import GeometryError
 from brushdesign.io import OutputDir
 from brushdesign.spec import Design, Spec
 
-__all__ = ["Assembly", "Part", "PartCheck", "assemble", "build_parts", "check_parts",
-           "parts_summary", "write_parts"]
+__all__ = [
+    "Assembly",
+    "Part",
+    "PartCheck",
+    "assemble",
+    "build_parts",
+    "check_parts",
+    "parts_summary",
+    "write_parts",
+]
 
 #: Format number of parts.json.
 PARTS_FORMAT = 1
@@ -59,24 +67,35 @@ def check_parts(parts: list[Part], spec: Spec) -> list[tuple[Part, PartCheck, ob
 
 def _box(check: PartCheck) -> dict[str, list[float]]:
     low, high = check.bounding_box
-    return {"min": [float(v) for v in low], "max": [float(v) for v in high],
-            "size": [float(v) for v in high - low]}
+    return {
+        "min": [float(v) for v in low],
+        "max": [float(v) for v in high],
+        "size": [float(v) for v in high - low],
+    }
 
 
 def _part_entry(part: Part, check: PartCheck, file: str) -> dict[str, object]:
     return {
-        "name": part.name, "file": file, "quantity": part.quantity,
+        "name": part.name,
+        "file": file,
+        "quantity": part.quantity,
         "description": part.description,
-        "volume_m3": check.volume, "mass_kg": None, "solid_mass_kg": check.mass,
+        "volume_m3": check.volume,
+        "mass_kg": None,
+        "solid_mass_kg": check.mass,
         "bounding_box_m": _box(check),
-        "thinnest_wall_m": check.thinnest_wall, "thinnest_wall_kind": check.thinnest_wall_kind,
+        "thinnest_wall_m": check.thinnest_wall,
+        "thinnest_wall_kind": check.thinnest_wall_kind,
         "thinnest_wall_height_m": check.thinnest_wall_height,
-        "min_feature_ok": check.min_feature_ok, "bodies": check.bodies,
+        "min_feature_ok": check.min_feature_ok,
+        "bodies": check.bodies,
         "triangles": check.triangles,
-        "holes": {"count": len(part.holes),
-                  "designed_inclination_rad": sorted({h.inclination for h in part.holes}),
-                  "measured_inclination_rad": [float(v) for v in check.hole_inclinations],
-                  "max_axis_error_rad": check.hole_axis_error},
+        "holes": {
+            "count": len(part.holes),
+            "designed_inclination_rad": sorted({h.inclination for h in part.holes}),
+            "measured_inclination_rad": [float(v) for v in check.hole_inclinations],
+            "max_axis_error_rad": check.hole_axis_error,
+        },
         "layout": part.layout,
         "print_time_s": None,
     }
@@ -90,23 +109,45 @@ def assembly_json(assembly: Assembly) -> dict[str, object]:
     """The ``assembly`` object of parts.json (SI, robot frame)."""
     return {
         "frame": "x along the brushes' tilt, z up, floor at z = 0, body centred on the z axis",
-        "parts": [{"name": name, "copy": k + 1, "placement": _placement(offset)}
-                  for name, offsets in assembly.placements.items()
-                  for k, offset in enumerate(offsets)],
-        "components": [{"name": c.name, "kind": c.kind, "mass_kg": c.mass,
-                        "size_m": [float(v) for v in c.size], "shape": c.shape,
-                        "placement": _placement(c.position)} for c in assembly.components],
+        "parts": [
+            {"name": name, "copy": k + 1, "placement": _placement(offset)}
+            for name, offsets in assembly.placements.items()
+            for k, offset in enumerate(offsets)
+        ],
+        "components": [
+            {
+                "name": c.name,
+                "kind": c.kind,
+                "mass_kg": c.mass,
+                "size_m": [float(v) for v in c.size],
+                "shape": c.shape,
+                "placement": _placement(c.position),
+            }
+            for c in assembly.components
+        ],
         "center_of_mass_m": [float(v) for v in assembly.center_of_mass],
         "contacts_m": [[float(x), float(y)] for x, y in assembly.contacts],
         "stance_margin_m": float(assembly.stance_margin),
         "min_stance_margin_m": MIN_STANCE_MARGIN,
-        "mass_kg": {"printed": assembly.printed_mass, "components": assembly.components_mass,
-                    "total": assembly.total_mass},
-        "chosen_components": {kind: (None if (c := getattr(assembly.chosen, kind)) is None else
-                                     {"name": c.name, "mass_kg": c.mass, "source": c.source,
-                                      "price_usd": c.price_usd,
-                                      "given": getattr(assembly.given, kind) is not None})
-                              for kind in ("motor", "battery", "board", "servo")},
+        "mass_kg": {
+            "printed": assembly.printed_mass,
+            "components": assembly.components_mass,
+            "total": assembly.total_mass,
+        },
+        "chosen_components": {
+            kind: (
+                None
+                if (c := getattr(assembly.chosen, kind)) is None
+                else {
+                    "name": c.name,
+                    "mass_kg": c.mass,
+                    "source": c.source,
+                    "price_usd": c.price_usd,
+                    "given": getattr(assembly.given, kind) is not None,
+                }
+            )
+            for kind in ("motor", "battery", "board", "servo")
+        },
         "steps": assembly_steps(assembly),
     }
 
@@ -115,24 +156,36 @@ def assembly_steps(assembly: Assembly) -> list[str]:
     """Numbered build steps in words."""
     kinds = {c.kind for c in assembly.components}
     names = sorted({p.name for p in assembly.parts})
-    steps = [f"Print the parts ({', '.join(names)}) at the print profile in parts.json.",
-             "Insert the tufts (or rods) into the brush mount holes, the bundle ends flush "
-             "with the top face; fix them with a drop of cyanoacrylate."]
+    steps = [
+        f"Print the parts ({', '.join(names)}) at the print profile in parts.json.",
+        "Insert the tufts (or rods) into the brush mount holes, the bundle ends flush "
+        "with the top face; fix them with a drop of cyanoacrylate.",
+    ]
     if "motor" in kinds:
-        steps.append("Fit the vibration motors into their pockets (press fit; the pocket "
-                     "clearance is in print.clearance_m).")
+        steps.append(
+            "Fit the vibration motors into their pockets (press fit; the pocket "
+            "clearance is in print.clearance_m)."
+        )
     if "servo" in kinds:
         steps.append("Fit the servos, cranks and links; pin the links to the platform joints.")
-    steps.append("Wire: lay the motor leads in the wire channels to the "
-                 f"{'board and ' if 'board' in kinds else ''}cell; solder.")
-    steps.append("Close: press each brush mount's locating pins into the body's recesses, "
-                 "fit the cell, and check the robot stands level on all its tufts.")
+    steps.append(
+        "Wire: lay the motor leads in the wire channels to the "
+        f"{'board and ' if 'board' in kinds else ''}cell; solder."
+    )
+    steps.append(
+        "Close: press each brush mount's locating pins into the body's recesses, "
+        "fit the cell, and check the robot stands level on all its tufts."
+    )
     return steps
 
 
-def parts_summary(spec: Spec, checked: list[tuple[Part, PartCheck, object]],
-                  files: dict[str, str], assembly: Assembly | None = None,
-                  plates: list[dict[str, object]] | None = None) -> dict[str, object]:
+def parts_summary(
+    spec: Spec,
+    checked: list[tuple[Part, PartCheck, object]],
+    files: dict[str, str],
+    assembly: Assembly | None = None,
+    plates: list[dict[str, object]] | None = None,
+) -> dict[str, object]:
     """The parts.json object (SI; the mesh files are in millimetres)."""
     design = Design.from_spec(spec)
     entries = [_part_entry(part, check, files[part.name]) for part, check, _ in checked]
@@ -140,18 +193,30 @@ def parts_summary(spec: Spec, checked: list[tuple[Part, PartCheck, object]],
         entry["mass_kg"] = printed_mass(mesh, spec.cad).mass  # type: ignore[arg-type]
     cad = spec.cad
     summary: dict[str, object] = {
-        "tool": "brushdesign", "format": PARTS_FORMAT, "name": spec.name,
+        "tool": "brushdesign",
+        "format": PARTS_FORMAT,
+        "name": spec.name,
         "layout": spec.robot.layout,
         "units": {"json": "SI (m, m^3, kg, s, rad)", "mesh_files": "millimetre"},
         "design": design.values(),
-        "print_settings": {"nozzle_m": cad.nozzle, "min_wall_m": cad.min_wall,
-                           "clearance_m": cad.clearance, "density_kg_m3": cad.density},
-        "print": {"infill": cad.infill, "material": cad.material,
-                  "density_kg_m3": cad.density, "layer_height_m": cad.layer_height,
-                  "perimeters": cad.perimeters, "top_layers": cad.top_layers,
-                  "bottom_layers": cad.bottom_layers, "nozzle_m": cad.nozzle,
-                  "clearance_m": cad.clearance,
-                  "bed_m": [cad.bed_length, cad.bed_width]},
+        "print_settings": {
+            "nozzle_m": cad.nozzle,
+            "min_wall_m": cad.min_wall,
+            "clearance_m": cad.clearance,
+            "density_kg_m3": cad.density,
+        },
+        "print": {
+            "infill": cad.infill,
+            "material": cad.material,
+            "density_kg_m3": cad.density,
+            "layer_height_m": cad.layer_height,
+            "perimeters": cad.perimeters,
+            "top_layers": cad.top_layers,
+            "bottom_layers": cad.bottom_layers,
+            "nozzle_m": cad.nozzle,
+            "clearance_m": cad.clearance,
+            "bed_m": [cad.bed_length, cad.bed_width],
+        },
         "total_mass_kg": math.fsum(e["mass_kg"] * e["quantity"] for e in entries),  # type: ignore[operator]
         "parts": entries,
         "files": {"3mf": plates[0]["file"] if plates else "parts.3mf", "parts": "parts.json"},
@@ -163,8 +228,12 @@ def parts_summary(spec: Spec, checked: list[tuple[Part, PartCheck, object]],
     return summary
 
 
-def _slice(summary: dict[str, object], meshes: list[tuple[str, object, int]],
-           spec: Spec, plate_bytes: list[bytes]) -> None:
+def _slice(
+    summary: dict[str, object],
+    meshes: list[tuple[str, object, int]],
+    spec: Spec,
+    plate_bytes: list[bytes],
+) -> None:
     """Check every STL with PrusaSlicer, time each part and slice each plate (in place)."""
     entries = {e["name"]: e for e in summary["parts"]}  # type: ignore[union-attr,index]
     with tempfile.TemporaryDirectory(prefix="brushdesign-parts-") as folder:
@@ -173,8 +242,12 @@ def _slice(summary: dict[str, object], meshes: list[tuple[str, object, int]],
             path.write_bytes(export.stl_bytes(mesh))  # type: ignore[arg-type]
             info = slicer.mesh_info(path)
             if not info.manifold or info.parts != 1:
-                raise GeometryError(name, "geometry", f"PrusaSlicer reports manifold = "
-                                    f"{'yes' if info.manifold else 'no'}, {info.parts} parts")
+                raise GeometryError(
+                    name,
+                    "geometry",
+                    f"PrusaSlicer reports manifold = "
+                    f"{'yes' if info.manifold else 'no'}, {info.parts} parts",
+                )
             result = slicer.slice_file(path, spec.cad)
             entries[name]["print_time_s"] = result.print_time
             entries[name]["slicer_filament_kg"] = result.filament_mass
@@ -184,13 +257,17 @@ def _slice(summary: dict[str, object], meshes: list[tuple[str, object, int]],
             result = slicer.slice_file(path, spec.cad)
             plate["print_time_s"] = result.print_time
             plate["slicer_filament_kg"] = result.filament_mass
-    summary["slicer"] = {"name": "prusa-slicer", "checked": "manifold = yes, one part; "
-                         "every plate sliced", "layer_height_m": spec.cad.layer_height,
-                         "profile": slicer.profile_arguments(spec.cad)}
+    summary["slicer"] = {
+        "name": "prusa-slicer",
+        "checked": "manifold = yes, one part; every plate sliced",
+        "layer_height_m": spec.cad.layer_height,
+        "profile": slicer.profile_arguments(spec.cad),
+    }
 
 
-def write_parts(spec: Spec, outdir: OutputDir, slice_with_slicer: bool | None = None,
-                robots: int = 1) -> dict[str, object]:
+def write_parts(
+    spec: Spec, outdir: OutputDir, slice_with_slicer: bool | None = None, robots: int = 1
+) -> dict[str, object]:
     """Build, check and write a design's parts; returns the parts.json object.
 
     Writes ``<part>.stl`` (binary, millimetres) per part, ``parts.3mf`` with
@@ -220,19 +297,37 @@ def write_parts(spec: Spec, outdir: OutputDir, slice_with_slicer: bool | None = 
     checked = check_parts(assembly.parts, spec)
     files = {part.name: f"{part.name}.stl" for part, _, _ in checked}
     meshes = [(part.name, mesh, part.quantity) for part, _, mesh in checked]
-    footprints = [(part.name, float(check.bounding_box[1][0] - check.bounding_box[0][0]),
-                   float(check.bounding_box[1][1] - check.bounding_box[0][1]), part.quantity)
-                  for part, check, _ in checked]
+    footprints = [
+        (
+            part.name,
+            float(check.bounding_box[1][0] - check.bounding_box[0][0]),
+            float(check.bounding_box[1][1] - check.bounding_box[0][1]),
+            part.quantity,
+        )
+        for part, check, _ in checked
+    ]
     arranged = arrange(footprints, spec.cad.bed_length, spec.cad.bed_width)
-    plate_files = (["parts.3mf"] if len(arranged) == 1 else
-                   [f"parts-plate-{k + 1}.3mf" for k in range(len(arranged))])
+    plate_files = (
+        ["parts.3mf"]
+        if len(arranged) == 1
+        else [f"parts-plate-{k + 1}.3mf" for k in range(len(arranged))]
+    )
     by_name = {name: mesh for name, mesh, _ in meshes}
-    plate_bytes = [export.plate_3mf_bytes(by_name, slots, f"{spec.name} plate {k + 1}")  # type: ignore[arg-type]
-                   for k, slots in enumerate(arranged)]
-    plates = [{"file": file, "parts": [{"name": s.name, "copy": s.copy,
-                                        "bed_position_m": [s.x, s.y], "turned": s.turned}
-                                       for s in slots], "print_time_s": None}
-              for file, slots in zip(plate_files, arranged, strict=True)]
+    plate_bytes = [
+        export.plate_3mf_bytes(by_name, slots, f"{spec.name} plate {k + 1}")  # type: ignore[arg-type]
+        for k, slots in enumerate(arranged)
+    ]
+    plates = [
+        {
+            "file": file,
+            "parts": [
+                {"name": s.name, "copy": s.copy, "bed_position_m": [s.x, s.y], "turned": s.turned}
+                for s in slots
+            ],
+            "print_time_s": None,
+        }
+        for file, slots in zip(plate_files, arranged, strict=True)
+    ]
     summary = parts_summary(spec, checked, files, assembly, plates)
     if slice_with_slicer or (slice_with_slicer is None and slicer.find_slicer()):
         _slice(summary, meshes, spec, plate_bytes)

@@ -34,8 +34,9 @@ class Slot:
     turned: bool
 
 
-def arrange(parts: list[tuple[str, float, float, int]], bed_length: float, bed_width: float
-            ) -> list[list[Slot]]:
+def arrange(
+    parts: list[tuple[str, float, float, int]], bed_length: float, bed_width: float
+) -> list[list[Slot]]:
     """Plates of slots for ``(name, length, width, quantity)`` footprints [m].
 
     Bed coordinates: origin at the bed's corner, ``x`` along ``bed_length``.
@@ -48,9 +49,12 @@ def arrange(parts: list[tuple[str, float, float, int]], bed_length: float, bed_w
         elif width <= usable_l and length <= usable_w:
             turned, (length, width) = True, (width, length)
         else:
-            raise GeometryError(name, "cad.bed",
-                                f"a {length:.3g} x {width:.3g} m part does not fit on the "
-                                f"{bed_length:.3g} x {bed_width:.3g} m bed")
+            raise GeometryError(
+                name,
+                "cad.bed",
+                f"a {length:.3g} x {width:.3g} m part does not fit on the "
+                f"{bed_length:.3g} x {bed_width:.3g} m bed",
+            )
         copies += [(name, k + 1, length, width, turned) for k in range(quantity)]
     copies.sort(key=lambda c: (-c[3], -c[2], c[0], c[1]))
     # each plate: list of rows [y0, height, x_used]
@@ -61,8 +65,15 @@ def arrange(parts: list[tuple[str, float, float, int]], bed_length: float, bed_w
         for plate, plate_rows in zip(plates, rows, strict=True):
             for row in plate_rows:
                 if width <= row[1] + 1e-12 and row[2] + length <= usable_l + 1e-12:
-                    plate.append(Slot(name, copy, MARGIN + row[2] + 0.5 * length,
-                                      MARGIN + row[0] + 0.5 * width, turned))
+                    plate.append(
+                        Slot(
+                            name,
+                            copy,
+                            MARGIN + row[2] + 0.5 * length,
+                            MARGIN + row[0] + 0.5 * width,
+                            turned,
+                        )
+                    )
                     row[2] += length + GAP
                     placed = True
                     break
@@ -71,12 +82,12 @@ def arrange(parts: list[tuple[str, float, float, int]], bed_length: float, bed_w
             top = plate_rows[-1][0] + plate_rows[-1][1] + GAP if plate_rows else 0.0
             if top + width <= usable_w + 1e-12:
                 plate_rows.append([top, width, length + GAP])
-                plate.append(Slot(name, copy, MARGIN + 0.5 * length, MARGIN + top + 0.5 * width,
-                                  turned))
+                plate.append(
+                    Slot(name, copy, MARGIN + 0.5 * length, MARGIN + top + 0.5 * width, turned)
+                )
                 placed = True
                 break
         if not placed:
-            plates.append([Slot(name, copy, MARGIN + 0.5 * length, MARGIN + 0.5 * width,
-                                turned)])
+            plates.append([Slot(name, copy, MARGIN + 0.5 * length, MARGIN + 0.5 * width, turned)])
             rows.append([[0.0, width, length + GAP]])
     return plates

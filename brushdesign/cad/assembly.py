@@ -135,8 +135,9 @@ def _mesh(part: Part):  # noqa: ANN202
     return units.mesh_in_millimetres(part.solid)[0]
 
 
-def _component_list(design: Design, chosen: Components, body_part: Part, z_body: float
-                    ) -> list[Placed]:
+def _component_list(
+    design: Design, chosen: Components, body_part: Part, z_body: float
+) -> list[Placed]:
     spec = design.spec
     out = []
     layout = body_part.layout
@@ -144,23 +145,48 @@ def _component_list(design: Design, chosen: Components, body_part: Part, z_body:
     if motor is not None:
         centres = layout.get("motor_centres_m") or [layout["motor_centre_m"]]
         for i, c in enumerate(centres):  # type: ignore[union-attr]
-            out.append(Placed(f"{motor.name} #{i + 1}", "motor", motor.mass,
-                              (c[0], c[1], c[2] + z_body), motor.size, motor.shape))
+            out.append(
+                Placed(
+                    f"{motor.name} #{i + 1}",
+                    "motor",
+                    motor.mass,
+                    (c[0], c[1], c[2] + z_body),
+                    motor.size,
+                    motor.shape,
+                )
+            )
     for kind in ("battery", "board"):
         part = getattr(chosen, kind)
         key = f"{kind}_centre_m"
         if part is not None and key in layout:
             c = layout[key]
-            out.append(Placed(part.name, kind, part.mass, (c[0], c[1], c[2] + z_body),  # type: ignore[index]
-                              part.size, part.shape))
+            out.append(
+                Placed(
+                    part.name,
+                    kind,
+                    part.mass,
+                    (c[0], c[1], c[2] + z_body),  # type: ignore[index]
+                    part.size,
+                    part.shape,
+                )
+            )
         elif part is not None:
-            raise GeometryError("body", f"components.{kind}",
-                                f"the {spec.robot.layout} body has no place for the {kind}")
+            raise GeometryError(
+                "body",
+                f"components.{kind}",
+                f"the {spec.robot.layout} body has no place for the {kind}",
+            )
     return out
 
 
-def _finish(design: Design, parts: list[Part], placements: dict, placed: list[Placed],
-            contacts: np.ndarray, chosen: Components) -> Assembly:
+def _finish(
+    design: Design,
+    parts: list[Part],
+    placements: dict,
+    placed: list[Placed],
+    contacts: np.ndarray,
+    chosen: Components,
+) -> Assembly:
     spec = design.spec
     moments, total, printed = np.zeros(3), 0.0, 0.0
     masses = {}
@@ -178,10 +204,19 @@ def _finish(design: Design, parts: list[Part], placements: dict, placed: list[Pl
         bought += item.mass
     com = moments / total
     margin = stance_margin(contacts, com[:2])
-    return Assembly(parts=parts, placements=placements, components=placed, contacts=contacts,
-                    center_of_mass=com, stance_margin=margin, printed_mass=printed,
-                    components_mass=bought, chosen=chosen, given=spec.components,
-                    part_masses=masses)
+    return Assembly(
+        parts=parts,
+        placements=placements,
+        components=placed,
+        contacts=contacts,
+        center_of_mass=com,
+        stance_margin=margin,
+        printed_mass=printed,
+        components_mass=bought,
+        chosen=chosen,
+        given=spec.components,
+        part_masses=masses,
+    )
 
 
 def _check_stance(assembly: Assembly, layout_name: str) -> None:
@@ -189,12 +224,14 @@ def _check_stance(assembly: Assembly, layout_name: str) -> None:
         return
     hull = np.ptp(assembly.contacts, axis=0) if len(assembly.contacts) else np.zeros(2)
     raise GeometryError(
-        "assembly", "stance",
+        "assembly",
+        "stance",
         f"the centre of mass is {assembly.stance_margin * 1e3:.3g} mm inside the support "
         f"polygon of the {len(assembly.contacts)} tuft tips (needs "
         f"{MIN_STANCE_MARGIN * 1e3:.3g} mm; the tips span {hull[0] * 1e3:.3g} x "
         f"{hull[1] * 1e3:.3g} mm): a longer or wider body, or shorter or steeper brushes, "
-        f"widen the {layout_name} robot's stance")
+        f"widen the {layout_name} robot's stance",
+    )
 
 
 def assemble(design: Design) -> Assembly:
@@ -222,8 +259,9 @@ def assemble(design: Design) -> Assembly:
     body0 = make_body(design, chosen)  # the body's own failures first
     if layout_name == "single":
         footprint = mount_footprint(layout_name, body.length, body.width)
-        layout = mount_layout(design, *footprint, min_width=body.width, min_rows=2,
-                              min_columns=2, spread=True)
+        layout = mount_layout(
+            design, *footprint, min_width=body.width, min_rows=2, min_columns=2, spread=True
+        )
         sides = [0.0]
     else:
         track = design.track_width
@@ -231,8 +269,9 @@ def assemble(design: Design) -> Assembly:
             raise GeometryError("body", "robot.track_width", "the differential layout needs it")
         footprint = mount_footprint(layout_name, body.length, body.width, track)
         under_motor = motor_pocket_size(design, chosen.motor)[1] + 2.0 * cad.min_wall
-        layout = mount_layout(design, *footprint, min_width=under_motor, min_rows=2,
-                              min_columns=1, spread=True)
+        layout = mount_layout(
+            design, *footprint, min_width=under_motor, min_rows=2, min_columns=1, spread=True
+        )
         sides = [-0.5 * track, 0.5 * track]
     offset = tip_offset(layout, design.brush_length)
     z_mount = design.brush_length * math.sin(layout.inclination)
@@ -249,30 +288,60 @@ def assemble(design: Design) -> Assembly:
     # tips centred under the centre of mass: shift s = offset + x_com(s), x_com linear in s
     total = rest + moving
     shift = (offset + (rest_x + n * pm_mount.mass * pm_mount.centroid[0]) / total) / (
-        1.0 - moving / total)
-    body_range = (-0.5 * body.length + wall + 0.5 * pin_d - shift,
-                  0.5 * body.length - wall - 0.5 * pin_d - shift)
+        1.0 - moving / total
+    )
+    body_range = (
+        -0.5 * body.length + wall + 0.5 * pin_d - shift,
+        0.5 * body.length - wall - 0.5 * pin_d - shift,
+    )
     pins = pin_positions(layout, pin_d, body_range)
     if not pins:
-        raise GeometryError("brush-mount", "robot.body.length",
-                            f"no room for two locating pins of {pin_d:.3g} m between the tuft "
-                            f"holes under the body (the mounts sit {shift * 1e3:.3g} mm forward "
-                            "so the tufts' tips are under the centre of mass)")
+        raise GeometryError(
+            "brush-mount",
+            "robot.body.length",
+            f"no room for two locating pins of {pin_d:.3g} m between the tuft "
+            f"holes under the body (the mounts sit {shift * 1e3:.3g} mm forward "
+            "so the tufts' tips are under the centre of mass)",
+        )
     body_pins = [(x + shift, y + side) for side in sides for x, y in pins]
     body_part = make_body(design, chosen, body_pins, pin_d, pin_h)
-    mount = brush_mount(design, *footprint, quantity=n, layout=layout, pins=tuple(pins),
-                        pin_diameter=pin_d, pin_height=pin_h)
+    mount = brush_mount(
+        design,
+        *footprint,
+        quantity=n,
+        layout=layout,
+        pins=tuple(pins),
+        pin_diameter=pin_d,
+        pin_height=pin_h,
+    )
     placed = _component_list(design, chosen, body_part, z_body)
     tips = []
     for side in sides:
         for x, y in hole_centres(layout):
             tips.append((x + shift - offset, y + side))
-        placed.append(Placed(f"bristles (set {len(tips) and sides.index(side) + 1})", "bristles",
-                             bristles, (shift - 0.5 * design.brush_length * math.cos(
-                                 layout.inclination), side, 0.5 * z_mount)))
-    placements = {"body": [(0.0, 0.0, z_body)],
-                  mount.name: [(shift, side, z_mount) for side in sides]}
-    assembly = _finish(design, [mount, body_part] if layout_name == "single"
-                       else [body_part, mount], placements, placed, np.array(tips), chosen)
+        placed.append(
+            Placed(
+                f"bristles (set {len(tips) and sides.index(side) + 1})",
+                "bristles",
+                bristles,
+                (
+                    shift - 0.5 * design.brush_length * math.cos(layout.inclination),
+                    side,
+                    0.5 * z_mount,
+                ),
+            )
+        )
+    placements = {
+        "body": [(0.0, 0.0, z_body)],
+        mount.name: [(shift, side, z_mount) for side in sides],
+    }
+    assembly = _finish(
+        design,
+        [mount, body_part] if layout_name == "single" else [body_part, mount],
+        placements,
+        placed,
+        np.array(tips),
+        chosen,
+    )
     _check_stance(assembly, layout_name)
     return assembly

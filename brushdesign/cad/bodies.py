@@ -55,8 +55,7 @@ def _motor_size(design: Design, motor: Component | None) -> tuple[str, float, fl
     return m.shape, m.diameter, m.length
 
 
-def motor_pocket_size(design: Design, motor: Component | None = None
-                      ) -> tuple[float, float, float]:
+def motor_pocket_size(design: Design, motor: Component | None = None) -> tuple[float, float, float]:
     """``(length along x, width across, depth)`` of one motor pocket [m].
 
     The motor's catalogue size (or the spec's ``motor.diameter``/``length``)
@@ -70,8 +69,9 @@ def motor_pocket_size(design: Design, motor: Component | None = None
     return length + 2.0 * clearance, d, d
 
 
-def motor_pocket(design: Design, x: float, y: float, part: str,
-                 motor: Component | None = None) -> Manifold:
+def motor_pocket(
+    design: Design, x: float, y: float, part: str, motor: Component | None = None
+) -> Manifold:
     """The cutter of one motor pocket centred at ``(x, y)`` on the body top [m]."""
     body = design.spec.robot.body
     length, width, depth = motor_pocket_size(design, motor)
@@ -79,29 +79,42 @@ def motor_pocket(design: Design, x: float, y: float, part: str,
     wall = WALL_FACTOR * design.spec.cad.min_wall
     if depth > body.height - wall:
         field = "motor.length" if shape == "coin" else "motor.diameter"
-        raise GeometryError(part, field, f"a {depth:.3g} m deep motor pocket leaves less than "
-                            f"{wall:.3g} m of floor in a {body.height:.3g} m high body "
-                            f"(a body {depth + wall:.3g} m high fits it)")
+        raise GeometryError(
+            part,
+            field,
+            f"a {depth:.3g} m deep motor pocket leaves less than "
+            f"{wall:.3g} m of floor in a {body.height:.3g} m high body "
+            f"(a body {depth + wall:.3g} m high fits it)",
+        )
     if length > body.length - 2 * wall or width > body.width - 2 * wall:
-        raise GeometryError(part, "robot.body.length" if length > body.length - 2 * wall
-                            else "robot.body.width",
-                            f"a {length:.3g} x {width:.3g} m motor pocket does not fit in the "
-                            f"{body.length:.3g} x {body.width:.3g} m body with {wall:.3g} m walls"
-                            f" (needs {length + 2 * wall:.3g} x {width + 2 * wall:.3g} m)")
+        raise GeometryError(
+            part,
+            "robot.body.length" if length > body.length - 2 * wall else "robot.body.width",
+            f"a {length:.3g} x {width:.3g} m motor pocket does not fit in the "
+            f"{body.length:.3g} x {body.width:.3g} m body with {wall:.3g} m walls"
+            f" (needs {length + 2 * wall:.3g} x {width + 2 * wall:.3g} m)",
+        )
     top = body.height
     if shape == "coin":
-        return cylinder((x, y, top - 0.5 * depth + 0.5 * wall), (0, 0, 1), depth + wall,
-                        0.5 * width, CIRCLE_SIDES)
+        return cylinder(
+            (x, y, top - 0.5 * depth + 0.5 * wall),
+            (0, 0, 1),
+            depth + wall,
+            0.5 * width,
+            CIRCLE_SIDES,
+        )
     radius = 0.5 * width
     axis_z = top - radius
     trough = cylinder((x, y, axis_z), (1, 0, 0), length, radius, CIRCLE_SIDES)
-    above = box_between((x - 0.5 * length, y - radius, axis_z), (x + 0.5 * length, y + radius,
-                                                                top + wall))
+    above = box_between(
+        (x - 0.5 * length, y - radius, axis_z), (x + 0.5 * length, y + radius, top + wall)
+    )
     return trough + above
 
 
-def component_pocket(component: Component, x: float, y: float, top: float, floor: float,
-                     clearance: float) -> tuple[Manifold, tuple[float, float, float]]:
+def component_pocket(
+    component: Component, x: float, y: float, top: float, floor: float, clearance: float
+) -> tuple[Manifold, tuple[float, float, float]]:
     """A pocket open at the top for a battery or board lying flat, and its centre [m].
 
     Round for a coin cell, rectangular otherwise; the component's own size plus
@@ -112,12 +125,14 @@ def component_pocket(component: Component, x: float, y: float, top: float, floor
     bottom = max(floor, top - height - POCKET_SLACK)
     if component.shape == "coin":
         r = 0.5 * component.size[1] + clearance
-        cutter = cylinder((x, y, 0.5 * (bottom + top) + 0.001), (0, 0, 1),
-                          top - bottom + 0.002, r, CIRCLE_SIDES)
+        cutter = cylinder(
+            (x, y, 0.5 * (bottom + top) + 0.001), (0, 0, 1), top - bottom + 0.002, r, CIRCLE_SIDES
+        )
     else:
         half = (0.5 * component.size[0] + clearance, 0.5 * component.size[1] + clearance)
-        cutter = box_between((x - half[0], y - half[1], bottom), (x + half[0], y + half[1],
-                                                                   top + 0.001))
+        cutter = box_between(
+            (x - half[0], y - half[1], bottom), (x + half[0], y + half[1], top + 0.001)
+        )
     return cutter, (x, y, bottom + 0.5 * height)
 
 
@@ -131,28 +146,41 @@ def _height(component: Component) -> float:
     return component.size[2] if component.shape == "box" else component.size[0]
 
 
-def channel(start: tuple[float, float], end: tuple[float, float], top: float,
-            design: Design) -> Manifold:
+def channel(
+    start: tuple[float, float], end: tuple[float, float], top: float, design: Design
+) -> Manifold:
     """A wire channel: a groove in the top face from ``start`` to ``end`` (along x or y) [m]."""
     side = CHANNEL_FACTOR * design.spec.cad.nozzle
     low = (min(start[0], end[0]) - 0.5 * side, min(start[1], end[1]) - 0.5 * side, top - side)
-    high = (max(start[0], end[0]) + 0.5 * side, max(start[1], end[1]) + 0.5 * side,
-            top + 0.001)
+    high = (max(start[0], end[0]) + 0.5 * side, max(start[1], end[1]) + 0.5 * side, top + 0.001)
     return box_between(low, high)
 
 
-def pin_recesses(design: Design, pins: list[tuple[float, float]], diameter: float,
-                 height: float) -> list[Manifold]:
+def pin_recesses(
+    design: Design, pins: list[tuple[float, float]], diameter: float, height: float
+) -> list[Manifold]:
     """Blind holes in the body's underside for the mounts' locating pins [m]."""
     clearance = design.spec.cad.clearance
     depth = height + clearance
-    return [cylinder((x, y, 0.5 * depth - 0.0005), (0, 0, 1), depth + 0.001,
-                     0.5 * diameter + clearance, CIRCLE_SIDES) for x, y in pins]
+    return [
+        cylinder(
+            (x, y, 0.5 * depth - 0.0005),
+            (0, 0, 1),
+            depth + 0.001,
+            0.5 * diameter + clearance,
+            CIRCLE_SIDES,
+        )
+        for x, y in pins
+    ]
 
 
-def single_body(design: Design, components: Components | None = None,
-                pins: list[tuple[float, float]] = (), pin_diameter: float = 0.0,  # type: ignore[assignment]
-                pin_height: float = 0.0) -> Part:
+def single_body(
+    design: Design,
+    components: Components | None = None,
+    pins: list[tuple[float, float]] = (),
+    pin_diameter: float = 0.0,  # type: ignore[assignment]
+    pin_height: float = 0.0,
+) -> Part:
     """The body of a one-brush robot: motor pocket, coin-cell pocket, wire channel.
 
     The motor sits at the front end (``+x``), the cell at the rear; a wire
@@ -165,31 +193,38 @@ def single_body(design: Design, components: Components | None = None,
     length, width, _ = motor_pocket_size(design, motor)
     x_motor = 0.5 * body.length - wall - 0.5 * length
     cutters = [motor_pocket(design, x_motor, 0.0, "body", motor)]
-    layout: dict[str, object] = {"motor_pocket_m": list(motor_pocket_size(design, motor)),
-                                 "motor_centre_m": [x_motor, 0.0,
-                                                    body.height - 0.5 * _motor_thickness(
-                                                        design, motor)]}
+    layout: dict[str, object] = {
+        "motor_pocket_m": list(motor_pocket_size(design, motor)),
+        "motor_centre_m": [x_motor, 0.0, body.height - 0.5 * _motor_thickness(design, motor)],
+    }
     battery = components.battery if components else None
     if battery is not None:
         bl, bw = _footprint(battery, cad.clearance)
         x_cell = -0.5 * body.length + wall + 0.5 * bl
         room = (body.length - 3 * wall - length, body.width - 2 * wall)
         if bl > room[0] or bw > room[1] or _height(battery) + wall > body.height:
-            raise GeometryError("body", "robot.body.length",
-                                f"the {battery.name} cell ({bl:.3g} x {bw:.3g} m with "
-                                f"clearance) does not fit beside the motor: a body of "
-                                f"{length + bl + 3 * wall:.3g} x {max(width, bw) + 2 * wall:.3g}"
-                                f" x {_height(battery) + wall:.3g} m does")
+            raise GeometryError(
+                "body",
+                "robot.body.length",
+                f"the {battery.name} cell ({bl:.3g} x {bw:.3g} m with "
+                f"clearance) does not fit beside the motor: a body of "
+                f"{length + bl + 3 * wall:.3g} x {max(width, bw) + 2 * wall:.3g}"
+                f" x {_height(battery) + wall:.3g} m does",
+            )
         cutter, centre = component_pocket(battery, x_cell, 0.0, body.height, wall, cad.clearance)
         cutters += [cutter, channel((x_cell, 0.0), (x_motor, 0.0), body.height, design)]
         layout["battery_centre_m"] = list(centre)
     cutters += pin_recesses(design, list(pins), pin_diameter, pin_height)
     solid = box((body.length, body.width, body.height), (0, 0, 0.5 * body.height))
     solid = on_bed(solid - union(cutters))
-    return Part(name="body", solid=solid, quantity=1,
-                description="body: motor pocket, coin-cell pocket and wire channel on top, "
-                            "recesses for the brush mount's locating pins underneath",
-                layout={**layout, "pin_recesses_m": [list(p) for p in pins]})
+    return Part(
+        name="body",
+        solid=solid,
+        quantity=1,
+        description="body: motor pocket, coin-cell pocket and wire channel on top, "
+        "recesses for the brush mount's locating pins underneath",
+        layout={**layout, "pin_recesses_m": [list(p) for p in pins]},
+    )
 
 
 def _motor_thickness(design: Design, motor: Component | None) -> float:
@@ -197,9 +232,13 @@ def _motor_thickness(design: Design, motor: Component | None) -> float:
     return length if shape == "coin" else diameter
 
 
-def differential_body(design: Design, components: Components | None = None,
-                      pins: list[tuple[float, float]] = (), pin_diameter: float = 0.0,  # type: ignore[assignment]
-                      pin_height: float = 0.0) -> Part:
+def differential_body(
+    design: Design,
+    components: Components | None = None,
+    pins: list[tuple[float, float]] = (),
+    pin_diameter: float = 0.0,  # type: ignore[assignment]
+    pin_height: float = 0.0,
+) -> Part:
     """The differential-drive body: motor pockets at ``+-W/2``, a cell and board bay between.
 
     The bay is two steps: the cell's pocket at the bottom and, above it, the
@@ -216,10 +255,13 @@ def differential_body(design: Design, components: Components | None = None,
     motor = components.motor if components else None
     length, width, depth = motor_pocket_size(design, motor)
     if 0.5 * track + 0.5 * width + wall > 0.5 * body.width:
-        raise GeometryError("body", "robot.track_width",
-                            f"motor pockets at +-{0.5 * track:.3g} m reach past the "
-                            f"{body.width:.3g} m wide body (the widest track that fits is "
-                            f"{body.width - width - 2 * wall:.3g} m)")
+        raise GeometryError(
+            "body",
+            "robot.track_width",
+            f"motor pockets at +-{0.5 * track:.3g} m reach past the "
+            f"{body.width:.3g} m wide body (the widest track that fits is "
+            f"{body.width - width - 2 * wall:.3g} m)",
+        )
     bay_width = track - width - 2.0 * wall
     bay_length = body.length - 2 * wall
     battery = components.battery if components else None
@@ -229,27 +271,35 @@ def differential_body(design: Design, components: Components | None = None,
     need_l = max([0.0, *(max(f) for f in needed)])
     if bay_width < need_w or bay_length < need_l:
         smallest = need_w + width + 2.0 * wall
-        raise GeometryError("body", "robot.track_width",
-                            f"only {bay_width:.3g} x {bay_length:.3g} m between the motor pockets;"
-                            f" the cell and board need {need_w:.3g} x {need_l:.3g} m: the "
-                            f"smallest track width that fits them is {smallest:.3g} m "
-                            f"(body at least {smallest + width + 2 * wall:.3g} m wide and "
-                            f"{need_l + 2 * wall:.3g} m long)")
+        raise GeometryError(
+            "body",
+            "robot.track_width",
+            f"only {bay_width:.3g} x {bay_length:.3g} m between the motor pockets;"
+            f" the cell and board need {need_w:.3g} x {need_l:.3g} m: the "
+            f"smallest track width that fits them is {smallest:.3g} m "
+            f"(body at least {smallest + width + 2 * wall:.3g} m wide and "
+            f"{need_l + 2 * wall:.3g} m long)",
+        )
     layout: dict[str, object] = {"track_width_m": track, "motor_pocket_m": [length, width, depth]}
     cutters = [motor_pocket(design, 0.0, side * 0.5 * track, "body", motor) for side in (-1, 1)]
-    layout["motor_centres_m"] = [[0.0, side * 0.5 * track,
-                                  body.height - 0.5 * _motor_thickness(design, motor)]
-                                 for side in (-1, 1)]
+    layout["motor_centres_m"] = [
+        [0.0, side * 0.5 * track, body.height - 0.5 * _motor_thickness(design, motor)]
+        for side in (-1, 1)
+    ]
     top = body.height
     stack = sum(_height(c) + POCKET_SLACK for c in (battery, board) if c is not None)
     if stack > body.height - wall:
-        raise GeometryError("body", "robot.body.height",
-                            f"the cell and board stack {stack:.3g} m high; a body "
-                            f"{stack + wall:.3g} m high holds them")
+        raise GeometryError(
+            "body",
+            "robot.body.height",
+            f"the cell and board stack {stack:.3g} m high; a body "
+            f"{stack + wall:.3g} m high holds them",
+        )
     if board is not None:
         fl, fw = (max(f[0] for f in needed), max(f[1] for f in needed))
-        grown = dataclasses.replace(board, size=(fl - 2 * cad.clearance, fw - 2 * cad.clearance,
-                                                 board.size[2]), shape="box")
+        grown = dataclasses.replace(
+            board, size=(fl - 2 * cad.clearance, fw - 2 * cad.clearance, board.size[2]), shape="box"
+        )
         fl, fw = _footprint(grown, 0.0)
         if fw > bay_width:
             grown = dataclasses.replace(grown, size=(grown.size[0], bay_width, grown.size[2]))
@@ -262,14 +312,24 @@ def differential_body(design: Design, components: Components | None = None,
         cutters.append(cutter)
         layout["battery_centre_m"] = list(centre)
     for side in (-1, 1):
-        cutters.append(channel((0.0, side * (0.5 * track - 0.5 * width)),
-                               (0.0, side * 0.25 * bay_width), body.height, design))
+        cutters.append(
+            channel(
+                (0.0, side * (0.5 * track - 0.5 * width)),
+                (0.0, side * 0.25 * bay_width),
+                body.height,
+                design,
+            )
+        )
     cutters += pin_recesses(design, list(pins), pin_diameter, pin_height)
     layout["battery_bay_m"] = [bay_length, bay_width, body.height - top]
     solid = box((body.length, body.width, body.height), (0, 0, 0.5 * body.height))
     solid = on_bed(solid - union(cutters))
-    return Part(name="body", solid=solid, quantity=1,
-                description="differential-drive body: two motor pockets over the brush sets, "
-                            "a cell and board bay between them, wire channels, and recesses "
-                            "for the brush mounts' locating pins",
-                layout={**layout, "pin_recesses_m": [list(p) for p in pins]})
+    return Part(
+        name="body",
+        solid=solid,
+        quantity=1,
+        description="differential-drive body: two motor pockets over the brush sets, "
+        "a cell and board bay between them, wire channels, and recesses "
+        "for the brush mounts' locating pins",
+        layout={**layout, "pin_recesses_m": [list(p) for p in pins]},
+    )

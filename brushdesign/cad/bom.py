@@ -28,16 +28,31 @@ ASSEMBLY_MINUTES = {"tuft": 1.0, "motor": 3.0, "servo": 10.0, "wiring": 15.0, "c
 _PRICES = {p.key: p for p in UNIT_PRICES}
 
 
-def _line(item: str, per_robot: float, robots: int, unit_price: float, unit: str,
-          source: str, shown: str | None = None) -> dict[str, object]:
-    return {"item": item, "per_robot": per_robot, "per_swarm": per_robot * robots,
-            "quantity": shown or f"{per_robot:g}", "unit": unit, "unit_price_usd": unit_price,
-            "cost_usd": per_robot * unit_price, "swarm_cost_usd": per_robot * unit_price * robots,
-            "source": source}
+def _line(
+    item: str,
+    per_robot: float,
+    robots: int,
+    unit_price: float,
+    unit: str,
+    source: str,
+    shown: str | None = None,
+) -> dict[str, object]:
+    return {
+        "item": item,
+        "per_robot": per_robot,
+        "per_swarm": per_robot * robots,
+        "quantity": shown or f"{per_robot:g}",
+        "unit": unit,
+        "unit_price_usd": unit_price,
+        "cost_usd": per_robot * unit_price,
+        "swarm_cost_usd": per_robot * unit_price * robots,
+        "source": source,
+    }
 
 
-def bill_of_materials(spec: Spec, assembly: Assembly, print_time_s: float | None,
-                      robots: int = 1) -> dict[str, object]:
+def bill_of_materials(
+    spec: Spec, assembly: Assembly, print_time_s: float | None, robots: int = 1
+) -> dict[str, object]:
     """The ``bom`` object of parts.json.
 
     Parameters
@@ -54,34 +69,71 @@ def bill_of_materials(spec: Spec, assembly: Assembly, print_time_s: float | None
         if part is None or counts[kind] == 0:
             continue
         price = part.price_usd if part.price_usd is not None else math.nan
-        lines.append(_line(f"{kind}: {part.name}", counts[kind], robots, price, "piece",
-                           part.source))
+        lines.append(
+            _line(f"{kind}: {part.name}", counts[kind], robots, price, "piece", part.source)
+        )
     filament = _PRICES["pla"]
-    lines.append(_line(f"filament ({spec.cad.material})", assembly.printed_mass, robots,
-                       filament.price_usd, "kg", "printed mass at the print settings",
-                       f"{assembly.printed_mass * 1e3:.3g} g"))
+    lines.append(
+        _line(
+            f"filament ({spec.cad.material})",
+            assembly.printed_mass,
+            robots,
+            filament.price_usd,
+            "kg",
+            "printed mass at the print settings",
+            f"{assembly.printed_mass * 1e3:.3g} g",
+        )
+    )
     bristle_mass = sum(c.mass for c in assembly.components if c.kind == "bristles")
     metal = spec.brush.material.density > 4000.0
     stock = _PRICES["bristle_metal" if metal else "bristle_polymer"]
-    lines.append(_line(stock.item, bristle_mass, robots, stock.price_usd, "kg",
-                       "free length plus the length held in the mount",
-                       f"{bristle_mass * 1e3:.3g} g"))
+    lines.append(
+        _line(
+            stock.item,
+            bristle_mass,
+            robots,
+            stock.price_usd,
+            "kg",
+            "free length plus the length held in the mount",
+            f"{bristle_mass * 1e3:.3g} g",
+        )
+    )
     if spec.robot.layout != "single":
         driver = _PRICES["driver"]
-        lines.append(_line(driver.item, counts["motor"], robots, driver.price_usd, "motor",
-                           "one switching transistor and flyback diode per motor"))
+        lines.append(
+            _line(
+                driver.item,
+                counts["motor"],
+                robots,
+                driver.price_usd,
+                "motor",
+                "one switching transistor and flyback diode per motor",
+            )
+        )
     holes = len(assembly.contacts)
-    minutes = (ASSEMBLY_MINUTES["tuft"] * holes + ASSEMBLY_MINUTES["motor"] * counts["motor"]
-               + ASSEMBLY_MINUTES["servo"] * counts["servo"] + ASSEMBLY_MINUTES["wiring"]
-               + ASSEMBLY_MINUTES["close"])
+    minutes = (
+        ASSEMBLY_MINUTES["tuft"] * holes
+        + ASSEMBLY_MINUTES["motor"] * counts["motor"]
+        + ASSEMBLY_MINUTES["servo"] * counts["servo"]
+        + ASSEMBLY_MINUTES["wiring"]
+        + ASSEMBLY_MINUTES["close"]
+    )
     cost = math.fsum(float(line["cost_usd"]) for line in lines)  # type: ignore[arg-type]
     build = None if print_time_s is None else print_time_s + 60.0 * minutes
     return {
-        "robots": robots, "lines": lines, "cost_usd": cost, "swarm_cost_usd": cost * robots,
-        "print_time_s": print_time_s, "assembly_time_s": 60.0 * minutes, "build_time_s": build,
+        "robots": robots,
+        "lines": lines,
+        "cost_usd": cost,
+        "swarm_cost_usd": cost * robots,
+        "print_time_s": print_time_s,
+        "assembly_time_s": 60.0 * minutes,
+        "build_time_s": build,
         "assembly_minutes_assumed": dict(ASSEMBLY_MINUTES),
-        "paper": {"cost_usd": PAPER_COST_USD, "build_time_s": PAPER_BUILD_TIME_S,
-                  "cost_met": cost < PAPER_COST_USD,
-                  "build_time_met": None if build is None else build < PAPER_BUILD_TIME_S},
+        "paper": {
+            "cost_usd": PAPER_COST_USD,
+            "build_time_s": PAPER_BUILD_TIME_S,
+            "cost_met": cost < PAPER_COST_USD,
+            "build_time_met": None if build is None else build < PAPER_BUILD_TIME_S,
+        },
         "left_out": "wires, solder, glue, switch, shipping and tools",
     }

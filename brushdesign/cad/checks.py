@@ -102,8 +102,9 @@ def _ring_distances(rings: list[shapely.LinearRing]) -> float:
     return float(np.min(shapely.distance(array[first], array[second])))
 
 
-def layer_walls(mesh: trimesh.Trimesh, layer_mm: float, erosion_mm: float
-                ) -> tuple[float, float, bool]:
+def layer_walls(
+    mesh: trimesh.Trimesh, layer_mm: float, erosion_mm: float
+) -> tuple[float, float, bool]:
     """Thinnest in-layer wall [mm], its height [mm], and whether every feature survives.
 
     Parameters
@@ -114,8 +115,9 @@ def layer_walls(mesh: trimesh.Trimesh, layer_mm: float, erosion_mm: float
     """
     top = float(mesh.bounds[1, 2])
     heights = np.arange((0.5 + 0.1 * _OFFSET) * layer_mm, top, layer_mm)
-    sections = mesh.section_multiplane(plane_origin=[0.0, 0.0, 0.0],
-                                       plane_normal=[0.0, 0.0, 1.0], heights=heights)
+    sections = mesh.section_multiplane(
+        plane_origin=[0.0, 0.0, 0.0], plane_normal=[0.0, 0.0, 1.0], heights=heights
+    )
     thinnest, where, features_ok = math.inf, 0.0, True
     for height, section in zip(heights, sections, strict=True):
         if section is None:
@@ -136,8 +138,9 @@ def layer_walls(mesh: trimesh.Trimesh, layer_mm: float, erosion_mm: float
     return thinnest, where, features_ok
 
 
-def vertical_runs(mesh: trimesh.Trimesh, spacing_mm: float, excluded: np.ndarray
-                  ) -> tuple[float, float]:
+def vertical_runs(
+    mesh: trimesh.Trimesh, spacing_mm: float, excluded: np.ndarray
+) -> tuple[float, float]:
     """Thinnest solid run along ``z`` [mm] and its lower end [mm].
 
     Vertical rays on a grid of ``spacing_mm``; runs bounded by a face in
@@ -221,11 +224,15 @@ def check_part(part: Part, cad: Cad) -> tuple[PartCheck, trimesh.Trimesh]:
         inclinations.append(measured)
         axis_error = max(axis_error, abs(measured - hole.inclination))
     if axis_error > AXIS_TOLERANCE:
-        raise GeometryError(name, "brush.inclination", f"a hole axis is off by "
-                            f"{math.degrees(axis_error):.3g} deg from the design")
+        raise GeometryError(
+            name,
+            "brush.inclination",
+            f"a hole axis is off by {math.degrees(axis_error):.3g} deg from the design",
+        )
     layer_mm = units.to_millimetres(0.5 * cad.nozzle)
-    in_layer, in_layer_z, features_ok = layer_walls(mesh, layer_mm,
-                                                    units.to_millimetres(0.5 * cad.nozzle))
+    in_layer, in_layer_z, features_ok = layer_walls(
+        mesh, layer_mm, units.to_millimetres(0.5 * cad.nozzle)
+    )
     vertical, vertical_z = vertical_runs(mesh, units.to_millimetres(cad.nozzle), hole_faces)
     if in_layer <= vertical:
         thinnest, kind, height = in_layer, "in-layer", in_layer_z
@@ -233,17 +240,27 @@ def check_part(part: Part, cad: Cad) -> tuple[PartCheck, trimesh.Trimesh]:
         thinnest, kind, height = vertical, "floor/roof", vertical_z
     thinnest_m = units.from_millimetres(thinnest)
     if not thinnest_m >= cad.min_wall * (1.0 - 1e-6):
-        raise GeometryError(name, "cad.min_wall", f"thinnest {kind} wall {thinnest_m:.3g} m at "
-                            f"z = {units.from_millimetres(height):.3g} m is below "
-                            f"{cad.min_wall:.3g} m")
+        raise GeometryError(
+            name,
+            "cad.min_wall",
+            f"thinnest {kind} wall {thinnest_m:.3g} m at "
+            f"z = {units.from_millimetres(height):.3g} m is below "
+            f"{cad.min_wall:.3g} m",
+        )
     if not features_ok:
         raise GeometryError(name, "cad.nozzle", "a feature is narrower than the nozzle")
     volume = units.volume_from_cubic_millimetres(mesh.volume)
     check = PartCheck(
-        volume=volume, mass=volume * cad.density,
+        volume=volume,
+        mass=volume * cad.density,
         bounding_box=units.lengths_from_millimetres(mesh.bounds),
-        thinnest_wall=thinnest_m, thinnest_wall_kind=kind,
-        thinnest_wall_height=units.from_millimetres(height), min_feature_ok=features_ok,
-        bodies=bodies, hole_inclinations=tuple(inclinations), hole_axis_error=axis_error,
-        triangles=len(mesh.faces))
+        thinnest_wall=thinnest_m,
+        thinnest_wall_kind=kind,
+        thinnest_wall_height=units.from_millimetres(height),
+        min_feature_ok=features_ok,
+        bodies=bodies,
+        hole_inclinations=tuple(inclinations),
+        hole_axis_error=axis_error,
+        triangles=len(mesh.faces),
+    )
     return check, mesh

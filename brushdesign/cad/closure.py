@@ -72,29 +72,44 @@ class MassClosure:
 
     def to_json(self) -> dict[str, object]:
         """The ``mass`` object of design.json."""
-        return {"used_kg": self.used, "built_kg": self.built, "source": self.source,
-                "relative_difference": self.relative_difference,
-                "tolerance": CLOSURE_RTOL if self.source == "built" else self.tolerance,
-                "iterations": self.iterations, "converged": self.converged,
-                "closes": self.closes, "history_kg": list(self.history)}
+        return {
+            "used_kg": self.used,
+            "built_kg": self.built,
+            "source": self.source,
+            "relative_difference": self.relative_difference,
+            "tolerance": CLOSURE_RTOL if self.source == "built" else self.tolerance,
+            "iterations": self.iterations,
+            "converged": self.converged,
+            "closes": self.closes,
+            "history_kg": list(self.history),
+        }
 
     def message(self) -> str:
         """One line for people."""
         if self.built is None:
-            return (f"mass: {self.used * 1e3:.4g} g used by the physics; the parts could not "
-                    "be built, so there is no built mass to compare")
+            return (
+                f"mass: {self.used * 1e3:.4g} g used by the physics; the parts could not "
+                "be built, so there is no built mass to compare"
+            )
         diff = 100 * (self.relative_difference or 0.0)
         if self.source == "built":
             state = "agree" if self.converged else "did not agree"
-            return (f"mass closure: the mass used ({self.used * 1e3:.4g} g) and the built mass "
-                    f"({self.built * 1e3:.4g} g) {state} after {self.iterations} optimize-and-"
-                    f"build round{'s' if self.iterations != 1 else ''} ({diff:+.2g} %)")
+            return (
+                f"mass closure: the mass used ({self.used * 1e3:.4g} g) and the built mass "
+                f"({self.built * 1e3:.4g} g) {state} after {self.iterations} optimize-and-"
+                f"build round{'s' if self.iterations != 1 else ''} ({diff:+.2g} %)"
+            )
         verdict = "within" if self.closes else "outside"
-        heavier = ("; the printed parts, components and bristles are heavier than robot.mass"
-                   if self.built > self.used and not self.closes else "")
-        return (f"mass closure: the spec's robot.mass ({self.used * 1e3:.4g} g) is {diff:+.3g} % "
-                f"from the built mass ({self.built * 1e3:.4g} g), {verdict} the "
-                f"{100 * self.tolerance:.3g} % tolerance (robot.mass_tolerance){heavier}")
+        heavier = (
+            "; the printed parts, components and bristles are heavier than robot.mass"
+            if self.built > self.used and not self.closes
+            else ""
+        )
+        return (
+            f"mass closure: the spec's robot.mass ({self.used * 1e3:.4g} g) is {diff:+.3g} % "
+            f"from the built mass ({self.built * 1e3:.4g} g), {verdict} the "
+            f"{100 * self.tolerance:.3g} % tolerance (robot.mass_tolerance){heavier}"
+        )
 
 
 def built_mass(fixed: Spec) -> float:
@@ -124,15 +139,26 @@ def close_mass(spec: Spec, optimize: Callable[[Spec], object]) -> tuple[object, 
         try:
             built = built_mass(result.fixed_spec)  # type: ignore[attr-defined]
         except GeometryError as exc:
-            return result, MassClosure(mass, None, spec.robot.mass_source, iterations, False,
-                                       spec.robot.mass_tolerance, tuple(history), exc)
+            return result, MassClosure(
+                mass,
+                None,
+                spec.robot.mass_source,
+                iterations,
+                False,
+                spec.robot.mass_tolerance,
+                tuple(history),
+                exc,
+            )
         if spec.robot.mass_source == "spec":
-            return result, MassClosure(mass, built, "spec", iterations, True,
-                                       spec.robot.mass_tolerance, tuple(history))
+            return result, MassClosure(
+                mass, built, "spec", iterations, True, spec.robot.mass_tolerance, tuple(history)
+            )
         if abs(built - mass) <= CLOSURE_RTOL * built:
-            return result, MassClosure(mass, built, "built", iterations, True,
-                                       spec.robot.mass_tolerance, tuple(history))
+            return result, MassClosure(
+                mass, built, "built", iterations, True, spec.robot.mass_tolerance, tuple(history)
+            )
         if iterations >= MAX_ITERATIONS:
-            return result, MassClosure(mass, built, "built", iterations, False,
-                                       spec.robot.mass_tolerance, tuple(history))
+            return result, MassClosure(
+                mass, built, "built", iterations, False, spec.robot.mass_tolerance, tuple(history)
+            )
         mass = built

@@ -42,7 +42,7 @@ def _named_uuids(entry: str, payload: bytes) -> bytes:
     pieces, last = [], 0
     for rank, match in enumerate(_UUID.finditer(payload)):
         named = str(uuid.uuid5(UUID_NAMESPACE, f"{entry}:{rank}")).encode()
-        pieces += [payload[last:match.start()], match.group(1), named, match.group(2)]
+        pieces += [payload[last : match.start()], match.group(1), named, match.group(2)]
         last = match.end()
     return b"".join([*pieces, payload[last:]])
 
@@ -82,14 +82,16 @@ def threemf_bytes(meshes: Sequence[tuple[str, trimesh.Trimesh, int]], title: str
         for copy in range(quantity):
             transform = np.eye(4)
             transform[:3, 3] = (x - low[0], -0.5 * (low[1] + high[1]), 0.0)
-            scene.add_geometry(mesh, geom_name=name, node_name=f"{name}-{copy + 1}",
-                               transform=transform)
+            scene.add_geometry(
+                mesh, geom_name=name, node_name=f"{name}-{copy + 1}", transform=transform
+            )
             x += float(high[0] - low[0]) + gap
     return _normalize_zip(export_3MF(scene))
 
 
-def plate_3mf_bytes(meshes: dict[str, trimesh.Trimesh], slots: Sequence[object], title: str
-                    ) -> bytes:
+def plate_3mf_bytes(
+    meshes: dict[str, trimesh.Trimesh], slots: Sequence[object], title: str
+) -> bytes:
     """One 3MF (millimetres) of one bed plate: each copy where :mod:`.arrange` put it.
 
     Parameters
@@ -108,6 +110,10 @@ def plate_3mf_bytes(meshes: dict[str, trimesh.Trimesh], slots: Sequence[object],
         centre = transform[:3, :3] @ (0.5 * (low + high))
         x, y = to_millimetres(slot.x), to_millimetres(slot.y)  # type: ignore[attr-defined]
         transform[:3, 3] = (x - centre[0], y - centre[1], 0.0)
-        scene.add_geometry(mesh, geom_name=slot.name,  # type: ignore[attr-defined]
-                           node_name=f"{slot.name}-{slot.copy}", transform=transform)  # type: ignore[attr-defined]
+        scene.add_geometry(
+            mesh,
+            geom_name=slot.name,  # type: ignore[attr-defined]
+            node_name=f"{slot.name}-{slot.copy}",
+            transform=transform,
+        )  # type: ignore[attr-defined]
     return _normalize_zip(export_3MF(scene))

@@ -38,8 +38,18 @@ from brushdesign.optimize.buildability import (
 from brushdesign.spec import Design
 
 __all__ = [
-    "ENGAGEMENT", "MIN_PLATE_FACTOR", "PACKING", "ROD_DIAMETER", "TUFT_DIAMETER", "WALL_FACTOR",
-    "MountLayout", "brush_mount", "hole_centres", "mount_layout", "pin_positions", "tip_offset",
+    "ENGAGEMENT",
+    "MIN_PLATE_FACTOR",
+    "PACKING",
+    "ROD_DIAMETER",
+    "TUFT_DIAMETER",
+    "WALL_FACTOR",
+    "MountLayout",
+    "brush_mount",
+    "hole_centres",
+    "mount_layout",
+    "pin_positions",
+    "tip_offset",
 ]
 
 
@@ -94,16 +104,26 @@ def _bundle(design: Design, part: str) -> Bundle:
     if design.bristle_diameter is not None:
         diameter = design.bristle_diameter
     else:
-        diameter = bristle_outer_diameter("rectangle", width=float(section.width),  # type: ignore[arg-type]
-                                          thickness=float(section.thickness))  # type: ignore[arg-type]
+        diameter = bristle_outer_diameter(
+            "rectangle",
+            width=float(section.width),  # type: ignore[arg-type]
+            thickness=float(section.thickness),
+        )  # type: ignore[arg-type]
     if design.bristle_count < 1:
         raise GeometryError(part, "brush.bristles", "a brush set needs at least one bristle")
     return bundle(diameter, design.bristle_count)
 
 
-def mount_layout(design: Design, max_length: float, max_width: float,
-                 part: str = "brush-mount", min_width: float = 0.0, min_rows: int = 1,
-                 min_columns: int = 1, spread: bool = False) -> MountLayout:
+def mount_layout(
+    design: Design,
+    max_length: float,
+    max_width: float,
+    part: str = "brush-mount",
+    min_width: float = 0.0,
+    min_rows: int = 1,
+    min_columns: int = 1,
+    spread: bool = False,
+) -> MountLayout:
     """The hole layout of a brush mount inside a footprint.
 
     Parameters
@@ -138,21 +158,29 @@ def mount_layout(design: Design, max_length: float, max_width: float,
     diameter = brush.diameter
     if holes < wanted:
         if count < wanted:
-            raise GeometryError(part, "brush.bristles",
-                                f"the robot stands on at least {wanted} tufts per brush set "
-                                f"(front and rear{', left and right' if min_columns > 1 else ''})"
-                                f"; {count} bristles cannot be split into {wanted}")
+            raise GeometryError(
+                part,
+                "brush.bristles",
+                f"the robot stands on at least {wanted} tufts per brush set "
+                f"(front and rear{', left and right' if min_columns > 1 else ''})"
+                f"; {count} bristles cannot be split into {wanted}",
+            )
         holes = wanted
         per_hole = math.ceil(count / holes)
-        single = diameter / math.sqrt(brush.bristles_per_hole / PACKING) if kind == "tufts" \
-            else diameter
+        single = (
+            diameter / math.sqrt(brush.bristles_per_hole / PACKING) if kind == "tufts" else diameter
+        )
         kind = "tufts" if per_hole > 1 else kind
         diameter = single * math.sqrt(per_hole / PACKING) if per_hole > 1 else single
     hole = diameter + cad.clearance
     parameter = "brush.section.diameter" if design.bristle_diameter is not None else "brush.section"
     if hole < 2.0 * cad.nozzle:
-        raise GeometryError(part, parameter, f"hole of {hole:.3g} m is below the printable "
-                            f"minimum of two nozzle widths ({2 * cad.nozzle:.3g} m)")
+        raise GeometryError(
+            part,
+            parameter,
+            f"hole of {hole:.3g} m is below the printable "
+            f"minimum of two nozzle widths ({2 * cad.nozzle:.3g} m)",
+        )
     a = design.inclination
     if not 0.0 < a < 0.5 * math.pi:
         raise GeometryError(part, "brush.inclination", "must lie strictly between 0 and 90 deg")
@@ -160,36 +188,49 @@ def mount_layout(design: Design, max_length: float, max_width: float,
     columns_max, rows_max = grid.columns_max, grid.rows_max
     if columns_max < 1 or rows_max < 1 or grid.capacity < holes:
         raise GeometryError(
-            part, "brush.bristles",
+            part,
+            "brush.bristles",
             f"{count} bristles need {holes} {kind[:-1]} holes of {hole:.3g} m at "
             f"{math.degrees(a):.1f} deg; a {max_length:.3g} x {max_width:.3g} m footprint "
-            f"holds {grid.capacity} at printable spacing")
+            f"holds {grid.capacity} at printable spacing",
+        )
     if rows_max < min_rows or columns_max < min_columns:
         raise GeometryError(
-            part, "robot.body.length" if rows_max < min_rows else "robot.body.width",
+            part,
+            "robot.body.length" if rows_max < min_rows else "robot.body.width",
             f"the stance needs {min_rows} rows x {min_columns} columns of {hole:.3g} m holes "
             f"at {math.degrees(a):.1f} deg; a {max_length:.3g} x {max_width:.3g} m footprint "
-            f"holds {rows_max} x {columns_max}")
+            f"holds {rows_max} x {columns_max}",
+        )
     columns = max(min(columns_max, holes), min_columns)
     if min_rows > 1:
         columns = max(min(columns, math.ceil(holes / min_rows)), min_columns)
     rows = math.ceil(holes / columns)
     columns = max(math.ceil(holes / rows), min_columns)
-    width = max((columns - 1) * grid.pitch_across + hole + 2 * grid.wall,
-                min(min_width, max_width))
+    width = max((columns - 1) * grid.pitch_across + hole + 2 * grid.wall, min(min_width, max_width))
     pitch_along, pitch_across = grid.pitch_along, grid.pitch_across
     if spread:
         extent = grid.thickness / math.tan(a) + hole / math.sin(a)
         if rows > 1:
-            pitch_along = max(pitch_along,
-                              (max_length - 2 * grid.wall - extent) / (rows - 1))
+            pitch_along = max(pitch_along, (max_length - 2 * grid.wall - extent) / (rows - 1))
         if columns > 1:
             pitch_across = max(pitch_across, (width - 2 * grid.wall - hole) / (columns - 1))
-    return MountLayout(kind=kind, holes=holes, bristles_per_hole=per_hole,
-                       bundle_diameter=diameter, hole_diameter=hole, rows=rows,
-                       columns=columns, pitch_along=pitch_along,
-                       pitch_across=pitch_across, wall=grid.wall,
-                       thickness=grid.thickness, length=max_length, width=width, inclination=a)
+    return MountLayout(
+        kind=kind,
+        holes=holes,
+        bristles_per_hole=per_hole,
+        bundle_diameter=diameter,
+        hole_diameter=hole,
+        rows=rows,
+        columns=columns,
+        pitch_along=pitch_along,
+        pitch_across=pitch_across,
+        wall=grid.wall,
+        thickness=grid.thickness,
+        length=max_length,
+        width=width,
+        inclination=a,
+    )
 
 
 def tip_offset(layout: MountLayout, brush_length: float) -> float:
@@ -202,8 +243,9 @@ def tip_offset(layout: MountLayout, brush_length: float) -> float:
     return 0.5 * layout.thickness / math.tan(a) + brush_length * math.cos(a)
 
 
-def pin_positions(layout: MountLayout, pin_diameter: float, x_range: tuple[float, float]
-                  ) -> list[tuple[float, float]]:
+def pin_positions(
+    layout: MountLayout, pin_diameter: float, x_range: tuple[float, float]
+) -> list[tuple[float, float]]:
     """Two locating-pin centres on the mount's top face, as far apart as the holes allow.
 
     Candidates lie on a grid inside ``x_range`` (mount frame; the part of the
@@ -231,7 +273,7 @@ def pin_positions(layout: MountLayout, pin_diameter: float, x_range: tuple[float
         return []
     best, pair = -1.0, []
     for i, p in enumerate(candidates):
-        for q in candidates[i + 1:]:
+        for q in candidates[i + 1 :]:
             d = math.hypot(p[0] - q[0], p[1] - q[1])
             if d > best + 1e-12:
                 best, pair = d, [p, q]
@@ -254,10 +296,18 @@ def hole_centres(layout: MountLayout) -> list[tuple[float, float]]:
     return centres
 
 
-def brush_mount(design: Design, max_length: float, max_width: float, name: str = "brush-mount",
-                quantity: int = 1, min_width: float = 0.0, layout: MountLayout | None = None,
-                pins: tuple[tuple[float, float], ...] = (), pin_diameter: float = 0.0,
-                pin_height: float = 0.0) -> Part:
+def brush_mount(
+    design: Design,
+    max_length: float,
+    max_width: float,
+    name: str = "brush-mount",
+    quantity: int = 1,
+    min_width: float = 0.0,
+    layout: MountLayout | None = None,
+    pins: tuple[tuple[float, float], ...] = (),
+    pin_diameter: float = 0.0,
+    pin_height: float = 0.0,
+) -> Part:
     """The plate holding one brush set, flat on the bed.
 
     Parameters
@@ -281,19 +331,33 @@ def brush_mount(design: Design, max_length: float, max_width: float, name: str =
     radius = 0.5 * layout.hole_diameter
     # long enough to leave both faces: half-length * sin a > t/2 + r cos a
     cutter_length = (t + 2.0 * radius * math.cos(a)) / math.sin(a) + 2.0 * layout.wall
-    cutters = [cylinder((x, y, 0.5 * t), axis, cutter_length, radius)
-               for x, y in hole_centres(layout)]
+    cutters = [
+        cylinder((x, y, 0.5 * t), axis, cutter_length, radius) for x, y in hole_centres(layout)
+    ]
     plate = box((layout.length, layout.width, t), (0.0, 0.0, 0.5 * t))
-    bosses = [cylinder((x, y, t + 0.5 * pin_height - 1e-5), (0, 0, 1), pin_height + 2e-5,
-                       0.5 * pin_diameter) for x, y in pins]
+    bosses = [
+        cylinder(
+            (x, y, t + 0.5 * pin_height - 1e-5), (0, 0, 1), pin_height + 2e-5, 0.5 * pin_diameter
+        )
+        for x, y in pins
+    ]
     solid = on_bed(union([plate, *bosses]) - union(cutters))
-    holes = tuple(Hole(f"{layout.kind[:-1]} {i}", c.original_id(), layout.hole_diameter, a)
-                  for i, c in enumerate(cutters))
+    holes = tuple(
+        Hole(f"{layout.kind[:-1]} {i}", c.original_id(), layout.hole_diameter, a)
+        for i, c in enumerate(cutters)
+    )
     return Part(
-        name=name, solid=solid, quantity=quantity,
+        name=name,
+        solid=solid,
+        quantity=quantity,
         description=f"brush mount: {layout.holes} {layout.kind[:-1]} "
-                    f"hole{'s' if layout.holes != 1 else ''} at {math.degrees(a):.1f} deg "
-                    f"for {design.bristle_count} bristle{'s' if design.bristle_count != 1 else ''}",
-        holes=holes, layout={**layout.to_json(),
-                             "pins_m": [[x, y] for x, y in pins],
-                             "pin_diameter_m": pin_diameter, "pin_height_m": pin_height})
+        f"hole{'s' if layout.holes != 1 else ''} at {math.degrees(a):.1f} deg "
+        f"for {design.bristle_count} bristle{'s' if design.bristle_count != 1 else ''}",
+        holes=holes,
+        layout={
+            **layout.to_json(),
+            "pins_m": [[x, y] for x, y in pins],
+            "pin_diameter_m": pin_diameter,
+            "pin_height_m": pin_height,
+        },
+    )

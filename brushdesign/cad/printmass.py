@@ -65,13 +65,18 @@ def printed_mass(mesh_mm: trimesh.Trimesh, cad: Cad) -> PrintedMass:
     layer = units.to_millimetres(cad.layer_height)
     # neighbouring lines overlap by h (1 - pi/4): the spacing of PrusaSlicer's flow model
     width = EXTRUSION_FACTOR * units.to_millimetres(cad.nozzle) - layer * (1.0 - np.pi / 4.0)
-    shell_mm3 = side * cad.perimeters * width + (up * cad.top_layers
-                                                 + down * cad.bottom_layers) * layer
+    shell_mm3 = (
+        side * cad.perimeters * width + (up * cad.top_layers + down * cad.bottom_layers) * layer
+    )
     volume_mm3 = float(mesh_mm.volume)
     shell_mm3 = min(shell_mm3, volume_mm3)
     volume = units.volume_from_cubic_millimetres(volume_mm3)
     shell = units.volume_from_cubic_millimetres(shell_mm3)
     mass = cad.density * (shell + cad.infill * (volume - shell))
-    return PrintedMass(volume=volume, shell_volume=shell, mass=mass,
-                       solid_mass=cad.density * volume,
-                       centroid=units.lengths_from_millimetres(mesh_mm.center_mass))
+    return PrintedMass(
+        volume=volume,
+        shell_volume=shell,
+        mass=mass,
+        solid_mass=cad.density * volume,
+        centroid=units.lengths_from_millimetres(mesh_mm.center_mass),
+    )

@@ -63,8 +63,14 @@ def _run(arguments: list[str]) -> subprocess.CompletedProcess[str]:
     environment = {**os.environ, "LC_ALL": "C"}
     environment.pop("DISPLAY", None)
     try:
-        return subprocess.run([executable, "--loglevel=1", *arguments], capture_output=True,
-                              text=True, timeout=TIMEOUT, env=environment, check=False)
+        return subprocess.run(
+            [executable, "--loglevel=1", *arguments],
+            capture_output=True,
+            text=True,
+            timeout=TIMEOUT,
+            env=environment,
+            check=False,
+        )
     except (OSError, subprocess.TimeoutExpired) as exc:
         raise SlicerError(f"prusa-slicer could not run: {exc}") from exc
 
@@ -74,12 +80,17 @@ def mesh_info(path: str | os.PathLike[str]) -> MeshInfo:
     result = _run(["--info", str(path)])
     fields = dict(re.findall(r"^\s*(\w+)\s*=\s*(.*?)\s*$", result.stdout, re.MULTILINE))
     if "manifold" not in fields:
-        raise SlicerError(f"prusa-slicer --info gave no mesh information for {path}: "
-                          f"{(result.stderr or result.stdout).strip()[-300:]}")
-    return MeshInfo(manifold=fields["manifold"].startswith("yes"),
-                    parts=int(fields.get("number_of_parts", "0")),
-                    facets=int(fields.get("number_of_facets", "0")),
-                    volume_mm3=float(fields.get("volume", "nan")), text=result.stdout)
+        raise SlicerError(
+            f"prusa-slicer --info gave no mesh information for {path}: "
+            f"{(result.stderr or result.stdout).strip()[-300:]}"
+        )
+    return MeshInfo(
+        manifold=fields["manifold"].startswith("yes"),
+        parts=int(fields.get("number_of_parts", "0")),
+        facets=int(fields.get("number_of_facets", "0")),
+        volume_mm3=float(fields.get("volume", "nan")),
+        text=result.stdout,
+    )
 
 
 def parse_print_time(text: str) -> float:
@@ -110,13 +121,25 @@ def slice_part(path: str | os.PathLike[str], cad: Cad) -> float:
     nozzle_mm = units.to_millimetres(cad.nozzle)
     with tempfile.TemporaryDirectory(prefix="brushdesign-slice-") as folder:
         gcode = Path(folder) / "part.gcode"
-        result = _run(["--export-gcode", "--nozzle-diameter", f"{nozzle_mm:g}",
-                       "--layer-height", f"{0.5 * nozzle_mm:g}",
-                       "--first-layer-height", f"{0.5 * nozzle_mm:g}",
-                       "--output", str(gcode), str(path)])
+        result = _run(
+            [
+                "--export-gcode",
+                "--nozzle-diameter",
+                f"{nozzle_mm:g}",
+                "--layer-height",
+                f"{0.5 * nozzle_mm:g}",
+                "--first-layer-height",
+                f"{0.5 * nozzle_mm:g}",
+                "--output",
+                str(gcode),
+                str(path),
+            ]
+        )
         if result.returncode != 0 or not gcode.is_file():
-            raise SlicerError(f"prusa-slicer could not slice {path}: "
-                              f"{(result.stderr or result.stdout).strip()[-300:]}")
+            raise SlicerError(
+                f"prusa-slicer could not slice {path}: "
+                f"{(result.stderr or result.stdout).strip()[-300:]}"
+            )
         return rounded_print_time(parse_print_time(gcode.read_text("utf-8", errors="replace")))
 
 
@@ -137,12 +160,26 @@ def profile_arguments(cad: Cad) -> list[str]:
     layer = units.to_millimetres(cad.layer_height)
     density = cad.density / 1000.0  # g/cm^3
     bed_x, bed_y = units.to_millimetres(cad.bed_length), units.to_millimetres(cad.bed_width)
-    return ["--nozzle-diameter", f"{nozzle:g}", "--layer-height", f"{layer:g}",
-            "--first-layer-height", f"{layer:g}", "--fill-density", f"{100 * cad.infill:g}%",
-            "--perimeters", str(cad.perimeters), "--top-solid-layers", str(cad.top_layers),
-            "--bottom-solid-layers", str(cad.bottom_layers),
-            "--filament-density", f"{density:g}",
-            "--bed-shape", f"0x0,{bed_x:g}x0,{bed_x:g}x{bed_y:g},0x{bed_y:g}"]
+    return [
+        "--nozzle-diameter",
+        f"{nozzle:g}",
+        "--layer-height",
+        f"{layer:g}",
+        "--first-layer-height",
+        f"{layer:g}",
+        "--fill-density",
+        f"{100 * cad.infill:g}%",
+        "--perimeters",
+        str(cad.perimeters),
+        "--top-solid-layers",
+        str(cad.top_layers),
+        "--bottom-solid-layers",
+        str(cad.bottom_layers),
+        "--filament-density",
+        f"{density:g}",
+        "--bed-shape",
+        f"0x0,{bed_x:g}x0,{bed_x:g}x{bed_y:g},0x{bed_y:g}",
+    ]
 
 
 def slice_file(path: str | os.PathLike[str], cad: Cad) -> SliceResult:
@@ -155,15 +192,20 @@ def slice_file(path: str | os.PathLike[str], cad: Cad) -> SliceResult:
     """
     with tempfile.TemporaryDirectory(prefix="brushdesign-slice-") as folder:
         gcode = Path(folder) / "plate.gcode"
-        result = _run(["--export-gcode", *profile_arguments(cad), "--output", str(gcode),
-                       str(path)])
+        result = _run(
+            ["--export-gcode", *profile_arguments(cad), "--output", str(gcode), str(path)]
+        )
         if result.returncode != 0 or not gcode.is_file():
-            raise SlicerError(f"prusa-slicer could not slice {Path(path).name}: "
-                              f"{(result.stderr or result.stdout).strip()[-300:]}")
+            raise SlicerError(
+                f"prusa-slicer could not slice {Path(path).name}: "
+                f"{(result.stderr or result.stdout).strip()[-300:]}"
+            )
         text = gcode.read_text("utf-8", errors="replace")
         grams = _GRAMS.search(text)
-        return SliceResult(print_time=rounded_print_time(parse_print_time(text)),
-                           filament_mass=float(grams.group(1)) * 1e-3 if grams else float("nan"))
+        return SliceResult(
+            print_time=rounded_print_time(parse_print_time(text)),
+            filament_mass=float(grams.group(1)) * 1e-3 if grams else float("nan"),
+        )
 
 
 def rounded_print_time(seconds: float) -> float:

@@ -28,7 +28,8 @@ def circumscribed_radius(radius: float, sides: int = CIRCLE_SIDES) -> float:
 def box(size: Sequence[float], centre: Sequence[float] = (0.0, 0.0, 0.0)) -> Manifold:
     """An axis-aligned box of ``size`` (x, y, z) [m] centred at ``centre`` [m]."""
     return Manifold.cube(tuple(float(s) for s in size), True).translate(
-        tuple(float(c) for c in centre))
+        tuple(float(c) for c in centre)
+    )
 
 
 def box_between(low: Sequence[float], high: Sequence[float]) -> Manifold:
@@ -49,8 +50,14 @@ def rotation_taking_z_to(direction: Sequence[float]) -> np.ndarray:
     return np.eye(3) + skew + skew @ skew / (1.0 + c)
 
 
-def cylinder(centre: Sequence[float], axis: Sequence[float], length: float, radius: float,
-             sides: int = CIRCLE_SIDES, radius_top: float | None = None) -> Manifold:
+def cylinder(
+    centre: Sequence[float],
+    axis: Sequence[float],
+    length: float,
+    radius: float,
+    sides: int = CIRCLE_SIDES,
+    radius_top: float | None = None,
+) -> Manifold:
     """A (possibly conical) cylinder centred at ``centre`` along ``axis`` [m].
 
     The polygon is circumscribed about ``radius`` (and ``radius_top``), and the
@@ -58,8 +65,13 @@ def cylinder(centre: Sequence[float], axis: Sequence[float], length: float, radi
     again in a product.
     """
     top = radius if radius_top is None else radius_top
-    solid = Manifold.cylinder(float(length), circumscribed_radius(radius, sides),
-                              circumscribed_radius(top, sides), sides, True)
+    solid = Manifold.cylinder(
+        float(length),
+        circumscribed_radius(radius, sides),
+        circumscribed_radius(top, sides),
+        sides,
+        True,
+    )
     transform = np.zeros((3, 4))
     transform[:, :3] = rotation_taking_z_to(axis)
     transform[:, 3] = np.asarray(centre, float)

@@ -57,8 +57,9 @@ def assemble_holonomic(design: Design) -> asm.Assembly:
         elif part.name == "crank":
             placements[part.name] = [(float(p[0]), float(p[1]), z_axis) for p in pivots]
         else:  # links stand between crank tips and platform joints
-            placements[part.name] = [(float(p[0]), float(p[1]), z_axis + 0.5 * geometry.height)
-                                     for p in pivots]
+            placements[part.name] = [
+                (float(p[0]), float(p[1]), z_axis + 0.5 * geometry.height) for p in pivots
+            ]
     placed = []
     servo = chosen.servo
     if servo is not None:
@@ -66,23 +67,47 @@ def assemble_holonomic(design: Design) -> asm.Assembly:
         shift = SERVO_PROTRUSION + spacer
         for i, corners in enumerate(servo_footprints(geometry, servo, shift)):
             c = corners.mean(0)
-            placed.append(asm.Placed(f"{servo.name} #{i + 1}", "servo", servo.mass,
-                                     (float(c[0]), float(c[1]), z_axis),
-                                     (servo.size[0], servo.size[2], servo.size[1])))
+            placed.append(
+                asm.Placed(
+                    f"{servo.name} #{i + 1}",
+                    "servo",
+                    servo.mass,
+                    (float(c[0]), float(c[1]), z_axis),
+                    (servo.size[0], servo.size[2], servo.size[1]),
+                )
+            )
     motor = chosen.motor
     for i, u in enumerate(unit):
         if motor is not None:
-            placed.append(asm.Placed(f"{motor.name} #{i + 1}", "motor", motor.mass,
-                                     (float(rod_r * u[0]), float(rod_r * u[1]),
-                                      z_platform + thickness + 0.5 * motor.size[1]),
-                                     motor.size, motor.shape))
+            placed.append(
+                asm.Placed(
+                    f"{motor.name} #{i + 1}",
+                    "motor",
+                    motor.mass,
+                    (
+                        float(rod_r * u[0]),
+                        float(rod_r * u[1]),
+                        z_platform + thickness + 0.5 * motor.size[1],
+                    ),
+                    motor.size,
+                    motor.shape,
+                )
+            )
     level = z_top
     for kind in ("battery", "board"):
         item = getattr(chosen, kind)
         if item is not None:
             height = item.size[2] if item.shape == "box" else item.size[0]
-            placed.append(asm.Placed(item.name, kind, item.mass, (0.0, 0.0, level + 0.5 * height),
-                                     item.size, item.shape))
+            placed.append(
+                asm.Placed(
+                    item.name,
+                    kind,
+                    item.mass,
+                    (0.0, 0.0, level + 0.5 * height),
+                    item.size,
+                    item.shape,
+                )
+            )
             level += height
     rod = design.bristle_diameter or 0.0
     rod_length = l + z_platform + thickness
@@ -91,8 +116,7 @@ def assemble_holonomic(design: Design) -> asm.Assembly:
     for i, u in enumerate(unit):
         x, y = float(rod_r * u[0]), float(rod_r * u[1])
         tips.append((x - l * math.cos(a), y))
-        placed.append(asm.Placed(f"rod {i + 1}", "bristles", rod_mass,
-                                 (x, y, 0.5 * rod_length)))
+        placed.append(asm.Placed(f"rod {i + 1}", "bristles", rod_mass, (x, y, 0.5 * rod_length)))
     assembly = asm._finish(design, parts, placements, placed, np.array(tips), chosen)
     asm._check_stance(assembly, "holonomic")
     return assembly

@@ -56,46 +56,80 @@ PLATE_FACTOR = 4.0
 def _geometry(design: Design) -> StewartGeometry:
     stewart = design.spec.robot.stewart
     if stewart is None:
-        raise GeometryError("stewart-platform", "robot.stewart",
-                            "the holonomic layout needs the Stewart platform dimensions")
+        raise GeometryError(
+            "stewart-platform",
+            "robot.stewart",
+            "the holonomic layout needs the Stewart platform dimensions",
+        )
     geometry = StewartGeometry.from_spec(stewart)
     try:
         geometry.nominal_crank_angle  # noqa: B018  (raises when the linkage cannot close)
     except UnreachablePoseError as exc:
-        raise GeometryError("link", "robot.stewart.link_length",
-                            f"the linkage cannot reach the nominal pose: {exc.reason}") from exc
+        raise GeometryError(
+            "link",
+            "robot.stewart.link_length",
+            f"the linkage cannot reach the nominal pose: {exc.reason}",
+        ) from exc
     return geometry
 
 
 def _rod_hole(design: Design) -> float:
     if design.bristle_count != 1 or design.bristle_diameter is None:
-        raise GeometryError("stewart-platform", "brush.bristles",
-                            "the holonomic layout carries one round rod per brush set")
+        raise GeometryError(
+            "stewart-platform",
+            "brush.bristles",
+            "the holonomic layout carries one round rod per brush set",
+        )
     return design.bristle_diameter + design.spec.cad.clearance
 
 
-def bar(name: str, centre_distance: float, hole_diameters: tuple[float, float],
-        design: Design, quantity: int, description: str) -> Part:
+def bar(
+    name: str,
+    centre_distance: float,
+    hole_diameters: tuple[float, float],
+    design: Design,
+    quantity: int,
+    description: str,
+) -> Part:
     """A flat bar with a hole at each end ``centre_distance`` apart (a link or crank)."""
     cad = design.spec.cad
     wall, thickness = WALL_FACTOR * cad.min_wall, PLATE_FACTOR * cad.min_wall
     end_radius = 0.5 * max(hole_diameters) + wall
     if centre_distance < 2.0 * end_radius:
-        raise GeometryError(name, "robot.stewart", f"centre distance {centre_distance:.3g} m "
-                            f"is shorter than two joint eyes ({2 * end_radius:.3g} m)")
-    ends = [cylinder((x, 0.0, 0.5 * thickness), (0, 0, 1), thickness, end_radius)
-            for x in (-0.5 * centre_distance, 0.5 * centre_distance)]
+        raise GeometryError(
+            name,
+            "robot.stewart",
+            f"centre distance {centre_distance:.3g} m "
+            f"is shorter than two joint eyes ({2 * end_radius:.3g} m)",
+        )
+    ends = [
+        cylinder((x, 0.0, 0.5 * thickness), (0, 0, 1), thickness, end_radius)
+        for x in (-0.5 * centre_distance, 0.5 * centre_distance)
+    ]
     outline = Manifold.batch_hull(ends)
-    cutters = [cylinder((x, 0.0, 0.5 * thickness), (0, 0, 1), 2.0 * thickness, 0.5 * d)
-               for x, d in zip((-0.5 * centre_distance, 0.5 * centre_distance), hole_diameters,
-                               strict=True)]
+    cutters = [
+        cylinder((x, 0.0, 0.5 * thickness), (0, 0, 1), 2.0 * thickness, 0.5 * d)
+        for x, d in zip(
+            (-0.5 * centre_distance, 0.5 * centre_distance), hole_diameters, strict=True
+        )
+    ]
     solid = on_bed(outline - union(cutters))
-    holes = tuple(Hole(f"joint {i}", c.original_id(), d, 0.5 * math.pi)
-                  for i, (c, d) in enumerate(zip(cutters, hole_diameters, strict=True)))
-    return Part(name=name, solid=solid, quantity=quantity, description=description,
-                holes=holes, layout={"centre_distance_m": centre_distance,
-                                     "hole_diameters_m": list(hole_diameters),
-                                     "thickness_m": thickness})
+    holes = tuple(
+        Hole(f"joint {i}", c.original_id(), d, 0.5 * math.pi)
+        for i, (c, d) in enumerate(zip(cutters, hole_diameters, strict=True))
+    )
+    return Part(
+        name=name,
+        solid=solid,
+        quantity=quantity,
+        description=description,
+        holes=holes,
+        layout={
+            "centre_distance_m": centre_distance,
+            "hole_diameters_m": list(hole_diameters),
+            "thickness_m": thickness,
+        },
+    )
 
 
 def platform(design: Design, geometry: StewartGeometry) -> Part:
@@ -108,27 +142,48 @@ def platform(design: Design, geometry: StewartGeometry) -> Part:
     radius = geometry.joint_radius + 0.5 * pin + wall
     rod_radius = ROD_RADIUS_FRACTION * geometry.joint_radius
     if rod_radius < sleeve_radius + wall / 2 or rod_radius + sleeve_radius > radius:
-        raise GeometryError("stewart-platform", "robot.stewart.joint_radius",
-                            f"a joint radius of {geometry.joint_radius:.3g} m leaves no room "
-                            f"for three rod sleeves of {2 * sleeve_radius:.3g} m")
+        raise GeometryError(
+            "stewart-platform",
+            "robot.stewart.joint_radius",
+            f"a joint radius of {geometry.joint_radius:.3g} m leaves no room "
+            f"for three rod sleeves of {2 * sleeve_radius:.3g} m",
+        )
     unit = np.stack([np.cos(JOINT_ANGLES), np.sin(JOINT_ANGLES)], 1)
     solids = [cylinder((0, 0, 0.5 * thickness), (0, 0, 1), thickness, radius)]
-    solids += [cylinder((*(rod_radius * u), 0.5 * sleeve_height), (0, 0, 1), sleeve_height,
-                        sleeve_radius) for u in unit]
-    rods = [cylinder((*(rod_radius * u), 0.5 * sleeve_height), (0, 0, 1), 2 * sleeve_height,
-                     0.5 * rod) for u in unit]
-    pins = [cylinder((*(geometry.joint_radius * u), 0.5 * thickness), (0, 0, 1), 2 * thickness,
-                     0.5 * pin) for u in unit]
+    solids += [
+        cylinder((*(rod_radius * u), 0.5 * sleeve_height), (0, 0, 1), sleeve_height, sleeve_radius)
+        for u in unit
+    ]
+    rods = [
+        cylinder((*(rod_radius * u), 0.5 * sleeve_height), (0, 0, 1), 2 * sleeve_height, 0.5 * rod)
+        for u in unit
+    ]
+    pins = [
+        cylinder(
+            (*(geometry.joint_radius * u), 0.5 * thickness), (0, 0, 1), 2 * thickness, 0.5 * pin
+        )
+        for u in unit
+    ]
     solid = on_bed(union(solids) - union(rods + pins))
     holes = tuple(Hole(f"rod {i}", c.original_id(), rod, 0.5 * math.pi) for i, c in enumerate(rods))
-    holes += tuple(Hole(f"joint {i}", c.original_id(), pin, 0.5 * math.pi)
-                   for i, c in enumerate(pins))
-    return Part(name="stewart-platform", solid=solid, quantity=1,
-                description="Stewart platform: three joint holes at the joint radius and three "
-                            "rod sleeves normal to the plate",
-                holes=holes, layout={"joint_radius_m": geometry.joint_radius,
-                                     "rod_radius_m": rod_radius, "rod_hole_m": rod,
-                                     "sleeve_length_m": sleeve_height, "thickness_m": thickness})
+    holes += tuple(
+        Hole(f"joint {i}", c.original_id(), pin, 0.5 * math.pi) for i, c in enumerate(pins)
+    )
+    return Part(
+        name="stewart-platform",
+        solid=solid,
+        quantity=1,
+        description="Stewart platform: three joint holes at the joint radius and three "
+        "rod sleeves normal to the plate",
+        holes=holes,
+        layout={
+            "joint_radius_m": geometry.joint_radius,
+            "rod_radius_m": rod_radius,
+            "rod_hole_m": rod,
+            "sleeve_length_m": sleeve_height,
+            "thickness_m": thickness,
+        },
+    )
 
 
 def guide_size(design: Design, geometry: StewartGeometry, top: float, bottom: float) -> float:
@@ -156,8 +211,9 @@ SERVO_PROTRUSION = 0.004
 MAX_PROTRUSION = 0.020
 
 
-def servo_footprints(geometry: StewartGeometry, servo: Component,
-                     protrusion: float = SERVO_PROTRUSION) -> list[np.ndarray]:
+def servo_footprints(
+    geometry: StewartGeometry, servo: Component, protrusion: float = SERVO_PROTRUSION
+) -> list[np.ndarray]:
     """Each servo's footprint on the main body's top face, a (4, 2) corner array [m].
 
     The servo lies on its side with its output shaft on the crank pivot and along the
@@ -168,14 +224,18 @@ def servo_footprints(geometry: StewartGeometry, servo: Component,
     length, width, height = servo.size
     offset = float(servo.get("shaft_offset") or 0.5 * width)
     corners = []
-    for pivot, t in zip(geometry.crank_pivots()[:, :2], geometry.servo_axes()[:, :2],
-                        strict=True):
+    for pivot, t in zip(geometry.crank_pivots()[:, :2], geometry.servo_axes()[:, :2], strict=True):
         radial = pivot / np.linalg.norm(pivot)
         r_low, r_high = -offset, length - offset
         t_low, t_high = -(height + protrusion), -protrusion
-        corners.append(np.array([pivot + a * radial + b * t for a, b in
-                                 ((r_low, t_low), (r_high, t_low), (r_high, t_high),
-                                  (r_low, t_high))]))
+        corners.append(
+            np.array(
+                [
+                    pivot + a * radial + b * t
+                    for a, b in ((r_low, t_low), (r_high, t_low), (r_high, t_high), (r_low, t_high))
+                ]
+            )
+        )
     return corners
 
 
@@ -189,8 +249,7 @@ def _prism(corners: np.ndarray, low: float, high: float) -> Manifold:
     return Manifold.extrude(section, high - low).translate((0.0, 0.0, low))
 
 
-def main_body(design: Design, geometry: StewartGeometry, servo: Component | None = None
-              ) -> Part:
+def main_body(design: Design, geometry: StewartGeometry, servo: Component | None = None) -> Part:
     """The main body: a plate with the three rod guides and, given a servo, three cradles.
 
     The plate's top face is the servo-axis plane.  A servo lies on its side with its
@@ -211,14 +270,22 @@ def main_body(design: Design, geometry: StewartGeometry, servo: Component | None
     spacing = float(np.linalg.norm(centres[0] - centres[1]))
     reach = float(np.max(np.abs(centres), 0).max()) + 0.5 * guide + wall
     if spacing < guide + wall or reach > 0.5 * min(body.length, body.width):
-        raise GeometryError("main-body", "robot.stewart.joint_radius",
-                            f"rod guides of {guide:.3g} m do not fit {rod_radius:.3g} m from "
-                            f"the centre of a {body.length:.3g} x {body.width:.3g} m body")
-    cutters = [cylinder((*c, top - 0.5 * thickness), (0, 0, 1), 2 * thickness, 0.5 * guide)
-               for c in centres]
+        raise GeometryError(
+            "main-body",
+            "robot.stewart.joint_radius",
+            f"rod guides of {guide:.3g} m do not fit {rod_radius:.3g} m from "
+            f"the centre of a {body.length:.3g} x {body.width:.3g} m body",
+        )
+    cutters = [
+        cylinder((*c, top - 0.5 * thickness), (0, 0, 1), 2 * thickness, 0.5 * guide)
+        for c in centres
+    ]
     solids = [box((body.length, body.width, thickness), (0, 0, top - 0.5 * thickness))]
-    layout: dict[str, object] = {"guide_diameter_m": guide, "rod_radius_m": rod_radius,
-                                 "thickness_m": thickness}
+    layout: dict[str, object] = {
+        "guide_diameter_m": guide,
+        "rod_radius_m": rod_radius,
+        "thickness_m": thickness,
+    }
     pockets = []
     if servo is not None:
         import shapely
@@ -228,16 +295,20 @@ def main_body(design: Design, geometry: StewartGeometry, servo: Component | None
         protrusion = SERVO_PROTRUSION
         while True:
             prints = servo_footprints(geometry, servo, protrusion)
-            near = min(shapely.Polygon(c).distance(shapely.Point(*x)) for c in prints
-                       for x in centres)
+            near = min(
+                shapely.Polygon(c).distance(shapely.Point(*x)) for c in prints for x in centres
+            )
             if near >= 0.5 * guide + cad.clearance + 2 * wall:
                 break
             protrusion += 0.0005
             if protrusion > MAX_PROTRUSION:
-                raise GeometryError("main-body", "robot.stewart.joint_radius",
-                                    f"the {servo.name} servos' cradles cannot clear the "
-                                    f"{guide:.3g} m rod guides at a joint radius of "
-                                    f"{geometry.joint_radius:.3g} m")
+                raise GeometryError(
+                    "main-body",
+                    "robot.stewart.joint_radius",
+                    f"the {servo.name} servos' cradles cannot clear the "
+                    f"{guide:.3g} m rod guides at a joint radius of "
+                    f"{geometry.joint_radius:.3g} m",
+                )
         layout["horn_spacer_m"] = protrusion - SERVO_PROTRUSION
         half = 0.5 * servo.size[1]  # the shaft is half a servo width up its side face
         cradle_top, cradle_low = half, -half - wall
@@ -247,47 +318,61 @@ def main_body(design: Design, geometry: StewartGeometry, servo: Component | None
             inner = polygon.buffer(cad.clearance, join_style="mitre")
             outer = polygon.buffer(cad.clearance + wall, join_style="mitre")
             outlines.append(outer)
-            solids.append(_prism(np.asarray(outer.exterior.coords)[:-1], cradle_low,
-                                 cradle_top))
-            pockets.append(_prism(np.asarray(inner.exterior.coords)[:-1], -half,
-                                  cradle_top + 0.001))
+            solids.append(_prism(np.asarray(outer.exterior.coords)[:-1], cradle_low, cradle_top))
+            pockets.append(
+                _prism(np.asarray(inner.exterior.coords)[:-1], -half, cradle_top + 0.001)
+            )
             # open the shaft face: cut the wall between the servo face and the crank
             face = corners[2:4]
             mid = 0.5 * (face[0] + face[1])
             normal = mid - 0.5 * (corners[0] + corners[1])
             normal = normal / np.linalg.norm(normal)
             reach = wall + 2.0 * cad.clearance
-            slot = np.array([face[0], face[1], face[1] + reach * normal,
-                             face[0] + reach * normal])
-            slot = np.asarray(shapely.Polygon(slot).buffer(cad.clearance, join_style="mitre")
-                              .exterior.coords)[:-1]
+            slot = np.array([face[0], face[1], face[1] + reach * normal, face[0] + reach * normal])
+            slot = np.asarray(
+                shapely.Polygon(slot).buffer(cad.clearance, join_style="mitre").exterior.coords
+            )[:-1]
             pockets.append(_prism(slot, -half, cradle_top + 0.001))
             for c in centres:
                 if polygon.distance(shapely.Point(*c)) < 0.5 * guide + wall:
-                    raise GeometryError("main-body", "robot.stewart.joint_radius",
-                                        f"a {servo.name} servo's cradle meets a rod guide at "
-                                        f"a joint radius of {geometry.joint_radius:.3g} m")
+                    raise GeometryError(
+                        "main-body",
+                        "robot.stewart.joint_radius",
+                        f"a {servo.name} servo's cradle meets a rod guide at "
+                        f"a joint radius of {geometry.joint_radius:.3g} m",
+                    )
         for i in range(3):
             for j in range(i + 1, 3):
                 if outlines[i].intersects(shapely.Polygon(prints[j]).buffer(cad.clearance)):
-                    raise GeometryError("main-body", "robot.stewart.joint_radius",
-                                        f"the {servo.name} servos' cradles overlap at a joint "
-                                        f"radius of {geometry.joint_radius:.3g} m")
+                    raise GeometryError(
+                        "main-body",
+                        "robot.stewart.joint_radius",
+                        f"the {servo.name} servos' cradles overlap at a joint "
+                        f"radius of {geometry.joint_radius:.3g} m",
+                    )
         layout["servo_footprints_m"] = [c.tolist() for c in prints]
         layout["servo"] = servo.name
     solid = union(solids) - union(cutters + pockets)
     low, high = np.asarray(solid.bounding_box()).reshape(2, 3)
     # where the bed frame's origin sits in the platform frame (the servo-axis plane z = 0)
-    layout["frame_offset_m"] = [float(0.5 * (low[0] + high[0])),
-                                float(0.5 * (low[1] + high[1])), float(low[2])]
+    layout["frame_offset_m"] = [
+        float(0.5 * (low[0] + high[0])),
+        float(0.5 * (low[1] + high[1])),
+        float(low[2]),
+    ]
     solid = on_bed(solid)
-    holes = tuple(Hole(f"rod guide {i}", c.original_id(), guide, 0.5 * math.pi)
-                  for i, c in enumerate(cutters))
-    return Part(name="main-body", solid=solid, quantity=1,
-                description="main body plate with the three rod guides (clear over the "
-                            "platform workspace)" + (" and three servo cradles" if servo
-                                                     else ""),
-                holes=holes, layout=layout)
+    holes = tuple(
+        Hole(f"rod guide {i}", c.original_id(), guide, 0.5 * math.pi) for i, c in enumerate(cutters)
+    )
+    return Part(
+        name="main-body",
+        solid=solid,
+        quantity=1,
+        description="main body plate with the three rod guides (clear over the "
+        "platform workspace)" + (" and three servo cradles" if servo else ""),
+        holes=holes,
+        layout=layout,
+    )
 
 
 def holonomic_parts(design: Design, servo: Component | None = None) -> list[Part]:
@@ -297,17 +382,34 @@ def holonomic_parts(design: Design, servo: Component | None = None) -> list[Part
     pin = JOINT_PIN_DIAMETER + design.spec.cad.clearance
     plate = platform(design, geometry)
     reachable = design.inclination >= geometry.min_inclination() - 1e-12
-    plate = dataclasses.replace(plate, layout={
-        **plate.layout, "max_tilt_rad": linkage.max_tilt,
-        "min_inclination_rad": geometry.min_inclination(),
-        "design_inclination_rad": design.inclination,
-        "design_inclination_reachable": bool(reachable),
-        "max_link_angle_rad": linkage.max_link_angle})
+    plate = dataclasses.replace(
+        plate,
+        layout={
+            **plate.layout,
+            "max_tilt_rad": linkage.max_tilt,
+            "min_inclination_rad": geometry.min_inclination(),
+            "design_inclination_rad": design.inclination,
+            "design_inclination_reachable": bool(reachable),
+            "max_link_angle_rad": linkage.max_link_angle,
+        },
+    )
     return [
         plate,
-        bar("link", linkage.link_centre_distance, (pin, pin), design, 3,
-            "Stewart link: ball-joint pin holes at the link centre distance"),
-        bar("crank", linkage.crank_length, (pin, pin), design, 3,
-            "servo crank: horn screw hole and crank pin hole at the crank length d"),
+        bar(
+            "link",
+            linkage.link_centre_distance,
+            (pin, pin),
+            design,
+            3,
+            "Stewart link: ball-joint pin holes at the link centre distance",
+        ),
+        bar(
+            "crank",
+            linkage.crank_length,
+            (pin, pin),
+            design,
+            3,
+            "servo crank: horn screw hole and crank pin hole at the crank length d",
+        ),
         main_body(design, geometry, servo),
     ]

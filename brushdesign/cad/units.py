@@ -70,7 +70,7 @@ def mesh_in_millimetres(solid: manifold3d.Manifold) -> tuple[trimesh.Trimesh, np
     original_ids = np.empty(len(faces), dtype=np.int64)
     run_index = np.asarray(gl.run_index, dtype=np.int64) // 3
     for run, original in enumerate(np.asarray(gl.run_original_id, dtype=np.int64)):
-        original_ids[run_index[run]:run_index[run + 1]] = original
+        original_ids[run_index[run] : run_index[run + 1]] = original
     mesh = trimesh.Trimesh(vertices=vertices, faces=faces, process=False)
     mesh.merge_vertices(merge_tex=True, merge_norm=True)
     return mesh, original_ids

@@ -95,8 +95,9 @@ def spec_field(path: str) -> Field | None:
     if parts[:2] == ["brush", "material"] and len(parts) == 3:
         found = MATERIAL_FIELDS.get(parts[2])
     elif parts[:2] == ["brush", "section"] and len(parts) == 3:
-        found = next((group[parts[2]] for group in SECTION_FIELDS.values()
-                      if parts[2] in group), None)
+        found = next(
+            (group[parts[2]] for group in SECTION_FIELDS.values() if parts[2] in group), None
+        )
     else:
         table, found = SCHEMA, None
         for i, part in enumerate(parts):
@@ -136,19 +137,30 @@ def _check_unit(name: str, unit: str | None, dimension: str, where: str) -> str:
     if dimension == "dimensionless":
         return unit or ""
     if not unit:
-        raise InputError(f"{where}: column {name!r} needs its unit in brackets, "
-                         f"e.g. '{name} [{_example_unit(dimension)}]'")
+        raise InputError(
+            f"{where}: column {name!r} needs its unit in brackets, "
+            f"e.g. '{name} [{_example_unit(dimension)}]'"
+        )
     try:
         parse_quantity(f"1 {unit}", dimension)
     except UnitParseError as exc:
-        raise InputError(f"{where}: column {name!r}: [{unit}] is not a unit of {dimension} "
-                         f"({exc})") from None
+        raise InputError(
+            f"{where}: column {name!r}: [{unit}] is not a unit of {dimension} ({exc})"
+        ) from None
     return unit
 
 
 def _example_unit(dimension: str) -> str:
-    return {"velocity": "cm/s", "angular_velocity": "rpm", "angle": "deg", "length": "mm",
-            "mass": "g", "pressure": "GPa", "unbalance": "g*mm", "time": "s"}.get(dimension, "SI")
+    return {
+        "velocity": "cm/s",
+        "angular_velocity": "rpm",
+        "angle": "deg",
+        "length": "mm",
+        "mass": "g",
+        "pressure": "GPa",
+        "unbalance": "g*mm",
+        "time": "s",
+    }.get(dimension, "SI")
 
 
 def _check_bounds(path: str, value: float, entry: Field, where: str) -> None:
@@ -216,8 +228,10 @@ def _columns(header: list[str], source: str) -> list[tuple[str, str, str, Field 
         else:
             entry = spec_field(name)
             if entry is None:
-                raise InputError(f"{where}: unknown column {name!r}: expected velocity, "
-                                 "velocity_std or a numeric spec path such as motor.speed")
+                raise InputError(
+                    f"{where}: unknown column {name!r}: expected velocity, "
+                    "velocity_std or a numeric spec path such as motor.speed"
+                )
             dimension = _dimension(entry)
         out.append((name, _check_unit(name, unit, dimension, where), dimension, entry))
     if "velocity" not in seen:
@@ -320,8 +334,9 @@ def _track_columns(header: list[str], source: str) -> dict[str, tuple[int, str]]
     for i, cell in enumerate(header):
         match = _HEADER.match(cell)
         if not match or match.group(1) not in wanted:
-            raise InputError(f"{source}:header: unknown column {cell!r}: a track has "
-                             "t [s], x [m], y [m]")
+            raise InputError(
+                f"{source}:header: unknown column {cell!r}: a track has t [s], x [m], y [m]"
+            )
         name = match.group(1)
         out[name] = (i, _check_unit(name, match.group(2), wanted[name], f"{source}:header"))
     missing = [name for name in wanted if name not in out]
@@ -344,8 +359,9 @@ def _read_track(csv_path: Path, digest) -> tuple[np.ndarray, ...]:
             raise InputError(f"{where}: has {len(cells)} cells, the header {len(columns)}")
         for name, (i, unit) in columns.items():
             dimension = "time" if name == "t" else "length"
-            out[name].append(_si(_number(cells[i], f"{where}: {name}"), unit, dimension,
-                                 f"{where}: {name}"))
+            out[name].append(
+                _si(_number(cells[i], f"{where}: {name}"), unit, dimension, f"{where}: {name}")
+            )
     t = np.asarray(out["t"])
     if np.any(np.diff(t) <= 0):
         raise InputError(f"{csv_path}: t must increase from row to row")
@@ -371,8 +387,9 @@ def _read_settings(yaml_path: Path, digest) -> tuple[dict, float | None]:
             continue
         entry = spec_field(str(key))
         if entry is None:
-            raise InputError(f"{where}: unknown setting (expected a numeric spec path or "
-                             "steady_after)")
+            raise InputError(
+                f"{where}: unknown setting (expected a numeric spec path or steady_after)"
+            )
         number = _quantity(value, _dimension(entry), where)
         _check_bounds(str(key), number, entry, str(yaml_path))
         settings[str(key)] = number
@@ -408,8 +425,14 @@ def read_tracks(folder: str | Path) -> Measurements:
     runs: list[Run] = []
     seen: dict[tuple, str] = {}
     for index, csv_path in enumerate(tracks, start=1):
-        yaml_path = next((csv_path.with_suffix(s) for s in (".yaml", ".yml")
-                          if csv_path.with_suffix(s).is_file()), None)
+        yaml_path = next(
+            (
+                csv_path.with_suffix(s)
+                for s in (".yaml", ".yml")
+                if csv_path.with_suffix(s).is_file()
+            ),
+            None,
+        )
         if yaml_path is None:
             raise InputError(f"{csv_path}: no settings file {csv_path.stem}.yaml beside it")
         t, x, y = _read_track(csv_path, digest)

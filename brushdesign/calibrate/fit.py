@@ -74,8 +74,13 @@ class _Solution:
     iterations: int
 
 
-def least_squares(residual, q0: np.ndarray, lower: np.ndarray, upper: np.ndarray,
-                  max_iterations: int = MAX_ITERATIONS) -> _Solution:
+def least_squares(
+    residual,
+    q0: np.ndarray,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    max_iterations: int = MAX_ITERATIONS,
+) -> _Solution:
     """Projected Levenberg-Marquardt: minimise ``|r(q)|^2 / 2`` in a box.
 
     Parameters
@@ -162,8 +167,9 @@ def _relative_weights(model: RunModel, q: np.ndarray, used: np.ndarray) -> np.nd
     return np.maximum(scale, 0.01 * top) if top > 0 else np.ones_like(scale)
 
 
-def _solve(model: RunModel, measured: np.ndarray, weights: np.ndarray,
-           used: np.ndarray) -> tuple[_Solution, int]:
+def _solve(
+    model: RunModel, measured: np.ndarray, weights: np.ndarray, used: np.ndarray
+) -> tuple[_Solution, int]:
     lower = np.array([p.log_bounds[0] for p in model.params])
     upper = np.array([p.log_bounds[1] for p in model.params])
 
@@ -186,12 +192,15 @@ def _solve(model: RunModel, measured: np.ndarray, weights: np.ndarray,
     if best is None:
         raise InfeasibleError(
             f"the fit did not converge from any of {len(starts)} starts; more runs over a wider "
-            "motor-speed range, or fewer parameters (--fit), would help", binding=("fit",))
+            "motor-speed range, or fewer parameters (--fit), would help",
+            binding=("fit",),
+        )
     return best, len(starts)
 
 
-def calibrate(spec: Spec, measurements: Measurements,
-              fit: tuple[str, ...] | None = None) -> CalibrationResult:
+def calibrate(
+    spec: Spec, measurements: Measurements, fit: tuple[str, ...] | None = None
+) -> CalibrationResult:
     """Fit the spec's parameters to measured runs.
 
     Parameters
@@ -218,8 +227,10 @@ def calibrate(spec: Spec, measurements: Measurements,
     n, p = len(measurements.runs), len(params)
     weights, known = _weights(measurements)
     if n < p or (n == p and not known):
-        raise InputError(f"{measurements.source}: {n} runs for {p} fitted parameters; need "
-                         f"{'at least' if known else 'more than'} {p} (or fit fewer with --fit)")
+        raise InputError(
+            f"{measurements.source}: {n} runs for {p} fitted parameters; need "
+            f"{'at least' if known else 'more than'} {p} (or fit fewer with --fit)"
+        )
     model = build_model(spec, measurements, params)
     measured = np.array([run.velocity for run in measurements.runs])
     checks = [validity(s, {}) for s in model.specs]
@@ -229,7 +240,9 @@ def calibrate(spec: Spec, measurements: Measurements,
             raise InfeasibleError(
                 f"only {int(used.sum())} of {n} runs are inside the model's validity "
                 f"(e.g. row {_first_out(measurements, checks)}); runs in regime I with small "
-                "bend angles would help", binding=("validity",))
+                "bend angles would help",
+                binding=("validity",),
+            )
         if not known:
             weights = _relative_weights(model, np.zeros(p), used)
         solution, starts = _solve(model, measured, weights, used)
@@ -243,26 +256,34 @@ def calibrate(spec: Spec, measurements: Measurements,
             checks = fresh
             break
         checks = fresh
-    return _result(spec, measurements, model, measured, weights, known, used, checks, solution,
-                   starts)
+    return _result(
+        spec, measurements, model, measured, weights, known, used, checks, solution, starts
+    )
 
 
 def _first_out(measurements: Measurements, checks: list) -> int:
-    return next((run.row for run, (ok, _) in zip(measurements.runs, checks, strict=True)
-                 if not ok), 0)
+    return next(
+        (run.row for run, (ok, _) in zip(measurements.runs, checks, strict=True) if not ok), 0
+    )
 
 
 def _refuse_bounds(model: RunModel, q: np.ndarray) -> None:
     """A parameter on its bound is not an estimate: exit 3 with what would help."""
-    bounds = [i for i, prm in enumerate(model.params)
-              if q[i] <= prm.log_bounds[0] + 1e-6 or q[i] >= prm.log_bounds[1] - 1e-6]
+    bounds = [
+        i
+        for i, prm in enumerate(model.params)
+        if q[i] <= prm.log_bounds[0] + 1e-6 or q[i] >= prm.log_bounds[1] - 1e-6
+    ]
     if bounds:
-        names = ", ".join(f"{model.params[i].path} (x{math.exp(q[i]):.3g} of the spec's value)"
-                          for i in bounds)
+        names = ", ".join(
+            f"{model.params[i].path} (x{math.exp(q[i]):.3g} of the spec's value)" for i in bounds
+        )
         raise InfeasibleError(
             f"the fit puts {names} on its bound: the data ask for a value outside the physical "
             "range; check the spec's values and the units of the data, or add runs over a wider "
-            "speed and inclination range", binding=tuple(model.params[i].path for i in bounds))
+            "speed and inclination range",
+            binding=tuple(model.params[i].path for i in bounds),
+        )
 
 
 def _expression(paths: list[str], exponents: np.ndarray) -> str:
@@ -290,15 +311,30 @@ def _combinations(model: RunModel, stats: FitStatistics, q: np.ndarray) -> list[
         value = math.exp(log_value)
         half = stats.quantile * sd
         used = {pt: float(a) for pt, a in zip(paths, exponents, strict=True) if abs(a) > 1e-12}
-        out.append(Combination(_expression(paths, exponents), used, value, value * sd,
-                               (value * math.exp(-half), value * math.exp(half))))
+        out.append(
+            Combination(
+                _expression(paths, exponents),
+                used,
+                value,
+                value * sd,
+                (value * math.exp(-half), value * math.exp(half)),
+            )
+        )
         second_moment = _common_second_moment(model)
         ratio = {"motor.unbalance": 1.0, "brush.material.youngs_modulus": -1.0}
         if used == ratio and second_moment:
-            out.append(Combination(
-                "motor.unbalance / (brush.material.youngs_modulus * I_brush_set)",
-                {**used, "I_brush_set": -1.0}, value / second_moment, value * sd / second_moment,
-                (value * math.exp(-half) / second_moment, value * math.exp(half) / second_moment)))
+            out.append(
+                Combination(
+                    "motor.unbalance / (brush.material.youngs_modulus * I_brush_set)",
+                    {**used, "I_brush_set": -1.0},
+                    value / second_moment,
+                    value * sd / second_moment,
+                    (
+                        value * math.exp(-half) / second_moment,
+                        value * math.exp(half) / second_moment,
+                    ),
+                )
+            )
     return out
 
 
@@ -313,22 +349,31 @@ def _common_second_moment(model: RunModel) -> float | None:
 
 def _statement(model: RunModel, stats: FitStatistics, combos: list[Combination]) -> str:
     if stats.identifiable.all():
-        return ("every fitted parameter is identifiable from these runs (the scaled Jacobian has "
-                f"full rank {len(model.params)})")
+        return (
+            "every fitted parameter is identifiable from these runs (the scaled Jacobian has "
+            f"full rank {len(model.params)})"
+        )
     lost = [prm.path for prm, ok in zip(model.params, stats.identifiable, strict=True) if not ok]
-    text = (f"not separately identifiable: {', '.join(lost)} (the scaled Jacobian determines "
-            f"{stats.determined.shape[1]} of {len(model.params)} directions)")
+    text = (
+        f"not separately identifiable: {', '.join(lost)} (the scaled Jacobian determines "
+        f"{stats.determined.shape[1]} of {len(model.params)} directions)"
+    )
     if combos:
         text += "; the data determine " + " and ".join(c.expression for c in combos[:1])
-        text += (" instead; in the quasi-static range the speed depends on m r / (E I) only"
-                 if "motor.unbalance / brush.material.youngs_modulus" in combos[0].expression
-                 else " instead")
-    return text + ". Their values in the calibrated spec are the smallest change from the " \
+        text += (
+            " instead; in the quasi-static range the speed depends on m r / (E I) only"
+            if "motor.unbalance / brush.material.youngs_modulus" in combos[0].expression
+            else " instead"
+        )
+    return (
+        text + ". Their values in the calibrated spec are the smallest change from the "
         "spec's that fits the data."
+    )
 
 
-def _result(spec, measurements, model, measured, weights, known, used, checks, solution,
-            starts) -> CalibrationResult:
+def _result(
+    spec, measurements, model, measured, weights, known, used, checks, solution, starts
+) -> CalibrationResult:
     velocity, jac = model.predict(solution.q)
     residual = (velocity - measured) / weights
     stats = fit_statistics((jac / weights[:, None])[used], residual[used], known)
@@ -338,9 +383,16 @@ def _result(spec, measurements, model, measured, weights, known, used, checks, s
         if stats.identifiable[i]:
             sd = math.sqrt(max(stats.covariance[i, i], 0.0))
             half = stats.quantile * sd
-            estimates.append(ParameterEstimate(prm.path, value, prm.initial, value * sd,
-                                               (value * math.exp(-half), value * math.exp(half)),
-                                               True))
+            estimates.append(
+                ParameterEstimate(
+                    prm.path,
+                    value,
+                    prm.initial,
+                    value * sd,
+                    (value * math.exp(-half), value * math.exp(half)),
+                    True,
+                )
+            )
         else:
             estimates.append(ParameterEstimate(prm.path, value, prm.initial, None, None, False))
     combos = _combinations(model, stats, solution.q)
@@ -351,26 +403,54 @@ def _result(spec, measurements, model, measured, weights, known, used, checks, s
     runs = []
     for k, run in enumerate(measurements.runs):
         ok, note = checks[k]
-        runs.append(RunResult(
-            run.row, run.source, dict(run.settings), run.velocity, run.velocity_std,
-            float(velocity[k]) if ok else None, float(velocity[k] - measured[k]) if ok else None,
-            ok, bool(used[k]), bool(used[k] and abs(standardized[k]) > OUTLIER_Z),
-            note or (f"outlier: {standardized[k]:+.2g} standard deviations"
-                     if used[k] and abs(standardized[k]) > OUTLIER_Z else "")))
+        runs.append(
+            RunResult(
+                run.row,
+                run.source,
+                dict(run.settings),
+                run.velocity,
+                run.velocity_std,
+                float(velocity[k]) if ok else None,
+                float(velocity[k] - measured[k]) if ok else None,
+                ok,
+                bool(used[k]),
+                bool(used[k] and abs(standardized[k]) > OUTLIER_Z),
+                note
+                or (
+                    f"outlier: {standardized[k]:+.2g} standard deviations"
+                    if used[k] and abs(standardized[k]) > OUTLIER_Z
+                    else ""
+                ),
+            )
+        )
     rms = math.sqrt(float(np.mean((velocity - measured)[used] ** 2)))
     return CalibrationResult(
-        name=spec.name, parameters=tuple(estimates), identifiable=bool(stats.identifiable.all()),
-        statement=_statement(model, stats, combos), combinations=tuple(combos),
-        correlation={a: {b: round(float(corr[i, j]), 6) for j, b in enumerate(paths)}
-                     for i, a in enumerate(paths)},
-        residual_rms=rms, runs=tuple(runs), sigma_note=stats.note,
+        name=spec.name,
+        parameters=tuple(estimates),
+        identifiable=bool(stats.identifiable.all()),
+        statement=_statement(model, stats, combos),
+        combinations=tuple(combos),
+        correlation={
+            a: {b: round(float(corr[i, j]), 6) for j, b in enumerate(paths)}
+            for i, a in enumerate(paths)
+        },
+        residual_rms=rms,
+        runs=tuple(runs),
+        sigma_note=stats.note,
         singular_values=tuple(float(s) for s in stats.singular_values),
         condition_number=stats.condition_number,
-        solver={"method": "projected Levenberg-Marquardt, exact CasADi Jacobian",
-                "starts": starts, "iterations": solution.iterations,
-                "cost": solution.cost, "dof": stats.dof},
-        data={"source": measurements.source, "sha256": measurements.sha256,
-              "kind": measurements.kind},
+        solver={
+            "method": "projected Levenberg-Marquardt, exact CasADi Jacobian",
+            "starts": starts,
+            "iterations": solution.iterations,
+            "cost": solution.cost,
+            "dof": stats.dof,
+        },
+        data={
+            "source": measurements.source,
+            "sha256": measurements.sha256,
+            "kind": measurements.kind,
+        },
         model=spec.model,
     )
 

@@ -75,8 +75,9 @@ class Parameter:
         return math.log(self.lower / self.initial), math.log(self.upper / self.initial)
 
 
-def parameters(spec: Spec, paths: tuple[str, ...],
-               varied: tuple[str, ...]) -> tuple[Parameter, ...]:
+def parameters(
+    spec: Spec, paths: tuple[str, ...], varied: tuple[str, ...]
+) -> tuple[Parameter, ...]:
     """The parameters of a fit, checked against the spec and the data.
 
     Raises
@@ -88,15 +89,21 @@ def parameters(spec: Spec, paths: tuple[str, ...],
     out = []
     for path in paths:
         if path not in FITTABLE:
-            raise InputError(f"--fit: {path!r} is not a parameter calibrate can fit "
-                             f"(choose from {', '.join(FITTABLE)})")
+            raise InputError(
+                f"--fit: {path!r} is not a parameter calibrate can fit "
+                f"(choose from {', '.join(FITTABLE)})"
+            )
         if path in varied:
-            raise InputError(f"--fit: {path} is a column of the data (it was set per run); "
-                             "a fitted parameter must be the same in every run")
+            raise InputError(
+                f"--fit: {path} is a column of the data (it was set per run); "
+                "a fitted parameter must be the same in every run"
+            )
         value = spec.get(path)
         if not isinstance(value, (int, float)) or not value > 0:
-            raise InputError(f"--fit: {path} must be a positive number in the spec to be "
-                             "fitted as a factor on it")
+            raise InputError(
+                f"--fit: {path} must be a positive number in the spec to be "
+                "fitted as a factor on it"
+            )
         low, high, ceiling, _ = FITTABLE[path]
         upper = value * high if ceiling is None else min(value * high, ceiling)
         out.append(Parameter(path, float(value), float(value) * low, float(upper)))
@@ -120,8 +127,10 @@ def run_spec(spec: Spec, run: Run) -> Spec:
     try:
         Design.from_spec(fixed)
     except SpecError as exc:
-        raise InputError(f"{run.source}: {exc.path} is a range in the spec and not a column "
-                         "of the data; give it a value (in the spec or as a column)") from None
+        raise InputError(
+            f"{run.source}: {exc.path} is a range in the spec and not a column "
+            "of the data; give it a value (in the spec or as a column)"
+        ) from None
     return fixed
 
 
@@ -135,8 +144,15 @@ def symbolic_velocity(fixed: Spec, params: tuple[Parameter, ...], q: casadi.SX) 
     stiffness = brush.bending_stiffness * factors.get("brush.material.youngs_modulus", one)
     mass = brush.brush_mass * factors.get("brush.material.density", one)
     proxy = cast(Spec, _Proxy(fixed, overrides))  # reads as a Spec, the paths replaced
-    terms = design_terms(proxy, design.brush_length, design.inclination, design.motor_speed,
-                         stiffness, mass, brush.fiber_distance)
+    terms = design_terms(
+        proxy,
+        design.brush_length,
+        design.inclination,
+        design.motor_speed,
+        stiffness,
+        mass,
+        brush.fiber_distance,
+    )
     return casadi.SX(terms["velocity"])
 
 
@@ -152,16 +168,17 @@ class RunModel:
         """Predicted speeds (n,) and their Jacobian (n, p) at log factors ``q`` (p,)."""
         values, jacobian = self.function(np.asarray(q, dtype=float))
         return np.asarray(values, dtype=float).ravel(), np.asarray(jacobian, dtype=float).reshape(
-            len(self.specs), len(self.params))
+            len(self.specs), len(self.params)
+        )
 
     def values(self, q: np.ndarray) -> dict[str, float]:
         """Parameter values (SI) at ``q``."""
-        return {p.path: p.initial * math.exp(float(qi)) for p, qi in zip(self.params, q,
-                                                                         strict=True)}
+        return {
+            p.path: p.initial * math.exp(float(qi)) for p, qi in zip(self.params, q, strict=True)
+        }
 
 
-def build_model(spec: Spec, measurements: Measurements,
-                params: tuple[Parameter, ...]) -> RunModel:
+def build_model(spec: Spec, measurements: Measurements, params: tuple[Parameter, ...]) -> RunModel:
     """The CasADi prediction of every run (exact derivatives by algorithmic differentiation).
 
     The same spec, settings and parameters give the same model, so a repeated fit
@@ -181,11 +198,14 @@ def _cached_model(spec: Spec, settings: tuple, params: tuple[Parameter, ...]) ->
 
 def _model(spec: Spec, settings: tuple, params: tuple[Parameter, ...]) -> RunModel:
     q = casadi.SX.sym("q", len(params))
-    specs = tuple(run_spec(spec, Run(i + 1, f"run {i + 1}", dict(items), 0.0, None))
-                  for i, items in enumerate(settings))
+    specs = tuple(
+        run_spec(spec, Run(i + 1, f"run {i + 1}", dict(items), 0.0, None))
+        for i, items in enumerate(settings)
+    )
     velocities = casadi.vertcat(*[symbolic_velocity(s, params, q) for s in specs])
-    function = casadi.Function("calibration_runs", [q],
-                               [velocities, casadi.jacobian(velocities, q)])
+    function = casadi.Function(
+        "calibration_runs", [q], [velocities, casadi.jacobian(velocities, q)]
+    )
     return RunModel(params, specs, function)
 
 
@@ -207,11 +227,16 @@ def validity(fixed: Spec, values: dict[str, float]) -> tuple[bool, str]:
         detail = report.get("regime_detail") or {}
         return False, f"regime {report.get('regime')}: {detail.get('reason') or 'not regime I'}"
     if report.get("within_model") is False or regime1.get("within_model") is False:
-        return False, str(report.get("outside_model_reason") or regime1.get("model_note")
-                          or "outside the regime I model")
+        return False, str(
+            report.get("outside_model_reason")
+            or regime1.get("model_note")
+            or "outside the regime I model"
+        )
     if report.get("slips") is False:
-        return True, ("the model's slip condition says the tips hold on the floor here; the "
-                      "step model is fitted to the measured motion regardless")
+        return True, (
+            "the model's slip condition says the tips hold on the floor here; the "
+            "step model is fitted to the measured motion regardless"
+        )
     return True, ""
 
 
@@ -221,7 +246,14 @@ def resonance_ratios(specs: tuple[Spec, ...]) -> list[float]:
     for fixed in specs:
         design = Design.from_spec(fixed)
         brush = brush_set(design)
-        terms = design_terms(fixed, design.brush_length, design.inclination, design.motor_speed,
-                             brush.bending_stiffness, brush.brush_mass, brush.fiber_distance)
+        terms = design_terms(
+            fixed,
+            design.brush_length,
+            design.inclination,
+            design.motor_speed,
+            brush.bending_stiffness,
+            brush.brush_mass,
+            brush.fiber_distance,
+        )
         out.append(float(terms["resonance_error"]) + 1.0)
     return out

@@ -94,26 +94,46 @@ class CalibrationResult:
             "format": 1,
             "name": self.name,
             "model": self.model,
-            "parameters": {p.path: {
-                "value": p.value, "initial": p.initial, "std": p.std,
-                "ci95": list(p.ci95) if p.ci95 is not None else None,
-                "identifiable": p.identifiable,
-            } for p in self.parameters},
+            "parameters": {
+                p.path: {
+                    "value": p.value,
+                    "initial": p.initial,
+                    "std": p.std,
+                    "ci95": list(p.ci95) if p.ci95 is not None else None,
+                    "identifiable": p.identifiable,
+                }
+                for p in self.parameters
+            },
             "identifiable": self.identifiable,
             "identifiability": self.statement,
-            "combinations": [{
-                "expression": c.expression, "exponents": dict(c.exponents), "value": c.value,
-                "std": c.std, "ci95": list(c.ci95),
-            } for c in self.combinations],
+            "combinations": [
+                {
+                    "expression": c.expression,
+                    "exponents": dict(c.exponents),
+                    "value": c.value,
+                    "std": c.std,
+                    "ci95": list(c.ci95),
+                }
+                for c in self.combinations
+            ],
             "correlation": self.correlation,
             "residual_rms_m_s": self.residual_rms,
-            "runs": [{
-                "row": r.row, "source": r.source, "settings": dict(r.settings),
-                "measured_m_s": r.measured, "measured_std_m_s": r.std,
-                "predicted_m_s": r.predicted, "residual_m_s": r.residual,
-                "within_model": r.within_model, "used": r.used, "outlier": r.outlier,
-                "note": r.note,
-            } for r in self.runs],
+            "runs": [
+                {
+                    "row": r.row,
+                    "source": r.source,
+                    "settings": dict(r.settings),
+                    "measured_m_s": r.measured,
+                    "measured_std_m_s": r.std,
+                    "predicted_m_s": r.predicted,
+                    "residual_m_s": r.residual,
+                    "within_model": r.within_model,
+                    "used": r.used,
+                    "outlier": r.outlier,
+                    "note": r.note,
+                }
+                for r in self.runs
+            ],
             "n_runs": len(self.runs),
             "n_used": self.n_used,
             "uncertainty": self.sigma_note,

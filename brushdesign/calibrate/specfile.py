@@ -45,8 +45,10 @@ def _replace_on_line(text: str, line: int, key: str, new: str) -> str:
 def _material_mapping(name: str, values: dict[str, str]) -> str:
     raw = dict(material_library()[name])
     raw.update(values)
-    body = ", ".join(f"{key}: {raw[key]}" for key in ("youngs_modulus", "density",
-                                                      "yield_strength", "damping_ratio"))
+    body = ", ".join(
+        f"{key}: {raw[key]}"
+        for key in ("youngs_modulus", "density", "yield_strength", "damping_ratio")
+    )
     return "{" + body + "}"
 
 
@@ -88,8 +90,11 @@ def _header(result: CalibrationResult, data_name: str) -> str:
         f"{result.residual_rms:.3g} m/s; uncertainty {result.sigma_note}",
     ]
     for p in result.parameters:
-        interval = (f"95 % interval [{p.ci95[0]:.4g}, {p.ci95[1]:.4g}]" if p.ci95 is not None
-                    else "not identifiable on its own")
+        interval = (
+            f"95 % interval [{p.ci95[0]:.4g}, {p.ci95[1]:.4g}]"
+            if p.ci95 is not None
+            else "not identifiable on its own"
+        )
         lines.append(f"#   {p.path}: {p.value:.5g} (spec {p.initial:.5g}), {interval}")
     for c in result.combinations:
         lines.append(f"#   {c.expression} = {c.value:.5g} +- {c.std:.2g} (1 std)")

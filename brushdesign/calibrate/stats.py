@@ -102,14 +102,18 @@ def fit_statistics(jacobian: np.ndarray, residuals: np.ndarray, known_sigma: boo
         scale2, note = 1.0, "from the runs' velocity_std"
         if dof > 0 and chi2 > sps.chi2.ppf(0.99, dof):
             scale2 = chi2 / dof
-            note = (f"from the runs' velocity_std scaled by sqrt(chi^2 / dof) = "
-                    f"{math.sqrt(scale2):.3g}: the scatter exceeds the stated uncertainties")
+            note = (
+                f"from the runs' velocity_std scaled by sqrt(chi^2 / dof) = "
+                f"{math.sqrt(scale2):.3g}: the scatter exceeds the stated uncertainties"
+            )
         quantile = float(sps.norm.ppf(0.975)) if scale2 == 1.0 else float(sps.t.ppf(0.975, dof))
     else:
         scale2 = chi2 / dof if dof > 0 else math.inf
         quantile = float(sps.t.ppf(0.975, dof)) if dof > 0 else math.inf
-        note = (f"a constant relative error, estimated from the scatter about the fit ({dof} "
-                "degrees of freedom)")
+        note = (
+            f"a constant relative error, estimated from the scatter about the fit ({dof} "
+            "degrees of freedom)"
+        )
     sigma = math.sqrt(scale2)
     determined_mask = np.zeros(p, dtype=bool)
     for j in range(rank):
@@ -118,14 +122,15 @@ def fit_statistics(jacobian: np.ndarray, residuals: np.ndarray, known_sigma: boo
     inverse = np.zeros(p)
     inverse[determined_mask] = 1.0 / s[determined_mask] ** 2
     covariance = scale2 * (v * inverse) @ v.T
-    identifiable = (np.linalg.norm(null, axis=1) < 1e-6 if null.size
-                    else np.ones(p, dtype=bool))
+    identifiable = np.linalg.norm(null, axis=1) < 1e-6 if null.size else np.ones(p, dtype=bool)
     projector = jacobian @ (v * inverse) @ v.T @ jacobian.T if n else np.zeros((0, 0))
     leverage = np.clip(np.diag(projector), 0.0, 1.0 - 1e-12) if n else np.zeros(0)
-    standardized = residuals / (sigma * np.sqrt(1.0 - leverage)) if math.isfinite(sigma) else (
-        np.zeros(n))
-    return FitStatistics(covariance, quantile, sigma, s, basis, null, identifiable,
-                         standardized, chi2, dof, note)
+    standardized = (
+        residuals / (sigma * np.sqrt(1.0 - leverage)) if math.isfinite(sigma) else (np.zeros(n))
+    )
+    return FitStatistics(
+        covariance, quantile, sigma, s, basis, null, identifiable, standardized, chi2, dof, note
+    )
 
 
 def combination_vectors(stats: FitStatistics) -> list[np.ndarray]:

@@ -21,8 +21,7 @@ from brushdesign import __version__, interrupts
 from brushdesign.errors import BrushDesignError, InfeasibleError, InputError, SpecError
 
 COMMANDS: tuple[str, ...]
-COMMANDS = ("analyze", "optimize", "sweep", "track", "cad", "report", "swarm", "spec",
-            "completion")
+COMMANDS = ("analyze", "optimize", "sweep", "track", "cad", "report", "swarm", "spec", "completion")
 COMMANDS += ("mjcf", "simulate", "calibrate", "tolerance", "components")
 
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT, EXIT_INFEASIBLE = 0, 1, 2, 3
@@ -73,18 +72,30 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
     return parser
 
 
-def _add_verbosity(parser: argparse.ArgumentParser,
-                   subparsers: argparse._SubParsersAction) -> None:
+def _add_verbosity(parser: argparse.ArgumentParser, subparsers: argparse._SubParsersAction) -> None:
     """``-q/--quiet`` and ``-v/--verbose``, before or after the sub-command."""
-    for target, default in [(parser, 0)] + [(sub, argparse.SUPPRESS)
-                                             for sub in subparsers.choices.values()]:
+    for target, default in [(parser, 0)] + [
+        (sub, argparse.SUPPRESS) for sub in subparsers.choices.values()
+    ]:
         group = target.add_mutually_exclusive_group()
-        group.add_argument("-q", "--quiet", dest="verbosity", action="store_const", const=-1,
-                           default=default,
-                           help="no progress or notes on stderr (results and errors stay)")
-        group.add_argument("-v", "--verbose", dest="verbosity", action="store_const", const=1,
-                           default=default,
-                           help="also timings, solver details and tracebacks of internal errors")
+        group.add_argument(
+            "-q",
+            "--quiet",
+            dest="verbosity",
+            action="store_const",
+            const=-1,
+            default=default,
+            help="no progress or notes on stderr (results and errors stay)",
+        )
+        group.add_argument(
+            "-v",
+            "--verbose",
+            dest="verbosity",
+            action="store_const",
+            const=1,
+            default=default,
+            help="also timings, solver details and tracebacks of internal errors",
+        )
 
 
 def _one_line(exc: BaseException) -> str:
@@ -100,7 +111,7 @@ def _shorten(token: str, limit: int = 300) -> str:
     """A very long word of a message (a number of thousands of digits) cut short."""
     if len(token) <= limit:
         return token
-    return f"{token[:limit // 2]}...({len(token)} characters)"
+    return f"{token[: limit // 2]}...({len(token)} characters)"
 
 
 def _os_error(exc: OSError) -> str:
@@ -123,8 +134,12 @@ def _quiet_stdout() -> None:
 def _located(exc: InputError, args: argparse.Namespace) -> InputError:
     """A spec-field error found past loading (in the physics) names the input file too."""
     source = getattr(args, "spec", None) or getattr(args, "design", None)
-    if (isinstance(exc, SpecError) and not exc.file and source
-            and not (exc.path or "").startswith("-")):
+    if (
+        isinstance(exc, SpecError)
+        and not exc.file
+        and source
+        and not (exc.path or "").startswith("-")
+    ):
         return exc.located(str(source))
     return exc
 
@@ -188,8 +203,11 @@ def _main(args_list: list[str]) -> int:
     except Exception as exc:  # a bug of the tool, not the user's input
         if os.environ.get("BRUSHDESIGN_DEBUG") or int(getattr(args, "verbosity", 0) or 0) > 0:
             raise
-        print(f"internal error: {type(exc).__name__}: {_one_line(exc)} (a bug in brushdesign; "
-              "set BRUSHDESIGN_DEBUG=1 for the traceback)", file=sys.stderr)
+        print(
+            f"internal error: {type(exc).__name__}: {_one_line(exc)} (a bug in brushdesign; "
+            "set BRUSHDESIGN_DEBUG=1 for the traceback)",
+            file=sys.stderr,
+        )
         return EXIT_FAILURE
     finally:
         restore_columns()

@@ -16,16 +16,25 @@ from brushdesign.spec import Design, display
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
-        "analyze", help="evaluate a design whose variables are all fixed",
+        "analyze",
+        help="evaluate a design whose variables are all fixed",
         description="Evaluate a fixed design (a spec or a design.json): both regime I "
         "models, regime II hopping, margins and the regime.",
     )
     parser.add_argument("spec", help="spec YAML or design.json")
-    parser.add_argument("--set", action="append", metavar="KEY=VALUE", dest="sets",
-                        help="fix a field, e.g. --set brush.length=12mm (repeatable)")
+    parser.add_argument(
+        "--set",
+        action="append",
+        metavar="KEY=VALUE",
+        dest="sets",
+        help="fix a field, e.g. --set brush.length=12mm (repeatable)",
+    )
     parser.add_argument("--json", action="store_true", help="print one JSON object in SI")
-    parser.add_argument("--check", action="store_true",
-                        help="exit 3 when any margin fails (default: exit 0 with the numbers)")
+    parser.add_argument(
+        "--check",
+        action="store_true",
+        help="exit 3 when any margin fails (default: exit 0 with the numbers)",
+    )
     parser.set_defaults(run=run)
 
 
@@ -42,9 +51,11 @@ def run(args: argparse.Namespace) -> int:
     if failures and getattr(args, "check", False):
         import sys
 
-        print(f"check: {len(failures)} margin{'s' if len(failures) > 1 else ''} "
-              f"not met ({', '.join(line.split(' ', 1)[0] for line in failures)})",
-              file=sys.stderr)
+        print(
+            f"check: {len(failures)} margin{'s' if len(failures) > 1 else ''} "
+            f"not met ({', '.join(line.split(' ', 1)[0] for line in failures)})",
+            file=sys.stderr,
+        )
         return 3
     return 0
 
@@ -58,24 +69,28 @@ def margin_failures(p: Performance, spec: object) -> list[str]:
         if not value < 1.0:
             continue
         if name == "stress":
-            why = (f"safety factor {p.stress_safety_factor:.3g} < "
-                   f"{limits.stress_safety_factor:.3g}")
+            why = f"safety factor {p.stress_safety_factor:.3g} < {limits.stress_safety_factor:.3g}"
         elif name == "liftoff":
-            why = (f"lift-off ratio m r w^2 / (M g) {p.liftoff_ratio:.3g} > 1 / "
-                   f"{limits.liftoff_margin:.3g} = {1 / limits.liftoff_margin:.3g}")
+            why = (
+                f"lift-off ratio m r w^2 / (M g) {p.liftoff_ratio:.3g} > 1 / "
+                f"{limits.liftoff_margin:.3g} = {1 / limits.liftoff_margin:.3g}"
+            )
         elif name in ("bend_static", "bend_dynamic"):
             angle = r1["bend_angle_rad" if name == "bend_static" else "bend_amplitude_rad"]
             words = "static bend angle" if name == "bend_static" else "dynamic bend amplitude"
-            why = (f"{words} {math.degrees(angle):.3g} deg > "
-                   f"{math.degrees(limits.max_bend_angle):.3g} deg")
+            why = (
+                f"{words} {math.degrees(angle):.3g} deg > "
+                f"{math.degrees(limits.max_bend_angle):.3g} deg"
+            )
         else:
             why = f"margin {value:.3g} < 1"
         lines.append(f"{name} ({why})")
     return lines
 
 
-def print_table(p: Performance, console: Console | None = None,
-                quasi_static_ratio: float = 3.0) -> None:
+def print_table(
+    p: Performance, console: Console | None = None, quasi_static_ratio: float = 3.0
+) -> None:
     """A readable summary of a :class:`Performance`."""
     console = console or Console()
     table = Table(title=f"{escape(p.name)}  (model: {escape(p.model)})", show_header=True)
@@ -88,23 +103,29 @@ def print_table(p: Performance, console: Console | None = None,
         ("inclination", f"{math.degrees(d['inclination_rad']):.3g} deg"),
         ("motor speed", f"{d['motor_speed_rad_s'] * 60 / (2 * math.pi):.5g} rpm"),
         ("bristles per set", f"{d['bristle_count']}"),
-        ("velocity (" + p.model + ")",
-         f"{p.velocity_m_s * 100:.4g} cm/s" if p.velocity_m_s is not None
-         else f"outside the model: {p.outside_model_reason}"),
+        (
+            "velocity (" + p.model + ")",
+            f"{p.velocity_m_s * 100:.4g} cm/s"
+            if p.velocity_m_s is not None
+            else f"outside the model: {p.outside_model_reason}",
+        ),
         ("  quasi-static", _speed(speeds["quasi-static"])),
         ("  resonant (body on brushes)", _speed(speeds["resonant"])),
-        ("first mode (body on brushes)", display.show("natural_frequency",
-                                                      p.modes["body_rad_s"] / (2 * math.pi))
-         + f" ({display.show('motor.speed', p.modes['body_rad_s'])})"),
-        ("brush's own mode", display.show("natural_frequency",
-                                          p.modes["brush_rad_s"] / (2 * math.pi))
-         + f" ({display.show('motor.speed', p.modes['brush_rad_s'])})"),
+        (
+            "first mode (body on brushes)",
+            display.show("natural_frequency", p.modes["body_rad_s"] / (2 * math.pi))
+            + f" ({display.show('motor.speed', p.modes['body_rad_s'])})",
+        ),
+        (
+            "brush's own mode",
+            display.show("natural_frequency", p.modes["brush_rad_s"] / (2 * math.pi))
+            + f" ({display.show('motor.speed', p.modes['brush_rad_s'])})",
+        ),
         ("motor / first mode", f"{p.frequency_ratio:.3g}"),
         ("static bend angle", f"{math.degrees(p.regime1['bend_angle_rad']):.3g} deg"),
         ("dynamic bend amplitude", f"{math.degrees(p.regime1['bend_amplitude_rad']):.3g} deg"),
         ("sag under the weight", f"{math.degrees(p.regime1['sag_angle_rad']):.3g} deg"),
-        ("tips slip", f"{'yes' if p.slips else 'no'} (slip ratio "
-                      f"{p.regime1['slip_ratio']:.3g})"),
+        ("tips slip", f"{'yes' if p.slips else 'no'} (slip ratio {p.regime1['slip_ratio']:.3g})"),
         ("lift-off ratio (per set)", f"{p.liftoff_ratio:.3g}"),
         ("stress safety factor", f"{p.stress_safety_factor:.3g}"),
     ]
@@ -124,11 +145,12 @@ def print_table(p: Performance, console: Console | None = None,
         console.print(f"note: {note}")
     failing = [k for k, v in p.margins.items() if v < 1.0]
     if failing:
-        console.print("[yellow]margins not met:[/yellow] " + ", ".join(
-            f"{k} ({v:.3g})" for k, v in p.margins.items() if v < 1.0))
+        console.print(
+            "[yellow]margins not met:[/yellow] "
+            + ", ".join(f"{k} ({v:.3g})" for k, v in p.margins.items() if v < 1.0)
+        )
 
 
 def _speed(value: float | None) -> str:
     """A model's speed in cm/s, or why none is shown."""
     return "not given (outside that model)" if value is None else f"{value * 100:.4g} cm/s"
-

@@ -32,12 +32,13 @@ def bounded_int(low: int, high: int) -> Callable[[str], int]:
         digits = stripped.lstrip("+-")
         if not digits.isdigit() or not digits.isascii() or len(digits) > 30:
             raise argparse.ArgumentTypeError(
-                f"invalid int value: {_shown(text)} (expected a whole number from {low} to "
-                f"{high})")
+                f"invalid int value: {_shown(text)} (expected a whole number from {low} to {high})"
+            )
         value = int(stripped)
         if not low <= value <= high:
             raise argparse.ArgumentTypeError(
-                f"{value} is out of range: must be at least {low} and at most {high}")
+                f"{value} is out of range: must be at least {low} and at most {high}"
+            )
         return value
 
     parse.__name__ = "whole number"  # argparse names the type in its messages
@@ -47,10 +48,15 @@ def bounded_int(low: int, high: int) -> Callable[[str], int]:
 def seed(text: str) -> int:
     """An argparse ``type`` for a seed: a non-negative integer up to :data:`MAX_SEED`."""
     stripped = text.strip()
-    if not stripped.isdigit() or not stripped.isascii() or len(stripped) > 10 or int(
-            stripped) > MAX_SEED:
+    if (
+        not stripped.isdigit()
+        or not stripped.isascii()
+        or len(stripped) > 10
+        or int(stripped) > MAX_SEED
+    ):
         raise argparse.ArgumentTypeError(
-            f"a seed is a non-negative integer up to {MAX_SEED}, got {_shown(text)}")
+            f"a seed is a non-negative integer up to {MAX_SEED}, got {_shown(text)}"
+        )
     return int(stripped)
 
 

@@ -38,9 +38,10 @@ complete -o filenames -F _brushdesign brushdesign
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
-        "completion", help="print a shell completion script",
+        "completion",
+        help="print a shell completion script",
         description="Print a completion script for the shell; enable it with "
-        "eval \"$(brushdesign completion bash)\" in ~/.bashrc (zsh: after "
+        'eval "$(brushdesign completion bash)" in ~/.bashrc (zsh: after '
         "'autoload -U bashcompinit && bashcompinit').",
     )
     parser.add_argument("shell", choices=("bash", "zsh"), help="the shell")
@@ -57,10 +58,13 @@ def bash_script() -> str:
 
     parser = build_parser()
     sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
-    cases = "\n".join(f'        {name}) options="{" ".join(_options(child))}" ;;'
-                      for name, child in sub.choices.items())
-    return _TEMPLATE.format(cases=cases, commands=" ".join(sub.choices),
-                            global_options=" ".join(_options(parser)))
+    cases = "\n".join(
+        f'        {name}) options="{" ".join(_options(child))}" ;;'
+        for name, child in sub.choices.items()
+    )
+    return _TEMPLATE.format(
+        cases=cases, commands=" ".join(sub.choices), global_options=" ".join(_options(parser))
+    )
 
 
 def run(args: argparse.Namespace) -> int:

@@ -10,21 +10,35 @@ from brushdesign.cli.common import load_input, output_folder, parse_sets
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
-        "mjcf", help="write the design as a MuJoCo model (MJCF)",
+        "mjcf",
+        help="write the design as a MuJoCo model (MJCF)",
         description="Write a self-contained MJCF file: body 'robot' (+x forward) on a free "
         "joint, lumped brush links, eccentric masses on velocity-driven hinges, the floor, "
         "and the settled keyframe 'run'. A spec with ranges is optimized first.",
     )
     parser.add_argument("spec", help="spec YAML or design.json")
-    parser.add_argument("--set", action="append", metavar="KEY=VALUE", dest="sets",
-                        help="fix a field (repeatable)")
-    parser.add_argument("--friction", type=float, default=None, metavar="MU",
-                        help="floor friction coefficient (default: the spec's floor.friction)")
-    parser.add_argument("-o", "--output", metavar="FILE",
-                        help="the file to write (default robot.xml beside a design.json, "
-                        "else reports/<name>/robot.xml)")
-    parser.add_argument("--force", action="store_true",
-                        help="write into a folder holding files brushdesign did not write")
+    parser.add_argument(
+        "--set", action="append", metavar="KEY=VALUE", dest="sets", help="fix a field (repeatable)"
+    )
+    parser.add_argument(
+        "--friction",
+        type=float,
+        default=None,
+        metavar="MU",
+        help="floor friction coefficient (default: the spec's floor.friction)",
+    )
+    parser.add_argument(
+        "-o",
+        "--output",
+        metavar="FILE",
+        help="the file to write (default robot.xml beside a design.json, "
+        "else reports/<name>/robot.xml)",
+    )
+    parser.add_argument(
+        "--force",
+        action="store_true",
+        help="write into a folder holding files brushdesign did not write",
+    )
     parser.set_defaults(run=run)
 
 

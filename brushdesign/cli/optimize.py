@@ -23,29 +23,45 @@ from brushdesign.spec import Design, display
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
-        "optimize", help="choose the design variables of a spec",
+        "optimize",
+        help="choose the design variables of a spec",
         description="Choose every quantity given as {min, max}: among the designs that meet "
         "the targets, the one with the largest smallest margin. Exit 3 when the targets are "
         "out of reach (the closest design is still written, marked infeasible).",
     )
     parser.add_argument("spec", help="spec YAML")
-    parser.add_argument("-o", "--output", metavar="DIR",
-                        help="write everything under DIR: DIR/design.json, DIR/report.html "
-                        "and the parts in DIR/cad/ (default: reports/<name>/ and cad/<name>/ "
-                        "in the current folder)")
+    parser.add_argument(
+        "-o",
+        "--output",
+        metavar="DIR",
+        help="write everything under DIR: DIR/design.json, DIR/report.html "
+        "and the parts in DIR/cad/ (default: reports/<name>/ and cad/<name>/ "
+        "in the current folder)",
+    )
     parser.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     parser.add_argument("--no-report", action="store_true", help="do not build report.html")
     parser.add_argument("--no-cad", action="store_true", help="do not build the parts")
     parser.add_argument("--no-mjcf", action="store_true", help="do not write robot.xml (MuJoCo)")
-    parser.add_argument("--no-simulate", action="store_true",
-                        help="do not run the short MuJoCo simulation (simulation.json)")
-    parser.add_argument("--slice", action="store_true",
-                        help="also check every part with prusa-slicer (as cad does)")
-    parser.add_argument("--force", action="store_true",
-                        help="write into a folder holding files brushdesign did not write")
-    parser.add_argument("--starts", type=bounded_int(1, MAX_STARTS), default=DEFAULT_STARTS,
-                        metavar="N", help=f"multi-start points, 1 to {MAX_STARTS} "
-                        f"(default {DEFAULT_STARTS})")
+    parser.add_argument(
+        "--no-simulate",
+        action="store_true",
+        help="do not run the short MuJoCo simulation (simulation.json)",
+    )
+    parser.add_argument(
+        "--slice", action="store_true", help="also check every part with prusa-slicer (as cad does)"
+    )
+    parser.add_argument(
+        "--force",
+        action="store_true",
+        help="write into a folder holding files brushdesign did not write",
+    )
+    parser.add_argument(
+        "--starts",
+        type=bounded_int(1, MAX_STARTS),
+        default=DEFAULT_STARTS,
+        metavar="N",
+        help=f"multi-start points, 1 to {MAX_STARTS} (default {DEFAULT_STARTS})",
+    )
     parser.set_defaults(run=run)
 
 
@@ -73,10 +89,14 @@ def run(args: argparse.Namespace) -> int:
         if args.json:
             return optimize_spec(current, starts=args.starts)
         with stderr.status("multi-start ...") as status:
+
             def progress(stage: str, done: int, total: int) -> None:
-                status.update(f"multi-start: stage {stage}, start {done}/{total}"
-                              if done < total else f"multi-start: stage {stage} done; "
-                              "explaining and checking the result ...")
+                status.update(
+                    f"multi-start: stage {stage}, start {done}/{total}"
+                    if done < total
+                    else f"multi-start: stage {stage} done; explaining and checking the result ..."
+                )
+
             return optimize_spec(current, starts=args.starts, progress=progress)
 
     closure = None
@@ -88,15 +108,23 @@ def run(args: argparse.Namespace) -> int:
 
             result, closure = close_mass(spec, solve)
     except TipOverError as exc:
-        raise InfeasibleError(f"{spec.source}: the targets are out of reach: the closest design "
-                              f"tips over ({exc.path}: {exc.message}); no design written",
-                              (exc.path or "motor.speed",)) from None
+        raise InfeasibleError(
+            f"{spec.source}: the targets are out of reach: the closest design "
+            f"tips over ({exc.path}: {exc.message}); no design written",
+            (exc.path or "motor.speed",),
+        ) from None
     if not args.json:  # before the table, so it does not land after it
         print_defaults(spec, stderr)
-        stderr.print(f"solver built in {result.timing['build_s'] * 1e3:.1f} ms, solved in "
-                     f"{result.timing['solve_s'] * 1e3:.0f} ms ({result.solver.solves} solves"
-                     + (f", {result.solver.iterations} iterations, final stage "
-                        f"{result.solver.final_stage}" if verbose() else "") + ")")
+        stderr.print(
+            f"solver built in {result.timing['build_s'] * 1e3:.1f} ms, solved in "
+            f"{result.timing['solve_s'] * 1e3:.0f} ms ({result.solver.solves} solves"
+            + (
+                f", {result.solver.iterations} iterations, final stage {result.solver.final_stage}"
+                if verbose()
+                else ""
+            )
+            + ")"
+        )
     files = write_outputs(result, outdir, cad_dir, args, closure)
     if closure is not None and not args.json:
         stderr.print(closure.message())
@@ -116,21 +144,33 @@ def run(args: argparse.Namespace) -> int:
         raise InfeasibleError(
             f"the targets are out of reach (binding: {', '.join(result.binding_names)}); the "
             f"closest design, marked infeasible, is in {files['design']}",
-            result.binding_names, result)
+            result.binding_names,
+            result,
+        )
     if closure is not None and closure.failure is not None:
         failure = closure.failure
         raise InfeasibleError(
-            f"the design is written to {files['design']} but its parts cannot be built: "
-            f"{failure}", (failure.parameter or "geometry",), result)
+            f"the design is written to {files['design']} but its parts cannot be built: {failure}",
+            (failure.parameter or "geometry",),
+            result,
+        )
     if closure is not None and not closure.closes:
-        raise InfeasibleError(f"constraint mass_closure not met: {closure.message()}; the "
-                              f"design is in {files['design']}",
-                              ("mass_closure",), result)
+        raise InfeasibleError(
+            f"constraint mass_closure not met: {closure.message()}; the "
+            f"design is in {files['design']}",
+            ("mass_closure",),
+            result,
+        )
     return 0
 
 
-def write_outputs(result: OptimizationResult, outdir: OutputDir, cad_dir: Path,
-                  args: argparse.Namespace, closure: object = None) -> dict[str, Path]:
+def write_outputs(
+    result: OptimizationResult,
+    outdir: OutputDir,
+    cad_dir: Path,
+    args: argparse.Namespace,
+    closure: object = None,
+) -> dict[str, Path]:
     """design.json, then the parts and the report unless switched off.
 
     ``closure`` (a :class:`brushdesign.cad.closure.MassClosure`) adds the
@@ -144,18 +184,25 @@ def write_outputs(result: OptimizationResult, outdir: OutputDir, cad_dir: Path,
     if closure is not None:
         extra["mass"] = closure.to_json()  # type: ignore[attr-defined]
     else:
-        extra["mass"] = {"used_kg": result.fixed_spec.robot.mass, "built_kg": None,
-                         "source": result.fixed_spec.robot.mass_source}
+        extra["mass"] = {
+            "used_kg": result.fixed_spec.robot.mass,
+            "built_kg": None,
+            "source": result.fixed_spec.robot.mass_source,
+        }
     if failure is not None:
-        extra["build"] = {"status": "not buildable", "part": failure.part,
-                          "parameter": failure.parameter, "message": str(failure)}
+        extra["build"] = {
+            "status": "not buildable",
+            "part": failure.part,
+            "parameter": failure.parameter,
+            "message": str(failure),
+        }
     elif not args.no_cad:
         from brushdesign.cad import write_parts
 
-        parts = OutputDir(cad_dir, force=args.force) if args.output is None else outdir.subdir(
-            "cad")
-        write_parts(result.fixed_spec, parts,
-                    slice_with_slicer=bool(getattr(args, "slice", False)))
+        parts = (
+            OutputDir(cad_dir, force=args.force) if args.output is None else outdir.subdir("cad")
+        )
+        write_parts(result.fixed_spec, parts, slice_with_slicer=bool(getattr(args, "slice", False)))
         extra["build"] = {"status": "built"}
         written["cad"] = parts.path
         listed["cad"] = os.path.relpath(parts.path, outdir.path).replace(os.sep, "/")
@@ -196,8 +243,9 @@ def json_summary(result: OptimizationResult, files: dict[str, Path]) -> dict:
     }
 
 
-def print_summary(result: OptimizationResult, files: dict[str, Path],
-                  console: Console | None = None) -> None:
+def print_summary(
+    result: OptimizationResult, files: dict[str, Path], console: Console | None = None
+) -> None:
     """A readable summary: chosen values, prediction, margins, what binds, sensitivities."""
     console = console or Console()
     colour = "green" if result.feasible else "red"
@@ -207,13 +255,18 @@ def print_summary(result: OptimizationResult, files: dict[str, Path],
     for path, value in result.values.items():
         table.add_row(escape(path), show(path, value) if path != "brush.bristles" else str(value))
     p = result.predicted
-    table.add_row(f"velocity ({p['model']})",
-                  f"outside the model: {p.get('outside_model_reason')}"
-                  if p["velocity_m_s"] is None else show("target.velocity", p["velocity_m_s"]))
+    table.add_row(
+        f"velocity ({p['model']})",
+        f"outside the model: {p.get('outside_model_reason')}"
+        if p["velocity_m_s"] is None
+        else show("target.velocity", p["velocity_m_s"]),
+    )
     table.add_row("target velocity", show("target.velocity", result.spec.target.velocity))
-    table.add_row("first mode (body on brushes)", display.show(
-        "natural_frequency", p["natural_frequency_rad_s"] / (2 * math.pi))
-        + f" ({show('motor.speed', p['natural_frequency_rad_s'])})")
+    table.add_row(
+        "first mode (body on brushes)",
+        display.show("natural_frequency", p["natural_frequency_rad_s"] / (2 * math.pi))
+        + f" ({show('motor.speed', p['natural_frequency_rad_s'])})",
+    )
     table.add_row("motor / first mode", number(p["resonance_ratio"], 4))
     table.add_row("regime", p["regime"])
     for name, value in result.margins.items():
@@ -242,6 +295,9 @@ def print_defaults(spec: object, console: Console) -> None:
 
     filled = defaults_filled(spec)
     if filled:
-        console.print("defaults used (not in the spec): "
-                      + ", ".join(f"{path} = {value}" for path, value in filled),
-                      soft_wrap=True, highlight=False)
+        console.print(
+            "defaults used (not in the spec): "
+            + ", ".join(f"{path} = {value}" for path, value in filled),
+            soft_wrap=True,
+            highlight=False,
+        )

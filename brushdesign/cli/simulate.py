@@ -17,29 +17,58 @@ MAP_NAME = "validity_map.json"
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
-        "simulate", help="run the design in the MuJoCo physics engine",
+        "simulate",
+        help="run the design in the MuJoCo physics engine",
         description="Write the design as a MuJoCo model (robot.xml), settle it on its "
         "brushes, run it with the motors on at three timesteps, and compare the measured "
         "speed with the fast model. A spec with ranges is optimized first.",
     )
     parser.add_argument("spec", help="spec YAML or design.json")
-    parser.add_argument("--set", action="append", metavar="KEY=VALUE", dest="sets",
-                        help="fix a field, e.g. --set motor.speed=9000rpm (repeatable)")
-    parser.add_argument("--duration", default="2 s", metavar="TIME",
-                        help="simulated time from the settled keyframe, with unit; the "
-                        "first quarter is discarded as start-up (default 2 s)")
-    parser.add_argument("--friction", type=float, default=None, metavar="MU",
-                        help="floor friction coefficient (default: the spec's floor.friction)")
-    parser.add_argument("--no-study", action="store_true",
-                        help="run the file's timestep only (no timestep or contact study)")
-    parser.add_argument("--sweep", metavar="motor.speed=A:B:N", default=None,
-                        help="validity map: fast model against the engine at N motor speeds "
-                        "from A to B (with units, e.g. 30rad/s:600rad/s:8)")
+    parser.add_argument(
+        "--set",
+        action="append",
+        metavar="KEY=VALUE",
+        dest="sets",
+        help="fix a field, e.g. --set motor.speed=9000rpm (repeatable)",
+    )
+    parser.add_argument(
+        "--duration",
+        default="2 s",
+        metavar="TIME",
+        help="simulated time from the settled keyframe, with unit; the "
+        "first quarter is discarded as start-up (default 2 s)",
+    )
+    parser.add_argument(
+        "--friction",
+        type=float,
+        default=None,
+        metavar="MU",
+        help="floor friction coefficient (default: the spec's floor.friction)",
+    )
+    parser.add_argument(
+        "--no-study",
+        action="store_true",
+        help="run the file's timestep only (no timestep or contact study)",
+    )
+    parser.add_argument(
+        "--sweep",
+        metavar="motor.speed=A:B:N",
+        default=None,
+        help="validity map: fast model against the engine at N motor speeds "
+        "from A to B (with units, e.g. 30rad/s:600rad/s:8)",
+    )
     parser.add_argument("--json", action="store_true", help="print one JSON object in SI")
-    parser.add_argument("-o", "--output", metavar="DIR",
-                        help="write here (default: beside a design.json, else reports/<name>/)")
-    parser.add_argument("--force", action="store_true",
-                        help="write into a folder holding files brushdesign did not write")
+    parser.add_argument(
+        "-o",
+        "--output",
+        metavar="DIR",
+        help="write here (default: beside a design.json, else reports/<name>/)",
+    )
+    parser.add_argument(
+        "--force",
+        action="store_true",
+        help="write into a folder holding files brushdesign did not write",
+    )
     parser.set_defaults(run=run)
 
 
@@ -86,8 +115,11 @@ def design_of(spec, stream=None):
     from brushdesign.optimize import optimize_spec
 
     result = optimize_spec(spec)
-    print(f"{spec.name}: the spec has ranges; simulating the design optimize chooses "
-          f"({result.status})", file=stream or sys.stderr)
+    print(
+        f"{spec.name}: the spec has ranges; simulating the design optimize chooses "
+        f"({result.status})",
+        file=stream or sys.stderr,
+    )
     return Design.from_spec(result.fixed_spec)
 
 
@@ -107,21 +139,31 @@ def run(args: argparse.Namespace) -> int:
     started = time.perf_counter()
     if speeds is not None:
         points = validity_map(design, speeds, duration=duration, friction=args.friction)
-        path = outdir.write_json(MAP_NAME, {"engine": "mujoco", "name": spec.name,
-                                            "duration_s": duration, "points": list(points)})
+        path = outdir.write_json(
+            MAP_NAME,
+            {"engine": "mujoco", "name": spec.name, "duration_s": duration, "points": list(points)},
+        )
         if args.json:
             print_json({"name": spec.name, "duration_s": duration, "points": list(points)})
         else:
             print_map(points)
             print(f"wrote {path}")
-        print(f"{len(points)} runs in {time.perf_counter() - started:.1f} s wall time",
-              file=sys.stderr)
+        print(
+            f"{len(points)} runs in {time.perf_counter() - started:.1f} s wall time",
+            file=sys.stderr,
+        )
         return 0
     model, keyframe, xml = settled_mjcf(design, friction=args.friction)
     mjcf_path = outdir.write_text(MJCF_NAME, xml)
-    result = simulate(design, duration=duration, study=(1,) if args.no_study else (1, 2, 4),
-                      contact_study=not args.no_study, mjcf_path=str(mjcf_path),
-                      model=model, keyframe=keyframe)
+    result = simulate(
+        design,
+        duration=duration,
+        study=(1,) if args.no_study else (1, 2, 4),
+        contact_study=not args.no_study,
+        mjcf_path=str(mjcf_path),
+        model=model,
+        keyframe=keyframe,
+    )
     path = outdir.write_json(RESULT_NAME, result.to_json())
     if args.json:
         print_json(result.to_json())
@@ -141,28 +183,41 @@ def print_result(result) -> None:
     from rich.console import Console
     from rich.table import Table
 
-    table = Table(title=f"{result.name}: MuJoCo {result.engine_version}, mu {result.friction:g}, "
-                  f"{result.duration_s:g} s ({result.settle_s:g} s discarded)")
+    table = Table(
+        title=f"{result.name}: MuJoCo {result.engine_version}, mu {result.friction:g}, "
+        f"{result.duration_s:g} s ({result.settle_s:g} s discarded)"
+    )
     table.add_column("quantity")
     table.add_column("value", justify="right")
     for point in result.timestep_study:
-        table.add_row(f"speed at step {point['timestep_s'] * 1e6:.3g} us",
-                      _mm_s(point["velocity_m_s"]))
-    table.add_row("extrapolated speed", f"{_mm_s(result.velocity_extrapolated_m_s)} "
-                  f"({result.extrapolation})")
-    table.add_row("range (uncertainty)", f"{_mm_s(result.velocity_range_m_s[0])} to "
-                  f"{_mm_s(result.velocity_range_m_s[1])}")
+        table.add_row(
+            f"speed at step {point['timestep_s'] * 1e6:.3g} us", _mm_s(point["velocity_m_s"])
+        )
+    table.add_row(
+        "extrapolated speed", f"{_mm_s(result.velocity_extrapolated_m_s)} ({result.extrapolation})"
+    )
+    table.add_row(
+        "range (uncertainty)",
+        f"{_mm_s(result.velocity_range_m_s[0])} to {_mm_s(result.velocity_range_m_s[1])}",
+    )
     for point in result.contact_time_constant_study:
-        table.add_row(f"speed, contact time constant {point['time_constant_s'] * 1e6:.3g} us",
-                      _mm_s(point["velocity_m_s"]))
+        table.add_row(
+            f"speed, contact time constant {point['time_constant_s'] * 1e6:.3g} us",
+            _mm_s(point["velocity_m_s"]),
+        )
     table.add_row("lateral speed", _mm_s(result.lateral_velocity_m_s))
     table.add_row("yaw rate", f"{result.yaw_rate_rad_s:.3g} rad/s")
-    table.add_row("tips in contact / sticking", f"{result.contact_fraction:.1%} / "
-                  f"{result.stick_fraction:.1%} of the time")
+    table.add_row(
+        "tips in contact / sticking",
+        f"{result.contact_fraction:.1%} / {result.stick_fraction:.1%} of the time",
+    )
     table.add_row("all tips off the floor", f"{result.airborne_fraction:.1%} of the time")
     table.add_row("body bounce (peak to peak)", f"{result.bounce_m * 1e6:.3g} um")
-    table.add_row("fast model", f"{_mm_s(result.fast_model.velocity_m_s)} "
-                  f"({result.fast_model.model}, regime {result.fast_model.regime})")
+    table.add_row(
+        "fast model",
+        f"{_mm_s(result.fast_model.velocity_m_s)} "
+        f"({result.fast_model.model}, regime {result.fast_model.regime})",
+    )
     table.add_row("engine / fast model", "-" if result.ratio is None else f"{result.ratio:.3g}")
     table.add_row("verdict", result.agreement)
     Console().print(table)
@@ -174,16 +229,29 @@ def print_map(points) -> None:
     from rich.table import Table
 
     table = Table(title="fast model against MuJoCo over motor speed")
-    for name in ("motor speed", "fast model", "regime", "MuJoCo", "contact", "stick",
-                 "airborne", "bounce"):
+    for name in (
+        "motor speed",
+        "fast model",
+        "regime",
+        "MuJoCo",
+        "contact",
+        "stick",
+        "airborne",
+        "bounce",
+    ):
         table.add_column(name, justify="right")
     for p in points:
-        table.add_row(f"{p['motor_speed_rad_s']:.4g} rad/s", _mm_s(p["fast_velocity_m_s"]),
-                      p["fast_regime"], _mm_s(p["velocity_m_s"]),
-                      f"{p['contact_fraction']:.0%}", f"{p['stick_fraction']:.0%}",
-                      f"{p['airborne_fraction']:.0%}", f"{p['bounce_m'] * 1e6:.3g} um")
+        table.add_row(
+            f"{p['motor_speed_rad_s']:.4g} rad/s",
+            _mm_s(p["fast_velocity_m_s"]),
+            p["fast_regime"],
+            _mm_s(p["velocity_m_s"]),
+            f"{p['contact_fraction']:.0%}",
+            f"{p['stick_fraction']:.0%}",
+            f"{p['airborne_fraction']:.0%}",
+            f"{p['bounce_m'] * 1e6:.3g} um",
+        )
     Console().print(table)
-
 
 
 #: The short run ``optimize`` makes of its design: simulated time [s] and study divisors.
@@ -191,8 +259,7 @@ OPTIMIZE_DURATION = 0.4
 OPTIMIZE_STUDY = (1, 2)
 
 
-def second_opinion_files(spec, mjcf: bool = True, run: bool = True) -> dict[str, tuple[
-        str, str]]:
+def second_opinion_files(spec, mjcf: bool = True, run: bool = True) -> dict[str, tuple[str, str]]:
     """The MJCF and one short simulation of a fixed spec, as file texts by name.
 
     Used by ``optimize`` (a fraction of a simulated second, the file's step and its half,
@@ -218,9 +285,15 @@ def second_opinion_files(spec, mjcf: bool = True, run: bool = True) -> dict[str,
         if mjcf:
             files["mjcf"] = (MJCF_NAME, xml)
         if run:
-            result = simulate(design, duration=OPTIMIZE_DURATION, study=OPTIMIZE_STUDY,
-                              contact_study=False, mjcf_path=MJCF_NAME if mjcf else "",
-                              model=model, keyframe=keyframe)
+            result = simulate(
+                design,
+                duration=OPTIMIZE_DURATION,
+                study=OPTIMIZE_STUDY,
+                contact_study=False,
+                mjcf_path=MJCF_NAME if mjcf else "",
+                model=model,
+                keyframe=keyframe,
+            )
             files["simulation"] = (RESULT_NAME, dumps_json(result.to_json()))
     except SolverError as exc:
         print(f"warning: no MuJoCo second opinion: {exc}", file=sys.stderr)

@@ -12,7 +12,8 @@ from brushdesign.errors import InputError
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
-        "spec", help="the spec reference: fields, JSON Schema, bundled examples",
+        "spec",
+        help="the spec reference: fields, JSON Schema, bundled examples",
         description="Everything a spec may hold, generated from the schema the loader uses: "
         "--fields lists every field with its unit, default and meaning; --schema prints a "
         "JSON Schema for editors (YAML language server); --example NAME writes a bundled "
@@ -21,14 +22,22 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     what = parser.add_mutually_exclusive_group(required=True)
     what.add_argument("--fields", action="store_true", help="every field, unit, default, meaning")
     what.add_argument("--schema", action="store_true", help="JSON Schema of a spec file")
-    what.add_argument("--markdown", action="store_true",
-                      help="the reference as Markdown (docs/spec.md is this output)")
+    what.add_argument(
+        "--markdown",
+        action="store_true",
+        help="the reference as Markdown (docs/spec.md is this output)",
+    )
     what.add_argument("--list", action="store_true", help="names of the bundled specs")
     what.add_argument("--example", metavar="NAME", help="write the bundled spec NAME.yaml")
-    parser.add_argument("-o", "--output", metavar="FILE",
-                        help="with --example: the file to write (default ./NAME.yaml)")
-    parser.add_argument("--force", action="store_true",
-                        help="with --example: replace an existing file")
+    parser.add_argument(
+        "-o",
+        "--output",
+        metavar="FILE",
+        help="with --example: the file to write (default ./NAME.yaml)",
+    )
+    parser.add_argument(
+        "--force", action="store_true", help="with --example: replace an existing file"
+    )
     parser.set_defaults(run=run)
 
 

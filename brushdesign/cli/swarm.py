@@ -46,37 +46,67 @@ MIN_DOMAIN_M, MAX_DOMAIN_M = 0.05, 100.0
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
-        "swarm", help="coverage control of a differential-drive swarm",
+        "swarm",
+        help="coverage control of a differential-drive swarm",
         description="Spread a swarm of copies of a differential-drive design over a "
         "rectangle by coverage control (Voronoi centroids), with forward-only sides, motor "
         "lag and contacts; writes swarm.json beside a design.json or in reports/<name>/.",
     )
     parser.add_argument("spec", help="spec YAML (all variables fixed) or design.json")
-    parser.add_argument("--robots", type=bounded_int(1, MAX_ROBOTS), default=26,
-                        help=f"number of robots, 1 to {MAX_ROBOTS} (26)")
-    parser.add_argument("--domain", default="1.2 m x 0.8 m",
-                        help='rectangle "WIDTH x HEIGHT" with units, each side from 5 cm to '
-                        '100 m ("1.2 m x 0.8 m")')
-    parser.add_argument("--density", default="uniform",
-                        help="uniform, or gaussian:x=0.3m,y=0.4m,sigma=0.2m (sigma from 1/100 "
-                        "of the shorter side to 100 times the longer; centre in the domain or "
-                        "within 2 sigma of it)")
-    parser.add_argument("--steps", type=bounded_int(1, MAX_SWARM_STEPS), default=None,
-                        help=f"run exactly N steps, 1 to {MAX_SWARM_STEPS}, robots x steps at most "
-                        f"{MAX_ROBOT_STEPS} (default: until centroidal or a step limit)")
-    parser.add_argument("--seed", type=seed, default=0,
-                        help=f"seed of the start positions, 0 to {MAX_SEED} (0)")
-    parser.add_argument("--set", action="append", metavar="KEY=VALUE", dest="sets",
-                        help="fix a spec field, e.g. --set brush.length=6mm (repeatable)")
-    parser.add_argument("--heterogeneous", action="store_true",
-                        help="robots differ as built: per-robot speed gains drawn from the "
-                        "spec's tolerances (seeded by --seed), as in brushdesign tolerance")
+    parser.add_argument(
+        "--robots",
+        type=bounded_int(1, MAX_ROBOTS),
+        default=26,
+        help=f"number of robots, 1 to {MAX_ROBOTS} (26)",
+    )
+    parser.add_argument(
+        "--domain",
+        default="1.2 m x 0.8 m",
+        help='rectangle "WIDTH x HEIGHT" with units, each side from 5 cm to '
+        '100 m ("1.2 m x 0.8 m")',
+    )
+    parser.add_argument(
+        "--density",
+        default="uniform",
+        help="uniform, or gaussian:x=0.3m,y=0.4m,sigma=0.2m (sigma from 1/100 "
+        "of the shorter side to 100 times the longer; centre in the domain or "
+        "within 2 sigma of it)",
+    )
+    parser.add_argument(
+        "--steps",
+        type=bounded_int(1, MAX_SWARM_STEPS),
+        default=None,
+        help=f"run exactly N steps, 1 to {MAX_SWARM_STEPS}, robots x steps at most "
+        f"{MAX_ROBOT_STEPS} (default: until centroidal or a step limit)",
+    )
+    parser.add_argument(
+        "--seed", type=seed, default=0, help=f"seed of the start positions, 0 to {MAX_SEED} (0)"
+    )
+    parser.add_argument(
+        "--set",
+        action="append",
+        metavar="KEY=VALUE",
+        dest="sets",
+        help="fix a spec field, e.g. --set brush.length=6mm (repeatable)",
+    )
+    parser.add_argument(
+        "--heterogeneous",
+        action="store_true",
+        help="robots differ as built: per-robot speed gains drawn from the "
+        "spec's tolerances (seeded by --seed), as in brushdesign tolerance",
+    )
     parser.add_argument("--json", action="store_true", help="print one JSON object in SI")
-    parser.add_argument("-o", "--output", metavar="DIR",
-                        help="folder for swarm.json (default: beside a given design.json, "
-                        "else reports/<name>/)")
-    parser.add_argument("--force", action="store_true",
-                        help="write into a folder holding files brushdesign did not write")
+    parser.add_argument(
+        "-o",
+        "--output",
+        metavar="DIR",
+        help="folder for swarm.json (default: beside a given design.json, else reports/<name>/)",
+    )
+    parser.add_argument(
+        "--force",
+        action="store_true",
+        help="write into a folder holding files brushdesign did not write",
+    )
     parser.set_defaults(run=run)
 
 
@@ -108,8 +138,11 @@ def parse_domain(text: str) -> tuple[float, float]:
         raise SpecError(str(exc), file="--domain") from exc
     for side in (width, height):
         if not MIN_DOMAIN_M <= side <= MAX_DOMAIN_M:
-            raise SpecError(f"{text!r} is out of range: each side must be from "
-                            f"{MIN_DOMAIN_M * 100:g} cm to {MAX_DOMAIN_M:g} m", file="--domain")
+            raise SpecError(
+                f"{text!r} is out of range: each side must be from "
+                f"{MIN_DOMAIN_M * 100:g} cm to {MAX_DOMAIN_M:g} m",
+                file="--domain",
+            )
     return width, height
 
 
@@ -130,15 +163,17 @@ def parse_density(text: str) -> Density:
     if kind == "uniform" and not rest:
         return UniformDensity()
     if kind != "gaussian":
-        raise SpecError(f"expected 'uniform' or 'gaussian:x=..,y=..,sigma=..', got {text!r}",
-                        file="--density")
+        raise SpecError(
+            f"expected 'uniform' or 'gaussian:x=..,y=..,sigma=..', got {text!r}", file="--density"
+        )
     values: dict[str, float] = {}
     for item in rest.split(","):
         key, sep, value = item.partition("=")
         key = key.strip()
         if not sep or key not in ("x", "y", "sigma") or key in values:
-            raise SpecError(f"expected x=, y= and sigma= once each, got {item.strip()!r}",
-                            file="--density")
+            raise SpecError(
+                f"expected x=, y= and sigma= once each, got {item.strip()!r}", file="--density"
+            )
         try:
             values[key] = parse_quantity(value.strip(), "length")
         except UnitParseError as exc:
@@ -164,15 +199,20 @@ def check_density(density: Density, width: float, height: float) -> None:
         return
     low, high = min(width, height) / 100.0, 100.0 * max(width, height)
     if not low <= density.sigma <= high:
-        raise SpecError(f"sigma {density.sigma:.4g} m is out of range for a {width:g} m x "
-                        f"{height:g} m domain: must be from {low:.4g} m to {high:.4g} m",
-                        file="--density")
+        raise SpecError(
+            f"sigma {density.sigma:.4g} m is out of range for a {width:g} m x "
+            f"{height:g} m domain: must be from {low:.4g} m to {high:.4g} m",
+            file="--density",
+        )
     x, y = density.center
     reach = 2.0 * density.sigma
     if not (-reach <= x <= width + reach and -reach <= y <= height + reach):
-        raise SpecError(f"centre ({x:.4g} m, {y:.4g} m) is too far outside the domain: it must "
-                        "lie inside the rectangle (lower-left corner at the origin) or within "
-                        "2 sigma of it", file="--density")
+        raise SpecError(
+            f"centre ({x:.4g} m, {y:.4g} m) is too far outside the domain: it must "
+            "lie inside the rectangle (lower-left corner at the origin) or within "
+            "2 sigma of it",
+            file="--density",
+        )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -182,26 +222,41 @@ def run(args: argparse.Namespace) -> int:
     if args.robots < 1:
         raise SpecError(f"needs at least 1 robot, got {args.robots}", file="--robots")
     if args.steps is not None and args.robots * args.steps > MAX_ROBOT_STEPS:
-        raise SpecError(f"{args.robots} robots x {args.steps} steps is more than "
-                        f"{MAX_ROBOT_STEPS} robot-steps; use fewer robots or steps",
-                        file="--steps")
+        raise SpecError(
+            f"{args.robots} robots x {args.steps} steps is more than "
+            f"{MAX_ROBOT_STEPS} robot-steps; use fewer robots or steps",
+            file="--steps",
+        )
     spec = load_input(args.spec, overrides=parse_sets(args.sets))
     if spec.robot.layout != "differential":
-        raise SpecError(f"is {spec.robot.layout!r}; a swarm needs 'differential' robots",
-                        path="robot.layout", file=spec.source or None)
+        raise SpecError(
+            f"is {spec.robot.layout!r}; a swarm needs 'differential' robots",
+            path="robot.layout",
+            file=spec.source or None,
+        )
     gains = None
     if getattr(args, "heterogeneous", False):
         from brushdesign.tolerance import robot_speed_gains
 
         gains = robot_speed_gains(spec, args.robots, seed=args.seed)
-    config = SwarmConfig(robots=args.robots, width=width, height=height, density=density,
-                         steps=args.steps, seed=args.seed, speed_gains=gains)
+    config = SwarmConfig(
+        robots=args.robots,
+        width=width,
+        height=height,
+        density=density,
+        steps=args.steps,
+        seed=args.seed,
+        speed_gains=gains,
+    )
     result = run_swarm(Design.from_spec(spec), config)
     folder = OutputDir(output_folder(args, spec.name), force=args.force)
     document = result.to_json()
     # the sha256 of the design.json run on (None for a spec): the report refuses other designs'
-    document["design_sha256"] = (hashlib.sha256(Path(args.spec).read_bytes()).hexdigest()
-                                 if Path(args.spec).suffix.lower() == ".json" else None)
+    document["design_sha256"] = (
+        hashlib.sha256(Path(args.spec).read_bytes()).hexdigest()
+        if Path(args.spec).suffix.lower() == ".json"
+        else None
+    )
     path = folder.write_json("swarm.json", document)
     if args.json:
         summary = result.summary_json()
@@ -215,28 +270,42 @@ def run(args: argparse.Namespace) -> int:
 
 def _timing(result: SwarmResult) -> dict:
     robot_steps = result.config.robots * max(result.steps, 1)
-    return {"wall_time_s": result.wall_time,
-            "robot_steps_per_second": robot_steps / max(result.wall_time, 1e-12),
-            "real_time_factor": result.steps * result.dt / max(result.wall_time, 1e-12)}
+    return {
+        "wall_time_s": result.wall_time,
+        "robot_steps_per_second": robot_steps / max(result.wall_time, 1e-12),
+        "real_time_factor": result.steps * result.dt / max(result.wall_time, 1e-12),
+    }
 
 
 def _print_summary(result: SwarmResult, path: Path) -> None:
     config = result.config
     timing = _timing(result)
-    stop = {"centroidal": f"centroidal within {config.centroid_tolerance * 100:.3g} cm",
-            "step_limit": f"step limit of {config.max_steps} reached before centroidal",
-            "steps": "fixed number of steps"}[result.stopped]
-    print(f"{config.robots} robots in {config.width:g} m x {config.height:g} m "
-          f"({config.density.to_json()['kind']} density), side speed <= "
-          f"{result.limits.side_speed_max * 100:.3g} cm/s, motor lag "
-          f"{result.limits.time_constant * 1e3:.3g} ms")
-    print(f"steps: {result.steps} x {result.dt:g} s = {result.steps * result.dt:.4g} s "
-          f"simulated; stopped: {stop}")
-    print(f"locational cost: {result.costs[0]:.4g} -> {result.costs[-1]:.4g} m^4; "
-          f"max centroid distance {result.max_centroid_distances[-1] * 100:.3g} cm")
-    print(f"contacts resolved: {result.contacts}; collisions (overlap > "
-          f"{config.contact_tolerance * 1e3:g} mm): {result.collisions}")
-    print(f"timing: {timing['wall_time_s']:.3g} s wall, "
-          f"{timing['robot_steps_per_second']:.3g} robot-steps/s, "
-          f"{timing['real_time_factor']:.3g}x real time")
+    stop = {
+        "centroidal": f"centroidal within {config.centroid_tolerance * 100:.3g} cm",
+        "step_limit": f"step limit of {config.max_steps} reached before centroidal",
+        "steps": "fixed number of steps",
+    }[result.stopped]
+    print(
+        f"{config.robots} robots in {config.width:g} m x {config.height:g} m "
+        f"({config.density.to_json()['kind']} density), side speed <= "
+        f"{result.limits.side_speed_max * 100:.3g} cm/s, motor lag "
+        f"{result.limits.time_constant * 1e3:.3g} ms"
+    )
+    print(
+        f"steps: {result.steps} x {result.dt:g} s = {result.steps * result.dt:.4g} s "
+        f"simulated; stopped: {stop}"
+    )
+    print(
+        f"locational cost: {result.costs[0]:.4g} -> {result.costs[-1]:.4g} m^4; "
+        f"max centroid distance {result.max_centroid_distances[-1] * 100:.3g} cm"
+    )
+    print(
+        f"contacts resolved: {result.contacts}; collisions (overlap > "
+        f"{config.contact_tolerance * 1e3:g} mm): {result.collisions}"
+    )
+    print(
+        f"timing: {timing['wall_time_s']:.3g} s wall, "
+        f"{timing['robot_steps_per_second']:.3g} robot-steps/s, "
+        f"{timing['real_time_factor']:.3g}x real time"
+    )
     print(f"wrote {printable(str(path))}")

@@ -75,54 +75,106 @@ CONTROLLER_CHOICES = controller_choices()
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
-        "track", help="closed-loop trajectory tracking with the design's controllers",
+        "track",
+        help="closed-loop trajectory tracking with the design's controllers",
         description="Simulate trajectory tracking (MPC on OSQP and the paper's point tracking) "
         "on the physics plant at one or more reference speeds; save tracking.json and "
         "controller.json.",
     )
     parser.add_argument("spec", help="spec YAML or design.json")
-    parser.add_argument("--trajectory", default="circle",
-                        help=f"{' | '.join(SHAPES)} or a CSV file with columns t,x,y [s, m] "
-                        "(a CSV carries its own timing: one run, no --speed)")
-    parser.add_argument("--speed", help="reference speed with units, or a comma-separated list "
-                        "(one run each), e.g. 3.5cm/s (default: the design's target speed and "
-                        "twice it, capped at what the design reaches)")
-    parser.add_argument("--size", default="25 cm", help="radius / half-width of a built-in "
-                        "trajectory, from 1 um to 100 m (default 25 cm)")
-    parser.add_argument("--controller", choices=tuple(CONTROLLER_CHOICES), default="all",
-                        help="; ".join(f"{key}: {entry.label}"
-                                       for key, entry in CONTROLLERS.items())
-                        + "; both (mpc and point) or all (default)")
-    parser.add_argument("--plant", choices=tuple(PLANTS), default="perturbed",
-                        help="the simulated robot: perturbed (default: gain error, noise, "
-                        "stick-slip steps, latency) or ideal (the controllers' model)")
-    parser.add_argument("--side-gain-error", type=float, metavar="E",
-                        help="right brush set (holonomic: the set) at (1 - E) times the model's "
-                        f"speed (default {DEFAULT_SIDE_GAIN_ERROR:g})")
-    parser.add_argument("--pose-noise", metavar="LENGTH",
-                        help=f"pose measurement noise, e.g. 1mm (default "
-                        f"{DEFAULT_POSE_NOISE * 1e3:g} mm or the spec's control.position_noise)")
-    parser.add_argument("--latency", metavar="TIME", help="pose measurement latency, e.g. 50ms, "
-                        "rounded to whole control periods (default one period)")
-    parser.add_argument("--speed-noise", type=float, metavar="SIGMA",
-                        help=f"relative speed noise per period (default {DEFAULT_SPEED_NOISE:g})")
-    parser.add_argument("--seed", type=int, help="seed of the plant's noise (default the spec's "
-                        "control.seed)")
-    parser.add_argument("--set", action="append", metavar="KEY=VALUE", dest="sets",
-                        help="fix a field, e.g. --set brush.length=12mm (repeatable)")
-    parser.add_argument("--codegen", nargs="?", const="", metavar="DIR",
-                        help="also write OSQP's generated C code of the MPC with a host program "
-                        "and a Makefile into DIR (default OUTPUT/controller_c); 'make -C DIR' "
-                        "builds DIR/mpc_check")
-    parser.add_argument("--save-timings", action="store_true",
-                        help="also save the wall-clock solve time of every step in "
-                        "tracking.json (the file then differs from run to run)")
+    parser.add_argument(
+        "--trajectory",
+        default="circle",
+        help=f"{' | '.join(SHAPES)} or a CSV file with columns t,x,y [s, m] "
+        "(a CSV carries its own timing: one run, no --speed)",
+    )
+    parser.add_argument(
+        "--speed",
+        help="reference speed with units, or a comma-separated list "
+        "(one run each), e.g. 3.5cm/s (default: the design's target speed and "
+        "twice it, capped at what the design reaches)",
+    )
+    parser.add_argument(
+        "--size",
+        default="25 cm",
+        help="radius / half-width of a built-in trajectory, from 1 um to 100 m (default 25 cm)",
+    )
+    parser.add_argument(
+        "--controller",
+        choices=tuple(CONTROLLER_CHOICES),
+        default="all",
+        help="; ".join(f"{key}: {entry.label}" for key, entry in CONTROLLERS.items())
+        + "; both (mpc and point) or all (default)",
+    )
+    parser.add_argument(
+        "--plant",
+        choices=tuple(PLANTS),
+        default="perturbed",
+        help="the simulated robot: perturbed (default: gain error, noise, "
+        "stick-slip steps, latency) or ideal (the controllers' model)",
+    )
+    parser.add_argument(
+        "--side-gain-error",
+        type=float,
+        metavar="E",
+        help="right brush set (holonomic: the set) at (1 - E) times the model's "
+        f"speed (default {DEFAULT_SIDE_GAIN_ERROR:g})",
+    )
+    parser.add_argument(
+        "--pose-noise",
+        metavar="LENGTH",
+        help=f"pose measurement noise, e.g. 1mm (default "
+        f"{DEFAULT_POSE_NOISE * 1e3:g} mm or the spec's control.position_noise)",
+    )
+    parser.add_argument(
+        "--latency",
+        metavar="TIME",
+        help="pose measurement latency, e.g. 50ms, "
+        "rounded to whole control periods (default one period)",
+    )
+    parser.add_argument(
+        "--speed-noise",
+        type=float,
+        metavar="SIGMA",
+        help=f"relative speed noise per period (default {DEFAULT_SPEED_NOISE:g})",
+    )
+    parser.add_argument(
+        "--seed", type=int, help="seed of the plant's noise (default the spec's control.seed)"
+    )
+    parser.add_argument(
+        "--set",
+        action="append",
+        metavar="KEY=VALUE",
+        dest="sets",
+        help="fix a field, e.g. --set brush.length=12mm (repeatable)",
+    )
+    parser.add_argument(
+        "--codegen",
+        nargs="?",
+        const="",
+        metavar="DIR",
+        help="also write OSQP's generated C code of the MPC with a host program "
+        "and a Makefile into DIR (default OUTPUT/controller_c); 'make -C DIR' "
+        "builds DIR/mpc_check",
+    )
+    parser.add_argument(
+        "--save-timings",
+        action="store_true",
+        help="also save the wall-clock solve time of every step in "
+        "tracking.json (the file then differs from run to run)",
+    )
     parser.add_argument("--json", action="store_true", help="print one JSON object in SI")
-    parser.add_argument("-o", "--output", metavar="DIR",
-                        help="output folder (default: beside a given design.json, else "
-                        "reports/<name>/)")
-    parser.add_argument("--force", action="store_true",
-                        help="write into a folder that holds files brushdesign did not write")
+    parser.add_argument(
+        "-o",
+        "--output",
+        metavar="DIR",
+        help="output folder (default: beside a given design.json, else reports/<name>/)",
+    )
+    parser.add_argument(
+        "--force",
+        action="store_true",
+        help="write into a folder that holds files brushdesign did not write",
+    )
     parser.set_defaults(run=run)
 
 
@@ -149,8 +201,9 @@ def parse_speeds(text: str) -> list[float]:
     """
     items = [item.strip() for item in text.split(",")]
     if not all(items):
-        raise SpecError(f"expected speeds with units separated by commas, got {text!r}",
-                        path="--speed")
+        raise SpecError(
+            f"expected speeds with units separated by commas, got {text!r}", path="--speed"
+        )
     if len(items) > MAX_SPEEDS:
         raise SpecError(f"at most {MAX_SPEEDS} speeds, got {len(items)}", path="--speed")
     speeds = []
@@ -168,23 +221,31 @@ def _trajectories(args: argparse.Namespace, spec: Spec) -> list[Trajectory]:
     """The reference of each run, checked against the step limit."""
     size = _quantity(args.size, "length", "--size")
     if not MIN_SIZE_M <= size <= MAX_SIZE_M:
-        raise SpecError(f"{args.size!r} is out of range: must be from {MIN_SIZE_M * 1e6:g} um "
-                        f"to {MAX_SIZE_M:g} m", path="--size")
+        raise SpecError(
+            f"{args.size!r} is out of range: must be from {MIN_SIZE_M * 1e6:g} um "
+            f"to {MAX_SIZE_M:g} m",
+            path="--size",
+        )
     if args.trajectory in SHAPES:
         speeds = parse_speeds(args.speed or DEFAULT_SPEEDS)
         trajectories = [resolve_trajectory(args.trajectory, speed, size) for speed in speeds]
     elif args.speed:
-        raise SpecError(f"a CSV trajectory carries its own timing; --speed applies to "
-                        f"{', '.join(SHAPES)}", path="--speed")
+        raise SpecError(
+            f"a CSV trajectory carries its own timing; --speed applies to {', '.join(SHAPES)}",
+            path="--speed",
+        )
     else:
         trajectories = [resolve_trajectory(args.trajectory, 0.0, size)]
     for trajectory in trajectories:
         steps = trajectory.duration / spec.control.step
         if steps > MAX_STEPS:
-            raise SpecError(f"{trajectory.name!r} lasts {trajectory.duration:.4g} s, "
-                            f"{steps:.3g} controller steps of {spec.control.step:g} s (limit "
-                            f"{MAX_STEPS}); use a shorter trajectory, a higher --speed or a "
-                            "smaller --size", path="--trajectory")
+            raise SpecError(
+                f"{trajectory.name!r} lasts {trajectory.duration:.4g} s, "
+                f"{steps:.3g} controller steps of {spec.control.step:g} s (limit "
+                f"{MAX_STEPS}); use a shorter trajectory, a higher --speed or a "
+                "smaller --size",
+                path="--trajectory",
+            )
     return trajectories
 
 
@@ -198,12 +259,15 @@ def plant_settings(args: argparse.Namespace, spec: Spec) -> PlantSettings:
     if args.pose_noise is not None:
         noise = _quantity(args.pose_noise, "length", "--pose-noise")
         if not 0.0 <= noise <= 0.1:
-            raise SpecError(f"{args.pose_noise!r} is out of range: must be >= 0 and <= 10 cm",
-                            path="--pose-noise")
+            raise SpecError(
+                f"{args.pose_noise!r} is out of range: must be >= 0 and <= 10 cm",
+                path="--pose-noise",
+            )
     gain = args.side_gain_error
     if gain is not None and not -1.0 < gain < 0.9:
-        raise SpecError(f"{gain:g} is out of range: must be > -1 and < 0.9",
-                        path="--side-gain-error")
+        raise SpecError(
+            f"{gain:g} is out of range: must be > -1 and < 0.9", path="--side-gain-error"
+        )
     sigma = args.speed_noise
     if sigma is not None and not 0.0 <= sigma <= 1.0:
         raise SpecError(f"{sigma:g} is out of range: must be >= 0 and <= 1", path="--speed-noise")
@@ -212,20 +276,26 @@ def plant_settings(args: argparse.Namespace, spec: Spec) -> PlantSettings:
         seconds = _quantity(args.latency, "time", "--latency")
         latency = round(seconds / spec.control.step) if seconds >= 0.0 else -1
         if not 0 <= latency <= MAX_LATENCY_STEPS:
-            raise SpecError(f"{args.latency!r} is out of range: must be >= 0 and at most "
-                            f"{MAX_LATENCY_STEPS} control periods", path="--latency")
+            raise SpecError(
+                f"{args.latency!r} is out of range: must be >= 0 and at most "
+                f"{MAX_LATENCY_STEPS} control periods",
+                path="--latency",
+            )
     if args.plant == "ideal":
         base = ideal_settings(noise, seed)
     else:
         base = PlantSettings(pose_noise=max(noise, DEFAULT_POSE_NOISE), seed=seed)
         if args.pose_noise is not None:
             base = PlantSettings(pose_noise=noise, seed=seed)
-    return PlantSettings(base.kind,
-                         base.side_gain_error if gain is None else float(gain),
-                         base.pose_noise,
-                         base.latency_steps if latency is None else int(latency),
-                         base.speed_noise if sigma is None else float(sigma),
-                         base.quantize, seed)
+    return PlantSettings(
+        base.kind,
+        base.side_gain_error if gain is None else float(gain),
+        base.pose_noise,
+        base.latency_steps if latency is None else int(latency),
+        base.speed_noise if sigma is None else float(sigma),
+        base.quantize,
+        seed,
+    )
 
 
 def default_speeds(design, shape: str, size: float) -> list[float]:
@@ -257,19 +327,30 @@ def verdict(result: TrackingResult, tolerance: float) -> dict:
     needed = limits.get("reference_speed_max_m_s", limits.get("reference_side_speed_max_m_s", 0.0))
     reach = limits.get("speed_max_m_s", limits.get("side_speed_max_m_s", 0.0))
     if limits.get("reference_exceeds_reachable") and needed > reach:
-        reasons.append(f"the reference needs {needed * 100:.4g} cm/s but the design reaches "
-                       f"{reach * 100:.4g} cm/s inside its model (limiting margin: "
-                       f"{limits.get('limit')})")
+        reasons.append(
+            f"the reference needs {needed * 100:.4g} cm/s but the design reaches "
+            f"{reach * 100:.4g} cm/s inside its model (limiting margin: "
+            f"{limits.get('limit')})"
+        )
     if limits.get("reference_side_speed_min_m_s", 0.0) < 0.0:
-        reasons.append(f"the reference turns tighter than the forward-only drive can: its inner "
-                       f"side would run backward at "
-                       f"{-limits['reference_side_speed_min_m_s'] * 100:.4g} cm/s")
+        reasons.append(
+            f"the reference turns tighter than the forward-only drive can: its inner "
+            f"side would run backward at "
+            f"{-limits['reference_side_speed_min_m_s'] * 100:.4g} cm/s"
+        )
     if rms > allowed:
-        reasons.append(f"the best controller ({best}) tracks with {rms * 1e3:.4g} mm RMS error, "
-                       f"above the tolerance {allowed * 1e3:.4g} mm ({tolerance:g} of the "
-                       f"trajectory size {size * 100:.4g} cm)")
-    return {"followed": not reasons, "tolerance_m": allowed, "best_controller": best,
-            "best_rms_error_m": rms, "reasons": reasons}
+        reasons.append(
+            f"the best controller ({best}) tracks with {rms * 1e3:.4g} mm RMS error, "
+            f"above the tolerance {allowed * 1e3:.4g} mm ({tolerance:g} of the "
+            f"trajectory size {size * 100:.4g} cm)"
+        )
+    return {
+        "followed": not reasons,
+        "tolerance_m": allowed,
+        "best_controller": best,
+        "best_rms_error_m": rms,
+        "reasons": reasons,
+    }
 
 
 def design_digest(path: str) -> str | None:
@@ -290,18 +371,21 @@ def run(args: argparse.Namespace) -> int:
     if args.trajectory in SHAPES and not args.speed:
         size = _quantity(args.size, "length", "--size")
         if 0.0 < size <= MAX_SIZE_M:
-            args.speed = ",".join(f"{v:.6g}m/s" for v in default_speeds(design, args.trajectory,
-                                                                         size))
+            args.speed = ",".join(
+                f"{v:.6g}m/s" for v in default_speeds(design, args.trajectory, size)
+            )
     trajectories = _trajectories(args, spec)
     controllers = CONTROLLER_CHOICES[args.controller]
     digest = design_digest(args.spec)
-    results = _simulate_with_progress(design, trajectories, controllers, plant,
-                                      quiet=args.json)
+    results = _simulate_with_progress(design, trajectories, controllers, plant, quiet=args.json)
     verdicts = [verdict(result, spec.control.tracking_tolerance) for result in results]
     output = OutputDir(output_folder(args, spec.name), force=args.force)
-    output.write_json("tracking.json", tracking_document(results, timings=args.save_timings,
-                                                         design_sha256=digest,
-                                                         verdicts=verdicts))
+    output.write_json(
+        "tracking.json",
+        tracking_document(
+            results, timings=args.save_timings, design_sha256=digest, verdicts=verdicts
+        ),
+    )
     if spec.robot.layout == "holonomic":
         setup = holonomic_setup(design)
         output.write_json("controller.json", holonomic_controller_json(setup))
@@ -321,20 +405,24 @@ def run(args: argparse.Namespace) -> int:
                 console.print(f"[red]not followed[/]: {escape(reason)}")
         console.print(f"saved tracking.json and controller.json in {output.path}", markup=False)
         if args.codegen is not None:
-            console.print(f"wrote the generated C code in {folder} (build: make -C {folder})",
-                          markup=False)
+            console.print(
+                f"wrote the generated C code in {folder} (build: make -C {folder})", markup=False
+            )
     if not all(outcome["followed"] for outcome in verdicts):
         import sys
 
         first = next(o for o in verdicts if not o["followed"])
-        print(f"track: the reference cannot be followed: {'; '.join(first['reasons'])}",
-              file=sys.stderr)
+        print(
+            f"track: the reference cannot be followed: {'; '.join(first['reasons'])}",
+            file=sys.stderr,
+        )
         return 3
     return 0
 
 
-def _simulate_with_progress(design, trajectories: list, controllers: tuple, plant,
-                            quiet: bool) -> list[TrackingResult]:
+def _simulate_with_progress(
+    design, trajectories: list, controllers: tuple, plant, quiet: bool
+) -> list[TrackingResult]:
     """One closed-loop run per reference speed, with a status line on stderr."""
     from brushdesign.cli.common import status_console
 
@@ -343,8 +431,10 @@ def _simulate_with_progress(design, trajectories: list, controllers: tuple, plan
     results = []
     with console.status("tracking ...") as status:
         for index, trajectory in enumerate(trajectories, start=1):
-            status.update(f"tracking: reference {index} of {len(trajectories)} "
-                          f"({' and '.join(controllers)}) ...")
+            status.update(
+                f"tracking: reference {index} of {len(trajectories)} "
+                f"({' and '.join(controllers)}) ..."
+            )
             results.append(simulate_tracking(design, trajectory, controllers, plant))
     return results
 
@@ -353,12 +443,19 @@ def _run_summary(result: TrackingResult) -> dict:
     controllers = {}
     for name, run in result.runs.items():
         controllers[name] = {**run.metrics(), **run.timing(), "controller": run.description}
-    return {"speed_m_s": result.speed, "trajectory": result.trajectory.name,
-            "limits": result.limits, "controllers": controllers}
+    return {
+        "speed_m_s": result.speed,
+        "trajectory": result.trajectory.name,
+        "limits": result.limits,
+        "controllers": controllers,
+    }
 
 
-def summary_json(results: list[TrackingResult], verdicts: list[dict] | None = None,
-                 design_sha256: str | None = None) -> dict:
+def summary_json(
+    results: list[TrackingResult],
+    verdicts: list[dict] | None = None,
+    design_sha256: str | None = None,
+) -> dict:
     """The ``--json`` object (includes wall-clock timings).
 
     The top-level ``speed_m_s``, ``trajectory``, ``limits`` and ``controllers``
@@ -370,38 +467,63 @@ def summary_json(results: list[TrackingResult], verdicts: list[dict] | None = No
     for run, outcome in zip(runs, verdicts or [], strict=False):
         run["verdict"] = outcome
     first = results[0]
-    return {"name": first.name, "layout": first.layout, "step_s": first.step,
-            "plant": first.plant, "design_sha256": design_sha256,
-            "followed": all(o["followed"] for o in verdicts or []), **runs[0], "runs": runs}
+    return {
+        "name": first.name,
+        "layout": first.layout,
+        "step_s": first.step,
+        "plant": first.plant,
+        "design_sha256": design_sha256,
+        "followed": all(o["followed"] for o in verdicts or []),
+        **runs[0],
+        "runs": runs,
+    }
 
 
 def print_summary(result: TrackingResult, console: Console | None = None) -> None:
     """A readable summary of one reference speed."""
     console = console or Console()
-    table = Table(title=f"{escape(result.name)}: {escape(result.trajectory.name)} at "
-                  f"{result.speed * 100:.3g} cm/s ({result.layout})")
-    for column in ("controller", "RMS error", "steady error", "max error", "saturated",
-                   "infeasible", "solve median", "solve p95"):
+    table = Table(
+        title=f"{escape(result.name)}: {escape(result.trajectory.name)} at "
+        f"{result.speed * 100:.3g} cm/s ({result.layout})"
+    )
+    for column in (
+        "controller",
+        "RMS error",
+        "steady error",
+        "max error",
+        "saturated",
+        "infeasible",
+        "solve median",
+        "solve p95",
+    ):
         table.add_column(column, justify="right")
     for name, run in result.runs.items():
         m, t = run.metrics(), run.timing()
-        table.add_row(name, f"{m['rms_error_m'] * 1e3:.4g} mm",
-                      f"{m['steady_state_error_m'] * 1e3:.4g} mm",
-                      f"{m['max_error_m'] * 1e3:.4g} mm",
-                      f"{m['saturated_steps']}/{m['steps']}", f"{m['infeasible_steps']}",
-                      f"{t['solve_time_median_s'] * 1e6:.0f} us",
-                      f"{t['solve_time_p95_s'] * 1e6:.0f} us")
+        table.add_row(
+            name,
+            f"{m['rms_error_m'] * 1e3:.4g} mm",
+            f"{m['steady_state_error_m'] * 1e3:.4g} mm",
+            f"{m['max_error_m'] * 1e3:.4g} mm",
+            f"{m['saturated_steps']}/{m['steps']}",
+            f"{m['infeasible_steps']}",
+            f"{t['solve_time_median_s'] * 1e6:.0f} us",
+            f"{t['solve_time_p95_s'] * 1e6:.0f} us",
+        )
     console.print(table)
     plant = result.plant
     if plant:
-        console.print(f"plant: {plant['kind']}, side gain error {plant['side_gain_error']:g}, "
-                      f"pose noise {plant['pose_noise_m'] * 1e3:.3g} mm, latency "
-                      f"{plant['latency_s'] * 1e3:.3g} ms, speed noise {plant['speed_noise']:g}, "
-                      f"stick-slip step {plant['step_quantization_m'] * 1e3:.3g} mm; "
-                      f"{plant['turn_by_hopping']}")
+        console.print(
+            f"plant: {plant['kind']}, side gain error {plant['side_gain_error']:g}, "
+            f"pose noise {plant['pose_noise_m'] * 1e3:.3g} mm, latency "
+            f"{plant['latency_s'] * 1e3:.3g} ms, speed noise {plant['speed_noise']:g}, "
+            f"stick-slip step {plant['step_quantization_m'] * 1e3:.3g} mm; "
+            f"{plant['turn_by_hopping']}"
+        )
     limits = result.limits
     if limits.get("reference_exceeds_reachable"):
         reachable = limits.get("speed_max_m_s", limits.get("side_speed_max_m_s", 0.0))
-        console.print(f"[yellow]the reference exceeds what the design reaches inside regime I[/]"
-                      f": valid speed limit {reachable * 100:.3g} cm/s (set by "
-                      f"{escape(str(limits.get('limit')))}); the steps above ran saturated")
+        console.print(
+            f"[yellow]the reference exceeds what the design reaches inside regime I[/]"
+            f": valid speed limit {reachable * 100:.3g} cm/s (set by "
+            f"{escape(str(limits.get('limit')))}); the steps above ran saturated"
+        )

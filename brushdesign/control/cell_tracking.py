@@ -74,8 +74,11 @@ class CellTracker:
         """
         points = np.asarray(points, dtype=float)
         mesh = self._mesh
-        if mesh is not None and points.shape == (mesh.n, 2) and (
-                (points > 0) & (points < [self.width, self.height])).all():
+        if (
+            mesh is not None
+            and points.shape == (mesh.n, 2)
+            and ((points > 0) & (points < [self.width, self.height])).all()
+        ):
             cells = self._repaired(mesh, points)
             if cells is not None:
                 self.reuses += 1
@@ -97,15 +100,17 @@ class CellTracker:
             self.flips += flipped
         else:
             return None
-        return mesh.fans(augmented, points).cells(mesh.simplices, augmented, points,
-                                                  self.width, self.height)
+        return mesh.fans(augmented, points).cells(
+            mesh.simplices, augmented, points, self.width, self.height
+        )
 
 
 class _Mesh:
     """A counter-clockwise triangulation with its interior edges, for flipping."""
 
-    def __init__(self, triangulation: Triangulation, points: np.ndarray, width: float,
-                 height: float) -> None:
+    def __init__(
+        self, triangulation: Triangulation, points: np.ndarray, width: float, height: float
+    ) -> None:
         self.n = len(points)
         augmented = triangulation.points(points)
         self.triangulation = triangulation.counter_clockwise(augmented)
@@ -130,8 +135,12 @@ class _Mesh:
         t, k = np.nonzero(neighbors > np.arange(len(neighbors))[:, None])
         s = neighbors[t, k]
         j = np.argmax(neighbors[s] == t[:, None], axis=1)
-        corners = (simplices[t, k], simplices[t, (k + 1) % 3], simplices[t, (k + 2) % 3],
-                   simplices[s, j])
+        corners = (
+            simplices[t, k],
+            simplices[t, (k + 1) % 3],
+            simplices[t, (k + 2) % 3],
+            simplices[s, j],
+        )
         self.edge = (t, k, s, j, *corners)
 
     def positively_oriented(self, augmented: np.ndarray) -> bool:
@@ -155,8 +164,14 @@ class _Mesh:
             return 0
         simplices, neighbors = self.simplices, self.neighbors
         t, k, s, j, a, b, c, d = (array[bad] for array in self.edge)
-        outer = np.stack([neighbors[t, (k + 1) % 3], neighbors[t, (k + 2) % 3],  # c-a, a-b
-                          neighbors[s, (j + 1) % 3], neighbors[s, (j + 2) % 3]])  # b-d, d-c
+        outer = np.stack(
+            [
+                neighbors[t, (k + 1) % 3],
+                neighbors[t, (k + 2) % 3],  # c-a, a-b
+                neighbors[s, (j + 1) % 3],
+                neighbors[s, (j + 2) % 3],
+            ]
+        )  # b-d, d-c
         chosen = _independent(t, s, outer, len(simplices))
         t, s, a, b, c, d = (array[chosen] for array in (t, s, a, b, c, d))
         ca, ab, bd, dc = outer[:, chosen]

@@ -97,7 +97,9 @@ static int read_values(FILE *f, double *out, int count) {
 }
 """
 
-_HOST_HOLONOMIC = _HOST_COMMON + r"""
+_HOST_HOLONOMIC = (
+    _HOST_COMMON
+    + r"""
 int main(int argc, char **argv) {
   const char *name = argc > 1 ? argv[1] : "check_input.txt";
   FILE *f = fopen(name, "r");
@@ -130,8 +132,11 @@ int main(int argc, char **argv) {
   return 0;
 }
 """
+)
 
-_HOST_DIFFDRIVE = _HOST_COMMON + r"""
+_HOST_DIFFDRIVE = (
+    _HOST_COMMON
+    + r"""
 int main(int argc, char **argv) {
   const char *name = argc > 1 ? argv[1] : "check_input.txt";
   FILE *f = fopen(name, "r");
@@ -188,6 +193,7 @@ int main(int argc, char **argv) {
   return 0;
 }
 """
+)
 
 
 def check_codegen_target(folder: str, force: bool = False) -> None:
@@ -224,36 +230,47 @@ def _holonomic(design: Design, states: list):
     lower, upper = clip_infinite(qp["l"]), clip_infinite(qp["u"])
     N, r, w = config.horizon, qp["rows_per_step"], config.weights
     solver = osqp.OSQP()
-    solver.setup(qp["P"], np.zeros(qp["P"].shape[0]), qp["A"], lower, upper,
-                 **HOLONOMIC_CHECK_SETTINGS)
-    header = _defines({"N": N, "N_VAR": 4 * N, "N_CON": len(lower), "LINE_VALUES": 4 + 4 * N,
-                       "ROWS_PER_STEP": r, "CHANGE_START": qp["n_eq"] + qp["n_poly"],
-                       "LENGTH_SCALE": _number(config.length_scale),
-                       "SPEED_MAX": _number(config.speed_max),
-                       "W_TRACKING": _number(w.tracking), "W_INPUT": _number(w.input),
-                       "W_CHANGE": _number(w.change)})
+    solver.setup(
+        qp["P"], np.zeros(qp["P"].shape[0]), qp["A"], lower, upper, **HOLONOMIC_CHECK_SETTINGS
+    )
+    header = _defines(
+        {
+            "N": N,
+            "N_VAR": 4 * N,
+            "N_CON": len(lower),
+            "LINE_VALUES": 4 + 4 * N,
+            "ROWS_PER_STEP": r,
+            "CHANGE_START": qp["n_eq"] + qp["n_poly"],
+            "LENGTH_SCALE": _number(config.length_scale),
+            "SPEED_MAX": _number(config.speed_max),
+            "W_TRACKING": _number(w.tracking),
+            "W_INPUT": _number(w.input),
+            "W_CHANGE": _number(w.change),
+        }
+    )
     header += _array("double", "L_TEMPLATE", lower) + _array("double", "U_TEMPLATE", upper)
     header += _array("double", "G_CHANGE_ROWS", qp["G_change_rows"].ravel())
     lines, expected = [], []
     scale, vs = config.length_scale, config.speed_max
     for position, goals, velocities, last in states:
-        goals, velocities = condition_reference(position / scale, goals / scale,
-                                                velocities / vs, N)
+        goals, velocities = condition_reference(position / scale, goals / scale, velocities / vs, N)
         goals, velocities = goals * scale, velocities * vs
         lines.append(_format_line([*position, *last, *goals.ravel(), *velocities.ravel()]))
-        q, low, up = qp_vectors(config, qp, position / scale, goals / scale, velocities / vs,
-                                last / vs)
+        q, low, up = qp_vectors(
+            config, qp, position / scale, goals / scale, velocities / vs, last / vs
+        )
         solver.update(q=q, l=clip_infinite(low), u=clip_infinite(up))
         z = solver.solve(raise_error=False).x
-        expected.append(_format_line(z[2 * N:2 * N + 2] * vs))
+        expected.append(_format_line(z[2 * N : 2 * N + 2] * vs))
     return solver, header, _HOST_HOLONOMIC, lines, expected, "vectors", config.speed_max
 
 
 def _diffdrive(design: Design, states: list):
     spec = design.spec
     limits = DiffDriveLimits.from_design(design)
-    config = DiffDriveMPCConfig(spec.control.horizon, spec.control.step, limits.side_speed_max,
-                                limits.track_width)
+    config = DiffDriveMPCConfig(
+        spec.control.horizon, spec.control.step, limits.side_speed_max, limits.track_width
+    )
     mpc = DiffDriveMPC(config, CHECK_SETTINGS)
     N, smax = config.horizon, config.side_speed_max
     lines, expected = [], []
@@ -270,21 +287,29 @@ def _diffdrive(design: Design, states: list):
         else:
             mpc.solver.update(q=mpc._q, l=mpc._lower, u=mpc._upper, Ax=values)
         z = mpc.solver.solve(raise_error=False).x
-        expected.append(_format_line((mpc._side_reference[0] + z[3 * N:3 * N + 2]) * smax))
-    header = _defines({"N": N, "N_VAR": 5 * N, "N_CON": 5 * N, "NNZ_A": len(mpc._value_index),
-                       "LINE_VALUES": 5 + 5 * (N + 1),
-                       "LENGTH_SCALE": _number(config.length_scale),
-                       "TURN_SCALE": _number(config.turn_scale),
-                       "SIDE_SPEED_MAX": _number(smax),
-                       "W_CHANGE": _number(config.weights.change)})
+        expected.append(_format_line((mpc._side_reference[0] + z[3 * N : 3 * N + 2]) * smax))
+    header = _defines(
+        {
+            "N": N,
+            "N_VAR": 5 * N,
+            "N_CON": 5 * N,
+            "NNZ_A": len(mpc._value_index),
+            "LINE_VALUES": 5 + 5 * (N + 1),
+            "LENGTH_SCALE": _number(config.length_scale),
+            "TURN_SCALE": _number(config.turn_scale),
+            "SIDE_SPEED_MAX": _number(smax),
+            "W_CHANGE": _number(config.weights.change),
+        }
+    )
     header += _array("int", "VALUE_INDEX", mpc._value_index)
     header += _array("double", "VALUE_COEFFICIENT", mpc._value_coefficient)
     header += _array("double", "CHANGE_HESSIAN", mpc._change_hessian.ravel())
     return generated, header, _HOST_DIFFDRIVE, lines, expected, "matrices", smax
 
 
-def write_codegen(design: Design, result: TrackingResult, output: OutputDir, folder: str,
-                  plant=None) -> Path:
+def write_codegen(
+    design: Design, result: TrackingResult, output: OutputDir, folder: str, plant=None
+) -> Path:
     """Write the generated solver, host, Makefile and check files; returns the folder.
 
     ``folder`` is the target (``""``: ``output/controller_c``); the states come
@@ -296,26 +321,38 @@ def write_codegen(design: Design, result: TrackingResult, output: OutputDir, fol
     settings = plant
     if settings is None:
         p = result.plant
-        settings = PlantSettings(p["kind"], p["side_gain_error"], p["pose_noise_m"],
-                                 p["latency_steps"], p["speed_noise"],
-                                 p["step_quantization_m"] > 0.0, p["seed"])
+        settings = PlantSettings(
+            p["kind"],
+            p["side_gain_error"],
+            p["pose_noise_m"],
+            p["latency_steps"],
+            p["speed_noise"],
+            p["step_quantization_m"] > 0.0,
+            p["seed"],
+        )
     states = record_mpc_states(design, result.trajectory, settings)
     if len(states) > MAX_CHECK_STATES:
         picks = np.linspace(0, len(states) - 1, MAX_CHECK_STATES).round().astype(int)
         states = [states[i] for i in picks]
     build = _holonomic if design.spec.robot.layout == "holonomic" else _diffdrive
     solver, header, host, lines, expected, parameters, _ = build(design, states)
-    target = output.subdir("controller_c") if folder == "" else OutputDir(Path(folder),
-                                                                          force=output.force)
+    target = (
+        output.subdir("controller_c")
+        if folder == ""
+        else OutputDir(Path(folder), force=output.force)
+    )
     with tempfile.TemporaryDirectory() as temporary:
         code = Path(temporary) / "code"
-        solver.codegen(str(code), parameters=parameters, extension_name=None,
-                       force_rewrite=True)
+        solver.codegen(str(code), parameters=parameters, extension_name=None, force_rewrite=True)
         _copy_tree(code, target, skip={"Makefile", "emosqp.c"})
-    target.write_text("mpc_data.h", "/* Constants of the MPC's vector fill (SI). */\n"
-                      "#ifndef MPC_DATA_H\n#define MPC_DATA_H\n" + header + "#endif\n")
-    target.write_text("mpc_check.c", "/* Host program: states in, first control input out. */"
-                      + host)
+    target.write_text(
+        "mpc_data.h",
+        "/* Constants of the MPC's vector fill (SI). */\n"
+        "#ifndef MPC_DATA_H\n#define MPC_DATA_H\n" + header + "#endif\n",
+    )
+    target.write_text(
+        "mpc_check.c", "/* Host program: states in, first control input out. */" + host
+    )
     target.write_text("Makefile", MAKEFILE)
     target.write_text("check_input.txt", "".join(lines))
     target.write_text("check_expected.txt", "".join(expected))

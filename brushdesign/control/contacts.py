@@ -42,8 +42,11 @@ class NeighbourList:
             if np.max(moved[:, 0] ** 2 + moved[:, 1] ** 2) < (0.5 * self.skin) ** 2:
                 return self._pairs
         self._anchor = positions.copy()
-        self._pairs = cKDTree(positions).query_pairs(self.reach + self.skin,
-                                                     output_type="ndarray").astype(np.intp)
+        self._pairs = (
+            cKDTree(positions)
+            .query_pairs(self.reach + self.skin, output_type="ndarray")
+            .astype(np.intp)
+        )
         self.builds += 1
         return self._pairs
 
@@ -65,9 +68,14 @@ def contact_neighbours(radius: float) -> NeighbourList:
     return NeighbourList(2.0 * radius, 2.0 * radius)
 
 
-def resolve_contacts(positions, radius: float, width: float, height: float,
-                     iterations: int = 50,
-                     neighbours: NeighbourList | None = None) -> tuple[np.ndarray, int]:
+def resolve_contacts(
+    positions,
+    radius: float,
+    width: float,
+    height: float,
+    iterations: int = 50,
+    neighbours: NeighbourList | None = None,
+) -> tuple[np.ndarray, int]:
     """Push overlapping discs apart and inside the walls (projection contact model).
 
     Each pass moves both discs of every overlapping pair half the overlap
@@ -103,8 +111,9 @@ def resolve_contacts(positions, radius: float, width: float, height: float,
     return positions, max(contacts, 0)
 
 
-def count_overlaps(positions, radius: float, tolerance: float,
-                   neighbours: NeighbourList | None = None) -> int:
+def count_overlaps(
+    positions, radius: float, tolerance: float, neighbours: NeighbourList | None = None
+) -> int:
     """Pairs whose discs overlap by more than ``tolerance`` [m]."""
     neighbours = neighbours or contact_neighbours(radius)
     return len(neighbours.pairs_within(positions, 2 * radius - tolerance)[0])

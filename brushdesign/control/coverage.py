@@ -107,8 +107,11 @@ class GaussianDensity:
 
     def to_json(self) -> dict:
         """``{"kind": "gaussian", "center_m": [x, y], "sigma_m": s}``."""
-        return {"kind": "gaussian", "center_m": [float(c) for c in self.center],
-                "sigma_m": float(self.sigma)}
+        return {
+            "kind": "gaussian",
+            "center_m": [float(c) for c in self.center],
+            "sigma_m": float(self.sigma),
+        }
 
 
 Density = UniformDensity | GaussianDensity
@@ -202,16 +205,23 @@ def _gaussian_moments(start, end, cells: Cells, density: GaussianDensity):
     scale = 2.0 * math.pi * sigma**2  # rho = 2 pi phi(u), dq = sigma^2 du
     mass = scale * mass_u
     first = scale * (offset * mass_u[:, None] + sigma * first_u)
-    second = scale * (np.sum(offset**2, axis=1) * mass_u
-                      + 2.0 * sigma * np.sum(offset * first_u, axis=1) + sigma**2 * second_u)
+    second = scale * (
+        np.sum(offset**2, axis=1) * mass_u
+        + 2.0 * sigma * np.sum(offset * first_u, axis=1)
+        + sigma**2 * second_u
+    )
     reliable = mass_u > 1e-8 * magnitude
     centroid_offsets = first / np.where(reliable, mass, 1.0)[:, None]
     if not reliable.all():
         tail = ~reliable[cells.cell_index]
         remap = np.cumsum(~reliable) - 1
         q_mass, q_first, q_second, q_offsets = _gaussian_quadrature(
-            start[tail], end[tail], remap[cells.cell_index[tail]],
-            cells.generators[~reliable], density)
+            start[tail],
+            end[tail],
+            remap[cells.cell_index[tail]],
+            cells.generators[~reliable],
+            density,
+        )
         mass[~reliable], first[~reliable], second[~reliable] = q_mass, q_first, q_second
         centroid_offsets[~reliable] = q_offsets
     return mass, first, second, centroid_offsets
@@ -242,12 +252,12 @@ def _gaussian_quadrature(start, end, cell_index, generators, density: GaussianDe
     np.maximum.at(reference, cell_index, exponent.max(axis=1))
     relative = np.exp(exponent - reference[cell_index][:, None]) * weight * area2[:, None]
     mass_r = _sum_by_cell(relative.sum(axis=1), cell_index, n)
-    first_r = np.column_stack([_sum_by_cell(np.sum(relative * points[:, :, k], axis=1),
-                                            cell_index, n) for k in (0, 1)])
+    first_r = np.column_stack(
+        [_sum_by_cell(np.sum(relative * points[:, :, k], axis=1), cell_index, n) for k in (0, 1)]
+    )
     second_r = _sum_by_cell(np.sum(relative * np.sum(points**2, axis=2), axis=1), cell_index, n)
     level = np.exp(reference)
-    return (level * mass_r, level[:, None] * first_r, level * second_r,
-            first_r / mass_r[:, None])
+    return (level * mass_r, level[:, None] * first_r, level * second_r, first_r / mass_r[:, None])
 
 
 def _standard_normal_moments(a, b, cell_index, n):
@@ -264,12 +274,18 @@ def _standard_normal_moments(a, b, cell_index, n):
     distance = np.abs(cross) / safe_length  # origin to the edge's line
     along_a = np.sum(a * edge, axis=1) / safe_length
     along_b = np.sum(b * edge, axis=1) / safe_length  # not along_a + length: tiny fans
-    line = (np.exp(-0.5 * distance**2) / (2.0 * math.pi) * math.sqrt(math.pi / 2.0)
-            / safe_length * _erf_difference(along_a / math.sqrt(2.0), along_b / math.sqrt(2.0)))
+    line = (
+        np.exp(-0.5 * distance**2)
+        / (2.0 * math.pi)
+        * math.sqrt(math.pi / 2.0)
+        / safe_length
+        * _erf_difference(along_a / math.sqrt(2.0), along_b / math.sqrt(2.0))
+    )
     line = np.where(length > 0, line, 0.0)  # integral of phi along the edge, per unit t
     safe_distance = np.where(distance > 0, distance, 1.0)
     owen = owens_t(safe_distance, along_b / safe_distance) - owens_t(
-        safe_distance, along_a / safe_distance)
+        safe_distance, along_a / safe_distance
+    )
     sign = np.sign(cross)
     angle = np.where(sign == 0, 0.0, np.arctan2(cross, np.sum(a * b, axis=1)))
     # Fan angles sum to 2 pi times the winding number (0 or 1), or to the interior
@@ -277,10 +293,12 @@ def _standard_normal_moments(a, b, cell_index, n):
     turns = _sum_by_cell(angle, cell_index, n) / (2.0 * math.pi)
     winding = np.where(np.abs(turns - np.rint(turns)) < 1e-9, np.rint(turns), turns)
     mass = winding - _sum_by_cell(sign * owen, cell_index, n)
-    first = np.column_stack([
-        -_sum_by_cell(edge[:, 1] * line, cell_index, n),
-        _sum_by_cell(edge[:, 0] * line, cell_index, n),
-    ])
+    first = np.column_stack(
+        [
+            -_sum_by_cell(edge[:, 1] * line, cell_index, n),
+            _sum_by_cell(edge[:, 0] * line, cell_index, n),
+        ]
+    )
     second = 2.0 * mass - _sum_by_cell(cross * line, cell_index, n)
     magnitude = _sum_by_cell(np.abs(angle) / (2.0 * math.pi) + np.abs(owen), cell_index, n)
     return mass, first, second, magnitude
@@ -291,12 +309,12 @@ def _erf_difference(low: np.ndarray, high: np.ndarray) -> np.ndarray:
     right = low > 0
     left = high < 0
     middle = erf(high) - erf(low)
-    return np.where(right, erfc(low) - erfc(high),
-                    np.where(left, erfc(-high) - erfc(-low), middle))
+    return np.where(right, erfc(low) - erfc(high), np.where(left, erfc(-high) - erfc(-low), middle))
 
 
-def lloyd_step(points: np.ndarray, width: float, height: float,
-               density: Density) -> tuple[np.ndarray, CellMoments]:
+def lloyd_step(
+    points: np.ndarray, width: float, height: float, density: Density
+) -> tuple[np.ndarray, CellMoments]:
     """One step of Lloyd's algorithm: every generator jumps to its cell's centroid.
 
     Returns the new generators (shape ``(n, 2)`` [m]) and the moments of the

@@ -66,14 +66,25 @@ class DiffDriveLimits:
         """
         spec = design.spec
         if spec.robot.layout != "differential":
-            raise SpecError(f"is {spec.robot.layout!r}; a differential-drive controller needs "
-                            "'differential'", path="robot.layout", file=spec.source or None)
+            raise SpecError(
+                f"is {spec.robot.layout!r}; a differential-drive controller needs 'differential'",
+                path="robot.layout",
+                file=spec.source or None,
+            )
         if not design.track_width:
-            raise SpecError("is needed for a differential drive", path="robot.track_width",
-                            file=spec.source or None)
+            raise SpecError(
+                "is needed for a differential drive",
+                path="robot.track_width",
+                file=spec.source or None,
+            )
         speed_map = SpeedMap.build(design)
-        return cls(float(design.track_width), float(speed_map.speed_max[0]),
-                   float(design.inclination), speed_map, float(spec.motor.time_constant))
+        return cls(
+            float(design.track_width),
+            float(speed_map.speed_max[0]),
+            float(design.inclination),
+            speed_map,
+            float(spec.motor.time_constant),
+        )
 
     @property
     def turn_rate_max(self) -> float:

@@ -16,8 +16,22 @@ _KERNEL = None
 _TRIED = False
 
 
-def _fill(ref, sides, pose, last, gain, disturbance, params, value_index, value_coefficient,
-          change_hessian, basis, values, side_reference, data):  # pragma: no cover
+def _fill(
+    ref,
+    sides,
+    pose,
+    last,
+    gain,
+    disturbance,
+    params,
+    value_index,
+    value_coefficient,
+    change_hessian,
+    basis,
+    values,
+    side_reference,
+    data,
+):  # pragma: no cover
     """Fill ``basis``, ``values`` (A in CSC order), ``side_reference`` and ``data`` = [q, l, u].
 
     ``params`` = (side_speed_max, length_scale, turn_scale, disturbance_factor,
@@ -27,7 +41,7 @@ def _fill(ref, sides, pose, last, gain, disturbance, params, value_index, value_
     n = 5 * N
     side_speed_max, length_scale, turn_scale = params[0], params[1], params[2]
     disturbance_factor, change_weight = params[3], params[4]
-    q, lower, upper = data[:n], data[n:2 * n], data[2 * n:]
+    q, lower, upper = data[:n], data[n : 2 * n], data[2 * n :]
     inverse_length = 1.0 / length_scale
     for k in range(N):
         psi = ref[k, 2]
@@ -41,10 +55,16 @@ def _fill(ref, sides, pose, last, gain, disturbance, params, value_index, value_
         basis[4, k] = 1.0
         side_reference[k, 0] = left
         side_reference[k, 1] = right
-        lower[3 * k] = ((ref[k, 0] - ref[k + 1, 0]) * inverse_length + v * c
-                        + disturbance[0] * disturbance_factor)
-        lower[3 * k + 1] = ((ref[k, 1] - ref[k + 1, 1]) * inverse_length + v * s
-                            + disturbance[1] * disturbance_factor)
+        lower[3 * k] = (
+            (ref[k, 0] - ref[k + 1, 0]) * inverse_length
+            + v * c
+            + disturbance[0] * disturbance_factor
+        )
+        lower[3 * k + 1] = (
+            (ref[k, 1] - ref[k + 1, 1]) * inverse_length
+            + v * s
+            + disturbance[1] * disturbance_factor
+        )
         lower[3 * k + 2] = ref[k, 2] - ref[k + 1, 2] + turn_scale * (right - left)
     for i in range(value_index.shape[0]):
         index = value_index[i]

@@ -137,25 +137,38 @@ class DiffDriveMPC:
         self._speed = np.empty(N)
         self._matrix_values = np.empty(len(self._value_index))
         self._data = np.zeros(3 * n)
-        self._q, self._lower, self._upper = self._data[:n], self._data[n:2 * n], self._data[2 * n:]
-        self._q_input = self._q[3 * N:]
-        self._equality = self._lower[:3 * N].reshape(N, 3)
-        self._lower_box = self._lower[3 * N:].reshape(N, 2)
-        self._upper_box = self._upper[3 * N:]
+        self._q, self._lower, self._upper = (
+            self._data[:n],
+            self._data[n : 2 * n],
+            self._data[2 * n :],
+        )
+        self._q_input = self._q[3 * N :]
+        self._equality = self._lower[: 3 * N].reshape(N, 3)
+        self._lower_box = self._lower[3 * N :].reshape(N, 2)
+        self._upper_box = self._upper[3 * N :]
         self._side_reference = np.empty((N, 2))
         self._plan = np.zeros(n)
-        self._shift_index = np.concatenate([np.arange(3, 3 * N), np.arange(3 * N - 3, 3 * N),
-                                            np.arange(3 * N + 2, n), [n - 2, n - 1]])
+        self._shift_index = np.concatenate(
+            [
+                np.arange(3, 3 * N),
+                np.arange(3 * N - 3, 3 * N),
+                np.arange(3 * N + 2, n),
+                [n - 2, n - 1],
+            ]
+        )
         c = self.config
         self._column_scale = np.array([1.0 / c.length_scale, 1.0 / c.length_scale, 1.0])
 
     def _hessian(self) -> sparse.csc_matrix:
         c, w, N = self.config, self.config.weights, self.config.horizon
-        state_weight = np.tile([w.tracking, w.tracking, c.heading_weight * (
-            c.track_width / c.length_scale) ** 2], N)
+        state_weight = np.tile(
+            [w.tracking, w.tracking, c.heading_weight * (c.track_width / c.length_scale) ** 2], N
+        )
         difference = sparse.identity(N) - sparse.eye(N, k=-1)
-        P_u = sparse.kron(w.input * sparse.identity(N) + w.change * (difference.T @ difference),
-                          sparse.identity(2))
+        P_u = sparse.kron(
+            w.input * sparse.identity(N) + w.change * (difference.T @ difference),
+            sparse.identity(2),
+        )
         return sparse.block_diag([sparse.diags(state_weight), P_u], format="csc")
 
     def _fill_basis(self, reference_states: np.ndarray, reference_sides: np.ndarray) -> None:
@@ -180,8 +193,9 @@ class DiffDriveMPC:
         ``reference_states`` (N+1, 3) and ``reference_sides`` (N+1, 2) in SI; the
         order follows :func:`_constraint_pattern`.
         """
-        self._fill_basis(np.asarray(reference_states, dtype=float),
-                         np.asarray(reference_sides, dtype=float))
+        self._fill_basis(
+            np.asarray(reference_states, dtype=float), np.asarray(reference_sides, dtype=float)
+        )
         return self._fill_matrix().copy()
 
     def step(self, pose, reference_states, reference_sides) -> StepResult:
@@ -209,7 +223,7 @@ class DiffDriveMPC:
         solved = info.status_val in SOLVED_STATUS and z is not None and math.isfinite(z.sum())
         left, right = self._side_reference[0].tolist()
         if solved:
-            delta_left, delta_right = z[3 * N:3 * N + 2].tolist()
+            delta_left, delta_right = z[3 * N : 3 * N + 2].tolist()
             left, right = left + delta_left, right + delta_right
             np.take(z, self._shift_index, out=self._plan)
             self.plan = self._plan
@@ -220,15 +234,22 @@ class DiffDriveMPC:
         self.saturated_steps += saturated
         self.last_sides = np.array([left, right])
         wall = time.perf_counter() - start
-        return StepResult(self.last_sides * c.side_speed_max, info.status, solved, info.iter,
-                          info.solve_time + info.update_time, wall, saturated)
+        return StepResult(
+            self.last_sides * c.side_speed_max,
+            info.status,
+            solved,
+            info.iter,
+            info.solve_time + info.update_time,
+            wall,
+            saturated,
+        )
 
     def _fill_vectors(self, pose: np.ndarray, ref: np.ndarray, sides: np.ndarray) -> None:
         """``q``, ``l``, ``u`` in place (scaled); the basis is already filled."""
         c, N, w = self.config, self.config.horizon, self.config.weights
         equality, side_reference = self._equality, self._side_reference
         # d_k = x^r_k + f(x^r_k, s^r_k) - x^r_{k+1}, scaled (see _reference_residual)
-        np.subtract(ref[:N], ref[1:N + 1], out=equality)
+        np.subtract(ref[:N], ref[1 : N + 1], out=equality)
         equality *= self._column_scale
         equality[:, 0] += self._basis[3]
         equality[:, 1] += self._basis[2]
@@ -239,20 +260,26 @@ class DiffDriveMPC:
         error_psi = wrap_angle(error_psi)
         v_sin, v_cos = float(self._basis[2, 0]), float(self._basis[3, 0])
         first = equality[0]
-        first += (error_x / c.length_scale - v_sin * error_psi,
-                  error_y / c.length_scale + v_cos * error_psi, error_psi)
-        self._upper[:3 * N] = self._lower[:3 * N]
+        first += (
+            error_x / c.length_scale - v_sin * error_psi,
+            error_y / c.length_scale + v_cos * error_psi,
+            error_psi,
+        )
+        self._upper[: 3 * N] = self._lower[: 3 * N]
         np.negative(side_reference, out=self._lower_box)
         np.subtract(1.0, side_reference.ravel(), out=self._upper_box)
         np.dot(self._change_hessian, side_reference.ravel(), out=self._q_input)
         self._q_input[:2] -= w.change * self.last_sides
 
     def _setup(self, matrix_values: np.ndarray) -> None:
-        A = sparse.csc_matrix((matrix_values.copy(), self._pattern.indices, self._pattern.indptr),
-                              shape=self._pattern.shape)
+        A = sparse.csc_matrix(
+            (matrix_values.copy(), self._pattern.indices, self._pattern.indptr),
+            shape=self._pattern.shape,
+        )
         self.solver = osqp.OSQP()
-        self.solver.setup(self.P, self._q.copy(), A, self._lower.copy(), self._upper.copy(),
-                          **self.settings)
+        self.solver.setup(
+            self.P, self._q.copy(), A, self._lower.copy(), self._upper.copy(), **self.settings
+        )
         self._osqp = DirectOSQP(self.solver)
 
 
@@ -274,8 +301,9 @@ def _value_map(N: int, turn_scale: float) -> tuple[np.ndarray, np.ndarray, np.nd
         if k > 0:  # -A_k on e_{k-1}
             add(k, [(4, -1.0), (4, -1.0), (4, -1.0), (2, 1.0), (3, -1.0)])
         add(k, [(4, 1.0)] * 3)  # e_k
-        add(k, [(0, -0.5), (0, -0.5), (1, -0.5), (1, -0.5), (4, turn_scale),
-                (4, -turn_scale)])  # -B_k
+        add(
+            k, [(0, -0.5), (0, -0.5), (1, -0.5), (1, -0.5), (4, turn_scale), (4, -turn_scale)]
+        )  # -B_k
     for k in range(N):
         add(k, [(4, 1.0), (4, 1.0)])  # the side-speed box
     return np.asarray(kinds), np.asarray(steps), np.asarray(coefficients)
@@ -307,8 +335,12 @@ def _reference_residual(ref: np.ndarray, sides_ref: np.ndarray, c: DiffDriveMPCC
     N, L = c.horizon, c.length_scale
     speed = 0.5 * (sides_ref[:N, 0] + sides_ref[:N, 1])
     turn = (sides_ref[:N, 1] - sides_ref[:N, 0]) * c.turn_scale
-    predicted = np.column_stack([ref[:N, 0] / L + speed * np.cos(ref[:N, 2]),
-                                 ref[:N, 1] / L + speed * np.sin(ref[:N, 2]),
-                                 ref[:N, 2] + turn])
+    predicted = np.column_stack(
+        [
+            ref[:N, 0] / L + speed * np.cos(ref[:N, 2]),
+            ref[:N, 1] / L + speed * np.sin(ref[:N, 2]),
+            ref[:N, 2] + turn,
+        ]
+    )
     actual = np.column_stack([ref[1:, 0] / L, ref[1:, 1] / L, ref[1:, 2]])
     return (predicted - actual).ravel()

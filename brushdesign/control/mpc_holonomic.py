@@ -105,8 +105,9 @@ def inscribed_polygon(sides: int, radius: float) -> tuple[np.ndarray, np.ndarray
     return G, np.full(sides, radius * math.cos(math.pi / sides))
 
 
-def change_limit(speed_max: float, step: float, time_constant: float, tilt: float,
-                 tilt_rate_radius: float) -> tuple[float, str]:
+def change_limit(
+    speed_max: float, step: float, time_constant: float, tilt: float, tilt_rate_radius: float
+) -> tuple[float, str]:
     """Largest input change per step in units of ``v_s``, and what sets it.
 
     Parameters
@@ -153,8 +154,9 @@ def build_qp(config: HolonomicMPCConfig) -> dict:
     P_x = sparse.kron(sparse.identity(N), w.tracking * eye2)
     P_u = sparse.kron(w.input * sparse.identity(N) + w.change * (difference.T @ difference), eye2)
     P = sparse.block_diag([P_x, P_u], format="csc")
-    dynamics = sparse.hstack([sparse.kron(difference, eye2), -sparse.kron(sparse.identity(N),
-                                                                          eye2)])
+    dynamics = sparse.hstack(
+        [sparse.kron(difference, eye2), -sparse.kron(sparse.identity(N), eye2)]
+    )
     G_s, g_s = inscribed_polygon(config.polygon_sides, 1.0)
     G_r, g_r = inscribed_polygon(config.polygon_sides, config.change_max)
     rows_s, lower_s, upper_s = polygon_rows(G_s, g_s)
@@ -167,9 +169,21 @@ def build_qp(config: HolonomicMPCConfig) -> dict:
     n_eq, n_poly = 2 * N, r * N
     lower = np.concatenate([np.zeros(n_eq), np.tile(lower_s, N), np.tile(lower_r, N)])
     upper = np.concatenate([np.zeros(n_eq), np.tile(upper_s, N), np.tile(upper_r, N)])
-    return {"P": P, "A": A, "l": lower, "u": upper, "G_speed": G_s, "g_speed": g_s,
-            "G_change": G_r, "g_change": g_r, "G_speed_rows": rows_s, "G_change_rows": rows_r,
-            "n_eq": n_eq, "n_poly": n_poly, "rows_per_step": r}
+    return {
+        "P": P,
+        "A": A,
+        "l": lower,
+        "u": upper,
+        "G_speed": G_s,
+        "g_speed": g_s,
+        "G_change": G_r,
+        "g_change": g_r,
+        "G_speed_rows": rows_s,
+        "G_change_rows": rows_r,
+        "n_eq": n_eq,
+        "n_poly": n_poly,
+        "rows_per_step": r,
+    }
 
 
 def condition_reference(position, reference, reference_velocity, horizon: int):
@@ -197,8 +211,9 @@ def condition_reference(position, reference, reference_velocity, horizon: int):
     return reference, velocity
 
 
-def qp_vectors(config: HolonomicMPCConfig, qp: dict, position, reference, reference_velocity,
-               last_input) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def qp_vectors(
+    config: HolonomicMPCConfig, qp: dict, position, reference, reference_velocity, last_input
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``q``, ``l``, ``u`` for one step, all in scaled units (plain reference version).
 
     :meth:`HolonomicMPC.step` fills the same vectors in place; this function
@@ -219,8 +234,8 @@ def qp_vectors(config: HolonomicMPCConfig, qp: dict, position, reference, refere
     lower[:2] = upper[:2] = np.asarray(position, dtype=float)
     start, r = qp["n_eq"] + qp["n_poly"], qp["rows_per_step"]
     shift = qp["G_change_rows"] @ np.asarray(last_input, dtype=float)
-    lower[start:start + r] += shift
-    upper[start:start + r] += shift
+    lower[start : start + r] += shift
+    upper[start : start + r] += shift
     return np.concatenate([q_x, q_u]), lower, upper
 
 
@@ -248,8 +263,9 @@ class HolonomicMPC:
         self.qp = qp = build_qp(config)
         self.settings = {**self.DEFAULT_SETTINGS, **(settings or {})}
         self.solver = osqp.OSQP()
-        self.solver.setup(qp["P"], np.zeros(qp["P"].shape[0]), qp["A"], qp["l"], qp["u"],
-                          **self.settings)
+        self.solver.setup(
+            qp["P"], np.zeros(qp["P"].shape[0]), qp["A"], qp["l"], qp["u"], **self.settings
+        )
         self.last_input = np.zeros(2)
         self.plan: np.ndarray | None = None
         self.infeasible_steps = 0
@@ -269,20 +285,33 @@ class HolonomicMPC:
         n, m, r = 4 * N, len(qp["l"]), qp["rows_per_step"]
         self._osqp = DirectOSQP(self.solver)
         data = np.concatenate([np.zeros(n), clip_infinite(qp["l"]), clip_infinite(qp["u"])])
-        self._data, self._q, self._lower, self._upper = data, data[:n], data[n:n + m], data[n + m:]
-        self._q_reference = self._q[:2 * N].reshape(N, 2)
-        self._q_velocity = self._q[2 * N:].reshape(N, 2)
+        self._data, self._q, self._lower, self._upper = (
+            data,
+            data[:n],
+            data[n : n + m],
+            data[n + m :],
+        )
+        self._q_reference = self._q[: 2 * N].reshape(N, 2)
+        self._q_velocity = self._q[2 * N :].reshape(N, 2)
         first_change = qp["n_eq"] + qp["n_poly"] + np.arange(r)
-        self._targets = np.concatenate([[2 * N, 2 * N + 1], n + np.arange(2), n + first_change,
-                                        n + m + np.arange(2), n + m + first_change])
+        self._targets = np.concatenate(
+            [
+                [2 * N, 2 * N + 1],
+                n + np.arange(2),
+                n + first_change,
+                n + m + np.arange(2),
+                n + m + first_change,
+            ]
+        )
         K = np.zeros((len(self._targets), 7))
         K[:2, 2:4] = -w.change * np.eye(2)
         K[:2, 4:6] = -w.input / c.speed_max * np.eye(2)
         for start in (2, 4 + r):  # l then u: x_0 rows, then the first change rows
-            K[start:start + 2, 0:2] = np.eye(2) / c.length_scale
-            K[start + 2:start + 2 + r, 2:4] = qp["G_change_rows"]
-            K[start + 2:start + 2 + r, 6] = data[n + first_change if start == 2 else
-                                                 n + m + first_change]
+            K[start : start + 2, 0:2] = np.eye(2) / c.length_scale
+            K[start + 2 : start + 2 + r, 2:4] = qp["G_change_rows"]
+            K[start + 2 : start + 2 + r, 6] = data[
+                n + first_change if start == 2 else n + m + first_change
+            ]
         self._K, self._values, self._small = K, np.empty(len(K)), np.ones(7)
         self._reference_factor = -w.tracking / c.length_scale
         self._velocity_factor = -w.input / c.speed_max
@@ -291,8 +320,9 @@ class HolonomicMPC:
         # rows: offsets of the reference and its velocity scaled to the same reach
         self._check, self._row_norms, self._ones = np.empty((2 * N, 2)), np.empty(2 * N), np.ones(2)
         self._plan = np.zeros(n)
-        self._shift_index = np.concatenate([np.arange(2, 2 * N), [2 * N - 2, 2 * N - 1],
-                                            np.arange(2 * N + 2, n), [n - 2, n - 1]])
+        self._shift_index = np.concatenate(
+            [np.arange(2, 2 * N), [2 * N - 2, 2 * N - 1], np.arange(2 * N + 2, n), [n - 2, n - 1]]
+        )
         sides = c.polygon_sides
         self._sector, self._speed_bound = 2.0 * math.pi / sides, math.cos(math.pi / sides)
 
@@ -333,9 +363,9 @@ class HolonomicMPC:
         solved = info.status_val in SOLVED_STATUS and z is not None and math.isfinite(z.sum())
         if solved:
             np.take(z, self._shift_index, out=self._plan)
-            self._plan[2 * N - 2:2 * N] += z[-2:]  # x_{N+1} = x_N + u_{N-1}
+            self._plan[2 * N - 2 : 2 * N] += z[-2:]  # x_{N+1} = x_N + u_{N-1}
             self.plan = self._plan
-            u0 = z[2 * N:2 * N + 2]
+            u0 = z[2 * N : 2 * N + 2]
         else:
             self.infeasible_steps += 1
             u0 = self._fallback()
@@ -343,16 +373,25 @@ class HolonomicMPC:
         self.saturated_steps += saturated
         self.last_input = u0
         wall = time.perf_counter() - start
-        return StepResult(u0 * self.config.speed_max, info.status, solved, info.iter,
-                          info.solve_time + info.update_time, wall, saturated)
+        return StepResult(
+            u0 * self.config.speed_max,
+            info.status,
+            solved,
+            info.iter,
+            info.solve_time + info.update_time,
+            wall,
+            saturated,
+        )
 
-    def _conditioned(self, position: np.ndarray, reference: np.ndarray,
-                     velocity: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def _conditioned(
+        self, position: np.ndarray, reference: np.ndarray, velocity: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
         """:func:`condition_reference` applied, back in SI."""
         c = self.config
         scale = c.length_scale
-        reference, velocity = condition_reference(position / scale, reference / scale,
-                                                  velocity / c.speed_max, c.horizon)
+        reference, velocity = condition_reference(
+            position / scale, reference / scale, velocity / c.speed_max, c.horizon
+        )
         return reference * scale, velocity * c.speed_max
 
     def _fallback(self) -> np.ndarray:
@@ -361,8 +400,8 @@ class HolonomicMPC:
             return self.last_input.copy()
         N, plan = self.config.horizon, self.plan.copy()
         np.take(plan, self._shift_index, out=self._plan)
-        self._plan[2 * N - 2:2 * N] += plan[-2:]
-        return plan[2 * N:2 * N + 2]
+        self._plan[2 * N - 2 : 2 * N] += plan[-2:]
+        return plan[2 * N : 2 * N + 2]
 
     def _limit_speed(self, u0: np.ndarray) -> tuple[np.ndarray, bool]:
         """``u0`` scaled into the speed polygon (solver tolerance), and whether it is on it.
@@ -399,7 +438,7 @@ def unconstrained_gain(config: HolonomicMPCConfig) -> np.ndarray:
         else:
             rhs_q[2 * N + column - 2] = -w.change  # q_u0 = -S u_prev
         solution = np.linalg.solve(kkt, np.concatenate([-rhs_q, -rhs_b]))
-        gains[:, column] = -solution[2 * N:2 * N + 2]
+        gains[:, column] = -solution[2 * N : 2 * N + 2]
     return gains
 
 
@@ -431,11 +470,15 @@ class HolonomicSetup:
     def describe(self, name: str) -> str:
         """One line on the controller ``name``."""
         if name == "mpc":
-            return (f"MPC (OSQP), horizon {self.config.horizon}, step {self.config.step:g} s, "
-                    f"{self.config.polygon_sides}-gon speed and change limits")
+            return (
+                f"MPC (OSQP), horizon {self.config.horizon}, step {self.config.step:g} s, "
+                f"{self.config.polygon_sides}-gon speed and change limits"
+            )
         if name == "offset-free":
-            return (f"offset-free MPC (OSQP), horizon {self.config.horizon}, Kalman filter of "
-                    "the set's gain and a velocity disturbance")
+            return (
+                f"offset-free MPC (OSQP), horizon {self.config.horizon}, Kalman filter of "
+                "the set's gain and a velocity disturbance"
+            )
         return "point tracking of the paper (eq:pointtracking) with the servo map"
 
     def limits_json(self, trajectory) -> dict:
@@ -469,11 +512,18 @@ def holonomic_setup(design: Design, saturation_time: float = 0.5) -> HolonomicSe
     speed_map = SpeedMap.build(design, alphas)
     actuation = HolonomicActuation.build(geometry, speed_map)
     rate_radius = geometry.crank_length * geometry.servo_rate / geometry.joint_radius
-    change, source = change_limit(actuation.speed_max, spec.control.step,
-                                  spec.motor.time_constant, actuation.tilt, rate_radius)
-    config = HolonomicMPCConfig(spec.control.horizon, spec.control.step,
-                                max(actuation.speed_max, 1e-12), change)
+    change, source = change_limit(
+        actuation.speed_max,
+        spec.control.step,
+        spec.motor.time_constant,
+        actuation.tilt,
+        rate_radius,
+    )
+    config = HolonomicMPCConfig(
+        spec.control.horizon, spec.control.step, max(actuation.speed_max, 1e-12), change
+    )
     distance = max(spec.target.velocity, actuation.speed_max) * saturation_time
-    point = PaperPointTracker.with_saturation_distance(geometry, speed_map,
-                                                       actuation.inclination, distance)
+    point = PaperPointTracker.with_saturation_distance(
+        geometry, speed_map, actuation.inclination, distance
+    )
     return HolonomicSetup(geometry, speed_map, actuation, config, source, point)

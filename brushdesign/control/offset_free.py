@@ -58,8 +58,16 @@ class _LaggedFilter:
     n = 0
     m = 0
 
-    def __init__(self, dt: float, time_constant: float, delay: int, measurement_sigma,
-                 process_sigma, initial_sigma, input_size: int) -> None:
+    def __init__(
+        self,
+        dt: float,
+        time_constant: float,
+        delay: int,
+        measurement_sigma,
+        process_sigma,
+        initial_sigma,
+        input_size: int,
+    ) -> None:
         self.dt = dt
         self.decay = math.exp(-dt / time_constant) if time_constant > 0 else 0.0
         # average of the lagged input over the period, as a fraction of the start's offset
@@ -118,20 +126,37 @@ class DiffDriveEstimator(_LaggedFilter):
 
     n, m = 7, 3
 
-    def __init__(self, dt: float, time_constant: float, delay: int, track_width: float,
-                 side_speed_max: float, pose_noise: float, heading_noise: float,
-                 speed_noise: float) -> None:
+    def __init__(
+        self,
+        dt: float,
+        time_constant: float,
+        delay: int,
+        track_width: float,
+        side_speed_max: float,
+        pose_noise: float,
+        heading_noise: float,
+        speed_noise: float,
+    ) -> None:
         self.track_width = track_width
         step = max(speed_noise, 0.01) * side_speed_max * dt
         super().__init__(
-            dt, time_constant, delay,
+            dt,
+            time_constant,
+            delay,
             measurement_sigma=[max(pose_noise, 1e-5)] * 2 + [max(heading_noise, 1e-4)],
-            process_sigma=[step, step, 2.0 * step / track_width, 2e-3, 2e-3,
-                           2e-3 * side_speed_max, 2e-3 * side_speed_max],
-            initial_sigma=[max(pose_noise, 1e-5)] * 2 + [max(heading_noise, 1e-4), 0.2, 0.2,
-                                                         0.02 * side_speed_max,
-                                                         0.02 * side_speed_max],
-            input_size=2)
+            process_sigma=[
+                step,
+                step,
+                2.0 * step / track_width,
+                2e-3,
+                2e-3,
+                2e-3 * side_speed_max,
+                2e-3 * side_speed_max,
+            ],
+            initial_sigma=[max(pose_noise, 1e-5)] * 2
+            + [max(heading_noise, 1e-4), 0.2, 0.2, 0.02 * side_speed_max, 0.02 * side_speed_max],
+            input_size=2,
+        )
 
     def _initial(self, measurement):
         return np.array([*measurement[:3], 1.0, 1.0, 0.0, 0.0])
@@ -148,8 +173,9 @@ class DiffDriveEstimator(_LaggedFilter):
         v, w = 0.5 * (left + right), (right - left) / W
         mid = psi + 0.5 * dt * w
         c, sn = math.cos(mid), math.sin(mid)
-        nxt = np.array([X + dt * (v * c + dx), Y + dt * (v * sn + dy), psi + dt * w,
-                        gl, gr, dx, dy])
+        nxt = np.array(
+            [X + dt * (v * c + dx), Y + dt * (v * sn + dy), psi + dt * w, gl, gr, dx, dy]
+        )
         F = np.eye(7)
         F[0, 2], F[1, 2] = -dt * v * sn, dt * v * c
         F[0, 3], F[0, 4] = 0.5 * dt * s[0] * c, 0.5 * dt * s[1] * c
@@ -164,16 +190,25 @@ class HolonomicEstimator(_LaggedFilter):
 
     n, m = 5, 2
 
-    def __init__(self, dt: float, time_constant: float, delay: int, speed_max: float,
-                 pose_noise: float, speed_noise: float) -> None:
+    def __init__(
+        self,
+        dt: float,
+        time_constant: float,
+        delay: int,
+        speed_max: float,
+        pose_noise: float,
+        speed_noise: float,
+    ) -> None:
         step = max(speed_noise, 0.01) * speed_max * dt
         super().__init__(
-            dt, time_constant, delay,
+            dt,
+            time_constant,
+            delay,
             measurement_sigma=[max(pose_noise, 1e-5)] * 2,
             process_sigma=[step, step, 2e-3, 2e-3 * speed_max, 2e-3 * speed_max],
-            initial_sigma=[max(pose_noise, 1e-5)] * 2 + [0.2, 0.02 * speed_max,
-                                                         0.02 * speed_max],
-            input_size=2)
+            initial_sigma=[max(pose_noise, 1e-5)] * 2 + [0.2, 0.02 * speed_max, 0.02 * speed_max],
+            input_size=2,
+        )
 
     def _initial(self, measurement):
         return np.array([*measurement[:2], 1.0, 0.0, 0.0])
@@ -206,21 +241,29 @@ class OffsetFreeDiffDriveMPC(DiffDriveMPC):
         self._gain_view = self._gain_tile.reshape(N, 2)
         self._side_flat = self._side_reference.reshape(-1)
         self._equality_xy = self._equality[:, :2]
-        self._equality_rows = self._lower[:3 * N]
-        self._equality_upper = self._upper[:3 * N]
+        self._equality_rows = self._lower[: 3 * N]
+        self._equality_upper = self._upper[: 3 * N]
         self._disturbance_factor = self.config.step / self.config.length_scale
         self._gain = np.ones(2)
         self._last = np.zeros(2)
         self._kernel = kernel() if self.compiled else None
         if self._kernel is not None:
             c = self.config
-            self._params = np.array([c.side_speed_max, c.length_scale, c.turn_scale,
-                                     self._disturbance_factor, c.weights.change])
+            self._params = np.array(
+                [
+                    c.side_speed_max,
+                    c.length_scale,
+                    c.turn_scale,
+                    self._disturbance_factor,
+                    c.weights.change,
+                ]
+            )
             self._value_index = np.ascontiguousarray(self._value_index, dtype=np.int64)
             self._value_coefficient = np.ascontiguousarray(self._value_coefficient, dtype=float)
 
-    def step_estimated(self, pose, reference_states, reference_sides, gains,
-                       disturbance) -> StepResult:
+    def step_estimated(
+        self, pose, reference_states, reference_sides, gains, disturbance
+    ) -> StepResult:
         """One step from the estimated pose, side gains (2,) and disturbance (2,) [m/s].
 
         Returns the commanded side speeds [m/s] (the actual ones divided by the gains).
@@ -234,10 +277,22 @@ class OffsetFreeDiffDriveMPC(DiffDriveMPC):
         self._gain[0], self._gain[1] = gain_left, gain_right
         if self._kernel is not None:
             matrix_values = self._matrix_values
-            self._kernel(reference_states, reference_sides, pose, self.last_sides, self._gain,
-                         disturbance, self._params, self._value_index, self._value_coefficient,
-                         self._change_hessian, self._basis, matrix_values,
-                         self._side_reference, self._data)
+            self._kernel(
+                reference_states,
+                reference_sides,
+                pose,
+                self.last_sides,
+                self._gain,
+                disturbance,
+                self._params,
+                self._value_index,
+                self._value_coefficient,
+                self._change_hessian,
+                self._basis,
+                matrix_values,
+                self._side_reference,
+                self._data,
+            )
         else:
             self._fill_basis(reference_states, reference_sides)
             matrix_values = self._fill_matrix()
@@ -256,7 +311,7 @@ class OffsetFreeDiffDriveMPC(DiffDriveMPC):
         solved = info.status_val in SOLVED_STATUS and z is not None and math.isfinite(z.sum())
         left, right = self._side_flat[0], self._side_flat[1]
         if solved:
-            delta_left, delta_right = z[3 * N:3 * N + 2].tolist()
+            delta_left, delta_right = z[3 * N : 3 * N + 2].tolist()
             left, right = left + delta_left, right + delta_right
             np.take(z, self._shift_index, out=self._plan)
             self.plan = self._plan
@@ -269,9 +324,15 @@ class OffsetFreeDiffDriveMPC(DiffDriveMPC):
         last[0], last[1] = left * gain_left, right * gain_right
         self.last_sides = last
         wall = time.perf_counter() - start
-        return StepResult(np.array([left * c.side_speed_max, right * c.side_speed_max]),
-                          info.status, solved, info.iter, info.solve_time + info.update_time,
-                          wall, saturated)
+        return StepResult(
+            np.array([left * c.side_speed_max, right * c.side_speed_max]),
+            info.status,
+            solved,
+            info.iter,
+            info.solve_time + info.update_time,
+            wall,
+            saturated,
+        )
 
 
 class OffsetFreeHolonomicMPC(HolonomicMPC):
@@ -283,11 +344,12 @@ class OffsetFreeHolonomicMPC(HolonomicMPC):
         self._speed_rows = slice(qp["n_eq"], qp["n_eq"] + qp["n_poly"])
         self._speed_lower = self._lower[self._speed_rows].copy()
         self._speed_upper = self._upper[self._speed_rows].copy()
-        self._dynamics_lower = self._lower[:2 * N].reshape(N, 2)
-        self._dynamics_upper = self._upper[:2 * N].reshape(N, 2)
+        self._dynamics_lower = self._lower[: 2 * N].reshape(N, 2)
+        self._dynamics_upper = self._upper[: 2 * N].reshape(N, 2)
 
-    def step_estimated(self, position, reference, reference_velocity, gain: float,
-                       disturbance) -> StepResult:
+    def step_estimated(
+        self, position, reference, reference_velocity, gain: float, disturbance
+    ) -> StepResult:
         """One step from the estimated position, set gain and disturbance [m/s].
 
         Returns the commanded world velocity [m/s] (the actual one divided by the gain).
@@ -321,9 +383,9 @@ class OffsetFreeHolonomicMPC(HolonomicMPC):
         solved = info.status_val in SOLVED_STATUS and z is not None and math.isfinite(z.sum())
         if solved:
             np.take(z, self._shift_index, out=self._plan)
-            self._plan[2 * N - 2:2 * N] += z[-2:]
+            self._plan[2 * N - 2 : 2 * N] += z[-2:]
             self.plan = self._plan
-            u0 = z[2 * N:2 * N + 2]
+            u0 = z[2 * N : 2 * N + 2]
         else:
             self.infeasible_steps += 1
             u0 = self._fallback()
@@ -331,5 +393,12 @@ class OffsetFreeHolonomicMPC(HolonomicMPC):
         self.saturated_steps += saturated
         self.last_input = command * gain
         wall = time.perf_counter() - start
-        return StepResult(command * c.speed_max, info.status, solved, info.iter,
-                          info.solve_time + info.update_time, wall, saturated)
+        return StepResult(
+            command * c.speed_max,
+            info.status,
+            solved,
+            info.iter,
+            info.solve_time + info.update_time,
+            wall,
+            saturated,
+        )

@@ -67,8 +67,13 @@ class DirectOSQP:
         self.direct = raw is not None and all(hasattr(raw, name) for name in self._CALLS)
         self._raw = raw if self.direct else None
 
-    def update(self, q: np.ndarray, lower: np.ndarray, upper: np.ndarray,
-               matrix_values: np.ndarray | None = None) -> None:
+    def update(
+        self,
+        q: np.ndarray,
+        lower: np.ndarray,
+        upper: np.ndarray,
+        matrix_values: np.ndarray | None = None,
+    ) -> None:
         """New ``q``, ``l``, ``u`` and, when given, the values ``Ax`` of ``A`` (same pattern)."""
         if self._raw is None:
             if matrix_values is None:

@@ -27,20 +27,40 @@ from __future__ import annotations
 
 from types import MappingProxyType
 
-_LOOP = {"eps_abs": 1e-5, "eps_rel": 1e-5, "max_iter": 4000, "polishing": False,
-         "verbose": False, "warm_starting": True, "alpha": 1.0,
-         "check_termination": 4, "adaptive_rho_interval": 40}
-_CHECK = {"eps_abs": 1e-8, "eps_rel": 1e-8, "max_iter": 50000, "polishing": False,
-          "verbose": False, "warm_starting": False, "alpha": 1.6,
-          "adaptive_rho": True, "adaptive_rho_interval": 25, "check_termination": 5,
-          "eps_prim_inf": 1e-12, "eps_dual_inf": 1e-12}
+_LOOP = {
+    "eps_abs": 1e-5,
+    "eps_rel": 1e-5,
+    "max_iter": 4000,
+    "polishing": False,
+    "verbose": False,
+    "warm_starting": True,
+    "alpha": 1.0,
+    "check_termination": 4,
+    "adaptive_rho_interval": 40,
+}
+_CHECK = {
+    "eps_abs": 1e-8,
+    "eps_rel": 1e-8,
+    "max_iter": 50000,
+    "polishing": False,
+    "verbose": False,
+    "warm_starting": False,
+    "alpha": 1.6,
+    "adaptive_rho": True,
+    "adaptive_rho_interval": 25,
+    "check_termination": 5,
+    "eps_prim_inf": 1e-12,
+    "eps_dual_inf": 1e-12,
+}
 
 #: name -> OSQP settings (read-only; :func:`osqp_settings` returns a copy).
-OSQP_SETTINGS = MappingProxyType({
-    "loop": MappingProxyType(_LOOP),
-    "check": MappingProxyType(_CHECK),
-    "holonomic-check": MappingProxyType({**_CHECK, "adaptive_rho": False, "rho": 10.0}),
-})
+OSQP_SETTINGS = MappingProxyType(
+    {
+        "loop": MappingProxyType(_LOOP),
+        "check": MappingProxyType(_CHECK),
+        "holonomic-check": MappingProxyType({**_CHECK, "adaptive_rho": False, "rho": 10.0}),
+    }
+)
 
 
 def osqp_settings(name: str) -> dict:

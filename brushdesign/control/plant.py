@@ -44,8 +44,15 @@ class HolonomicPlant:
     substeps : int               integration sub-steps per control step
     """
 
-    def __init__(self, geometry: StewartGeometry, speed_map: SpeedMap, time_constant: float,
-                 position=(0.0, 0.0), heading: float = 0.0, substeps: int = 5) -> None:
+    def __init__(
+        self,
+        geometry: StewartGeometry,
+        speed_map: SpeedMap,
+        time_constant: float,
+        position=(0.0, 0.0),
+        heading: float = 0.0,
+        substeps: int = 5,
+    ) -> None:
         self.geometry = geometry
         self.speed_map = speed_map
         self.time_constant = float(time_constant)
@@ -133,8 +140,10 @@ def unicycle_arc(poses, sides, track_width: float, dt: float) -> np.ndarray:
     turn = w * dt
     small = np.abs(turn) < 1e-9
     safe = np.where(small, 1.0, w)
-    dx = np.where(small, v * dt * np.cos(psi + 0.5 * turn),
-                  v / safe * (np.sin(psi + turn) - np.sin(psi)))
-    dy = np.where(small, v * dt * np.sin(psi + 0.5 * turn),
-                  -v / safe * (np.cos(psi + turn) - np.cos(psi)))
+    dx = np.where(
+        small, v * dt * np.cos(psi + 0.5 * turn), v / safe * (np.sin(psi + turn) - np.sin(psi))
+    )
+    dy = np.where(
+        small, v * dt * np.sin(psi + 0.5 * turn), -v / safe * (np.cos(psi + turn) - np.cos(psi))
+    )
     return np.stack([poses[:, 0] + dx, poses[:, 1] + dy, psi + turn], 1)

@@ -58,8 +58,10 @@ DEFAULT_POSE_NOISE = 0.5e-3
 #: Relative speed noise per control period of the stick-slip contact.
 DEFAULT_SPEED_NOISE = 0.05
 #: What the output says about the differential drive's turn by one side hopping.
-TURN_BY_HOPPING_NOTE = ("the plant keeps both brush sets in regime I (contact): a turn by one "
-                        "set hopping (regime II) is not modelled")
+TURN_BY_HOPPING_NOTE = (
+    "the plant keeps both brush sets in regime I (contact): a turn by one "
+    "set hopping (regime II) is not modelled"
+)
 
 
 @dataclass(frozen=True)
@@ -90,11 +92,17 @@ class PlantSettings:
 
         ``quantization`` [m] is the largest stick-slip step of the run (0 without).
         """
-        return {"kind": self.kind, "side_gain_error": self.side_gain_error,
-                "pose_noise_m": self.pose_noise, "latency_s": self.latency_steps * step,
-                "latency_steps": self.latency_steps, "speed_noise": self.speed_noise,
-                "step_quantization_m": quantization if self.quantize else 0.0,
-                "seed": self.seed, "turn_by_hopping": TURN_BY_HOPPING_NOTE}
+        return {
+            "kind": self.kind,
+            "side_gain_error": self.side_gain_error,
+            "pose_noise_m": self.pose_noise,
+            "latency_s": self.latency_steps * step,
+            "latency_steps": self.latency_steps,
+            "speed_noise": self.speed_noise,
+            "step_quantization_m": quantization if self.quantize else 0.0,
+            "seed": self.seed,
+            "turn_by_hopping": TURN_BY_HOPPING_NOTE,
+        }
 
 
 def ideal_settings(position_noise: float, seed: int) -> PlantSettings:
@@ -106,7 +114,7 @@ def ideal_settings(position_noise: float, seed: int) -> PlantSettings:
 #: tracking plant yet: ``brushdesign simulate`` runs it open loop.)
 PLANTS = {
     "perturbed": "the design's speed map with per-set gain error, speed noise, stick-slip "
-                 "steps, pose noise and latency, motor lag",
+    "steps, pose noise and latency, motor lag",
     "ideal": "the controllers' own model (speed map, exact motor lag, no latency)",
 }
 
@@ -137,8 +145,14 @@ class PerturbedDiffDrivePlant(DiffDrivePlant):
     rng : numpy Generator     speed noise
     """
 
-    def __init__(self, limits: DiffDriveLimits, poses, settings: PlantSettings,
-                 rng: np.random.Generator, substeps: int = 5) -> None:
+    def __init__(
+        self,
+        limits: DiffDriveLimits,
+        poses,
+        settings: PlantSettings,
+        rng: np.random.Generator,
+        substeps: int = 5,
+    ) -> None:
         super().__init__(limits, poses, substeps)
         self.settings = settings
         self.rng = rng
@@ -163,8 +177,7 @@ class PerturbedDiffDrivePlant(DiffDrivePlant):
                 self.pending += moved[:, :2] - self.poses[:, :2]
                 omega = np.mean(self.omegas, axis=1)
                 speed = np.mean(sides, axis=1)
-                step = np.where(omega > 1e-9, 2.0 * math.pi * speed / np.maximum(omega, 1e-9),
-                                0.0)
+                step = np.where(omega > 1e-9, 2.0 * math.pi * speed / np.maximum(omega, 1e-9), 0.0)
                 self.largest_step = max(self.largest_step, float(np.max(step)))
                 released = _release(self.pending, step)
                 self.pending -= released
@@ -176,9 +189,17 @@ class PerturbedDiffDrivePlant(DiffDrivePlant):
 class PerturbedHolonomicPlant(HolonomicPlant):
     """:class:`HolonomicPlant` with the perturbations of the module docstring."""
 
-    def __init__(self, geometry: StewartGeometry, speed_map: SpeedMap, time_constant: float,
-                 settings: PlantSettings, rng: np.random.Generator, position=(0.0, 0.0),
-                 heading: float = 0.0, substeps: int = 5) -> None:
+    def __init__(
+        self,
+        geometry: StewartGeometry,
+        speed_map: SpeedMap,
+        time_constant: float,
+        settings: PlantSettings,
+        rng: np.random.Generator,
+        position=(0.0, 0.0),
+        heading: float = 0.0,
+        substeps: int = 5,
+    ) -> None:
         super().__init__(geometry, speed_map, time_constant, position, heading, substeps)
         self.settings = settings
         self.rng = rng
@@ -231,8 +252,9 @@ class PoseSensor:
     heading_noise : float [rad]    standard deviation of the measured heading
     """
 
-    def __init__(self, settings: PlantSettings, rng: np.random.Generator,
-                 heading_noise: float = 0.0) -> None:
+    def __init__(
+        self, settings: PlantSettings, rng: np.random.Generator, heading_noise: float = 0.0
+    ) -> None:
         self.sigma = settings.pose_noise
         self.heading_noise = heading_noise
         self.rng = rng
@@ -257,11 +279,13 @@ def make_diffdrive_plant(limits: DiffDriveLimits, poses, settings: PlantSettings
     return PerturbedDiffDrivePlant(limits, poses, settings, seed_rng)
 
 
-def make_holonomic_plant(geometry, speed_map, time_constant, settings: PlantSettings, seed_rng,
-                         position):
+def make_holonomic_plant(
+    geometry, speed_map, time_constant, settings: PlantSettings, seed_rng, position
+):
     """The holonomic plant of ``settings.kind`` (see :data:`PLANTS`)."""
     check_plant_kind(settings.kind)
     if settings.kind == "ideal":
         return HolonomicPlant(geometry, speed_map, time_constant, position=position)
-    return PerturbedHolonomicPlant(geometry, speed_map, time_constant, settings, seed_rng,
-                                   position=position)
+    return PerturbedHolonomicPlant(
+        geometry, speed_map, time_constant, settings, seed_rng, position=position
+    )

@@ -97,8 +97,9 @@ class PaperPointTracker:
     k2: float
 
     @classmethod
-    def with_saturation_distance(cls, geometry: StewartGeometry, speed_map: SpeedMap,
-                                 inclination: float, distance: float) -> PaperPointTracker:
+    def with_saturation_distance(
+        cls, geometry: StewartGeometry, speed_map: SpeedMap, inclination: float, distance: float
+    ) -> PaperPointTracker:
         """Gains that reach the valid motor speed and the workspace tilt at ``distance`` [m]."""
         omega_max = float(speed_map.omega_limit(inclination))
         slope = math.tan(TILT_FRACTION * geometry.max_tilt)
@@ -123,8 +124,10 @@ class PaperPointTracker:
             omega, saturated = limit, True
         pose = np.array([normal[0], normal[1], 0.0])
         p = self.geometry.joint_points_nominal()
-        cranks = self.geometry.nominal_crank_angle + (
-            -p[:, 0] * pose[0] - p[:, 1] * pose[1] - pose[2]) / self.geometry.crank_length
+        cranks = (
+            self.geometry.nominal_crank_angle
+            + (-p[:, 0] * pose[0] - p[:, 1] * pose[1] - pose[2]) / self.geometry.crank_length
+        )
         cranks = np.clip(cranks, -self.geometry.servo_range, self.geometry.servo_range)
         return omega, pose, cranks, saturated
 

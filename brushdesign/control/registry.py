@@ -144,12 +144,19 @@ def _point(context: LoopContext) -> TrackingController:
 
 
 #: key -> entry, in the order the controllers run and are listed.
-CONTROLLERS: dict[str, ControllerEntry] = {entry.key: entry for entry in (
-    ControllerEntry("mpc", "MPC (model only)", "#0b6bcb", _mpc),
-    ControllerEntry("offset-free", "offset-free MPC (estimates gain error and disturbance)",
-                    "#2f9e44", _offset_free),
-    ControllerEntry("point", "point tracking (the paper's baseline)", "#d9480f", _point),
-)}
+CONTROLLERS: dict[str, ControllerEntry] = {
+    entry.key: entry
+    for entry in (
+        ControllerEntry("mpc", "MPC (model only)", "#0b6bcb", _mpc),
+        ControllerEntry(
+            "offset-free",
+            "offset-free MPC (estimates gain error and disturbance)",
+            "#2f9e44",
+            _offset_free,
+        ),
+        ControllerEntry("point", "point tracking (the paper's baseline)", "#d9480f", _point),
+    )
+}
 
 
 def controller_entry(key: str) -> ControllerEntry:
@@ -161,12 +168,16 @@ def controller_entry(key: str) -> ControllerEntry:
         Naming ``--controller`` for a key that is not registered.
     """
     if key not in CONTROLLERS:
-        raise SpecError(f"unknown controller {key!r}; one of {', '.join(CONTROLLERS)}",
-                        path="--controller")
+        raise SpecError(
+            f"unknown controller {key!r}; one of {', '.join(CONTROLLERS)}", path="--controller"
+        )
     return CONTROLLERS[key]
 
 
 def controller_choices() -> dict[str, tuple[str, ...]]:
     """``--controller`` choices: each controller, ``both`` (mpc and point) and ``all``."""
-    return {**{key: (key,) for key in CONTROLLERS}, "both": ("mpc", "point"),
-            "all": tuple(CONTROLLERS)}
+    return {
+        **{key: (key,) for key in CONTROLLERS},
+        "both": ("mpc", "point"),
+        "all": tuple(CONTROLLERS),
+    }

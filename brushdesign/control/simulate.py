@@ -46,16 +46,22 @@ def tracking_design(spec: Spec) -> Design:
         variable other than the control inputs still given as a range.
     """
     if spec.robot.layout == "single":
-        raise SpecError("is 'single': one brush set cannot steer, so there is nothing to "
-                        "track with; use a differential or holonomic layout",
-                        path="robot.layout", file=spec.source or None)
+        raise SpecError(
+            "is 'single': one brush set cannot steer, so there is nothing to "
+            "track with; use a differential or holonomic layout",
+            path="robot.layout",
+            file=spec.source or None,
+        )
     fixed: dict[str, float] = {}
     if isinstance(spec.motor.speed, Range):
         fixed["motor.speed"] = spec.motor.speed.max
     if spec.robot.layout == "holonomic":
         if spec.robot.stewart is None:
-            raise SpecError("a holonomic robot needs its Stewart platform dimensions",
-                            path="robot.stewart", file=spec.source or None)
+            raise SpecError(
+                "a holonomic robot needs its Stewart platform dimensions",
+                path="robot.stewart",
+                file=spec.source or None,
+            )
         if isinstance(spec.brush.inclination, Range):
             fixed["brush.inclination"] = spec.brush.inclination.max
     return Design.from_spec(spec.with_values(fixed) if fixed else spec)
@@ -100,7 +106,7 @@ class ControllerRun:
 
         ``steady_state_error_m`` is the mean error over the last quarter of the run.
         """
-        tail = self.errors[-max(len(self.errors) // 4, 1):]
+        tail = self.errors[-max(len(self.errors) // 4, 1) :]
         return {
             "rms_error_m": float(np.sqrt(np.mean(self.errors**2))),
             "steady_state_error_m": float(np.mean(tail)),
@@ -115,8 +121,10 @@ class ControllerRun:
 
     def timing(self) -> dict:
         """Wall-clock statistics of the per-step solve [s]."""
-        out = {"solve_time_median_s": float(np.median(self.solve_times)),
-               "solve_time_p95_s": float(np.percentile(self.solve_times, 95))}
+        out = {
+            "solve_time_median_s": float(np.median(self.solve_times)),
+            "solve_time_p95_s": float(np.percentile(self.solve_times, 95)),
+        }
         if np.any(self.solver_times > 0):
             out["solver_time_median_s"] = float(np.median(self.solver_times))
         return out
@@ -165,9 +173,9 @@ def _streams(plant: PlantSettings) -> tuple[np.random.Generator, np.random.Gener
     return np.random.default_rng([plant.seed, 0]), np.random.default_rng([plant.seed, 1])
 
 
-def simulate_tracking(design: Design, trajectory: Trajectory,
-                      controllers=None, plant: PlantSettings | None = None
-                      ) -> TrackingResult:
+def simulate_tracking(
+    design: Design, trajectory: Trajectory, controllers=None, plant: PlantSettings | None = None
+) -> TrackingResult:
     """Run each controller in closed loop on the simulated robot.
 
     Parameters
@@ -193,21 +201,51 @@ def simulate_tracking(design: Design, trajectory: Trajectory,
         runs[name], limits, step = runner(design, trajectory, name, times, plant)
         quantization = max(quantization, step)
     speed = trajectory.mean_speed()
-    return TrackingResult(spec.name, spec.robot.layout, speed, dt, trajectory, reference, runs,
-                          limits, plant.to_json(dt, quantization))
+    return TrackingResult(
+        spec.name,
+        spec.robot.layout,
+        speed,
+        dt,
+        trajectory,
+        reference,
+        runs,
+        limits,
+        plant.to_json(dt, quantization),
+    )
 
 
-def _run_holonomic(design: Design, trajectory: Trajectory, name: str, times,
-                   settings: PlantSettings, recorder: list | None = None):
+def _run_holonomic(
+    design: Design,
+    trajectory: Trajectory,
+    name: str,
+    times,
+    settings: PlantSettings,
+    recorder: list | None = None,
+):
     spec = design.spec
     setup = holonomic_setup(design)
     dt = spec.control.step
     speed_rng, sensor_rng = _streams(settings)
-    plant = make_holonomic_plant(setup.geometry, setup.speed_map, spec.motor.time_constant,
-                                 settings, speed_rng, trajectory.position(0.0))
+    plant = make_holonomic_plant(
+        setup.geometry,
+        setup.speed_map,
+        spec.motor.time_constant,
+        settings,
+        speed_rng,
+        trajectory.position(0.0),
+    )
     sensor = PoseSensor(settings, sensor_rng)
-    context = LoopContext("holonomic", design, trajectory, settings, dt, spec.control.horizon,
-                          times, setup=setup, recorder=recorder)
+    context = LoopContext(
+        "holonomic",
+        design,
+        trajectory,
+        settings,
+        dt,
+        spec.control.horizon,
+        times,
+        setup=setup,
+        recorder=recorder,
+    )
     controller = controller_entry(name).factory(context)
     n = len(times)
     positions, motor = np.zeros((n, 2)), np.zeros(n)
@@ -219,27 +257,63 @@ def _run_holonomic(design: Design, trajectory: Trajectory, name: str, times,
         measured = sensor.measure(plant.position)
         start = time.perf_counter()
         command = controller.command(k, t, measured, plant.heading)
-        wall[k] = command.wall_time if command.wall_time is not None else (
-            time.perf_counter() - start)
+        wall[k] = (
+            command.wall_time if command.wall_time is not None else (time.perf_counter() - start)
+        )
         solver_time[k], iterations[k] = command.solver_time, command.iterations
         plant.step(command.omega, command.cranks, dt)
     errors = np.linalg.norm(positions - trajectory.position(times), axis=1)
-    run = _controller_run(name, controller, times, positions, errors, motor, wall, solver_time,
-                          iterations, plant.invalid_substeps)
+    run = _controller_run(
+        name,
+        controller,
+        times,
+        positions,
+        errors,
+        motor,
+        wall,
+        solver_time,
+        iterations,
+        plant.invalid_substeps,
+    )
     return run, setup.limits_json(trajectory), getattr(plant, "largest_step", 0.0)
 
 
-def _controller_run(name, controller, times, positions, errors, motor, wall, solver_time,
-                    iterations, invalid_substeps) -> ControllerRun:
-    return ControllerRun(name, controller.description, times, positions, errors, motor, wall,
-                         solver_time, iterations if controller.solves_qp else None,
-                         infeasible_steps=controller.infeasible_steps,
-                         saturated_steps=controller.saturated_steps,
-                         outside_validity_substeps=invalid_substeps)
+def _controller_run(
+    name,
+    controller,
+    times,
+    positions,
+    errors,
+    motor,
+    wall,
+    solver_time,
+    iterations,
+    invalid_substeps,
+) -> ControllerRun:
+    return ControllerRun(
+        name,
+        controller.description,
+        times,
+        positions,
+        errors,
+        motor,
+        wall,
+        solver_time,
+        iterations if controller.solves_qp else None,
+        infeasible_steps=controller.infeasible_steps,
+        saturated_steps=controller.saturated_steps,
+        outside_validity_substeps=invalid_substeps,
+    )
 
 
-def _run_diffdrive(design: Design, trajectory: Trajectory, name: str, times,
-                   settings: PlantSettings, recorder: list | None = None):
+def _run_diffdrive(
+    design: Design,
+    trajectory: Trajectory,
+    name: str,
+    times,
+    settings: PlantSettings,
+    recorder: list | None = None,
+):
     spec = design.spec
     limits = DiffDriveLimits.from_design(design)
     dt, N = spec.control.step, spec.control.horizon
@@ -250,10 +324,21 @@ def _run_diffdrive(design: Design, trajectory: Trajectory, name: str, times,
     heading_noise = settings.pose_noise / (0.5 * limits.track_width)
     sensor = PoseSensor(settings, sensor_rng, heading_noise)
     config = DiffDriveMPCConfig(N, dt, limits.side_speed_max, limits.track_width)
-    context = LoopContext("differential", design, trajectory, settings, dt, N, times,
-                          limits=limits, config=config, reference_states=ref_states,
-                          reference_sides=ref_sides, heading_noise=heading_noise,
-                          recorder=recorder)
+    context = LoopContext(
+        "differential",
+        design,
+        trajectory,
+        settings,
+        dt,
+        N,
+        times,
+        limits=limits,
+        config=config,
+        reference_states=ref_states,
+        reference_sides=ref_sides,
+        heading_noise=heading_noise,
+        recorder=recorder,
+    )
     controller = controller_entry(name).factory(context)
     n = len(times)
     positions, motor = np.zeros((n, 2)), np.zeros(n)
@@ -266,23 +351,35 @@ def _run_diffdrive(design: Design, trajectory: Trajectory, name: str, times,
         measured = sensor.measure(pose)
         start = time.perf_counter()
         command = controller.command(k, times[k], measured, float(pose[2]))
-        wall[k] = command.wall_time if command.wall_time is not None else (
-            time.perf_counter() - start)
+        wall[k] = (
+            command.wall_time if command.wall_time is not None else (time.perf_counter() - start)
+        )
         solver_time[k], iterations[k] = command.solver_time, command.iterations
         omegas, _ = limits.motor_speeds(command.sides)
         plant.step(omegas[None, :], dt)
     errors = np.linalg.norm(positions - trajectory.position(times), axis=1)
-    run = _controller_run(name, controller, times, positions, errors, motor, wall, solver_time,
-                          iterations, plant.invalid_substeps)
-    sides_needed = ref_sides[: n]
+    run = _controller_run(
+        name,
+        controller,
+        times,
+        positions,
+        errors,
+        motor,
+        wall,
+        solver_time,
+        iterations,
+        plant.invalid_substeps,
+    )
+    sides_needed = ref_sides[:n]
     info = {
         "side_speed_max_m_s": limits.side_speed_max,
         "limit": limits.speed_map.binding[0],
         "inclination_rad": limits.inclination,
         "reference_side_speed_max_m_s": float(np.max(sides_needed)),
         "reference_side_speed_min_m_s": float(np.min(sides_needed)),
-        "reference_exceeds_reachable": bool(np.max(sides_needed) > limits.side_speed_max
-                                            or np.min(sides_needed) < 0.0),
+        "reference_exceeds_reachable": bool(
+            np.max(sides_needed) > limits.side_speed_max or np.min(sides_needed) < 0.0
+        ),
     }
     return run, info, getattr(plant, "largest_step", 0.0)
 

@@ -76,8 +76,14 @@ class SpeedMap:
     _params: tuple
 
     @classmethod
-    def build(cls, design: Design, inclinations=None, model: str | None = None,
-              motor_max: float | None = None, samples: int = 1500) -> SpeedMap:
+    def build(
+        cls,
+        design: Design,
+        inclinations=None,
+        model: str | None = None,
+        motor_max: float | None = None,
+        samples: int = 1500,
+    ) -> SpeedMap:
         """Tabulate the limits of ``design`` at the given inclinations.
 
         Parameters
@@ -91,10 +97,18 @@ class SpeedMap:
         spec = design.spec
         model = model or spec.model
         brush = brush_set(design)
-        params = (spec, model, design.brush_length, brush.bending_stiffness, brush.brush_mass,
-                  brush.damping_ratio, brush.fiber_distance)
-        alphas = np.atleast_1d(np.asarray(
-            design.inclination if inclinations is None else inclinations, dtype=float))
+        params = (
+            spec,
+            model,
+            design.brush_length,
+            brush.bending_stiffness,
+            brush.brush_mass,
+            brush.damping_ratio,
+            brush.fiber_distance,
+        )
+        alphas = np.atleast_1d(
+            np.asarray(design.inclination if inclinations is None else inclinations, dtype=float)
+        )
         motor_max = motor_range_max(spec) if motor_max is None else motor_max
         bounds = {"liftoff": liftoff_valid_speed(spec)}
         if motor_max is not None:
@@ -111,8 +125,9 @@ class SpeedMap:
     # ------------------------------------------------------------------ queries
     def speed(self, omega, inclination) -> np.ndarray:
         """Regime I body speed [m/s] (the physics curve, vectorized)."""
-        return _speed(self._params, np.asarray(omega, dtype=float),
-                      np.asarray(inclination, dtype=float))
+        return _speed(
+            self._params, np.asarray(omega, dtype=float), np.asarray(inclination, dtype=float)
+        )
 
     def omega_limit(self, inclination) -> np.ndarray:
         """``omega_max`` at any inclination, interpolated on the grid [rad/s]."""
@@ -139,8 +154,9 @@ class SpeedMap:
         saturated : ndarray of bool
             Where the wanted speed exceeds the valid reachable speed.
         """
-        speed, inclination = np.broadcast_arrays(np.asarray(speed, dtype=float),
-                                                 np.asarray(inclination, dtype=float))
+        speed, inclination = np.broadcast_arrays(
+            np.asarray(speed, dtype=float), np.asarray(inclination, dtype=float)
+        )
         high = self.omega_limit(inclination) * np.ones_like(speed)
         v_high = self.speed(high, inclination)
         saturated = speed > v_high * (1.0 + 1e-9)
@@ -171,8 +187,9 @@ class SpeedMap:
 def _speed(params: tuple, omega, inclination):
     spec, model, length, stiffness, mass, _, fiber = params
     with np.errstate(all="ignore"):
-        return design_terms(spec, length, inclination, omega, stiffness, mass, fiber,
-                            model=model)["velocity"]
+        return design_terms(spec, length, inclination, omega, stiffness, mass, fiber, model=model)[
+            "velocity"
+        ]
 
 
 def _margins(params: tuple, omega, inclination):
@@ -209,12 +226,17 @@ def _omega_limit(params: tuple, alpha: float, bounds: dict, samples: int) -> tup
         raise InfeasibleError(
             f"the {first} margin is {value:.3g} < 1 with the motor at rest (the weight's sag "
             f"alone) at inclination {math.degrees(alpha):.1f} deg: no motor speed is valid",
-            binding=(first,))
+            binding=(first,),
+        )
     low, high = grid[max(index - 1, 0)], grid[min(index + 1, samples - 1)]
     if first == "speed_peak":
         low = grid[max(index - 2, 0)]
-        found = minimize_scalar(lambda w: -float(_speed(params, w, alpha)), bounds=(low, high),
-                                method="bounded", options={"xatol": 1e-9 * max(high, 1.0)})
+        found = minimize_scalar(
+            lambda w: -float(_speed(params, w, alpha)),
+            bounds=(low, high),
+            method="bounded",
+            options={"xatol": 1e-9 * max(high, 1.0)},
+        )
         return float(found.x), first
     which = 0 if first == "bend" else 1
     function = lambda w: float(_margins(params, w, alpha)[which]) - 1.0  # noqa: E731

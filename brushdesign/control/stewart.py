@@ -310,8 +310,9 @@ class StewartGeometry:
             jac[:, column] = -np.sum(gap * d_joint, 1) / df_dtheta
         return jac
 
-    def forward_kinematics(self, angles, guess=(0.0, 0.0, 0.0), iterations: int = 12,
-                           tolerance: float = 1e-12) -> np.ndarray:
+    def forward_kinematics(
+        self, angles, guess=(0.0, 0.0, 0.0), iterations: int = 12, tolerance: float = 1e-12
+    ) -> np.ndarray:
         """Platform pose ``(A, B, C)`` for crank angles ``(3,)`` [rad] (Newton's method).
 
         Starts from ``guess`` (the previous pose in a simulation) and iterates on
@@ -331,8 +332,11 @@ class StewartGeometry:
             pose = pose - np.linalg.solve(self.crank_jacobian(*pose), residual)
         if np.max(np.abs(self.inverse_kinematics(*pose) - target)) < 1e3 * tolerance:
             return pose
-        raise UnreachablePoseError(tuple(float(v) for v in pose), (0, 1, 2),  # type: ignore[arg-type]
-                                   "forward kinematics did not converge")
+        raise UnreachablePoseError(
+            tuple(float(v) for v in pose),
+            (0, 1, 2),  # type: ignore[arg-type]
+            "forward kinematics did not converge",
+        )
 
     def servo_rates(self, A_rate, B_rate, C_rate=0.0) -> np.ndarray:
         """Servo speeds from platform rates, ``eq:servomotorinputs``.
@@ -351,8 +355,9 @@ class StewartGeometry:
         ndarray, shape (..., 3)  [rad/s]
         """
         p = self.joint_points_nominal()
-        A_rate, B_rate, C_rate = (np.asarray(v, dtype=float)[..., None]
-                                  for v in (A_rate, B_rate, C_rate))
+        A_rate, B_rate, C_rate = (
+            np.asarray(v, dtype=float)[..., None] for v in (A_rate, B_rate, C_rate)
+        )
         return (-p[:, 0] * A_rate - p[:, 1] * B_rate - C_rate) / self.crank_length
 
     # -------------------------------------------------------------- workspace
@@ -366,8 +371,9 @@ class StewartGeometry:
         direction = np.atleast_1d(np.asarray(direction, dtype=float))
         scan = np.linspace(0.0, math.radians(89.0), 90)
         slopes = np.tan(scan)[:, None]
-        ok = np.all(self.solve_legs(slopes * np.cos(direction), slopes * np.sin(direction),
-                                    C)[1], -1)  # (90, n)
+        ok = np.all(
+            self.solve_legs(slopes * np.cos(direction), slopes * np.sin(direction), C)[1], -1
+        )  # (90, n)
         if not np.all(ok[0]):
             return np.zeros_like(direction)
         first_bad = np.argmax(~ok, 0)
@@ -377,8 +383,9 @@ class StewartGeometry:
         for _ in range(iterations):
             mid = 0.5 * (low + high)
             slope = np.tan(mid)
-            good = np.all(self.solve_legs(slope * np.cos(direction), slope * np.sin(direction),
-                                          C)[1], -1)
+            good = np.all(
+                self.solve_legs(slope * np.cos(direction), slope * np.sin(direction), C)[1], -1
+            )
             low, high = np.where(good, mid, low), np.where(good, high, mid)
         return low
 

@@ -227,9 +227,11 @@ class SwarmResult:
         }
         if self.config.speed_gains is not None:
             out["robot"]["speed_gains"] = [float(g) for g in self.config.speed_gains]
-        out["stop_rule"] = {"tolerance_m": self.config.centroid_tolerance,
-                            "max_steps": self.config.max_steps,
-                            "fixed_steps": self.config.steps}
+        out["stop_rule"] = {
+            "tolerance_m": self.config.centroid_tolerance,
+            "max_steps": self.config.max_steps,
+            "fixed_steps": self.config.steps,
+        }
         out["cells_m"] = polygons_json(self.cells)
         out["frames"] = self.frames
         return out
@@ -239,8 +241,9 @@ def _lookahead(config: SwarmConfig, limits: DiffDriveLimits, body_radius: float)
     if config.lookahead is None:
         return min(0.5 * limits.track_width, 0.75 * body_radius)
     if not 0 < config.lookahead < body_radius:
-        raise ValueError(f"lookahead must be in (0, body radius {body_radius:g} m), "
-                         f"got {config.lookahead!r}")
+        raise ValueError(
+            f"lookahead must be in (0, body radius {body_radius:g} m), got {config.lookahead!r}"
+        )
     return config.lookahead
 
 
@@ -260,20 +263,28 @@ def check_config(config: SwarmConfig, body_radius: float) -> None:
     if config.robots < 1:
         raise SpecError(f"needs at least 1 robot, got {config.robots}", file="--robots")
     if not (config.width > 2 * body_radius and config.height > 2 * body_radius):
-        raise SpecError(f"{config.width:g} m x {config.height:g} m is too small for a robot of "
-                        f"radius {body_radius:g} m", file="--domain")
+        raise SpecError(
+            f"{config.width:g} m x {config.height:g} m is too small for a robot of "
+            f"radius {body_radius:g} m",
+            file="--domain",
+        )
     packing = config.robots * math.pi * body_radius**2 / (config.width * config.height)
     if packing > MAX_PACKING:
-        raise SpecError(f"{config.robots} robots of radius {body_radius:g} m would cover "
-                        f"{packing:.0%} of the domain (at most {MAX_PACKING:.0%}); use fewer "
-                        "robots or a larger --domain", file="--robots")
+        raise SpecError(
+            f"{config.robots} robots of radius {body_radius:g} m would cover "
+            f"{packing:.0%} of the domain (at most {MAX_PACKING:.0%}); use fewer "
+            "robots or a larger --domain",
+            file="--robots",
+        )
     if config.steps is not None and config.steps < 0:
         raise SpecError(f"must be >= 0, got {config.steps}", file="--steps")
     gains = config.speed_gains
-    if gains is not None and (len(gains) != config.robots
-                              or not all(math.isfinite(g) and g >= 0 for g in gains)):
-        raise SpecError(f"needs one finite speed gain >= 0 per robot ({config.robots})",
-                        file="--heterogeneous")
+    if gains is not None and (
+        len(gains) != config.robots or not all(math.isfinite(g) and g >= 0 for g in gains)
+    ):
+        raise SpecError(
+            f"needs one finite speed gain >= 0 per robot ({config.robots})", file="--heterogeneous"
+        )
 
 
 def initial_state(config: SwarmConfig, body_radius: float) -> tuple[np.ndarray, np.ndarray]:
@@ -291,17 +302,29 @@ def initial_state(config: SwarmConfig, body_radius: float) -> tuple[np.ndarray, 
         for candidate in candidates:
             if len(placed) == config.robots:
                 break
-            if not len(placed) or np.min(np.sum((placed - candidate) ** 2, axis=1)) >= (
-                    2 * body_radius) ** 2:
+            if (
+                not len(placed)
+                or np.min(np.sum((placed - candidate) ** 2, axis=1)) >= (2 * body_radius) ** 2
+            ):
                 placed = np.vstack([placed, candidate])
         if len(placed) == config.robots:
             return placed, rng.uniform(-math.pi, math.pi, size=config.robots)
-    raise SpecError(f"could not place {config.robots} robots without overlap; use fewer robots "
-                    "or a larger --domain", file="--robots")
+    raise SpecError(
+        f"could not place {config.robots} robots without overlap; use fewer robots "
+        "or a larger --domain",
+        file="--robots",
+    )
 
 
-def coverage_commands(points, headings, centroids, limits: DiffDriveLimits, gain: float,
-                      lookahead: float, turn_distance: float) -> np.ndarray:
+def coverage_commands(
+    points,
+    headings,
+    centroids,
+    limits: DiffDriveLimits,
+    gain: float,
+    lookahead: float,
+    turn_distance: float,
+) -> np.ndarray:
     """Forward-only side speed commands (n, 2) [m/s] driving coverage points to centroids.
 
     Parameters
@@ -329,8 +352,9 @@ def coverage_commands(points, headings, centroids, limits: DiffDriveLimits, gain
     return box_projection(cos, sin, wanted_x, wanted_y, lookahead, limits)
 
 
-def box_projection(cos, sin, wanted_x, wanted_y, lookahead: float,
-                   limits: DiffDriveLimits) -> np.ndarray:
+def box_projection(
+    cos, sin, wanted_x, wanted_y, lookahead: float, limits: DiffDriveLimits
+) -> np.ndarray:
     """Side speeds in ``[0, v_max]^2`` moving the point ahead closest to ``wanted`` (n, 2).
 
     The exact box QP of :func:`brushdesign.control.diffdrive.project_sides`
@@ -372,8 +396,11 @@ def box_projection(cos, sin, wanted_x, wanted_y, lookahead: float,
     best = np.argmin(error_x * error_x + error_y * error_y, axis=0)
     robots = np.arange(len(cos))
     fixed_value, other_value = fixed[best, 0], other[best, robots]
-    edge = np.where((best < 2)[:, None], np.column_stack([fixed_value, other_value]),
-                    np.column_stack([other_value, fixed_value]))
+    edge = np.where(
+        (best < 2)[:, None],
+        np.column_stack([fixed_value, other_value]),
+        np.column_stack([other_value, fixed_value]),
+    )
     return np.where(inside[:, None], free, edge)
 
 
@@ -429,10 +456,12 @@ class _Frames:
 
     def to_json(self, dt: float) -> dict:
         """Frames as parallel lists."""
-        out = {"step": [item[0] for item in self.items],
-               "time_s": [round(item[0] * dt, 9) for item in self.items],
-               "positions_m": [item[1].tolist() for item in self.items],
-               "headings_rad": [item[2].tolist() for item in self.items]}
+        out = {
+            "step": [item[0] for item in self.items],
+            "time_s": [round(item[0] * dt, 9) for item in self.items],
+            "positions_m": [item[1].tolist() for item in self.items],
+            "headings_rad": [item[2].tolist() for item in self.items],
+        }
         if self.keep_cells:
             out["cells_m"] = [split_polygons(*item[3]) for item in self.items]
         return out
@@ -450,8 +479,14 @@ class SwarmStepper:
     dt : float [s]           sample time
     """
 
-    def __init__(self, config: SwarmConfig, limits: DiffDriveLimits, radius: float,
-                 lookahead: float, dt: float) -> None:
+    def __init__(
+        self,
+        config: SwarmConfig,
+        limits: DiffDriveLimits,
+        radius: float,
+        lookahead: float,
+        dt: float,
+    ) -> None:
         self.config = config
         self.limits = limits
         self.radius = radius
@@ -477,13 +512,21 @@ class SwarmStepper:
         axles (n, 2) [m], headings (n,) [rad], sides (n, 2) [m/s], contacts : int, collisions : int
         """
         config, radius = self.config, self.radius
-        commands = coverage_commands(points, headings, centroids, self.limits, config.gain,
-                                     self.lookahead, config.centroid_tolerance)
+        commands = coverage_commands(
+            points,
+            headings,
+            centroids,
+            self.limits,
+            config.gain,
+            self.lookahead,
+            config.centroid_tolerance,
+        )
         if config.speed_gains is not None:  # each built robot answers its commands differently
             commands = commands * np.asarray(config.speed_gains)[:, None]
         axles, headings, sides = advance(axles, headings, sides, commands, self.limits, self.dt)
-        axles, contacts = resolve_contacts(axles, radius, config.width, config.height,
-                                           neighbours=self.neighbours)
+        axles, contacts = resolve_contacts(
+            axles, radius, config.width, config.height, neighbours=self.neighbours
+        )
         collisions = count_overlaps(axles, radius, config.contact_tolerance, self.neighbours)
         return axles, headings, sides, contacts, collisions
 
@@ -536,12 +579,30 @@ def run_swarm(design: Design, config: SwarmConfig | None = None) -> SwarmResult:
             stopped = "steps" if config.steps is not None else "step_limit"
             break
         axles, headings, sides, touching, overlapping = stepper.move(
-            axles, headings, sides, points, moments.centroids)
+            axles, headings, sides, points, moments.centroids
+        )
         contacts += touching
         collisions += overlapping
         step += 1
     wall_time = time.perf_counter() - started
     frames.offer_last(step, points, headings, cells)
-    return SwarmResult(points, axles, headings, np.array(costs), np.array(distances), moments,
-                       cells, step, stopped, collisions, contacts, frames.to_json(dt), config,
-                       limits, radius, lookahead, dt, wall_time)
+    return SwarmResult(
+        points,
+        axles,
+        headings,
+        np.array(costs),
+        np.array(distances),
+        moments,
+        cells,
+        step,
+        stopped,
+        collisions,
+        contacts,
+        frames.to_json(dt),
+        config,
+        limits,
+        radius,
+        lookahead,
+        dt,
+        wall_time,
+    )

@@ -47,20 +47,32 @@ class _MPCBase:
         c = self.context
         if c.layout == "holonomic":
             dt, N = c.step, c.horizon
-            return (c.trajectory.position(t + dt * np.arange(1, N + 1)),
-                    c.trajectory.velocity(t + dt * np.arange(N)))
+            return (
+                c.trajectory.position(t + dt * np.arange(1, N + 1)),
+                c.trajectory.velocity(t + dt * np.arange(N)),
+            )
         N = c.horizon
-        return c.reference_states[k:k + N + 1], c.reference_sides[k:k + N + 1]
+        return c.reference_states[k : k + N + 1], c.reference_sides[k : k + N + 1]
 
     def _command(self, result, heading: float, wall_time: float | None) -> Command:
         c = self.context
         if c.layout == "holonomic":
             omega, _, cranks, self._direction, _ = c.setup.actuation.command(
-                result.input, heading, self._direction)
-            return Command(omega=omega, cranks=cranks, solver_time=result.solver_time,
-                           iterations=result.iterations, wall_time=wall_time)
-        return Command(sides=result.input, solver_time=result.solver_time,
-                       iterations=result.iterations, wall_time=wall_time)
+                result.input, heading, self._direction
+            )
+            return Command(
+                omega=omega,
+                cranks=cranks,
+                solver_time=result.solver_time,
+                iterations=result.iterations,
+                wall_time=wall_time,
+            )
+        return Command(
+            sides=result.input,
+            solver_time=result.solver_time,
+            iterations=result.iterations,
+            wall_time=wall_time,
+        )
 
 
 class ModelMPCController(_MPCBase):
@@ -80,11 +92,18 @@ class ModelMPCController(_MPCBase):
         first, second = self._horizon(k, t)
         if c.recorder is not None:
             if c.layout == "holonomic":
-                c.recorder.append((measured.copy(), first, second,
-                                   mpc.last_input * c.setup.config.speed_max))
+                c.recorder.append(
+                    (measured.copy(), first, second, mpc.last_input * c.setup.config.speed_max)
+                )
             else:
-                c.recorder.append((measured.copy(), first.copy(), second.copy(),
-                                   mpc.last_sides * c.limits.side_speed_max))
+                c.recorder.append(
+                    (
+                        measured.copy(),
+                        first.copy(),
+                        second.copy(),
+                        mpc.last_sides * c.limits.side_speed_max,
+                    )
+                )
         result = mpc.step(measured, first, second)
         return self._command(result, heading, result.wall_time)
 
@@ -98,17 +117,28 @@ class OffsetFreeController(_MPCBase):
         spec = c.design.spec
         if c.layout == "holonomic":
             self.mpc = OffsetFreeHolonomicMPC(c.setup.config)
-            self.estimator = HolonomicEstimator(c.step, spec.motor.time_constant,
-                                                settings.latency_steps, c.setup.config.speed_max,
-                                                settings.pose_noise, settings.speed_noise)
+            self.estimator = HolonomicEstimator(
+                c.step,
+                spec.motor.time_constant,
+                settings.latency_steps,
+                c.setup.config.speed_max,
+                settings.pose_noise,
+                settings.speed_noise,
+            )
             self.description = c.setup.describe("offset-free")
         else:
             limits = c.limits
             self.mpc = OffsetFreeDiffDriveMPC(c.config)
-            self.estimator = DiffDriveEstimator(c.step, limits.time_constant,
-                                                settings.latency_steps, limits.track_width,
-                                                limits.side_speed_max, settings.pose_noise,
-                                                c.heading_noise, settings.speed_noise)
+            self.estimator = DiffDriveEstimator(
+                c.step,
+                limits.time_constant,
+                settings.latency_steps,
+                limits.track_width,
+                limits.side_speed_max,
+                settings.pose_noise,
+                c.heading_noise,
+                settings.speed_noise,
+            )
             self.description = "LTV MPC with an EKF of the side gains and disturbance (OSQP)"
 
     def command(self, k: int, t: float, measured: np.ndarray, heading: float) -> Command:
@@ -137,14 +167,16 @@ class PointController:
             limits, N = context.limits, context.horizon
             self.ell = 0.5 * limits.track_width
             self.point = PointAheadTracker(limits, self.ell, gain=1.0 / (0.25 * N * context.step))
-            self.description = (f"point {self.ell:.3g} m ahead of the axle (near-identity "
-                                "diffeomorphism)")
+            self.description = (
+                f"point {self.ell:.3g} m ahead of the axle (near-identity diffeomorphism)"
+            )
 
     def command(self, k: int, t: float, measured: np.ndarray, heading: float) -> Command:
         c = self.context
         if c.layout == "holonomic":
-            omega, _, cranks, limited = c.setup.point.command(measured, heading,
-                                                              c.trajectory.position(t))
+            omega, _, cranks, limited = c.setup.point.command(
+                measured, heading, c.trajectory.position(t)
+            )
             self.saturated_steps += int(limited)
             return Command(omega=omega, cranks=cranks, saturated=bool(limited))
         ell, width = self.ell, c.limits.track_width
@@ -152,8 +184,8 @@ class PointController:
         v, w = 0.5 * (sides_ref[0] + sides_ref[1]), (sides_ref[1] - sides_ref[0]) / width
         goal = c.reference_states[k, :2] + ell * np.array([math.cos(psi), math.sin(psi)])
         goal_velocity = v * np.array([math.cos(psi), math.sin(psi)]) + ell * w * np.array(
-            [-math.sin(psi), math.cos(psi)])
+            [-math.sin(psi), math.cos(psi)]
+        )
         sides, clipped = self.point.command(measured, goal, goal_velocity)
         self.saturated_steps += int(clipped)
         return Command(sides=sides, saturated=bool(clipped))
-

@@ -45,8 +45,9 @@ class Trajectory:
     def position(self, times) -> np.ndarray:
         """Positions at ``times`` (array [s]); shape (..., 2) [m]."""
         times = np.asarray(times, dtype=float)
-        return np.stack([np.interp(times, self.t, self.xy[:, 0]),
-                         np.interp(times, self.t, self.xy[:, 1])], -1)
+        return np.stack(
+            [np.interp(times, self.t, self.xy[:, 0]), np.interp(times, self.t, self.xy[:, 1])], -1
+        )
 
     def velocity(self, times) -> np.ndarray:
         """Piecewise-constant velocities at ``times``; zero after the end [m/s]."""
@@ -74,12 +75,15 @@ def _shape_points(shape: str, size: float, samples: int) -> np.ndarray:
         x = size * np.cos(s) / denominator
         y = size * np.sin(s) * np.cos(s) / denominator
         return np.stack([x - size, y], 1)
-    raise SpecError(f"unknown trajectory {shape!r}; choose one of {', '.join(SHAPES)} "
-                    "or a CSV file", path="--trajectory")
+    raise SpecError(
+        f"unknown trajectory {shape!r}; choose one of {', '.join(SHAPES)} or a CSV file",
+        path="--trajectory",
+    )
 
 
-def make_trajectory(shape: str, speed: float, size: float = 0.25, step: float = 0.01,
-                    laps: float = 1.0) -> Trajectory:
+def make_trajectory(
+    shape: str, speed: float, size: float = 0.25, step: float = 0.01, laps: float = 1.0
+) -> Trajectory:
     """A built-in closed curve traversed at a constant speed.
 
     Parameters
@@ -102,14 +106,16 @@ def make_trajectory(shape: str, speed: float, size: float = 0.25, step: float = 
     arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(dense, axis=0), axis=1))])
     total = arc[-1] * laps
     if not total / speed / step <= MAX_SAMPLES:
-        raise SpecError(f"at {speed:.3g} m/s the {shape} of {total:.3g} m takes "
-                        f"{total / speed:.3g} s, more than {MAX_SAMPLES} samples of {step:g} s; "
-                        "give a higher speed or a smaller size", path="--speed")
+        raise SpecError(
+            f"at {speed:.3g} m/s the {shape} of {total:.3g} m takes "
+            f"{total / speed:.3g} s, more than {MAX_SAMPLES} samples of {step:g} s; "
+            "give a higher speed or a smaller size",
+            path="--speed",
+        )
     times = np.arange(0.0, total / speed + 0.5 * step, step)
     times[-1] = min(times[-1], total / speed)
     distance = np.mod(times * speed, arc[-1])  # closed curves: arc 0 and arc end coincide
-    xy = np.stack([np.interp(distance, arc, dense[:, 0]), np.interp(distance, arc, dense[:, 1])],
-                  1)
+    xy = np.stack([np.interp(distance, arc, dense[:, 0]), np.interp(distance, arc, dense[:, 1])], 1)
     return Trajectory(shape, times, xy)
 
 
@@ -132,14 +138,14 @@ def _read_csv_text(path: Path) -> str:
 
     data = read_limited(path, MAX_CSV_BYTES, refused)
     if b"\x00" in data:
-        raise SpecError("is a binary file, expected CSV text with columns t,x,y",
-                        file=str(path))
+        raise SpecError("is a binary file, expected CSV text with columns t,x,y", file=str(path))
     try:
         return data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
         line = data[: exc.start].count(b"\n") + 1
-        raise SpecError(f"is not valid UTF-8 (byte {exc.start})", file=str(path),
-                        line=line) from None
+        raise SpecError(
+            f"is not valid UTF-8 (byte {exc.start})", file=str(path), line=line
+        ) from None
 
 
 def load_trajectory_csv(path: str | Path) -> Trajectory:
@@ -163,8 +169,11 @@ def load_trajectory_csv(path: str | Path) -> Trajectory:
     header = [name.strip().lower() for name in rows[0]]
     missing = [name for name in ("t", "x", "y") if name not in header]
     if missing:
-        raise SpecError(f"header lacks column(s) {', '.join(missing)} (needs t,x,y in s and m)",
-                        file=str(path), line=1)
+        raise SpecError(
+            f"header lacks column(s) {', '.join(missing)} (needs t,x,y in s and m)",
+            file=str(path),
+            line=1,
+        )
     columns = [header.index(name) for name in ("t", "x", "y")]
     values = []
     for line, row in enumerate(rows[1:], start=2):
@@ -173,16 +182,24 @@ def load_trajectory_csv(path: str | Path) -> Trajectory:
         try:
             values.append([float(row[i]) for i in columns])
         except (IndexError, ValueError):
-            raise SpecError(f"row {row!r} does not give numbers for t, x, y", file=str(path),
-                            line=line) from None
+            raise SpecError(
+                f"row {row!r} does not give numbers for t, x, y", file=str(path), line=line
+            ) from None
         if not all(math.isfinite(v) for v in values[-1]):
             raise SpecError("holds a value that is not finite", file=str(path), line=line)
         if max(abs(v) for v in values[-1]) > MAX_CSV_MAGNITUDE:
-            raise SpecError(f"holds a value beyond {MAX_CSV_MAGNITUDE:g} (s or m): not a "
-                            "trajectory a brushbot can follow", file=str(path), line=line)
+            raise SpecError(
+                f"holds a value beyond {MAX_CSV_MAGNITUDE:g} (s or m): not a "
+                "trajectory a brushbot can follow",
+                file=str(path),
+                line=line,
+            )
         if len(values) > 1 and values[-1][0] <= values[-2][0]:
-            raise SpecError(f"time {values[-1][0]:g} s does not increase (previous "
-                            f"{values[-2][0]:g} s)", file=str(path), line=line)
+            raise SpecError(
+                f"time {values[-1][0]:g} s does not increase (previous {values[-2][0]:g} s)",
+                file=str(path),
+                line=line,
+            )
     if len(values) < 2:
         raise SpecError("needs at least two rows of t, x, y", file=str(path), line=len(rows))
     data = np.array(values)

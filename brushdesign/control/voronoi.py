@@ -47,7 +47,7 @@ class Cells:
 
     def polygon(self, i: int) -> np.ndarray:
         """Corners of cell ``i``, shape ``(m, 2)`` [m]."""
-        return self.vertices[self.offsets[i]:self.offsets[i + 1]]
+        return self.vertices[self.offsets[i] : self.offsets[i + 1]]
 
     def next_vertex(self) -> np.ndarray:
         """Index of the next corner of each corner's cell (wrapping), shape ``(k,)``."""
@@ -128,8 +128,11 @@ def voronoi_cells(points: np.ndarray, width: float, height: float) -> Cells:
     return triangulated_cells(points, width, height)[0]
 
 
-def triangulated_cells(points: np.ndarray, width: float, height: float,
-                       ) -> tuple[Cells, Triangulation]:
+def triangulated_cells(
+    points: np.ndarray,
+    width: float,
+    height: float,
+) -> tuple[Cells, Triangulation]:
     """:func:`voronoi_cells` and the triangulation it used (same arguments and errors)."""
     points = np.asarray(points, dtype=float)
     inside = (points > 0) & (points < [width, height])
@@ -147,8 +150,9 @@ def triangulated_cells(points: np.ndarray, width: float, height: float,
         band *= 2.0
 
 
-def _mirrors(points: np.ndarray, width: float, height: float,
-             band: float | None) -> tuple[np.ndarray, ...]:
+def _mirrors(
+    points: np.ndarray, width: float, height: float, band: float | None
+) -> tuple[np.ndarray, ...]:
     """``(source, sign, shift)`` of the points, their images across the walls within
     ``band`` of them (all when ``None``) and a frame, as in :class:`Triangulation`.
 
@@ -159,8 +163,12 @@ def _mirrors(points: np.ndarray, width: float, height: float,
     """
     n = len(points)
     x, y = points[:, 0], points[:, 1]
-    walls = ((x, (-1.0, 1.0), (0.0, 0.0)), (width - x, (-1.0, 1.0), (2.0 * width, 0.0)),
-             (y, (1.0, -1.0), (0.0, 0.0)), (height - y, (1.0, -1.0), (0.0, 2.0 * height)))
+    walls = (
+        (x, (-1.0, 1.0), (0.0, 0.0)),
+        (width - x, (-1.0, 1.0), (2.0 * width, 0.0)),
+        (y, (1.0, -1.0), (0.0, 0.0)),
+        (height - y, (1.0, -1.0), (0.0, 2.0 * height)),
+    )
     sources, signs, shifts = [np.arange(n)], [np.ones((n, 2))], [np.zeros((n, 2))]
     for distance, sign, shift in walls:
         near = np.arange(n) if band is None else np.flatnonzero(distance < band)
@@ -170,8 +178,11 @@ def _mirrors(points: np.ndarray, width: float, height: float,
     far = width + height  # the frame: fixed corners (sign 0), far enough to cut no cell
     sources.append(np.zeros(4, dtype=int))
     signs.append(np.zeros((4, 2)))
-    shifts.append(np.array([[-far, -far], [width + far, -far], [width + far, height + far],
-                            [-far, height + far]]))
+    shifts.append(
+        np.array(
+            [[-far, -far], [width + far, -far], [width + far, height + far], [-far, height + far]]
+        )
+    )
     return np.concatenate(sources), np.concatenate(signs), np.concatenate(shifts)
 
 
@@ -219,12 +230,12 @@ class Fans:
         n = len(points)
         triangle, corner = np.nonzero(simplices < n)
         owner = simplices[triangle, corner]
-        order = np.argsort(_fan_keys(simplices, augmented, points, triangle, owner),
-                           kind="stable")
+        order = np.argsort(_fan_keys(simplices, augmented, points, triangle, owner), kind="stable")
         return cls._from_corners(simplices, n, triangle[order], owner[order])
 
-    def updated(self, simplices: np.ndarray, augmented: np.ndarray, points: np.ndarray,
-                changed: np.ndarray) -> Fans:
+    def updated(
+        self, simplices: np.ndarray, augmented: np.ndarray, points: np.ndarray, changed: np.ndarray
+    ) -> Fans:
         """The fans after the triangles around the points ``changed`` (indices) changed."""
         n = len(points)
         mark = np.zeros(len(augmented), dtype=bool)
@@ -232,8 +243,7 @@ class Fans:
         mark[n:] = False
         triangle, corner = np.nonzero(mark[simplices])
         owner = simplices[triangle, corner]
-        order = np.argsort(_fan_keys(simplices, augmented, points, triangle, owner),
-                           kind="stable")
+        order = np.argsort(_fan_keys(simplices, augmented, points, triangle, owner), kind="stable")
         keep = ~mark[self.owner]
         triangle = np.concatenate([self.triangle[keep], triangle[order]])
         owner = np.concatenate([self.owner[keep], owner[order]])

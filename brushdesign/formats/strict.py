@@ -38,19 +38,28 @@ class StrictReader:
 
     def number(self, obj: Any, key: str, where: str) -> float:
         value = self.get(obj, key, where)
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(
-                value):
+        if (
+            isinstance(value, bool)
+            or not isinstance(value, (int, float))
+            or not math.isfinite(value)
+        ):
             raise self.fail(where, f"is not a finite number ({value!r})")
         return value
 
     def numbers(self, obj: Any, key: str, where: str, length: int | None = None) -> list:
         values = self.get(obj, key, where, list)
         if not values or (length is not None and len(values) != length):
-            raise self.fail(where, f"has {len(values)} values, expected "
-                            f"{length if length is not None else 'at least one'}")
+            raise self.fail(
+                where,
+                f"has {len(values)} values, expected "
+                f"{length if length is not None else 'at least one'}",
+            )
         for value in values:
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(
-                    value):
+            if (
+                isinstance(value, bool)
+                or not isinstance(value, (int, float))
+                or not math.isfinite(value)
+            ):
                 raise self.fail(where, f"holds {value!r}, not a finite number")
         return [float(v) for v in values]
 
@@ -66,7 +75,8 @@ class StrictReader:
     def pairs(self, value: object, where: str) -> tuple[list[float], list[float]]:
         """``[[x, y], ...]`` as ``(xs, ys)``."""
         if not isinstance(value, list) or not all(
-                isinstance(p, list) and len(p) == 2 for p in value):
+            isinstance(p, list) and len(p) == 2 for p in value
+        ):
             raise self.fail(where, "is not a list of [x, y] pairs")
         xs = self.numbers({"x": [p[0] for p in value]}, "x", where) if value else []
         ys = self.numbers({"y": [p[1] for p in value]}, "y", where) if value else []

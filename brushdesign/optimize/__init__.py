@@ -18,6 +18,15 @@ from brushdesign.optimize.result import (
 )
 
 __all__ = [
-    "Binding", "DesignProblem", "OptimizationResult", "Sensitivity", "Solution", "SolverStats",
-    "design_json", "get_problem", "load_design_file", "optimize_spec", "write_design_file",
+    "Binding",
+    "DesignProblem",
+    "OptimizationResult",
+    "Sensitivity",
+    "Solution",
+    "SolverStats",
+    "design_json",
+    "get_problem",
+    "load_design_file",
+    "optimize_spec",
+    "write_design_file",
 ]

@@ -96,17 +96,36 @@ BUILDABILITY_NAMES = {
 }
 #: Names of the printability constraints, by layout: hard constraints (>= 1) of the NLP,
 #: not margins to maximize (a fixed bristle would otherwise cap every robust design).
-PRINTABILITY_NAMES = {"single": ("mount_hole",), "holonomic": (),
-                      "differential": ("mount_hole",)}
+PRINTABILITY_NAMES = {"single": ("mount_hole",), "holonomic": (), "differential": ("mount_hole",)}
 
 _CASADI_TYPES = (casadi.SX, casadi.MX, casadi.DM)
-_MATH = SimpleNamespace(sin=math.sin, tan=math.tan, sqrt=math.sqrt, maximum=max, minimum=min,
-                        floor=math.floor, ceil=math.ceil)
-_NUMPY = SimpleNamespace(sin=np.sin, tan=np.tan, sqrt=np.sqrt, maximum=np.maximum,
-                         minimum=np.minimum, floor=np.floor, ceil=np.ceil)
-_CASADI = SimpleNamespace(sin=casadi.sin, tan=casadi.tan, sqrt=casadi.sqrt,
-                          maximum=casadi.fmax, minimum=casadi.fmin, floor=casadi.floor,
-                          ceil=casadi.ceil)
+_MATH = SimpleNamespace(
+    sin=math.sin,
+    tan=math.tan,
+    sqrt=math.sqrt,
+    maximum=max,
+    minimum=min,
+    floor=math.floor,
+    ceil=math.ceil,
+)
+_NUMPY = SimpleNamespace(
+    sin=np.sin,
+    tan=np.tan,
+    sqrt=np.sqrt,
+    maximum=np.maximum,
+    minimum=np.minimum,
+    floor=np.floor,
+    ceil=np.ceil,
+)
+_CASADI = SimpleNamespace(
+    sin=casadi.sin,
+    tan=casadi.tan,
+    sqrt=casadi.sqrt,
+    maximum=casadi.fmax,
+    minimum=casadi.fmin,
+    floor=casadi.floor,
+    ceil=casadi.ceil,
+)
 
 
 def _namespace(*args: object) -> SimpleNamespace:
@@ -174,15 +193,15 @@ def rows_argument(max_length, hole, wall, thickness, inclination):
 def footprint_widths(layout: str, body_width, track_width=None) -> dict:
     """Mount width limit per packing margin [m] (see the module docstring)."""
     if layout == "differential":
-        return {"mount_packing_inner": track_width,
-                "mount_packing_outer": body_width - track_width}
+        return {"mount_packing_inner": track_width, "mount_packing_outer": body_width - track_width}
     if layout == "single":
         return {"mount_packing": body_width}
     return {}
 
 
-def mount_footprint(layout: str, body_length: float, body_width: float,
-                    track_width: float | None = None) -> tuple[float, float]:
+def mount_footprint(
+    layout: str, body_length: float, body_width: float, track_width: float | None = None
+) -> tuple[float, float]:
     """``(max_length, max_width)`` a brush mount may use [m].
 
     Examples
@@ -232,8 +251,9 @@ def bundle(diameter: float, count: int) -> Bundle:
     per_tuft_max = max(1, math.floor(PACKING * (TUFT_DIAMETER / diameter) ** 2))
     tufts = math.ceil(count / per_tuft_max)
     per_tuft = math.ceil(count / tufts)
-    return Bundle("tufts", math.ceil(count / per_tuft), per_tuft,
-                  diameter * math.sqrt(per_tuft / PACKING))
+    return Bundle(
+        "tufts", math.ceil(count / per_tuft), per_tuft, diameter * math.sqrt(per_tuft / PACKING)
+    )
 
 
 @dataclass(frozen=True)
@@ -260,17 +280,24 @@ class HoleGrid:
         return max(self.rows_max, 0) * max(self.columns_max, 0)
 
 
-def hole_grid(hole: float, inclination: float, min_wall: float, max_length: float,
-              max_width: float) -> HoleGrid:
+def hole_grid(
+    hole: float, inclination: float, min_wall: float, max_length: float, max_width: float
+) -> HoleGrid:
     """The exact integer capacity of a footprint for holes of diameter ``hole`` [m]."""
     wall = mount_wall(min_wall)
     thickness = plate_thickness(hole, inclination, min_wall)
     columns = math.floor(columns_argument(max_width, hole, wall) + FLOOR_SLACK) + 1
-    rows = math.floor(rows_argument(max_length, hole, wall, thickness, inclination)
-                      + FLOOR_SLACK) + 1
-    return HoleGrid(wall=wall, thickness=thickness,
-                    pitch_along=(hole + wall) / math.sin(inclination),
-                    pitch_across=hole + wall, rows_max=rows, columns_max=columns)
+    rows = (
+        math.floor(rows_argument(max_length, hole, wall, thickness, inclination) + FLOOR_SLACK) + 1
+    )
+    return HoleGrid(
+        wall=wall,
+        thickness=thickness,
+        pitch_along=(hole + wall) / math.sin(inclination),
+        pitch_across=hole + wall,
+        rows_max=rows,
+        columns_max=columns,
+    )
 
 
 def exact_margins(spec) -> dict[str, float]:
@@ -288,8 +315,9 @@ def exact_margins(spec) -> dict[str, float]:
     section = brush.section
     if robot.layout == "holonomic":
         return {"mount_packing": 1.0 / count if section.shape == "circle" else 0.0}
-    diameter = bristle_outer_diameter(section.shape, section.diameter, section.width,
-                                      section.thickness)
+    diameter = bristle_outer_diameter(
+        section.shape, section.diameter, section.width, section.thickness
+    )
     brush_bundle = bundle(float(diameter), count)
     hole = brush_bundle.diameter + cad.clearance
     inclination = float(brush.inclination)
@@ -327,15 +355,19 @@ def _relaxed_bundle(bristles, diameter, clearance, tufts: bool, single_possible,
     return holes, TUFT_DIAMETER + clearance, diameter * ns.sqrt(ratio) + clearance
 
 
-def _relaxed_branch(tufts: bool, bristles, diameter, inclination, body_length, widths, cad,
-                    single_possible, ns) -> dict:
-    holes, hole, hole_low = _relaxed_bundle(bristles, diameter, cad.clearance, tufts,
-                                            single_possible, ns)
+def _relaxed_branch(
+    tufts: bool, bristles, diameter, inclination, body_length, widths, cad, single_possible, ns
+) -> dict:
+    holes, hole, hole_low = _relaxed_bundle(
+        bristles, diameter, cad.clearance, tufts, single_possible, ns
+    )
     wall = mount_wall(cad.min_wall)
     thickness = plate_thickness(hole, inclination, cad.min_wall, maximum=_smooth_max)
     rows = rows_argument(body_length, hole, wall, thickness, inclination)
-    out = {name: _grid_lower_bound(columns_argument(width, hole, wall), rows, ns) / holes
-           for name, width in widths.items()}
+    out = {
+        name: _grid_lower_bound(columns_argument(width, hole, wall), rows, ns) / holes
+        for name, width in widths.items()
+    }
     out["mount_hole"] = hole_low / (2.0 * cad.nozzle)
     return out
 
@@ -360,31 +392,83 @@ def _exact_branch(bristles, diameter, inclination, body_length, widths, cad, ns)
     return out
 
 
-def buildability_margins(layout: str, bristles, diameter, inclination, body_length, body_width,
-                         track_width, cad, diameter_range=None, bristles_range=None,
-                         exact: bool = False) -> dict:
+def buildability_margins(
+    layout: str,
+    bristles,
+    diameter,
+    inclination,
+    body_length,
+    body_width,
+    track_width,
+    cad,
+    diameter_range=None,
+    bristles_range=None,
+    exact: bool = False,
+) -> dict:
     """Relaxed (or exact) mount-packing margins of one brush set.
 
     Same arguments and result as :func:`mount_margins`, restricted to
     :data:`BUILDABILITY_NAMES` ``[layout]``.
     """
-    margins = mount_margins(layout, bristles, diameter, inclination, body_length, body_width,
-                            track_width, cad, diameter_range, bristles_range, exact)
+    margins = mount_margins(
+        layout,
+        bristles,
+        diameter,
+        inclination,
+        body_length,
+        body_width,
+        track_width,
+        cad,
+        diameter_range,
+        bristles_range,
+        exact,
+    )
     return {name: margins[name] for name in BUILDABILITY_NAMES[layout]}
 
 
-def printability_margins(layout: str, bristles, diameter, inclination, body_length,
-                         body_width, track_width, cad, diameter_range=None,
-                         bristles_range=None, exact: bool = False) -> dict:
+def printability_margins(
+    layout: str,
+    bristles,
+    diameter,
+    inclination,
+    body_length,
+    body_width,
+    track_width,
+    cad,
+    diameter_range=None,
+    bristles_range=None,
+    exact: bool = False,
+) -> dict:
     """``mount_hole`` (see :func:`mount_margins`): >= 1 when the holes are printable."""
-    margins = mount_margins(layout, bristles, diameter, inclination, body_length, body_width,
-                            track_width, cad, diameter_range, bristles_range, exact)
+    margins = mount_margins(
+        layout,
+        bristles,
+        diameter,
+        inclination,
+        body_length,
+        body_width,
+        track_width,
+        cad,
+        diameter_range,
+        bristles_range,
+        exact,
+    )
     return {name: margins[name] for name in PRINTABILITY_NAMES[layout]}
 
 
-def mount_margins(layout: str, bristles, diameter, inclination, body_length, body_width,
-                  track_width, cad, diameter_range=None, bristles_range=None,
-                  exact: bool = False) -> dict:
+def mount_margins(
+    layout: str,
+    bristles,
+    diameter,
+    inclination,
+    body_length,
+    body_width,
+    track_width,
+    cad,
+    diameter_range=None,
+    bristles_range=None,
+    exact: bool = False,
+) -> dict:
     """Relaxed mount margins of one brush set (see the module docstring).
 
     Parameters
@@ -425,8 +509,17 @@ def mount_margins(layout: str, bristles, diameter, inclination, body_length, bod
     widths = footprint_widths(layout, body_width, track_width)
     if not widths:
         return {}
-    ns = _namespace(bristles, diameter, inclination, body_length, body_width, track_width,
-                    cad.clearance, cad.min_wall, cad.nozzle)
+    ns = _namespace(
+        bristles,
+        diameter,
+        inclination,
+        body_length,
+        body_width,
+        track_width,
+        cad.clearance,
+        cad.min_wall,
+        cad.nozzle,
+    )
     if exact:
         margins = _exact_branch(bristles, diameter, inclination, body_length, widths, cad, ns)
         return {name: margins[name] / (1.0 + SAFETY) for name in margins}
@@ -435,7 +528,16 @@ def mount_margins(layout: str, bristles, diameter, inclination, body_length, bod
     args = (bristles, diameter, inclination, body_length, widths, cad, single_possible, ns)
     rods = _relaxed_branch(False, *args)
     tufts = _relaxed_branch(True, *args)
-    return {name: _where(low >= ROD_DIAMETER, rods[name],
-                         _where(high < ROD_DIAMETER, tufts[name],
-                                _where(diameter >= ROD_DIAMETER, rods[name], tufts[name])))
-            / (1.0 + SAFETY) for name in rods}
+    return {
+        name: _where(
+            low >= ROD_DIAMETER,
+            rods[name],
+            _where(
+                high < ROD_DIAMETER,
+                tufts[name],
+                _where(diameter >= ROD_DIAMETER, rods[name], tufts[name]),
+            ),
+        )
+        / (1.0 + SAFETY)
+        for name in rods
+    }

@@ -63,9 +63,12 @@ def design_json(result: OptimizationResult, files: dict[str, str]) -> dict:
     }
 
 
-def write_design_file(result: OptimizationResult, outdir: OutputDir,
-                      files: dict[str, str] | None = None,
-                      extra: dict[str, object] | None = None) -> Path:
+def write_design_file(
+    result: OptimizationResult,
+    outdir: OutputDir,
+    files: dict[str, str] | None = None,
+    extra: dict[str, object] | None = None,
+) -> Path:
     """Write ``design.json`` into a guarded output folder (atomic).
 
     Parameters
@@ -127,19 +130,27 @@ def _read(path: str | os.PathLike[str]) -> dict:
     source = str(path)
     text = read_text(path, limit=MAX_DESIGN_BYTES)
     try:
-        data = json.loads(text, parse_constant=_refuse_constant, parse_int=parse_int,
-                          parse_float=parse_float)
+        data = json.loads(
+            text, parse_constant=_refuse_constant, parse_int=parse_int, parse_float=parse_float
+        )
     except json.JSONDecodeError as exc:
-        raise DesignFileError(f"is not valid JSON: {exc.msg}", file=source,
-                              line=exc.lineno) from None
+        raise DesignFileError(
+            f"is not valid JSON: {exc.msg}", file=source, line=exc.lineno
+        ) from None
     except _TooManyDigits as exc:
-        raise DesignFileError(f"holds a number of {exc.args[0]} digits, more than any stored "
-                              f"value has (at most {MAX_DIGITS})", file=source) from None
+        raise DesignFileError(
+            f"holds a number of {exc.args[0]} digits, more than any stored "
+            f"value has (at most {MAX_DIGITS})",
+            file=source,
+        ) from None
     except _NonFiniteConstant as exc:
         line = _constant_line(text, exc.args[0])
-        raise DesignFileError(f"holds {exc.args[0]}, which is not a number JSON allows "
-                              "(brushdesign never writes it: the file was edited or corrupted)",
-                              file=source, line=line) from None
+        raise DesignFileError(
+            f"holds {exc.args[0]}, which is not a number JSON allows "
+            "(brushdesign never writes it: the file was edited or corrupted)",
+            file=source,
+            line=line,
+        ) from None
     except RecursionError:
         raise DesignFileError("is not valid JSON: nested too deeply", file=source) from None
     if not isinstance(data, dict) or data.get("tool") != "brushdesign":
@@ -148,15 +159,21 @@ def _read(path: str | os.PathLike[str]) -> dict:
     if not isinstance(fmt, int) or isinstance(fmt, bool):
         raise DesignFileError("missing or not a whole number", path="format", file=source)
     if fmt > FORMAT:
-        raise DesignFileError(f"format {fmt} is newer than this tool reads ({FORMAT}); "
-                              "update brushdesign", path="format", file=source)
+        raise DesignFileError(
+            f"format {fmt} is newer than this tool reads ({FORMAT}); update brushdesign",
+            path="format",
+            file=source,
+        )
     version = data.get("version")
     if not isinstance(version, str):
         raise DesignFileError("missing or not text", path="version", file=source)
     if _version_tuple(version) > _version_tuple(__version__):
-        raise DesignFileError(f"written by brushdesign {version}, newer than this one "
-                              f"({__version__}); update brushdesign", path="version",
-                              file=source)
+        raise DesignFileError(
+            f"written by brushdesign {version}, newer than this one "
+            f"({__version__}); update brushdesign",
+            path="version",
+            file=source,
+        )
     return data
 
 
@@ -167,39 +184,52 @@ def _stored_spec(data: dict, source: str) -> str:
     text = stored["text"]
     size = len(text.encode("utf-8", errors="surrogatepass"))
     if size > MAX_SPEC_BYTES:  # before hashing or parsing it
-        raise DesignFileError(f"the stored spec is too large ({size} bytes, limit "
-                              f"{MAX_SPEC_BYTES})", path="spec.text", file=source)
+        raise DesignFileError(
+            f"the stored spec is too large ({size} bytes, limit {MAX_SPEC_BYTES})",
+            path="spec.text",
+            file=source,
+        )
     if stored.get("sha256") != sha256(text):
-        raise DesignFileError("does not match spec.text: the file was edited into "
-                              "inconsistency", path="spec.sha256", file=source)
+        raise DesignFileError(
+            "does not match spec.text: the file was edited into inconsistency",
+            path="spec.sha256",
+            file=source,
+        )
     return text
 
 
 def _check_values(spec: Spec, values: object, source: str) -> dict[str, float]:
     if not isinstance(values, dict):
-        raise DesignFileError("expected a mapping of spec paths to values", path="values",
-                              file=source)
+        raise DesignFileError(
+            "expected a mapping of spec paths to values", path="values", file=source
+        )
     free = spec.free_variables()
     out: dict[str, float] = {}
     for key, value in values.items():
         where = f"values.{key}"
         if key not in free:
-            raise DesignFileError("is not a design variable of the stored spec", path=where,
-                                  file=source)
-        if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(
-                value):
-            raise DesignFileError(f"expected a finite number, got {value!r}", path=where,
-                                  file=source)
+            raise DesignFileError(
+                "is not a design variable of the stored spec", path=where, file=source
+            )
+        if (
+            not isinstance(value, (int, float))
+            or isinstance(value, bool)
+            or not math.isfinite(value)
+        ):
+            raise DesignFileError(
+                f"expected a finite number, got {value!r}", path=where, file=source
+            )
         if not free[key].contains(float(value)):
-            raise DesignFileError(f"{value!r} is outside the spec's range "
-                                  f"[{free[key].min:g}, {free[key].max:g}]", path=where,
-                                  file=source)
+            raise DesignFileError(
+                f"{value!r} is outside the spec's range [{free[key].min:g}, {free[key].max:g}]",
+                path=where,
+                file=source,
+            )
         out[key] = float(value)
     return out
 
 
-def load_design_file(path: str | os.PathLike[str],
-                     overrides: dict[str, str] | None = None) -> Spec:
+def load_design_file(path: str | os.PathLike[str], overrides: dict[str, str] | None = None) -> Spec:
     """Read a ``design.json`` back into the fixed :class:`Spec` it describes.
 
     Parameters
@@ -264,9 +294,11 @@ def recomputed_record(fixed: Spec, original: Spec) -> dict[str, object]:
     relaxed = fixed_margins(fixed, performance, ranges, exact=False)
     if relaxed != candidates[0]:
         candidates.append(relaxed)
-    return {"predicted": _plain(performance.to_json()),
-            "design": _plain(Design.from_spec(fixed).values()),
-            "margins": [_plain(c) for c in candidates]}
+    return {
+        "predicted": _plain(performance.to_json()),
+        "design": _plain(Design.from_spec(fixed).values()),
+        "margins": [_plain(c) for c in candidates],
+    }
 
 
 def _plain(obj: object) -> object:
@@ -303,7 +335,7 @@ def _difference(stored: object, fresh: object, path: str) -> tuple[str, str] | N
         if not isinstance(stored, number) or isinstance(stored, bool):
             return path, f"expected a number, recomputed {fresh!r}"
         if not (math.isfinite(stored) and math.isfinite(fresh)):
-            return (None if stored == fresh else (path, f"is {stored!r}, recomputed {fresh!r}"))
+            return None if stored == fresh else (path, f"is {stored!r}, recomputed {fresh!r}")
         if abs(stored - fresh) > RECORD_RTOL * max(abs(fresh), abs(stored)) + 1e-300:
             return path, f"is {stored!r} but recomputing gives {fresh!r}"
         return None
@@ -328,8 +360,11 @@ def check_record(fixed: Spec, original: Spec, data: dict, source: str) -> None:
     if stored is not None and (not isinstance(stored, (int, float)) or isinstance(stored, bool)):
         raise DesignFileError("missing", path="predicted.velocity_m_s", file=source)
     fresh = recomputed_record(fixed, original)
-    found = _difference(stored, fresh["predicted"]["velocity_m_s"],  # type: ignore[index]
-                        "predicted.velocity_m_s")
+    found = _difference(
+        stored,
+        fresh["predicted"]["velocity_m_s"],  # type: ignore[index]
+        "predicted.velocity_m_s",
+    )
     if found:
         _refuse(found, source)
     for key in ("predicted", "design"):
@@ -347,16 +382,19 @@ def check_record(fixed: Spec, original: Spec, data: dict, source: str) -> None:
     objective = data.get("objective")
     if isinstance(objective, dict) and "min_margin" in objective and isinstance(margins, dict):
         name = min(margins, key=margins.get) if margins else None
-        found = (_difference(objective.get("min_margin"), margins.get(name), "objective.min_margin")
-                 or _difference(objective.get("min_margin_name"), name,
-                                "objective.min_margin_name"))
+        found = _difference(
+            objective.get("min_margin"), margins.get(name), "objective.min_margin"
+        ) or _difference(objective.get("min_margin_name"), name, "objective.min_margin_name")
         if found:
             _refuse(found, source)
 
 
 def _refuse(found: tuple[str, str], source: str) -> None:
     path, what = found
-    raise DesignFileError(f"{what}: the stored numbers are not what the spec text and the "
-                          "values give (the file was edited into inconsistency, or written by "
-                          "another model version; run 'brushdesign optimize' again)",
-                          path=path, file=source)
+    raise DesignFileError(
+        f"{what}: the stored numbers are not what the spec text and the "
+        "values give (the file was edited into inconsistency, or written by "
+        "another model version; run 'brushdesign optimize' again)",
+        path=path,
+        file=source,
+    )

@@ -23,18 +23,18 @@ ELASTICITY_FLOOR = 1e-6
 
 _MARGIN_WORDS = {
     "liftoff": "lift-off (the weight's moment about the pivot, or the weight, against the "
-               "limit times the motor's: regime I needs the body on the ground)",
+    "limit times the motor's: regime I needs the body on the ground)",
     "bend_static": "static bend angle against max_bend_angle",
     "bend_dynamic": "dynamic bend amplitude against max_bend_angle",
     "stress": "root bending stress against yield_strength / stress_safety_factor",
     "brush_length": "brush length against max_length_to_body times the body length",
     "sag": "static bend under the robot's weight against max_bend_angle",
     "slip": "peak tip force against the floor's friction hold (the tips must slip once a "
-            "cycle for the robot to travel)",
+    "cycle for the robot to travel)",
     "contact": "robot weight against the swing of the floor's normal force (the tips stay on "
-               "the floor)",
+    "the floor)",
     "quasi_static": "first mode of the body on its brushes over quasi_static_ratio against the "
-                    "motor speed (where the quasi-static model holds)",
+    "motor speed (where the quasi-static model holds)",
     "mount_packing": "tuft or rod holes against those the mount holds at printable spacing",
     "mount_packing_inner": "tuft or rod holes against a mount no wider than the track width",
     "mount_packing_outer": "tuft or rod holes against a mount inside the body beside the track",
@@ -47,9 +47,15 @@ def margin_words(name: str) -> str:
     return _MARGIN_WORDS.get(name, name)
 
 
-def bindings(problem: DesignProblem, p: np.ndarray, solution: Solution, met: bool,
-             resonance: bool, tolerance: float,
-             multipliers: Solution | None = None) -> tuple[Binding, ...]:
+def bindings(
+    problem: DesignProblem,
+    p: np.ndarray,
+    solution: Solution,
+    met: bool,
+    resonance: bool,
+    tolerance: float,
+    multipliers: Solution | None = None,
+) -> tuple[Binding, ...]:
     """The constraints that limit the solution, most costly first.
 
     ``multipliers`` (default ``solution``) is the solve whose multipliers give the
@@ -63,53 +69,100 @@ def bindings(problem: DesignProblem, p: np.ndarray, solution: Solution, met: boo
         margin = terms["margins"][name]
         if margin * math.exp(-t) - 1.0 < ACTIVE_TOLERANCE:
             where = "is the smallest margin" if met else "is at its limit"
-            out.append(Binding(name, "margin", margin, 1.0, float(-lam.lam_g[i]),
-                               f"{name} margin {number(margin)} {where}: {margin_words(name)}"))
+            out.append(
+                Binding(
+                    name,
+                    "margin",
+                    margin,
+                    1.0,
+                    float(-lam.lam_g[i]),
+                    f"{name} margin {number(margin)} {where}: {margin_words(name)}",
+                )
+            )
     for i, path in enumerate(problem.free_paths):
         for end, at in (("min", 0.0), ("max", 1.0)):
             name = f"{path}.{end}"
             gain = float(lam.lam_p[problem.parameter_names.index(name)])
             value = problem.parameter(p, name)
             if abs(solution.u[i] - at) < 1e-6 and abs(gain * value) > ELASTICITY_FLOOR:
-                out.append(Binding(name, "bound", float(terms["x"][i]), value, gain,
-                                   f"{path} at the {'bottom' if end == 'min' else 'top'} of "
-                                   f"its range ({show(path, value)})"))
+                out.append(
+                    Binding(
+                        name,
+                        "bound",
+                        float(terms["x"][i]),
+                        value,
+                        gain,
+                        f"{path} at the {'bottom' if end == 'min' else 'top'} of "
+                        f"its range ({show(path, value)})",
+                    )
+                )
     out += _target_bindings(problem, p, solution, lam, terms, met, resonance, tolerance)
     return tuple(sorted(out, key=lambda b: -abs(b.gain)))
 
 
-def _target_bindings(problem, p, solution, lam, terms, met, resonance,
-                     tolerance) -> list[Binding]:
+def _target_bindings(problem, p, solution, lam, terms, met, resonance, tolerance) -> list[Binding]:
     n_margins = problem.n_margins
     target = problem.parameter(p, "target.velocity")
     velocity = terms["velocity"]
     lam_velocity = float(-lam.lam_g[n_margins])
     out = []
     if met:
-        out.append(Binding("target.velocity", "target", velocity, target, lam_velocity,
-                           f"velocity held at the target {show('target.velocity', target)}"))
+        out.append(
+            Binding(
+                "target.velocity",
+                "target",
+                velocity,
+                target,
+                lam_velocity,
+                f"velocity held at the target {show('target.velocity', target)}",
+            )
+        )
     elif solution.slack[0] + solution.slack[1] > 1e-6:
-        out.append(Binding("target.velocity", "target", velocity, target, lam_velocity,
-                           f"velocity {show('target.velocity', velocity)} misses the target "
-                           f"{show('target.velocity', target)} by "
-                           f"{number(100 * abs(velocity / target - 1), 3)} %"))
+        out.append(
+            Binding(
+                "target.velocity",
+                "target",
+                velocity,
+                target,
+                lam_velocity,
+                f"velocity {show('target.velocity', velocity)} misses the target "
+                f"{show('target.velocity', target)} by "
+                f"{number(100 * abs(velocity / target - 1), 3)} %",
+            )
+        )
     if not resonance:
         return out
     ratio = terms["resonance_error"] + 1.0
     lam_resonance = float(lam.lam_g[n_margins + 1])
     if not met and solution.slack[2] + solution.slack[3] > 1e-6:
-        out.append(Binding("target.resonance", "target", ratio, 1.0, abs(lam_resonance),
-                           f"motor speed / first mode is {number(ratio, 3)}, outside "
-                           f"1 +- {number(tolerance, 3)}"))
+        out.append(
+            Binding(
+                "target.resonance",
+                "target",
+                ratio,
+                1.0,
+                abs(lam_resonance),
+                f"motor speed / first mode is {number(ratio, 3)}, outside "
+                f"1 +- {number(tolerance, 3)}",
+            )
+        )
     elif abs(abs(ratio - 1.0) - tolerance) < 1e-6 and abs(lam_resonance) > ELASTICITY_FLOOR:
-        out.append(Binding("target.resonance", "target", ratio, 1.0, abs(lam_resonance),
-                           f"motor speed / first mode at the edge of the band "
-                           f"({number(ratio, 4)})"))
+        out.append(
+            Binding(
+                "target.resonance",
+                "target",
+                ratio,
+                1.0,
+                abs(lam_resonance),
+                f"motor speed / first mode at the edge of the band ({number(ratio, 4)})",
+            )
+        )
     return out
 
 
-def sensitivities(problem: DesignProblem, p: np.ndarray,
-                  solution: Solution) -> tuple[Sensitivity, ...]:
+def sensitivities(
+    problem: DesignProblem, p: np.ndarray, solution: Solution
+) -> tuple[Sensitivity, ...]:
     """How the goal moves per unit of every spec parameter, largest effect first."""
     out = []
     for i, name in enumerate(problem.parameter_names):
@@ -117,8 +170,9 @@ def sensitivities(problem: DesignProblem, p: np.ndarray,
         value = float(p[i])
         elasticity = gain * value
         if abs(elasticity) > ELASTICITY_FLOOR and math.isfinite(elasticity):
-            out.append(Sensitivity(name, value, gain, elasticity,
-                                   "increase" if gain > 0 else "decrease"))
+            out.append(
+                Sensitivity(name, value, gain, elasticity, "increase" if gain > 0 else "decrease")
+            )
     return tuple(sorted(out, key=lambda s: (-abs(s.elasticity), s.parameter)))
 
 
@@ -129,15 +183,15 @@ def objective_json(met: bool, solution: Solution, margins: dict) -> dict:
         return {
             "kind": "max_min_margin",
             "statement": "among the designs that meet the targets, the one with the largest "
-                         "smallest margin (robust design)",
+            "smallest margin (robust design)",
             "min_margin": margins[smallest],
             "min_margin_name": smallest,
         }
     return {
         "kind": "closest_to_target",
         "statement": "the targets cannot be met under the limits; this is the design that "
-                     "comes closest to them with every limit respected where possible, and "
-                     "among those the one with the largest smallest margin",
+        "comes closest to them with every limit respected where possible, and "
+        "among those the one with the largest smallest margin",
         "min_margin": margins[smallest],
         "min_margin_name": smallest,
         "target_miss": float(solution.target_miss),
@@ -164,13 +218,17 @@ def summary_lines(met: bool, binding: tuple[Binding, ...], margins: dict) -> lis
     smallest = min(margins, key=margins.get)
     if met:
         names = [b.name for b in binding if b.kind == "margin"]
-        lines = [f"Robust design: among the designs that meet the targets, this one has the "
-                 f"largest smallest margin, {number(margins[smallest], 4)} ({smallest})."]
+        lines = [
+            f"Robust design: among the designs that meet the targets, this one has the "
+            f"largest smallest margin, {number(margins[smallest], 4)} ({smallest})."
+        ]
         if len(names) > 1:
             lines.append("It balances " + ", ".join(names) + " against each other.")
         return lines
-    lines = ["The targets cannot be met under the limits; the design written is the closest "
-             "achievable one and is marked infeasible."]
+    lines = [
+        "The targets cannot be met under the limits; the design written is the closest "
+        "achievable one and is marked infeasible."
+    ]
     for b in binding:
         lines.append(f"binding: {b.message}")
     return lines

@@ -30,8 +30,9 @@ from brushdesign.physics.evaluate import Performance, evaluate, resonance_tolera
 from brushdesign.spec.model import Design, Spec
 
 
-def fixed_margins(fixed_spec: Spec, performance: Performance, ranges: dict | None = None,
-                  exact: bool = True) -> dict[str, float]:
+def fixed_margins(
+    fixed_spec: Spec, performance: Performance, ranges: dict | None = None, exact: bool = True
+) -> dict[str, float]:
     """Every margin of a fixed design: the physics ones and the buildability ones.
 
     The buildability margins are the NLP's: the exact rule, or with ``exact``
@@ -43,13 +44,22 @@ def fixed_margins(fixed_spec: Spec, performance: Performance, ranges: dict | Non
     section = fixed_spec.brush.section
     robot = fixed_spec.robot
     ranges = ranges or {}
-    diameter = bristle_outer_diameter(section.shape, design.bristle_diameter, section.width,
-                                      section.thickness)
-    build = buildability_margins(robot.layout, design.bristle_count, diameter,
-                                 design.inclination, robot.body.length, robot.body.width,
-                                 design.track_width, fixed_spec.cad,
-                                 ranges.get("brush.section.diameter"),
-                                 ranges.get("brush.bristles"), exact=exact)
+    diameter = bristle_outer_diameter(
+        section.shape, design.bristle_diameter, section.width, section.thickness
+    )
+    build = buildability_margins(
+        robot.layout,
+        design.bristle_count,
+        diameter,
+        design.inclination,
+        robot.body.length,
+        robot.body.width,
+        design.track_width,
+        fixed_spec.cad,
+        ranges.get("brush.section.diameter"),
+        ranges.get("brush.bristles"),
+        exact=exact,
+    )
     margins = {**performance.margins, **{k: float(v) for k, v in build.items()}}
     for name, value in exact_violations(fixed_spec).items():
         margins[name] = min(margins.get(name, value), value)
@@ -61,9 +71,13 @@ def exact_violations(fixed_spec: Spec) -> dict[str, float]:
     return {name: value for name, value in exact_margins(fixed_spec).items() if value < 1.0}
 
 
-def optimize_spec(spec: Spec, starts: int = DEFAULT_STARTS, progress: Progress | None = None,
-                  explain_infeasible: bool = True,
-                  problem: DesignProblem | None = None) -> OptimizationResult:
+def optimize_spec(
+    spec: Spec,
+    starts: int = DEFAULT_STARTS,
+    progress: Progress | None = None,
+    explain_infeasible: bool = True,
+    problem: DesignProblem | None = None,
+) -> OptimizationResult:
     """Choose the free variables of a spec.
 
     Among the designs that meet the targets (velocity, and resonance when asked)
@@ -94,9 +108,13 @@ def optimize_spec(spec: Spec, starts: int = DEFAULT_STARTS, progress: Progress |
     problem = problem or get_problem(spec)
     if problem.exact_layout:
         result = _optimize(spec, problem, starts, progress, explain_infeasible)
-        return dataclasses.replace(result, timing={
-            "build_s": time.perf_counter() - clock - result.timing["solve_s"],
-            "solve_s": result.timing["solve_s"]})
+        return dataclasses.replace(
+            result,
+            timing={
+                "build_s": time.perf_counter() - clock - result.timing["solve_s"],
+                "solve_s": result.timing["solve_s"],
+            },
+        )
     first = _optimize(spec, problem, starts, progress, False)
     fixed = {path: first.values[path] for path in LAYOUT_VARIABLES if path in first.values}
     layout_spec = spec.with_values(fixed)
@@ -104,11 +122,19 @@ def optimize_spec(spec: Spec, starts: int = DEFAULT_STARTS, progress: Progress |
     if layout_spec.free_variables():
         second = _optimize(layout_spec, get_problem(layout_spec), starts, progress, False)
         if _rank(second) > _rank(first):
-            chosen, stage = second, (
-                "Layout stage: with " + ", ".join(f"{path} = {show(path, value)}" if path !=
-                                                  "brush.bristles" else f"{path} = {value}"
-                                                  for path, value in sorted(fixed.items()))
-                + " fixed, the exact hole layout allows a better design than its relaxation.")
+            chosen, stage = (
+                second,
+                (
+                    "Layout stage: with "
+                    + ", ".join(
+                        f"{path} = {show(path, value)}"
+                        if path != "brush.bristles"
+                        else f"{path} = {value}"
+                        for path, value in sorted(fixed.items())
+                    )
+                    + " fixed, the exact hole layout allows a better design than its relaxation."
+                ),
+            )
         solves = first.solver.solves + second.solver.solves
         iterations = first.solver.iterations + second.solver.iterations
     else:
@@ -118,17 +144,29 @@ def optimize_spec(spec: Spec, starts: int = DEFAULT_STARTS, progress: Progress |
         chosen = _optimize(chosen_spec, get_problem(chosen_spec), starts, progress, True)
         solves += chosen.solver.solves
         iterations += chosen.solver.iterations
-    values = {path: (fixed[path] if path in fixed else chosen.values[path])
-              for path in spec.free_variables()}
-    stats = dataclasses.replace(chosen.solver, solves=solves, iterations=iterations,
-                                integer_candidates=first.solver.integer_candidates)
+    values = {
+        path: (fixed[path] if path in fixed else chosen.values[path])
+        for path in spec.free_variables()
+    }
+    stats = dataclasses.replace(
+        chosen.solver,
+        solves=solves,
+        iterations=iterations,
+        integer_candidates=first.solver.integer_candidates,
+    )
     lines = (*chosen.explanation, stage) if stage else chosen.explanation
     total = time.perf_counter() - clock
-    solve = first.timing["solve_s"] + (second.timing["solve_s"] if layout_spec.free_variables()
-                                       else 0.0)
-    return dataclasses.replace(chosen, spec=spec, values=values, solver=stats,
-                               explanation=tuple(lines),
-                               timing={"build_s": total - solve, "solve_s": solve})
+    solve = first.timing["solve_s"] + (
+        second.timing["solve_s"] if layout_spec.free_variables() else 0.0
+    )
+    return dataclasses.replace(
+        chosen,
+        spec=spec,
+        values=values,
+        solver=stats,
+        explanation=tuple(lines),
+        timing={"build_s": total - solve, "solve_s": solve},
+    )
 
 
 def _rank(result: OptimizationResult) -> tuple:
@@ -137,8 +175,13 @@ def _rank(result: OptimizationResult) -> tuple:
     return (result.feasible, -round(miss, 9), result.min_margin)
 
 
-def _optimize(spec: Spec, problem: DesignProblem, starts: int, progress: Progress | None,
-              explain_infeasible: bool) -> OptimizationResult:
+def _optimize(
+    spec: Spec,
+    problem: DesignProblem,
+    starts: int,
+    progress: Progress | None,
+    explain_infeasible: bool,
+) -> OptimizationResult:
     """One optimization on one NLP (see :func:`optimize_spec`)."""
     clock = time.perf_counter()
     built = time.perf_counter()
@@ -147,10 +190,12 @@ def _optimize(spec: Spec, problem: DesignProblem, starts: int, progress: Progres
     points = starting_points(problem.n_free, starts)
     relaxed, met, (count, successful) = solver.pipeline(points, progress=progress)
     final, met, candidates = solve_integer(solver, relaxed, met, progress)
-    fixed = ({problem.bristle_index: float(final.u[problem.bristle_index])}
-             if candidates else {})
-    goal_solution = final if met else solver.solve(
-        closest_mode(min(0.0, final.log_min_margin - 1e-9)), final.u, fixed)
+    fixed = {problem.bristle_index: float(final.u[problem.bristle_index])} if candidates else {}
+    goal_solution = (
+        final
+        if met
+        else solver.solve(closest_mode(min(0.0, final.log_min_margin - 1e-9)), final.u, fixed)
+    )
     if not goal_solution.success:
         goal_solution = final
     values = _values(problem, p, final.u)
@@ -164,27 +209,49 @@ def _optimize(spec: Spec, problem: DesignProblem, starts: int, progress: Progres
     binding = explain.bindings(problem, p, final, met, resonance, tolerance, goal_solution)
     sensitivity = explain.sensitivities(problem, p, goal_solution)
     lines = explain.summary_lines(met, binding, margins)
-    lines += [f"The exact hole layout of the parts fails: {name} = {value:.4g} (below 1)."
-              for name, value in unbuildable.items()]
+    lines += [
+        f"The exact hole layout of the parts fails: {name} = {value:.4g} (below 1)."
+        for name, value in unbuildable.items()
+    ]
     if not final.success:
-        lines.insert(0, f"IPOPT did not converge at the kept design (status "
-                        f"{final.return_status}): this is the best point the solver reached, "
-                        "not a proof that the targets are out of reach.")
+        lines.insert(
+            0,
+            f"IPOPT did not converge at the kept design (status "
+            f"{final.return_status}): this is the best point the solver reached, "
+            "not a proof that the targets are out of reach.",
+        )
     reachable: dict = {}
     if not solved_met and explain_infeasible:
         more, reachable = _what_if(solver, final, points)
         lines += more
     solved = time.perf_counter()
-    stats = SolverStats("ipopt", count, successful, solver.solves, solver.iterations,
-                        final.mode, final.return_status, candidates)
+    stats = SolverStats(
+        "ipopt",
+        count,
+        successful,
+        solver.solves,
+        solver.iterations,
+        final.mode,
+        final.return_status,
+        candidates,
+    )
     return OptimizationResult(
-        status=OPTIMAL if met else INFEASIBLE, spec=spec, fixed_spec=fixed_spec,
-        values=values, predicted=performance.to_json(), margins=margins,
+        status=OPTIMAL if met else INFEASIBLE,
+        spec=spec,
+        fixed_spec=fixed_spec,
+        values=values,
+        predicted=performance.to_json(),
+        margins=margins,
         velocity=performance.velocity_m_s,
         resonance_ratio=performance.resonance_ratio,
-        objective=explain.objective_json(met, final, margins), binding=binding,
-        sensitivities=sensitivity, explanation=tuple(lines), reachable=reachable,
-        solver=stats, timing={"build_s": built - clock, "solve_s": solved - built})
+        objective=explain.objective_json(met, final, margins),
+        binding=binding,
+        sensitivities=sensitivity,
+        explanation=tuple(lines),
+        reachable=reachable,
+        solver=stats,
+        timing={"build_s": built - clock, "solve_s": solved - built},
+    )
 
 
 def _values(problem: DesignProblem, p: np.ndarray, u: np.ndarray) -> dict:
@@ -206,20 +273,27 @@ def _what_if(solver: Solver, final, points: np.ndarray) -> tuple[list[str], dict
         t_floor = margins_solution.log_min_margin - 1e-9
         terms = problem.evaluate(margins_solution.u, p)
         name = min(terms["margins"], key=terms["margins"].get)
-        lines.append(f"The limits cannot all be met anywhere in the ranges: the best smallest "
-                     f"margin is {number(math.exp(margins_solution.log_min_margin))} ({name}).")
+        lines.append(
+            f"The limits cannot all be met anywhere in the ranges: the best smallest "
+            f"margin is {number(math.exp(margins_solution.log_min_margin))} ({name})."
+        )
     starts = np.vstack([final.u, points])
     fastest = whatif.largest_velocity(solver, t_floor, starts)
     target = problem.parameter(p, "target.velocity")
     if fastest is not None:
         terms = problem.evaluate(fastest.u, p)
         found["max_velocity_m_s"] = terms["velocity"]
-        limited = [b.name for b in explain.bindings(problem, p, fastest, False, False, 0.0)
-                   if b.kind != "target"]
-        lines.append(f"The largest velocity reachable under the limits is "
-                     f"{show('target.velocity', terms['velocity'])} (target "
-                     f"{show('target.velocity', target)}), limited by "
-                     f"{', '.join(limited) or 'the variable ranges'}.")
+        limited = [
+            b.name
+            for b in explain.bindings(problem, p, fastest, False, False, 0.0)
+            if b.kind != "target"
+        ]
+        lines.append(
+            f"The largest velocity reachable under the limits is "
+            f"{show('target.velocity', terms['velocity'])} (target "
+            f"{show('target.velocity', target)}), limited by "
+            f"{', '.join(limited) or 'the variable ranges'}."
+        )
     if solver.resonance:
         nearest = whatif.closest_resonance(solver, t_floor, starts)
         if nearest is not None:
@@ -232,11 +306,14 @@ def _what_if(solver: Solver, final, points: np.ndarray) -> tuple[list[str], dict
                 f"Closest to resonance under the limits: motor {show('motor.speed', omega)} "
                 f"against a natural frequency of {show('motor.speed', terms['omega_n'])} "
                 f"(ratio {number(ratio, 3)}; the target band is 1 +- "
-                f"{number(solver.tolerance, 3)}).")
+                f"{number(solver.tolerance, 3)})."
+            )
     needed: list[dict] = []
-    groups = [("the velocity target alone", True, False),
-              ("the resonance target alone", False, True)] if solver.resonance else [
-              ("the velocity target", True, False)]
+    groups = (
+        [("the velocity target alone", True, False), ("the resonance target alone", False, True)]
+        if solver.resonance
+        else [("the velocity target", True, False)]
+    )
     alone_met = 0
     while groups:
         words, velocity_on, resonance_on = groups.pop(0)
@@ -251,8 +328,14 @@ def _what_if(solver: Solver, final, points: np.ndarray) -> tuple[list[str], dict
     return lines, found
 
 
-def _search_group(sub: Solver, words: str, t_floor: float, starts: np.ndarray,
-                  lines: list[str], needed: list[dict]) -> bool:
+def _search_group(
+    sub: Solver,
+    words: str,
+    t_floor: float,
+    starts: np.ndarray,
+    lines: list[str],
+    needed: list[dict],
+) -> bool:
     """What-if searches for one group of targets; returns whether it is met as is."""
     problem, p = sub.problem, sub.p
     closest = sub.best(whatif.closest_for(sub, t_floor), starts[:4])
@@ -265,16 +348,26 @@ def _search_group(sub: Solver, words: str, t_floor: float, starts: np.ndarray,
     for candidate in _candidates(problem, p, closest):
         increase = candidate.better == "increase"
         value = whatif.needed_value(sub, candidate.parameter, increase, closest.u[None, :])
-        needed.append({"targets": words, "parameter": candidate.parameter,
-                       "current": candidate.value, "needed": value})
+        needed.append(
+            {
+                "targets": words,
+                "parameter": candidate.parameter,
+                "current": candidate.value,
+                "needed": value,
+            }
+        )
         now = show(candidate.parameter, candidate.value)
         if value is None:
-            lines.append(f"For {words}: changing {candidate.parameter} alone ({now} now) "
-                         f"does not reach it within its admissible values (up to x"
-                         f"{number(whatif.MAX_FACTOR)}).")
+            lines.append(
+                f"For {words}: changing {candidate.parameter} alone ({now} now) "
+                f"does not reach it within its admissible values (up to x"
+                f"{number(whatif.MAX_FACTOR)})."
+            )
         else:
-            lines.append(f"For {words}: reachable with {candidate.parameter} = "
-                         f"{show(candidate.parameter, value)} ({now} now), all else unchanged.")
+            lines.append(
+                f"For {words}: reachable with {candidate.parameter} = "
+                f"{show(candidate.parameter, value)} ({now} now), all else unchanged."
+            )
     return False
 
 

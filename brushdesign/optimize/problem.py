@@ -157,14 +157,17 @@ class DesignProblem:
         self.key = structure_key(spec)
         self.free_paths = tuple(spec.free_variables())
         if not self.free_paths:
-            raise SpecError("has no design variable to optimize: give at least one field as "
-                            "{min, max}", file=spec.source or None)
+            raise SpecError(
+                "has no design variable to optimize: give at least one field as {min, max}",
+                file=spec.source or None,
+            )
         self.layout = spec.robot.layout
         self.parameter_names = parameter_names(spec)
         self.margin_names = margin_names(spec.model) + BUILDABILITY_NAMES[self.layout]
         self.n_free = len(self.free_paths)
-        self.bristle_index = (self.free_paths.index("brush.bristles")
-                              if "brush.bristles" in self.free_paths else None)
+        self.bristle_index = (
+            self.free_paths.index("brush.bristles") if "brush.bristles" in self.free_paths else None
+        )
         self.exact_layout = not set(LAYOUT_VARIABLES) & set(self.free_paths)
         self._build(spec)
 
@@ -172,8 +175,9 @@ class DesignProblem:
     def _ranges(self, p: casadi.SX) -> dict:
         """``(min, max)`` parameters of each free variable, by path."""
         index = {name: i for i, name in enumerate(self.parameter_names)}
-        return {path: (p[index[f"{path}.min"]], p[index[f"{path}.max"]])
-                for path in self.free_paths}
+        return {
+            path: (p[index[f"{path}.min"]], p[index[f"{path}.max"]]) for path in self.free_paths
+        }
 
     def _symbolic_spec(self, spec: Spec, u: casadi.SX, p: casadi.SX) -> tuple[Spec, casadi.SX]:
         index = {name: i for i, name in enumerate(self.parameter_names)}
@@ -195,18 +199,30 @@ class DesignProblem:
         section = brush.section
         size = dict(diameter=section.diameter, width=section.width, thickness=section.thickness)
         n = brush.bristles
-        stiffness, mass, fiber = brush_properties(section.shape, brush.material, n,
-                                                  brush.length, **size)
-        terms = design_terms(symbolic, brush.length, brush.inclination, symbolic.motor.speed,
-                             stiffness, mass, fiber)
+        stiffness, mass, fiber = brush_properties(
+            section.shape, brush.material, n, brush.length, **size
+        )
+        terms = design_terms(
+            symbolic, brush.length, brush.inclination, symbolic.motor.speed, stiffness, mass, fiber
+        )
         body = symbolic.robot.body
         build = mount_margins(
-            self.layout, n, bristle_outer_diameter(section.shape, **size), brush.inclination,
-            body.length, body.width, symbolic.robot.track_width, symbolic.cad,
+            self.layout,
+            n,
+            bristle_outer_diameter(section.shape, **size),
+            brush.inclination,
+            body.length,
+            body.width,
+            symbolic.robot.track_width,
+            symbolic.cad,
             diameter_range=ranges.get("brush.section.diameter"),
-            bristles_range=ranges.get("brush.bristles"), exact=self.exact_layout)
-        terms["margins"] = {**terms["margins"],
-                            **{name: build[name] for name in BUILDABILITY_NAMES[self.layout]}}
+            bristles_range=ranges.get("brush.bristles"),
+            exact=self.exact_layout,
+        )
+        terms["margins"] = {
+            **terms["margins"],
+            **{name: build[name] for name in BUILDABILITY_NAMES[self.layout]},
+        }
         terms["hard"] = [build[name] for name in PRINTABILITY_NAMES[self.layout]]
         return terms
 
@@ -227,22 +243,32 @@ class DesignProblem:
             *[value - 1.0 for value in terms["hard"]],
         )
         w_margin, w_vs, w_rs, w_v, w_reg = (weights[i] for i in range(len(WEIGHT_NAMES)))
-        objective = (-w_margin * t + w_vs * (slack[0] + slack[1]) + w_rs * (slack[2] + slack[3])
-                     - w_v * velocity_ratio + w_reg * casadi.sumsqr(u - 0.5))
+        objective = (
+            -w_margin * t
+            + w_vs * (slack[0] + slack[1])
+            + w_rs * (slack[2] + slack[3])
+            - w_v * velocity_ratio
+            + w_reg * casadi.sumsqr(u - 0.5)
+        )
         w = casadi.vertcat(u, t, slack)
         p_all = casadi.vertcat(p, weights)
         self.n_decision = w.numel()
         self.n_margins = len(self.margin_names)
         self.n_hard = len(terms["hard"])
-        self.solver = casadi.nlpsol("brushdesign", "ipopt",
-                                    {"x": w, "p": p_all, "f": objective, "g": g}, IPOPT_OPTIONS)
+        self.solver = casadi.nlpsol(
+            "brushdesign", "ipopt", {"x": w, "p": p_all, "f": objective, "g": g}, IPOPT_OPTIONS
+        )
         self.terms = casadi.Function(
-            "terms", [u, p],
+            "terms",
+            [u, p],
             [x, margins, terms["velocity"], terms["omega_n"], terms["resonance_error"]],
-            ["u", "p"], ["x", "margins", "velocity", "omega_n", "resonance_error"])
+            ["u", "p"],
+            ["x", "margins", "velocity", "omega_n", "resonance_error"],
+        )
         self.objective = casadi.Function("objective", [w, p_all], [objective])
         self.objective_gradient = casadi.Function(
-            "objective_gradient", [w, p_all], [casadi.gradient(objective, w)])
+            "objective_gradient", [w, p_all], [casadi.gradient(objective, w)]
+        )
 
     # -- numbers -------------------------------------------------------------------------
     def parameter_values(self, spec: Spec) -> np.ndarray:

@@ -111,9 +111,14 @@ class Binding:
 
     def to_json(self) -> dict:
         """JSON-ready dict."""
-        return {"name": self.name, "kind": self.kind, "value": self.value,
-                "limit": self.limit, "gain_per_unit_relaxation": self.gain,
-                "message": self.message}
+        return {
+            "name": self.name,
+            "kind": self.kind,
+            "value": self.value,
+            "limit": self.limit,
+            "gain_per_unit_relaxation": self.gain,
+            "message": self.message,
+        }
 
 
 @dataclass(frozen=True)
@@ -138,8 +143,13 @@ class Sensitivity:
 
     def to_json(self) -> dict:
         """JSON-ready dict."""
-        return {"parameter": self.parameter, "value": self.value, "gain": self.gain,
-                "elasticity": self.elasticity, "better": self.better}
+        return {
+            "parameter": self.parameter,
+            "value": self.value,
+            "gain": self.gain,
+            "elasticity": self.elasticity,
+            "better": self.better,
+        }
 
 
 @dataclass(frozen=True)

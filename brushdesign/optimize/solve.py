@@ -92,8 +92,9 @@ def warm_solver(problem: DesignProblem, method: str = "sqpmethod") -> casadi.Fun
         p = casadi.SX.sym("p", oracle.size1_in(1))
         f, g = oracle(x, p)
         options = WARM_OPTIONS if method == "sqpmethod" else WARM_IPOPT_OPTIONS
-        solvers[method] = casadi.nlpsol(f"brushdesign_warm_{method}", method,
-                                        {"x": x, "p": p, "f": f, "g": g}, options)
+        solvers[method] = casadi.nlpsol(
+            f"brushdesign_warm_{method}", method, {"x": x, "p": p, "f": f, "g": g}, options
+        )
     return solvers[method]
 
 
@@ -128,28 +129,43 @@ class Mode:
 
     def weights(self) -> np.ndarray:
         """The weight vector in :data:`WEIGHT_NAMES` order."""
-        values = dict(margin=self.margin, velocity_slack=self.velocity_slack,
-                      resonance_slack=self.resonance_slack, velocity=self.velocity,
-                      regularization=REGULARIZATION)
+        values = dict(
+            margin=self.margin,
+            velocity_slack=self.velocity_slack,
+            resonance_slack=self.resonance_slack,
+            velocity=self.velocity,
+            regularization=REGULARIZATION,
+        )
         return np.array([values[name] for name in WEIGHT_NAMES])
 
 
 ROBUST = Mode("robust", margin=1.0)
-MARGINS_ONLY = Mode("margins", margin=1.0, velocity_slack_cap=math.inf,
-                    resonance_slack_cap=math.inf)
+MARGINS_ONLY = Mode(
+    "margins", margin=1.0, velocity_slack_cap=math.inf, resonance_slack_cap=math.inf
+)
 
 
 def closest_mode(t_floor: float) -> Mode:
     """Least target miss with the log smallest margin at least ``t_floor``."""
-    return Mode("closest", velocity_slack=1.0, resonance_slack=1.0, t_lower=t_floor,
-                velocity_slack_cap=math.inf, resonance_slack_cap=math.inf)
+    return Mode(
+        "closest",
+        velocity_slack=1.0,
+        resonance_slack=1.0,
+        t_lower=t_floor,
+        velocity_slack_cap=math.inf,
+        resonance_slack_cap=math.inf,
+    )
 
 
 def robust_closest_mode(t_floor: float, velocity_miss: float, resonance_miss: float) -> Mode:
     """Largest smallest margin among designs missing the targets by at most the given."""
-    return Mode("robust-closest", margin=1.0, t_lower=t_floor,
-                velocity_slack_cap=velocity_miss + TARGET_TOLERANCE,
-                resonance_slack_cap=resonance_miss + TARGET_TOLERANCE)
+    return Mode(
+        "robust-closest",
+        margin=1.0,
+        t_lower=t_floor,
+        velocity_slack_cap=velocity_miss + TARGET_TOLERANCE,
+        resonance_slack_cap=resonance_miss + TARGET_TOLERANCE,
+    )
 
 
 def starting_points(n_free: int, count: int = DEFAULT_STARTS) -> np.ndarray:
@@ -180,8 +196,14 @@ class Solver:
                       on the resonance target alone)
     """
 
-    def __init__(self, problem: DesignProblem, p: np.ndarray, resonance: bool,
-                 tolerance: float, velocity_target: bool = True) -> None:
+    def __init__(
+        self,
+        problem: DesignProblem,
+        p: np.ndarray,
+        resonance: bool,
+        tolerance: float,
+        velocity_target: bool = True,
+    ) -> None:
         self.problem = problem
         self.p = np.asarray(p, dtype=float)
         self.resonance = resonance
@@ -199,15 +221,16 @@ class Solver:
         lbx = np.concatenate([np.zeros(n), [mode.t_lower], np.zeros(4)])
         resonance_cap = mode.resonance_slack_cap if self.resonance else 0.0
         velocity_cap = mode.velocity_slack_cap if self.velocity_target else math.inf
-        ubx = np.concatenate([np.ones(n), [LOG_MARGIN_BOUND],
-                              [velocity_cap] * 2, [resonance_cap] * 2])
+        ubx = np.concatenate(
+            [np.ones(n), [LOG_MARGIN_BOUND], [velocity_cap] * 2, [resonance_cap] * 2]
+        )
         for index, value in fixed.items():
             lbx[index] = ubx[index] = value
         band = self.tolerance if self.resonance else math.inf
-        lbg = np.concatenate([np.zeros(problem.n_margins), [0.0, -band],
-                              np.zeros(problem.n_hard)])
-        ubg = np.concatenate([np.full(problem.n_margins, math.inf), [0.0, band],
-                              np.full(problem.n_hard, math.inf)])
+        lbg = np.concatenate([np.zeros(problem.n_margins), [0.0, -band], np.zeros(problem.n_hard)])
+        ubg = np.concatenate(
+            [np.full(problem.n_margins, math.inf), [0.0, band], np.full(problem.n_hard, math.inf)]
+        )
         return lbx, ubx, lbg, ubg
 
     def initial(self, u0: np.ndarray, mode: Mode) -> np.ndarray:
@@ -225,8 +248,7 @@ class Solver:
             slack[3] = min(max(error - self.tolerance, 0.0), cap_r)
         return np.concatenate([u0, [t0], slack])
 
-    def solve(self, mode: Mode, u0: np.ndarray, fixed: dict[int, float] | None = None,
-              warm=None):
+    def solve(self, mode: Mode, u0: np.ndarray, fixed: dict[int, float] | None = None, warm=None):
         """One IPOPT solve of a stage from ``u0``; returns a :class:`Solution`.
 
         ``warm``: a :class:`Solution` of the same stage at a nearby parameter vector
@@ -250,8 +272,17 @@ class Solver:
             x0 = np.clip(np.concatenate([warm.u, [warm.log_min_margin], warm.slack]), lbx, ubx)
             for method in ("sqpmethod", "ipopt"):  # SQP steps first, IPOPT if they fail
                 solver = warm_solver(self.problem, method)
-                out = native_solve(solver, x0=x0, lam_x0=warm.lam_x, lam_g0=warm.lam_g,
-                                   p=p_all, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+                out = native_solve(
+                    solver,
+                    x0=x0,
+                    lam_x0=warm.lam_x,
+                    lam_g0=warm.lam_g,
+                    p=p_all,
+                    lbx=lbx,
+                    ubx=ubx,
+                    lbg=lbg,
+                    ubg=ubg,
+                )
                 if solver.stats().get("success"):
                     break
         stats = solver.stats()
@@ -260,25 +291,49 @@ class Solver:
         w = np.asarray(out["x"]).ravel()
         w[: self.problem.n_free] = np.clip(w[: self.problem.n_free], 0.0, 1.0)  # IPOPT relaxes
         g = np.asarray(out["g"]).ravel()
-        violation = float(max(np.max(lbg - g, initial=0.0), np.max(g - ubg, initial=0.0),
-                              np.max(lbx - w, initial=0.0), np.max(w - ubx, initial=0.0)))
+        violation = float(
+            max(
+                np.max(lbg - g, initial=0.0),
+                np.max(g - ubg, initial=0.0),
+                np.max(lbx - w, initial=0.0),
+                np.max(w - ubx, initial=0.0),
+            )
+        )
         status = str(stats.get("return_status", "unknown"))
         n = self.problem.n_free
         finite = bool(np.all(np.isfinite(w)))
         return Solution(
-            mode=mode.name, u=w[:n], log_min_margin=float(w[n]), slack=w[n + 1:],
-            objective=float(out["f"]), success=status in _SUCCESS and finite and violation < 1e-6,
-            return_status=status, iterations=int(stats.get("iter_count", 0)),
-            lam_g=np.asarray(out["lam_g"]).ravel(), lam_x=np.asarray(out["lam_x"]).ravel(),
-            lam_p=np.asarray(out["lam_p"]).ravel()[: len(self.p)], violation=violation)
+            mode=mode.name,
+            u=w[:n],
+            log_min_margin=float(w[n]),
+            slack=w[n + 1 :],
+            objective=float(out["f"]),
+            success=status in _SUCCESS and finite and violation < 1e-6,
+            return_status=status,
+            iterations=int(stats.get("iter_count", 0)),
+            lam_g=np.asarray(out["lam_g"]).ravel(),
+            lam_x=np.asarray(out["lam_x"]).ravel(),
+            lam_p=np.asarray(out["lam_p"]).ravel()[: len(self.p)],
+            violation=violation,
+        )
 
-    def best(self, mode: Mode, starts: np.ndarray, fixed: dict[int, float] | None = None,
-             progress: Progress | None = None):
+    def best(
+        self,
+        mode: Mode,
+        starts: np.ndarray,
+        fixed: dict[int, float] | None = None,
+        progress: Progress | None = None,
+    ):
         """The best successful solve over ``starts`` (lowest objective), or None."""
         return self._best_and_count(mode, starts, fixed, progress)[0]
 
-    def _best_and_count(self, mode: Mode, starts: np.ndarray, fixed: dict[int, float] | None,
-                        progress: Progress | None) -> tuple:
+    def _best_and_count(
+        self,
+        mode: Mode,
+        starts: np.ndarray,
+        fixed: dict[int, float] | None,
+        progress: Progress | None,
+    ) -> tuple:
         """``(best successful solve or None, number of successful starts)``."""
         best, count = None, 0
         for i, u0 in enumerate(starts):
@@ -297,17 +352,26 @@ class Solver:
         if solution is None or not solution.success:
             return False
         miss = solution.slack[2:] if not self.velocity_target else solution.slack
-        return bool(solution.log_min_margin >= -MARGIN_TOLERANCE
-                    and float(np.sum(miss)) <= TARGET_TOLERANCE)
+        return bool(
+            solution.log_min_margin >= -MARGIN_TOLERANCE and float(np.sum(miss)) <= TARGET_TOLERANCE
+        )
 
-    def robust(self, starts: np.ndarray, fixed: dict[int, float] | None = None,
-               progress: Progress | None = None) -> tuple:
+    def robust(
+        self,
+        starts: np.ndarray,
+        fixed: dict[int, float] | None = None,
+        progress: Progress | None = None,
+    ) -> tuple:
         """Stage 1 over all starts; returns ``(best or None, met, successful starts)``."""
         best, count = self._best_and_count(ROBUST, starts, fixed, progress)
         return best, self.is_met(best), count
 
-    def pipeline(self, starts: np.ndarray, fixed: dict[int, float] | None = None,
-                 progress: Progress | None = None) -> tuple:
+    def pipeline(
+        self,
+        starts: np.ndarray,
+        fixed: dict[int, float] | None = None,
+        progress: Progress | None = None,
+    ) -> tuple:
         """Run the stages; returns ``(solution, met, counts)``.
 
         ``counts`` is ``(starts, successful robust starts)``.  The stage 2
@@ -324,14 +388,14 @@ class Solver:
         if closest is None:
             closest = margins or self.solve(MARGINS_ONLY, starts[0], fixed)
             return closest, False, (len(starts), robust_count)
-        refine = robust_closest_mode(t_floor, float(np.sum(closest.slack[:2])),
-                                     float(np.sum(closest.slack[2:])))
+        refine = robust_closest_mode(
+            t_floor, float(np.sum(closest.slack[:2])), float(np.sum(closest.slack[2:]))
+        )
         refined = self.solve(refine, closest.u, fixed)
         final = refined if refined.success else closest
         if self.is_met(final):  # stage 1 missed it numerically; polish as robust
             polished = self.solve(ROBUST, final.u, fixed)
-            return (polished if self.is_met(polished) else final), True, (len(starts),
-                                                                           robust_count)
+            return (polished if self.is_met(polished) else final), True, (len(starts), robust_count)
         return final, False, (len(starts), robust_count)
 
 
@@ -358,8 +422,12 @@ def solve_integer(solver: Solver, relaxed, met: bool, progress: Progress | None 
     low = problem.parameter(solver.p, f"{path}.min")
     high = problem.parameter(solver.p, f"{path}.max")
     count = float(problem.evaluate(relaxed.u, solver.p)["x"][index])
-    candidates = sorted({int(min(max(math.floor(count + 1e-9), low), high)),
-                         int(min(max(math.ceil(count - 1e-9), low), high))})
+    candidates = sorted(
+        {
+            int(min(max(math.floor(count + 1e-9), low), high)),
+            int(min(max(math.ceil(count - 1e-9), low), high)),
+        }
+    )
     best, best_met = None, False
     for candidate in candidates:
         fixed = {index: problem.to_unit(path, candidate, solver.p)}

@@ -73,8 +73,9 @@ def parse_axis(spec: Spec, text: str) -> Axis:
             raise ValueError
         count = int(parts[2])
     except ValueError:
-        raise InputError(f"--vary {path}: COUNT must be a whole number, "
-                         f"got {parts[2][:40]!r}") from None
+        raise InputError(
+            f"--vary {path}: COUNT must be a whole number, got {parts[2][:40]!r}"
+        ) from None
     if not 1 <= count <= MAX_POINTS:
         raise InputError(f"--vary {path}: COUNT must be between 1 and {MAX_POINTS}")
     ends = []
@@ -91,8 +92,9 @@ def parse_axis(spec: Spec, text: str) -> Axis:
         try:
             values[i] = float(check_value(path, value, source=f"--vary {path}"))
         except SpecError as exc:
-            raise InputError(f"--vary {path}: grid value {i + 1} of {count}: {exc.message}"
-                             ) from None
+            raise InputError(
+                f"--vary {path}: grid value {i + 1} of {count}: {exc.message}"
+            ) from None
     return Axis(path, tuple(values))
 
 
@@ -112,10 +114,15 @@ class SweepPoint:
 
     def row(self) -> dict:
         """A flat dict for CSV and JSON."""
-        return {**self.settings, "status": self.status, **self.design,
-                "velocity_m_s": self.velocity_m_s, "min_margin": self.min_margin,
-                "min_margin_name": self.min_margin_name,
-                "binding": ";".join(self.binding)}
+        return {
+            **self.settings,
+            "status": self.status,
+            **self.design,
+            "velocity_m_s": self.velocity_m_s,
+            "min_margin": self.min_margin,
+            "min_margin_name": self.min_margin_name,
+            "binding": ";".join(self.binding),
+        }
 
 
 def grid_settings(axes: list[Axis]) -> list[dict]:
@@ -123,8 +130,10 @@ def grid_settings(axes: list[Axis]) -> list[dict]:
     total = int(np.prod([len(a.values) for a in axes]))
     if total > MAX_POINTS:
         raise InputError(f"--vary: {total} grid points, more than {MAX_POINTS}")
-    return [{a.path: value for a, value in zip(axes, combo, strict=True)}
-            for combo in itertools.product(*(a.values for a in axes))]
+    return [
+        {a.path: value for a, value in zip(axes, combo, strict=True)}
+        for combo in itertools.product(*(a.values for a in axes))
+    ]
 
 
 @dataclass(frozen=True)
@@ -142,10 +151,16 @@ CHUNK = 100
 _SOLVE_LOCK = threading.Lock()  # the cached CasADi solvers are not safe across threads
 
 
-def run_sweep(spec: Spec, axes: list[Axis], starts: int = DEFAULT_STARTS,
-              progress: Callable[[int, int], None] | None = None,
-              warm: bool = True, workers: int | None = None, scheduler: str | None = None,
-              processes: bool = True) -> list[SweepPoint]:
+def run_sweep(
+    spec: Spec,
+    axes: list[Axis],
+    starts: int = DEFAULT_STARTS,
+    progress: Callable[[int, int], None] | None = None,
+    warm: bool = True,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    processes: bool = True,
+) -> list[SweepPoint]:
     """Optimize the spec at every point of the grid (infeasible points are marked).
 
     Parameters
@@ -160,10 +175,11 @@ def run_sweep(spec: Spec, axes: list[Axis], starts: int = DEFAULT_STARTS,
                                    (:func:`brushdesign.parallel.map_chunks`)
     """
     settings_list = grid_settings(axes)
-    chunks = [settings_list[i:i + CHUNK] for i in range(0, len(settings_list), CHUNK)]
+    chunks = [settings_list[i : i + CHUNK] for i in range(0, len(settings_list), CHUNK)]
     if workers is None and scheduler is None:
         points: list[SweepPoint] = []
         for chunk in chunks:
+
             def chunk_progress(done: int, _total: int, offset: int = len(points)) -> None:
                 if progress is not None:
                     progress(offset + done, len(settings_list))
@@ -173,8 +189,7 @@ def run_sweep(spec: Spec, axes: list[Axis], starts: int = DEFAULT_STARTS,
     from brushdesign.parallel import map_chunks
 
     jobs = [(spec, chunk, starts, warm) for chunk in chunks]
-    parts = map_chunks(_solve_job, jobs, workers=workers, scheduler=scheduler,
-                       processes=processes)
+    parts = map_chunks(_solve_job, jobs, workers=workers, scheduler=scheduler, processes=processes)
     if progress is not None:
         progress(len(settings_list), len(settings_list))
     return [point for part in parts for point in part]
@@ -185,16 +200,25 @@ def _solve_job(job: tuple) -> list[SweepPoint]:
     return solve_points(spec, chunk, starts, None, warm)
 
 
-def solve_points(spec: Spec, settings_list: list[dict], starts: int = DEFAULT_STARTS,
-                 progress: Callable[[int, int], None] | None = None,
-                 warm: bool = True) -> list[SweepPoint]:
+def solve_points(
+    spec: Spec,
+    settings_list: list[dict],
+    starts: int = DEFAULT_STARTS,
+    progress: Callable[[int, int], None] | None = None,
+    warm: bool = True,
+) -> list[SweepPoint]:
     """:func:`run_sweep` over an explicit list of settings (one chunk of a sweep)."""
     with _SOLVE_LOCK:
         return _solve_points(spec, settings_list, starts, progress, warm)
 
 
-def _solve_points(spec: Spec, settings_list: list[dict], starts: int,
-                  progress: Callable[[int, int], None] | None, warm: bool) -> list[SweepPoint]:
+def _solve_points(
+    spec: Spec,
+    settings_list: list[dict],
+    starts: int,
+    progress: Callable[[int, int], None] | None,
+    warm: bool,
+) -> list[SweepPoint]:
     points: list[SweepPoint] = []
     seed: _Seed | None = None
     total = len(settings_list)
@@ -221,15 +245,25 @@ def _full_point(point_spec: Spec, settings: dict, starts: int) -> tuple:
         result = optimize_spec(point_spec, starts=starts, explain_infeasible=False)
     except TipOverError as exc:
         # the closest design of this point would throw the body over: no design here
-        return SweepPoint(settings=settings, status="infeasible", design={}, velocity_m_s=None,
-                          min_margin=None, min_margin_name="tip_over",
-                          binding=(exc.path or "motor.speed",)), None
+        return SweepPoint(
+            settings=settings,
+            status="infeasible",
+            design={},
+            velocity_m_s=None,
+            min_margin=None,
+            min_margin_name="tip_over",
+            binding=(exc.path or "motor.speed",),
+        ), None
     smallest = min(result.margins, key=result.margins.get)
     return SweepPoint(
-        settings=settings, status=result.status,
+        settings=settings,
+        status=result.status,
         design={k: v for k, v in result.predicted["design"].items()},
-        velocity_m_s=result.velocity, min_margin=result.margins[smallest],
-        min_margin_name=smallest, binding=result.binding_names), result.values
+        velocity_m_s=result.velocity,
+        min_margin=result.margins[smallest],
+        min_margin_name=smallest,
+        binding=result.binding_names,
+    ), result.values
 
 
 def _warm_capable(problem: DesignProblem) -> bool:
@@ -242,8 +276,7 @@ def _seed_from(point_spec: Spec, point: SweepPoint, values: dict | None) -> _See
     if point.status != "optimal" or values is None or not _warm_capable(problem):
         return None
     p = problem.parameter_values(point_spec)
-    solver = Solver(problem, p, point_spec.target.resonance,
-                    float(resonance_tolerance(point_spec)))
+    solver = Solver(problem, p, point_spec.target.resonance, float(resonance_tolerance(point_spec)))
     u = np.array([problem.to_unit(path, float(values[path]), p) for path in problem.free_paths])
     solution = solver.solve(ROBUST, u)
     if not solver.is_met(solution):
@@ -278,9 +311,15 @@ def _warm_point(point_spec: Spec, settings: dict, seed: _Seed) -> tuple:
         return None, None
     smallest = min(margins, key=margins.get)
     point = SweepPoint(
-        settings=settings, status="optimal", design=dict(performance.design),
-        velocity_m_s=performance.velocity_m_s, min_margin=margins[smallest],
-        min_margin_name=smallest, binding=names, warm=True)
+        settings=settings,
+        status="optimal",
+        design=dict(performance.design),
+        velocity_m_s=performance.velocity_m_s,
+        min_margin=margins[smallest],
+        min_margin_name=smallest,
+        binding=names,
+        warm=True,
+    )
     return point, _Seed(solution, seed.binding)
 
 

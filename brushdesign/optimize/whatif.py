@@ -41,15 +41,25 @@ BISECTIONS = 6
 
 def largest_velocity(solver: Solver, t_floor: float, starts: np.ndarray) -> Solution | None:
     """Fastest design under the limits, the resonance target ignored."""
-    mode = Mode("max-velocity", velocity=1.0, t_lower=t_floor, velocity_slack_cap=math.inf,
-                resonance_slack_cap=math.inf)
+    mode = Mode(
+        "max-velocity",
+        velocity=1.0,
+        t_lower=t_floor,
+        velocity_slack_cap=math.inf,
+        resonance_slack_cap=math.inf,
+    )
     return solver.best(mode, starts)
 
 
 def closest_resonance(solver: Solver, t_floor: float, starts: np.ndarray) -> Solution | None:
     """Design nearest to resonance under the limits, the velocity target ignored."""
-    mode = Mode("closest-resonance", resonance_slack=1.0, t_lower=t_floor,
-                velocity_slack_cap=math.inf, resonance_slack_cap=math.inf)
+    mode = Mode(
+        "closest-resonance",
+        resonance_slack=1.0,
+        t_lower=t_floor,
+        velocity_slack_cap=math.inf,
+        resonance_slack_cap=math.inf,
+    )
     return solver.best(mode, starts)
 
 
@@ -76,9 +86,14 @@ def _limit(problem, p: np.ndarray, parameter: str, increase: bool) -> float:
 
 def closest_for(solver: Solver, t_floor: float) -> Mode:
     """Least miss of the targets this solver applies, with ``t >= t_floor``."""
-    return Mode("closest", velocity_slack=1.0 if solver.velocity_target else 0.0,
-                resonance_slack=1.0 if solver.resonance else 0.0, t_lower=t_floor,
-                velocity_slack_cap=math.inf, resonance_slack_cap=math.inf)
+    return Mode(
+        "closest",
+        velocity_slack=1.0 if solver.velocity_target else 0.0,
+        resonance_slack=1.0 if solver.resonance else 0.0,
+        t_lower=t_floor,
+        velocity_slack_cap=math.inf,
+        resonance_slack_cap=math.inf,
+    )
 
 
 def reachable(solver: Solver, p: np.ndarray, starts: np.ndarray) -> tuple[bool, np.ndarray]:
@@ -87,8 +102,7 @@ def reachable(solver: Solver, p: np.ndarray, starts: np.ndarray) -> tuple[bool, 
     Solves the (always well-posed) least-miss stage rather than the hard-target
     one; returns the verdict and the best point, to warm-start the next trial.
     """
-    trial = Solver(solver.problem, p, solver.resonance, solver.tolerance,
-                   solver.velocity_target)
+    trial = Solver(solver.problem, p, solver.resonance, solver.tolerance, solver.velocity_target)
     best = trial.best(closest_for(trial, 0.0), starts)
     solver.solves += trial.solves
     solver.iterations += trial.iterations
@@ -98,8 +112,9 @@ def reachable(solver: Solver, p: np.ndarray, starts: np.ndarray) -> tuple[bool, 
     return float(np.sum(miss)) <= 10 * TARGET_TOLERANCE, best.u
 
 
-def needed_value(solver: Solver, parameter: str, increase: bool,
-                 starts: np.ndarray) -> float | None:
+def needed_value(
+    solver: Solver, parameter: str, increase: bool, starts: np.ndarray
+) -> float | None:
     """Smallest change of one spec number that makes the targets reachable.
 
     Brackets by factors of 4 up to :data:`MAX_FACTOR` (or the admissible limit),

@@ -30,9 +30,15 @@ from brushdesign.physics.regime2 import TIP_ANGLE
 from brushdesign.physics.regimes import classify
 
 #: Regime II quantities, in the column order of :func:`hop_many`.
-REGIME2_NAMES = ("peak_angle_rad", "steps_per_second", "velocity_m_s",
-                 "velocity_one_step_per_revolution_m_s", "revolutions_per_step", "flights",
-                 "lifts_off")
+REGIME2_NAMES = (
+    "peak_angle_rad",
+    "steps_per_second",
+    "velocity_m_s",
+    "velocity_one_step_per_revolution_m_s",
+    "revolutions_per_step",
+    "flights",
+    "lifts_off",
+)
 
 
 @dataclass(frozen=True)
@@ -75,11 +81,16 @@ class BatchPerformance:
         return int(self.velocity_m_s.size)
 
 
-def _design_arrays(spec, brush_length, inclination, motor_speed, bristle_count,
-                   bristle_diameter) -> dict:
+def _design_arrays(
+    spec, brush_length, inclination, motor_speed, bristle_count, bristle_diameter
+) -> dict:
     """Broadcast design arrays, each missing one taken from the (fixed) spec."""
-    given = {"brush.length": brush_length, "brush.inclination": inclination,
-             "motor.speed": motor_speed, "brush.bristles": bristle_count}
+    given = {
+        "brush.length": brush_length,
+        "brush.inclination": inclination,
+        "motor.speed": motor_speed,
+        "brush.bristles": bristle_count,
+    }
     if spec.brush.section.shape == "circle":
         given["brush.section.diameter"] = bristle_diameter
     values = {}
@@ -87,17 +98,22 @@ def _design_arrays(spec, brush_length, inclination, motor_speed, bristle_count,
         if value is None:
             value = spec.get(path)
             if hasattr(value, "min") and hasattr(value, "max"):
-                raise SpecError(f"{path} is a range: give its values to evaluate_batch",
-                                path=path)
+                raise SpecError(f"{path} is a range: give its values to evaluate_batch", path=path)
         values[path] = np.asarray(value, dtype=float)
     arrays = np.broadcast_arrays(*values.values())
-    return {path: np.array(a, dtype=float).ravel() for path, a in
-            zip(values, arrays, strict=True)}
+    return {path: np.array(a, dtype=float).ravel() for path, a in zip(values, arrays, strict=True)}
 
 
-def evaluate_batch(spec, *, brush_length=None, inclination=None, motor_speed=None,
-                   bristle_count=None, bristle_diameter=None,
-                   hopping: bool = True) -> BatchPerformance:
+def evaluate_batch(
+    spec,
+    *,
+    brush_length=None,
+    inclination=None,
+    motor_speed=None,
+    bristle_count=None,
+    bristle_diameter=None,
+    hopping: bool = True,
+) -> BatchPerformance:
     """Evaluate every model of many designs of one spec.
 
     Parameters
@@ -123,25 +139,41 @@ def evaluate_batch(spec, *, brush_length=None, inclination=None, motor_speed=Non
     >>> evaluate_batch(spec, motor_speed=[1000.0, 50.0]).regime.tolist()
     ['II', 'I']
     """
-    x = _design_arrays(spec, brush_length, inclination, motor_speed, bristle_count,
-                       bristle_diameter)
+    x = _design_arrays(
+        spec, brush_length, inclination, motor_speed, bristle_count, bristle_diameter
+    )
     length, alpha, omega = x["brush.length"], x["brush.inclination"], x["motor.speed"]
     count = x["brush.bristles"]
     section = spec.brush.section
     material = spec.brush.material
     with np.errstate(all="ignore"):
         stiffness, mass, fiber = brush_properties(
-            section.shape, material, count, length,
-            diameter=x.get("brush.section.diameter"), width=section.width,
-            thickness=section.thickness)
+            section.shape,
+            material,
+            count,
+            length,
+            diameter=x.get("brush.section.diameter"),
+            width=section.width,
+            thickness=section.thickness,
+        )
         terms = design_terms(spec, length, alpha, omega, stiffness, mass, fiber)
         n = length.size
-        terms = {k: (v if k == "margins" else np.broadcast_to(v, (n,))) for k, v in
-                 terms.items()}
-        margins = {k: np.broadcast_to(np.asarray(v, dtype=float), (n,))
-                   for k, v in terms["margins"].items()}
-        named = [terms[k] for k in ("theta_static", "theta_dynamic", "omega_n", "velocity",
-                                    "liftoff_ratio", "stress")] + list(margins.values())
+        terms = {k: (v if k == "margins" else np.broadcast_to(v, (n,))) for k, v in terms.items()}
+        margins = {
+            k: np.broadcast_to(np.asarray(v, dtype=float), (n,))
+            for k, v in terms["margins"].items()
+        }
+        named = [
+            terms[k]
+            for k in (
+                "theta_static",
+                "theta_dynamic",
+                "omega_n",
+                "velocity",
+                "liftoff_ratio",
+                "stress",
+            )
+        ] + list(margins.values())
         valid = np.logical_and.reduce([np.isfinite(v) for v in named])
         step1 = r1.step_length(terms["theta_static"], length, alpha)
     robot = spec.robot
@@ -153,16 +185,19 @@ def evaluate_batch(spec, *, brush_length=None, inclination=None, motor_speed=Non
         if todo.size:  # each set lifts its share of the body, as in ``hopping_inputs``
             sets = robot.brush_sets
             hop[todo] = hop_many(
-                _take(spec.motor.unbalance, todo, n), omega[todo],
+                _take(spec.motor.unbalance, todo, n),
+                omega[todo],
                 _take(robot.mass, todo, n) / sets,
-                _take(robot.motor_arm, todo, n), _take(robot.gravity_arm, todo, n),
-                _take(robot.pivot_inertia, todo, n) / sets, _take(robot.pivot_height, todo, n),
-                tip_angle=TIP_ANGLE)
+                _take(robot.motor_arm, todo, n),
+                _take(robot.gravity_arm, todo, n),
+                _take(robot.pivot_inertia, todo, n) / sets,
+                _take(robot.pivot_height, todo, n),
+                tip_angle=TIP_ANGLE,
+            )
         tip_over = hop[:, 7] == TIPS_OVER
         valid = valid & (np.isnan(hop[:, 7]) | (hop[:, 7] == OK))
         valid &= ~tip_over
-    regime, regime1_margin, step_ratio = _classify(spec, terms["liftoff_ratio"], step1, hop,
-                                                   valid)
+    regime, regime1_margin, step_ratio = _classify(spec, terms["liftoff_ratio"], step1, hop, valid)
     nan = np.where(valid, 1.0, np.nan)
     regime1 = {
         "velocity_quasi_static_m_s": terms["velocity_quasi_static"] * nan,
@@ -176,20 +211,31 @@ def evaluate_batch(spec, *, brush_length=None, inclination=None, motor_speed=Non
         "resonance_ratio": omega / terms["omega_n"] * nan,
         "stress_safety_factor": material.yield_strength / terms["stress"] * nan,
     }
-    design = {"brush_length_m": length, "inclination_rad": alpha, "motor_speed_rad_s": omega,
-              "bristle_count": count}
+    design = {
+        "brush_length_m": length,
+        "inclination_rad": alpha,
+        "motor_speed_rad_s": omega,
+        "bristle_count": count,
+    }
     if "brush.section.diameter" in x:
         design["bristle_diameter_m"] = x["brush.section.diameter"]
     within = _within_model(spec, terms, margins)
     slips = np.asarray(terms["slip_ratio"] >= 1.0)
     velocity = np.where(within, np.where(slips, terms["velocity"], 0.0), np.nan) * nan
     return BatchPerformance(
-        design=design, velocity_m_s=velocity, regime1=regime1,
-        margins={k: v * nan for k, v in margins.items()}, regime=regime,
-        regime1_margin=regime1_margin, step_ratio=step_ratio,
-        regime2=(None if hop is None else
-                 {name: hop[:, i] * nan for i, name in enumerate(REGIME2_NAMES)}),
-        tip_over=tip_over, valid=valid)
+        design=design,
+        velocity_m_s=velocity,
+        regime1=regime1,
+        margins={k: v * nan for k, v in margins.items()},
+        regime=regime,
+        regime1_margin=regime1_margin,
+        step_ratio=step_ratio,
+        regime2=(
+            None if hop is None else {name: hop[:, i] * nan for i, name in enumerate(REGIME2_NAMES)}
+        ),
+        tip_over=tip_over,
+        valid=valid,
+    )
 
 
 def _within_model(spec, terms: dict, margins: dict) -> np.ndarray:

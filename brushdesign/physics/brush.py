@@ -55,8 +55,9 @@ class BrushSet:
     damping_ratio: float
 
 
-def brush_properties(shape: str, material, count, length, diameter=None, width=None,
-                     thickness=None):
+def brush_properties(
+    shape: str, material, count, length, diameter=None, width=None, thickness=None
+):
     """Bending stiffness, mass and fibre distance of a brush set (floats or CasADi).
 
     Parameters
@@ -91,8 +92,14 @@ def brush_set(design: Design) -> BrushSet:
     section = brush.section
     material = brush.material
     stiffness, mass, fiber = brush_properties(
-        section.shape, material, design.bristle_count, design.brush_length,
-        diameter=design.bristle_diameter, width=section.width, thickness=section.thickness)
+        section.shape,
+        material,
+        design.bristle_count,
+        design.brush_length,
+        diameter=design.bristle_diameter,
+        width=section.width,
+        thickness=section.thickness,
+    )
     return BrushSet(
         bending_stiffness=stiffness,
         brush_mass=mass,

@@ -67,4 +67,5 @@ def radial_sets_net_velocity(set_velocities, set_angles):
     speeds = np.asarray(set_velocities, dtype=float)
     angles = np.asarray(set_angles, dtype=float)
     return np.array([np.sum(speeds * np.cos(angles)), np.sum(speeds * np.sin(angles))]) / len(
-        speeds)
+        speeds
+    )

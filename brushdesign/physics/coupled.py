@@ -133,15 +133,16 @@ def tip_forces(force, omega, inclination, body_mass, brush_mass, spring, damping
     ns = namespace(force, omega, inclination, body_mass, brush_mass, spring, damping_ratio)
     re, im = response(omega, body_mass, brush_mass, spring, damping_ratio)
     normal = force * ns.cos(inclination)
-    acc_re, acc_im = -omega**2 * normal * re, -omega**2 * normal * im
+    acc_re, acc_im = -(omega**2) * normal * re, -(omega**2) * normal * im
     sin_a, cos_a = ns.sin(inclination), ns.cos(inclination)
     t_re, t_im = -body_mass * sin_a * acc_re, -body_mass * sin_a * acc_im
     n_re, n_im = -force + body_mass * cos_a * acc_re, body_mass * cos_a * acc_im
     return t_re, t_im, n_re, n_im
 
 
-def slip_ratio(force, omega, inclination, body_mass, brush_mass, spring, damping_ratio,
-               friction, gravity):
+def slip_ratio(
+    force, omega, inclination, body_mass, brush_mass, spring, damping_ratio, friction, gravity
+):
     """Largest ``|T(t)| - mu (N(t) - M_s g)`` over the friction hold ``mu M_s g`` [-].
 
     The tips slip once in a cycle when ``|T| > mu N`` at some instant, i.e. when
@@ -155,22 +156,23 @@ def slip_ratio(force, omega, inclination, body_mass, brush_mass, spring, damping
     >>> round(float(slip_ratio(0.01, 1.0, 0.7, 0.03, 1e-4, 100.0, 0.02, 0.6, 9.81)), 4)
     0.034
     """
-    ns = namespace(force, omega, inclination, body_mass, brush_mass, spring, damping_ratio,
-                   friction)
-    t_re, t_im, n_re, n_im = tip_forces(force, omega, inclination, body_mass, brush_mass,
-                                        spring, damping_ratio)
+    ns = namespace(
+        force, omega, inclination, body_mass, brush_mass, spring, damping_ratio, friction
+    )
+    t_re, t_im, n_re, n_im = tip_forces(
+        force, omega, inclination, body_mass, brush_mass, spring, damping_ratio
+    )
     cross = ns.abs(t_re * n_re + t_im * n_im)
-    peak = ns.sqrt(t_re**2 + t_im**2 + friction**2 * (n_re**2 + n_im**2)
-                   + 2.0 * friction * cross)
+    peak = ns.sqrt(t_re**2 + t_im**2 + friction**2 * (n_re**2 + n_im**2) + 2.0 * friction * cross)
     return peak / (friction * body_mass * gravity)
 
 
-def contact_ratio(force, omega, inclination, body_mass, brush_mass, spring, damping_ratio,
-                  gravity):
+def contact_ratio(force, omega, inclination, body_mass, brush_mass, spring, damping_ratio, gravity):
     """``|N_dyn| / (M_s g)`` [-]: above 1 the floor's normal force turns negative (tips lift)."""
     ns = namespace(force, omega, inclination, body_mass, brush_mass, spring, damping_ratio)
-    _, _, n_re, n_im = tip_forces(force, omega, inclination, body_mass, brush_mass, spring,
-                                  damping_ratio)
+    _, _, n_re, n_im = tip_forces(
+        force, omega, inclination, body_mass, brush_mass, spring, damping_ratio
+    )
     return ns.sqrt(n_re**2 + n_im**2) / (body_mass * gravity)
 
 

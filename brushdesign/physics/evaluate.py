@@ -23,8 +23,16 @@ from brushdesign.physics.regimes import RegimeClassification, classify
 from brushdesign.spec.model import Design, Spec
 
 #: Names of the margins every model has; each is "allowed over actual", >= 1 when satisfied.
-MARGIN_NAMES = ("liftoff", "bend_static", "bend_dynamic", "stress", "brush_length", "sag",
-                "slip", "contact")
+MARGIN_NAMES = (
+    "liftoff",
+    "bend_static",
+    "bend_dynamic",
+    "stress",
+    "brush_length",
+    "sag",
+    "slip",
+    "contact",
+)
 #: Extra margins of one model: the quasi-static model holds only well below the first mode.
 MODEL_MARGIN_NAMES = {"quasi-static": ("quasi_static",), "resonant": ()}
 
@@ -34,9 +42,21 @@ def margin_names(model: str) -> tuple[str, ...]:
     return MARGIN_NAMES + MODEL_MARGIN_NAMES[model]
 
 
-def design_terms(spec: Spec, length, inclination, omega, bending_stiffness, brush_mass,
-                 fiber_distance, *, model: str | None = None, unbalance=None, mass=None,
-                 damping_ratio=None, friction=None):
+def design_terms(
+    spec: Spec,
+    length,
+    inclination,
+    omega,
+    bending_stiffness,
+    brush_mass,
+    fiber_distance,
+    *,
+    model: str | None = None,
+    unbalance=None,
+    mass=None,
+    damping_ratio=None,
+    friction=None,
+):
     """Design quantities and margins, numeric or symbolic.
 
     Every spec number that enters (``motor.unbalance``, ``robot.mass``, the
@@ -85,8 +105,9 @@ def design_terms(spec: Spec, length, inclination, omega, bending_stiffness, brus
     force = r1.excitation_force(unbalance, omega)
     force_ratio = force / (share * r1.GRAVITY)
     if robot.has_regime2_geometry:
-        liftoff = r1.liftoff_ratio_moments(unbalance, omega, share, robot.motor_arm,
-                                           robot.gravity_arm)
+        liftoff = r1.liftoff_ratio_moments(
+            unbalance, omega, share, robot.motor_arm, robot.gravity_arm
+        )
     else:
         liftoff = force_ratio
     # past lift-off the floor can push the brushes no harder than at lift-off
@@ -102,12 +123,15 @@ def design_terms(spec: Spec, length, inclination, omega, bending_stiffness, brus
     loaded = inclination - sag
     v_qs = omega / (2 * math.pi) * r1.step_length(theta_s, length, loaded)
     v_res = omega / (2 * math.pi) * r1.step_length(theta_d, length, loaded)
-    slip = coupled.slip_ratio(load, omega, inclination, share, brush_mass, spring, zeta, mu,
-                              r1.GRAVITY)
-    contact = coupled.contact_ratio(load, omega, inclination, share, brush_mass, spring, zeta,
-                                    r1.GRAVITY)
-    stress_d = r1.root_stress(ns.maximum(theta_s, theta_d) + sag, length,
-                              material.youngs_modulus, fiber_distance)
+    slip = coupled.slip_ratio(
+        load, omega, inclination, share, brush_mass, spring, zeta, mu, r1.GRAVITY
+    )
+    contact = coupled.contact_ratio(
+        load, omega, inclination, share, brush_mass, spring, zeta, r1.GRAVITY
+    )
+    stress_d = r1.root_stress(
+        ns.maximum(theta_s, theta_d) + sag, length, material.youngs_modulus, fiber_distance
+    )
     margins = {
         "liftoff": 1.0 / (liftoff * limits.liftoff_margin),
         "bend_static": limits.max_bend_angle / theta_s,
@@ -154,8 +178,11 @@ def liftoff_speed(spec: Spec):
     robot = spec.robot
     ns = namespace(spec.motor.unbalance, robot.mass)
     share = robot.mass / robot.brush_sets
-    arms = (cast(float, robot.gravity_arm) / cast(float, robot.motor_arm)
-            if robot.has_regime2_geometry else 1.0)
+    arms = (
+        cast(float, robot.gravity_arm) / cast(float, robot.motor_arm)
+        if robot.has_regime2_geometry
+        else 1.0
+    )
     return ns.sqrt(share * arms * r1.GRAVITY / spec.motor.unbalance)
 
 
@@ -235,7 +262,8 @@ class Performance:
 ABOVE_FIRST_MODE_NOTE = (
     "the motor runs above the first mode of the body on its brushes: the body's motion lags "
     "the force by more than 90 deg there and the direction of travel can reverse; only a "
-    "time-domain simulation decides the sign")
+    "time-domain simulation decides the sign"
+)
 
 
 def evaluate(design: Design, hopping: bool = True) -> Performance:
@@ -259,9 +287,15 @@ def evaluate(design: Design, hopping: bool = True) -> Performance:
     try:
         with np.errstate(all="ignore"):
             brush = brush_set(design)
-            terms = design_terms(spec, design.brush_length, design.inclination,
-                                 design.motor_speed, brush.bending_stiffness, brush.brush_mass,
-                                 brush.fiber_distance)
+            terms = design_terms(
+                spec,
+                design.brush_length,
+                design.inclination,
+                design.motor_speed,
+                brush.bending_stiffness,
+                brush.brush_mass,
+                brush.fiber_distance,
+            )
         _check_finite_terms(design, terms)
         omega = design.motor_speed
         hop = _hopping(design) if hopping and spec.robot.has_regime2_geometry else None
@@ -301,9 +335,11 @@ def evaluate(design: Design, hopping: bool = True) -> Performance:
         margins={k: float(v) for k, v in terms["margins"].items()},
         design=design.values(),
         layout=_layout_json(design, velocity),
-        modes={"body_rad_s": float(terms["omega_body"]),
-               "brush_rad_s": float(terms["omega_brush"]),
-               "second_rad_s": float(terms["omega_second"])},
+        modes={
+            "body_rad_s": float(terms["omega_body"]),
+            "brush_rad_s": float(terms["omega_brush"]),
+            "second_rad_s": float(terms["omega_second"]),
+        },
         frequency_ratio=float(terms["frequency_ratio"]),
         above_first_mode=above,
         within_model=validity["outside_model_reason"] is None,
@@ -314,9 +350,11 @@ def evaluate(design: Design, hopping: bool = True) -> Performance:
 
 
 #: Why a design whose tips never slip is reported as not moving.
-SLIP_NOTE = ("the tips never slip: the floor's friction holds them through the whole cycle "
-             "(slip ratio {ratio:.3g} < 1), so the robot does not travel; run near the first "
-             "mode of the body on its brushes or raise the unbalance")
+SLIP_NOTE = (
+    "the tips never slip: the floor's friction holds them through the whole cycle "
+    "(slip ratio {ratio:.3g} < 1), so the robot does not travel; run near the first "
+    "mode of the body on its brushes or raise the unbalance"
+)
 
 
 def _check_finite_terms(design: Design, terms: dict) -> None:
@@ -327,8 +365,17 @@ def _check_finite_terms(design: Design, terms: dict) -> None:
     SpecError
         Naming the first non-finite quantity and the design values that gave it.
     """
-    named = {key: terms[key] for key in ("theta_static", "theta_dynamic", "omega_n",
-                                         "velocity", "liftoff_ratio", "stress")}
+    named = {
+        key: terms[key]
+        for key in (
+            "theta_static",
+            "theta_dynamic",
+            "omega_n",
+            "velocity",
+            "liftoff_ratio",
+            "stress",
+        )
+    }
     named.update({f"{key} margin": value for key, value in terms["margins"].items()})
     for name, value in named.items():
         with np.errstate(all="ignore"):
@@ -338,10 +385,14 @@ def _check_finite_terms(design: Design, terms: dict) -> None:
 
 
 def _out_of_model(design: Design, what: str) -> SpecError:
-    shown = ", ".join(f"{key}={value:.4g}" for key, value in design.values().items()
-                      if isinstance(value, (int, float)))
-    return SpecError(f"the design's values ({shown}) give {what}: they are far outside "
-                     "what the models cover")
+    shown = ", ".join(
+        f"{key}={value:.4g}"
+        for key, value in design.values().items()
+        if isinstance(value, (int, float))
+    )
+    return SpecError(
+        f"the design's values ({shown}) give {what}: they are far outside what the models cover"
+    )
 
 
 def hopping_inputs(spec: Spec) -> dict:
@@ -352,14 +403,20 @@ def hopping_inputs(spec: Spec) -> dict:
     """
     robot = spec.robot
     sets = robot.brush_sets
-    return dict(unbalance=spec.motor.unbalance, mass=robot.mass / sets,
-                motor_arm=robot.motor_arm, gravity_arm=robot.gravity_arm,
-                pivot_inertia=robot.pivot_inertia / sets, pivot_height=robot.pivot_height)
+    return dict(
+        unbalance=spec.motor.unbalance,
+        mass=robot.mass / sets,
+        motor_arm=robot.motor_arm,
+        gravity_arm=robot.gravity_arm,
+        pivot_inertia=robot.pivot_inertia / sets,
+        pivot_height=robot.pivot_height,
+    )
 
 
 def _hopping(design: Design) -> HoppingResult:
-    return simulate_hopping(omega=design.motor_speed, tip_angle=TIP_ANGLE,
-                            **hopping_inputs(design.spec))
+    return simulate_hopping(
+        omega=design.motor_speed, tip_angle=TIP_ANGLE, **hopping_inputs(design.spec)
+    )
 
 
 def _regime1_json(design: Design, brush: BrushSet, terms: dict, validity: dict) -> dict:
@@ -373,11 +430,11 @@ def _regime1_json(design: Design, brush: BrushSet, terms: dict, validity: dict) 
         "tip_deflection_m": float(terms["theta_static"] * design.brush_length),
         "return_time_s": float(math.pi / (2 * terms["omega_brush"])),
         "lumped_stiffness_n_per_rad": float(
-            r1.lumped_stiffness(design.brush_length, design.inclination, brush.bending_stiffness)),
+            r1.lumped_stiffness(design.brush_length, design.inclination, brush.bending_stiffness)
+        ),
         "lumped_inertia_kg_m": float(r1.lumped_inertia(brush.brush_mass, design.brush_length)),
         "lumped_inertia_kg_m2": float(r1.lumped_inertia(brush.brush_mass, design.brush_length)),
-        "body_spring_n_per_m": float(r1.body_spring(design.brush_length,
-                                                    brush.bending_stiffness)),
+        "body_spring_n_per_m": float(r1.body_spring(design.brush_length, brush.bending_stiffness)),
         "bending_stiffness_n_m2": brush.bending_stiffness,
         "brush_mass_kg": brush.brush_mass,
         "root_stress_pa": float(terms["stress"]),
@@ -406,7 +463,8 @@ def model_speeds(predicted: dict, quasi_static_ratio: float = 3.0) -> dict[str, 
     ...                           "velocity_resonant_m_s": 0.01}})
     {'quasi-static': None, 'resonant': 0.01}
     """
-    r1 = predicted.get("regime1") if isinstance(predicted.get("regime1"), dict) else {}
+    stored = predicted.get("regime1")
+    r1: dict = stored if isinstance(stored, dict) else {}
     speeds: dict[str, float | None] = {"quasi-static": None, "resonant": None}
     if predicted.get("within_model") is not True:
         return speeds
@@ -438,25 +496,35 @@ def _model_validity(design: Design, terms: dict) -> dict:
     angle = max(float(terms["theta_static"]), float(model_angle))
     reason = None
     if loaded <= 0.0:
-        reason = (f"the weight bends the brushes flat (sag {math.degrees(float(terms['sag'])):.3g}"
-                  f" deg at {math.degrees(design.inclination):.3g} deg inclination)")
+        reason = (
+            f"the weight bends the brushes flat (sag {math.degrees(float(terms['sag'])):.3g}"
+            f" deg at {math.degrees(design.inclination):.3g} deg inclination)"
+        )
     elif float(terms["liftoff_ratio"]) >= 1.0:
         reason = "the body lifts off the ground, so the regime I step does not apply"
     elif angle >= loaded:
-        reason = ("the bend angle passes the loaded brush inclination: the step formula is "
-                  "outside its validity")
+        reason = (
+            "the bend angle passes the loaded brush inclination: the step formula is "
+            "outside its validity"
+        )
     elif min(margins["bend_static"], margins["bend_dynamic"]) < 1.0:
         reason = "the bend angle exceeds the spec's small-angle limit (limits.max_bend_angle)"
     elif margins["sag"] < 1.0:
-        reason = ("the weight alone bends the brushes past the spec's small-angle limit "
-                  "(limits.max_bend_angle)")
+        reason = (
+            "the weight alone bends the brushes past the spec's small-angle limit "
+            "(limits.max_bend_angle)"
+        )
     elif margins["contact"] < 1.0:
-        reason = ("the floor's normal force on the tips turns negative in the cycle: the tips "
-                  "leave the floor and the stick-slip step does not apply")
+        reason = (
+            "the floor's normal force on the tips turns negative in the cycle: the tips "
+            "leave the floor and the stick-slip step does not apply"
+        )
     elif margins.get("quasi_static", math.inf) < 1.0:
-        reason = (f"the motor runs at {float(terms['frequency_ratio']):.3g} times the first mode "
-                  "of the body on its brushes, above 1 / limits.quasi_static_ratio: the "
-                  "quasi-static model does not hold there (model: resonant covers it)")
+        reason = (
+            f"the motor runs at {float(terms['frequency_ratio']):.3g} times the first mode "
+            "of the body on its brushes, above 1 / limits.quasi_static_ratio: the "
+            "quasi-static model does not hold there (model: resonant covers it)"
+        )
     return {"outside_model_reason": reason}
 
 
@@ -507,14 +575,22 @@ def speed_curve(design: Design, omegas, inclination: float | None = None, model:
     alpha = design.inclination if inclination is None else inclination
     omegas = np.asarray(omegas, dtype=float)
     with np.errstate(all="ignore"):
-        terms = design_terms(design.spec, design.brush_length, alpha, omegas,
-                             brush.bending_stiffness, brush.brush_mass, brush.fiber_distance,
-                             model=model or design.spec.model)
+        terms = design_terms(
+            design.spec,
+            design.brush_length,
+            alpha,
+            omegas,
+            brush.bending_stiffness,
+            brush.brush_mass,
+            brush.fiber_distance,
+            model=model or design.spec.model,
+        )
     return np.asarray(terms["velocity"], dtype=float)
 
 
-def speed_validity(design: Design, omegas, inclination: float | None = None,
-                   model: str | None = None) -> np.ndarray:
+def speed_validity(
+    design: Design, omegas, inclination: float | None = None, model: str | None = None
+) -> np.ndarray:
     """Where the speed of :func:`speed_curve` is inside its model (bool array).
 
     Lift-off, bend, sag, contact and (quasi-static) the first-mode ratio margins
@@ -525,12 +601,18 @@ def speed_validity(design: Design, omegas, inclination: float | None = None,
     omegas = np.asarray(omegas, dtype=float)
     model = model or design.spec.model
     with np.errstate(all="ignore"):
-        terms = design_terms(design.spec, design.brush_length, alpha, omegas,
-                             brush.bending_stiffness, brush.brush_mass, brush.fiber_distance,
-                             model=model)
+        terms = design_terms(
+            design.spec,
+            design.brush_length,
+            alpha,
+            omegas,
+            brush.bending_stiffness,
+            brush.brush_mass,
+            brush.fiber_distance,
+            model=model,
+        )
     margins = terms["margins"]
-    names = ("liftoff", "bend_static", "bend_dynamic", "sag", "contact",
-             *MODEL_MARGIN_NAMES[model])
+    names = ("liftoff", "bend_static", "bend_dynamic", "sag", "contact", *MODEL_MARGIN_NAMES[model])
     ok = np.ones(np.shape(omegas), dtype=bool)
     for name in names:
         ok &= np.asarray(margins[name]) >= 1.0

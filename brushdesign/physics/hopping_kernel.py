@@ -203,8 +203,19 @@ def _store(out, v0, v1, v2, v3, v4, v5, v6, v7):
 
 
 @njit(cache=True)
-def _hop_one(unbalance, omega, mass, motor_arm, gravity_arm, pivot_inertia, pivot_height,
-             revolutions, settle_revolutions, tip_angle, out):
+def _hop_one(
+    unbalance,
+    omega,
+    mass,
+    motor_arm,
+    gravity_arm,
+    pivot_inertia,
+    pivot_height,
+    revolutions,
+    settle_revolutions,
+    tip_angle,
+    out,
+):
     """One design into ``out`` (8 numbers, see :func:`hop_many`)."""
     a = unbalance * omega**2 * motor_arm / pivot_inertia
     b = mass * GRAVITY * gravity_arm / pivot_inertia
@@ -222,8 +233,9 @@ def _hop_one(unbalance, omega, mass, motor_arm, gravity_arm, pivot_inertia, pivo
     count = 0
     while True:
         s0, c0 = math.sin(omega * t), math.cos(omega * t)
-        touch, status = _touchdown(a, b, omega, t, s0, c0, t + 1e-6 * period, dt,
-                                   t + max_flight, tip_angle)
+        touch, status = _touchdown(
+            a, b, omega, t, s0, c0, t + 1e-6 * period, dt, t + max_flight, tip_angle
+        )
         if status != OK:
             _store(out, math.nan, math.nan, math.nan, math.nan, math.nan, 0.0, 1.0, status)
             return
@@ -249,23 +261,61 @@ def _hop_one(unbalance, omega, mass, motor_arm, gravity_arm, pivot_inertia, pivo
         total_step += pivot_height * math.sin(peaks[i])
     mean_peak = total_peak / flights
     steps_per_second = flights / window
-    _store(out, mean_peak, steps_per_second, total_step / window,
-              omega * pivot_height * mean_peak / (2 * math.pi),
-              omega / (2 * math.pi) / steps_per_second, float(flights), 1.0, 0.0)
+    _store(
+        out,
+        mean_peak,
+        steps_per_second,
+        total_step / window,
+        omega * pivot_height * mean_peak / (2 * math.pi),
+        omega / (2 * math.pi) / steps_per_second,
+        float(flights),
+        1.0,
+        0.0,
+    )
 
 
 @njit(cache=True)
-def _hop_loop(unbalance, omega, mass, motor_arm, gravity_arm, pivot_inertia, pivot_height,
-              revolutions, settle_revolutions, tip_angle, out):
+def _hop_loop(
+    unbalance,
+    omega,
+    mass,
+    motor_arm,
+    gravity_arm,
+    pivot_inertia,
+    pivot_height,
+    revolutions,
+    settle_revolutions,
+    tip_angle,
+    out,
+):
     for i in range(omega.size):
-        _hop_one(unbalance[i], omega[i], mass[i], motor_arm[i], gravity_arm[i],
-                 pivot_inertia[i], pivot_height[i], revolutions, settle_revolutions,
-                 tip_angle, out[i])
+        _hop_one(
+            unbalance[i],
+            omega[i],
+            mass[i],
+            motor_arm[i],
+            gravity_arm[i],
+            pivot_inertia[i],
+            pivot_height[i],
+            revolutions,
+            settle_revolutions,
+            tip_angle,
+            out[i],
+        )
 
 
-def hop_many(unbalance, omega, mass, motor_arm, gravity_arm, pivot_inertia, pivot_height,
-             revolutions: int = 120, settle_revolutions: int = 20,
-             tip_angle: float = math.inf) -> np.ndarray:
+def hop_many(
+    unbalance,
+    omega,
+    mass,
+    motor_arm,
+    gravity_arm,
+    pivot_inertia,
+    pivot_height,
+    revolutions: int = 120,
+    settle_revolutions: int = 20,
+    tip_angle: float = math.inf,
+) -> np.ndarray:
     """Steady hopping of many designs (arguments broadcast; SI as in ``simulate_hopping``).
 
     Returns
@@ -276,10 +326,19 @@ def hop_many(unbalance, omega, mass, motor_arm, gravity_arm, pivot_inertia, pivo
         lifts off (0/1), status (:data:`OK`, :data:`TIPS_OVER`, :data:`NO_TOUCHDOWN`;
         NaN numbers unless OK).
     """
-    arrays = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (
-        unbalance, omega, mass, motor_arm, gravity_arm, pivot_inertia, pivot_height)))
+    arrays = np.broadcast_arrays(
+        *(
+            np.asarray(v, dtype=float)
+            for v in (unbalance, omega, mass, motor_arm, gravity_arm, pivot_inertia, pivot_height)
+        )
+    )
     flat = [np.array(v, dtype=float).ravel() for v in arrays]  # owned, contiguous copies
     out = np.empty((flat[0].size, 8))
-    _hop_loop(*flat, int(revolutions), int(settle_revolutions), float(tip_angle),  # type: ignore[call-arg]
-              out)
+    _hop_loop(
+        *flat,
+        int(revolutions),
+        int(settle_revolutions),
+        float(tip_angle),  # type: ignore[call-arg]
+        out,
+    )
     return out

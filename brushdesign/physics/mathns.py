@@ -17,12 +17,27 @@ import numpy as np
 _CASADI_TYPES = (casadi.SX, casadi.MX, casadi.DM)
 
 NUMPY = SimpleNamespace(
-    sin=np.sin, cos=np.cos, sqrt=np.sqrt, abs=np.abs, exp=np.exp, log=np.log,
-    maximum=np.maximum, minimum=np.minimum, atan2=np.arctan2, tanh=np.tanh,
+    sin=np.sin,
+    cos=np.cos,
+    sqrt=np.sqrt,
+    abs=np.abs,
+    exp=np.exp,
+    log=np.log,
+    maximum=np.maximum,
+    minimum=np.minimum,
+    atan2=np.arctan2,
+    tanh=np.tanh,
 )
 CASADI = SimpleNamespace(
-    sin=casadi.sin, cos=casadi.cos, sqrt=casadi.sqrt, abs=casadi.fabs, exp=casadi.exp,
-    log=casadi.log, maximum=casadi.fmax, minimum=casadi.fmin, atan2=casadi.atan2,
+    sin=casadi.sin,
+    cos=casadi.cos,
+    sqrt=casadi.sqrt,
+    abs=casadi.fabs,
+    exp=casadi.exp,
+    log=casadi.log,
+    maximum=casadi.fmax,
+    minimum=casadi.fmin,
+    atan2=casadi.atan2,
     tanh=casadi.tanh,
 )
 

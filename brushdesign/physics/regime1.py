@@ -136,8 +136,9 @@ def amplification(omega, omega_n, damping_ratio):
     return 1.0 / ns.sqrt((1.0 - s**2) ** 2 + (2.0 * damping_ratio * s) ** 2)
 
 
-def bend_angle_dynamic(unbalance, omega, length, inclination, bending_stiffness, brush_mass,
-                       damping_ratio):
+def bend_angle_dynamic(
+    unbalance, omega, length, inclination, bending_stiffness, brush_mass, damping_ratio
+):
     """Brush alone (massless body): steady amplitude of
     ``I_th th'' + c th' + k_th th = F l cos(a) sin(w t)`` [rad].
 
@@ -149,16 +150,18 @@ def bend_angle_dynamic(unbalance, omega, length, inclination, bending_stiffness,
     return static * amplification(omega, omega_n, damping_ratio)
 
 
-def velocity_resonant(unbalance, omega, length, inclination, bending_stiffness, brush_mass,
-                      damping_ratio):
+def velocity_resonant(
+    unbalance, omega, length, inclination, bending_stiffness, brush_mass, damping_ratio
+):
     """Body speed with the brush-alone dynamic bend in place of the static angle [m/s].
 
     Its static limit (``omega << omega_n``) is :func:`velocity_quasi_static`.  The
     spec's ``model: resonant`` is the coupled model of
     :func:`brushdesign.physics.evaluate.design_terms`, not this one.
     """
-    theta = bend_angle_dynamic(unbalance, omega, length, inclination, bending_stiffness,
-                               brush_mass, damping_ratio)
+    theta = bend_angle_dynamic(
+        unbalance, omega, length, inclination, bending_stiffness, brush_mass, damping_ratio
+    )
     return omega / (2.0 * math.pi) * step_length(theta, length, inclination)
 
 

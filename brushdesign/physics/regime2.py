@@ -62,8 +62,12 @@ class _Flight:
     def angle(self, t):
         tau = t - self.t0
         a, b, w = self.a, self.b, self.w
-        return (self.th0 + (self.dth0 + a / w * self.c0) * tau
-                - a / w**2 * (np.sin(w * t) - self.s0) - 0.5 * b * tau**2)
+        return (
+            self.th0
+            + (self.dth0 + a / w * self.c0) * tau
+            - a / w**2 * (np.sin(w * t) - self.s0)
+            - 0.5 * b * tau**2
+        )
 
     def rate(self, t):
         tau = t - self.t0
@@ -85,8 +89,9 @@ class _TipsOver(Exception):
     """Internal: a flight's angle passed :data:`TIP_ANGLE` before touch-down."""
 
 
-def _first_root(func, start: float, step: float, limit: float,
-                ceiling: float = math.inf) -> float | None:
+def _first_root(
+    func, start: float, step: float, limit: float, ceiling: float = math.inf
+) -> float | None:
     """First sign change of ``func`` from positive after ``start``, refined by brentq.
 
     Raises ``_TipsOver`` when ``func`` exceeds ``ceiling`` before its first root.
@@ -104,8 +109,11 @@ def _first_root(func, start: float, step: float, limit: float,
             left = grid[i - 1] if i > 0 else t
             if func(np.array([left]))[0] <= 0.0:
                 return float(left)
-            return float(brentq(lambda x: float(func(np.array([x]))[0]), left, grid[i],
-                                xtol=1e-14, rtol=1e-12))
+            return float(
+                brentq(
+                    lambda x: float(func(np.array([x]))[0]), left, grid[i], xtol=1e-14, rtol=1e-12
+                )
+            )
         t = float(grid[-1])
     return None
 
@@ -168,15 +176,21 @@ def simulate_hopping(
         flight = _Flight(a, b, omega, t, 0.0, 0.0)
         # th'' = 0 and th' = 0 at lift-off; th > 0 just after (th''' > 0); skip a sliver
         try:
-            touch = _first_root(flight.angle, t + 1e-6 * period, dt, t + max_flight,
-                                ceiling=math.inf if tip_angle is None else tip_angle)
+            touch = _first_root(
+                flight.angle,
+                t + 1e-6 * period,
+                dt,
+                t + max_flight,
+                ceiling=math.inf if tip_angle is None else tip_angle,
+            )
         except _TipsOver:
             raise TipOverError(
                 f"at {omega:.4g} rad/s the unbalance throws the body past "
                 f"{math.degrees(cast(float, tip_angle)):.3g} deg about its pivot in regime II "
                 f"(drive {a / b:.3g} times what gravity holds): the robot tips over; lower the "
                 "motor speed or the unbalance",
-                path="motor.speed") from None
+                path="motor.speed",
+            ) from None
         if touch is None:  # the bound above makes this impossible; never guess a landing
             raise SolverError(f"regime II: no touch-down within {max_flight:.3g} s of lift-off")
         peak = _flight_peak(flight, t, touch, dt)
@@ -214,15 +228,26 @@ def _flight_peak(flight: _Flight, t0: float, t1: float, dt: float) -> float:
     rate = flight.rate(grid)
     best = 0.0
     for i in np.nonzero((rate[:-1] > 0) & (rate[1:] <= 0))[0]:
-        root = brentq(lambda x: float(flight.rate(np.array([x]))[0]), grid[i], grid[i + 1],
-                      xtol=1e-15, rtol=1e-13)
+        root = brentq(
+            lambda x: float(flight.rate(np.array([x]))[0]),
+            grid[i],
+            grid[i + 1],
+            xtol=1e-15,
+            rtol=1e-13,
+        )
         best = max(best, float(flight.angle(np.array([root]))[0]))
     return best
 
 
 def simulate_hopping_fine_step(
-    unbalance: float, omega: float, mass: float, motor_arm: float, gravity_arm: float,
-    pivot_inertia: float, duration: float, steps_per_revolution: int = 4000,
+    unbalance: float,
+    omega: float,
+    mass: float,
+    motor_arm: float,
+    gravity_arm: float,
+    pivot_inertia: float,
+    duration: float,
+    steps_per_revolution: int = 4000,
 ) -> dict[str, np.ndarray]:
     """Brute-force reference: semi-implicit Euler with projection onto ``th >= 0``.
 

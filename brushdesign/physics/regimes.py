@@ -68,20 +68,41 @@ def classify(
     if step_regime2 is not None:
         ratio = step_regime2 / step_regime1 if step_regime1 > 0 else float("inf")
     if regime1_margin >= 1.0:
-        return RegimeClassification("I", liftoff_ratio, regime1_margin, ratio,
-                                    "the body stays on the ground with the required margin")
+        return RegimeClassification(
+            "I",
+            liftoff_ratio,
+            regime1_margin,
+            ratio,
+            "the body stays on the ground with the required margin",
+        )
     if liftoff_ratio < 1.0:
         return RegimeClassification(
-            "transition", liftoff_ratio, regime1_margin, ratio,
-            "the body does not lift yet, but the lift-off margin is not met")
+            "transition",
+            liftoff_ratio,
+            regime1_margin,
+            ratio,
+            "the body does not lift yet, but the lift-off margin is not met",
+        )
     if ratio is None:
         return RegimeClassification(
-            "transition", liftoff_ratio, regime1_margin, ratio,
-            "the body lifts off; no regime II geometry to decide between II and transition")
+            "transition",
+            liftoff_ratio,
+            regime1_margin,
+            ratio,
+            "the body lifts off; no regime II geometry to decide between II and transition",
+        )
     if ratio >= 1.0:
         return RegimeClassification(
-            "II", liftoff_ratio, regime1_margin, ratio,
-            "the body lifts off and the rigid-body hop dominates the brush bending")
+            "II",
+            liftoff_ratio,
+            regime1_margin,
+            ratio,
+            "the body lifts off and the rigid-body hop dominates the brush bending",
+        )
     return RegimeClassification(
-        "transition", liftoff_ratio, regime1_margin, ratio,
-        "the body lifts off but the brushes bend more than the body hops")
+        "transition",
+        liftoff_ratio,
+        regime1_margin,
+        ratio,
+        "the body lifts off but the brushes bend more than the body hops",
+    )

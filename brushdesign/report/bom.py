@@ -16,13 +16,18 @@ _METALS = ("steel", "spring-steel")
 
 def _line(key: str, quantity: float, shown_quantity: str, note: str = "") -> dict:
     price = _PRICES[key]
-    return {"item": price.item, "quantity": shown_quantity, "unit_price":
-            f"{price.price_usd:.2f} USD / {price.unit}", "cost_usd": quantity * price.price_usd,
-            "note": note}
+    return {
+        "item": price.item,
+        "quantity": shown_quantity,
+        "unit_price": f"{price.price_usd:.2f} USD / {price.unit}",
+        "cost_usd": quantity * price.price_usd,
+        "note": note,
+    }
 
 
-def bill_of_materials(spec: Spec, brush_mass_kg: float, printed_mass_kg: float | None
-                      ) -> tuple[list[dict], float, list[str]]:
+def bill_of_materials(
+    spec: Spec, brush_mass_kg: float, printed_mass_kg: float | None
+) -> tuple[list[dict], float, list[str]]:
     """The bill of materials of one robot.
 
     Parameters
@@ -40,8 +45,11 @@ def bill_of_materials(spec: Spec, brush_mass_kg: float, printed_mass_kg: float |
     sets = robot.brush_sets
     lines, notes = [], []
     if printed_mass_kg is not None:
-        lines.append(_line("pla", printed_mass_kg, f"{printed_mass_kg * 1e3:.3g} g",
-                           "sum of the printed parts"))
+        lines.append(
+            _line(
+                "pla", printed_mass_kg, f"{printed_mass_kg * 1e3:.3g} g", "sum of the printed parts"
+            )
+        )
     else:
         notes.append("printed parts are not included: no parts.json yet")
     motor = "motor_coin" if spec.motor.shape == "coin" else "motor_cylinder"
@@ -49,8 +57,14 @@ def bill_of_materials(spec: Spec, brush_mass_kg: float, printed_mass_kg: float |
     metal = spec.brush.material.name in _METALS or spec.brush.material.density > 4000.0
     # the bristles are held in the mount over about their free length again
     bristle_mass = 2.0 * brush_mass_kg * sets
-    lines.append(_line("bristle_metal" if metal else "bristle_polymer", bristle_mass,
-                       f"{bristle_mass * 1e3:.3g} g", "free length, as much again in the mount"))
+    lines.append(
+        _line(
+            "bristle_metal" if metal else "bristle_polymer",
+            bristle_mass,
+            f"{bristle_mass * 1e3:.3g} g",
+            "free length, as much again in the mount",
+        )
+    )
     if robot.layout == "holonomic":
         lines.append(_line("servo", 3, "3", "Stewart platform"))
     if robot.layout == "single":

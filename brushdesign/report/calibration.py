@@ -33,16 +33,21 @@ def read_calibration(folder: Path) -> tuple[dict | None, str]:
     """The calibration document, or None and why it is absent."""
     path = folder / FILE
     if not path.is_file():
-        return None, (f"no {FILE} beside the design file; 'brushdesign calibrate DESIGN.json "
-                      "DATA.csv' fits the model to measured runs")
+        return None, (
+            f"no {FILE} beside the design file; 'brushdesign calibrate DESIGN.json "
+            "DATA.csv' fits the model to measured runs"
+        )
     try:
         if path.stat().st_size > MAX_BYTES:
             return None, f"{FILE} is too large to read"
         data = json.loads(path.read_text("utf-8"), parse_constant=_refuse)
     except (OSError, ValueError, RecursionError) as exc:
         return None, f"{FILE} cannot be read: {exc}"
-    if not isinstance(data, dict) or not isinstance(data.get("parameters"), dict) \
-            or not isinstance(data.get("runs"), list):
+    if (
+        not isinstance(data, dict)
+        or not isinstance(data.get("parameters"), dict)
+        or not isinstance(data.get("runs"), list)
+    ):
         return None, f"{FILE} is not a calibration written by brushdesign"
     return data, ""
 
@@ -78,17 +83,30 @@ def _runs(data: dict, spec: Spec) -> list[dict]:
         settings = run.get("settings") if isinstance(run.get("settings"), dict) else {}
         omega = _number(settings.get("motor.speed")) or _number(spec.motor.speed)
         alpha = _number(settings.get("brush.inclination")) or _number(spec.brush.inclination)
-        out.append({"row": run.get("row"), "measured": measured, "predicted": predicted,
-                    "std": _number(run.get("measured_std_m_s")), "omega": omega, "alpha": alpha,
-                    "outlier": run.get("outlier") is True})
+        out.append(
+            {
+                "row": run.get("row"),
+                "measured": measured,
+                "predicted": predicted,
+                "std": _number(run.get("measured_std_m_s")),
+                "omega": omega,
+                "alpha": alpha,
+                "outlier": run.get("outlier") is True,
+            }
+        )
     return out
 
 
 def _error(runs: list[dict], factor: float) -> dict | None:
     if not runs or any(r["std"] is None for r in runs):
         return None
-    return {"type": "data", "array": [Z95 * r["std"] * factor for r in runs], "visible": True,
-            "color": MUTED, "thickness": 1}
+    return {
+        "type": "data",
+        "array": [Z95 * r["std"] * factor for r in runs],
+        "visible": True,
+        "color": MUTED,
+        "thickness": 1,
+    }
 
 
 def measured_figure(runs: list[dict]) -> go.Figure:
@@ -96,14 +114,28 @@ def measured_figure(runs: list[dict]) -> go.Figure:
     unit, k = _speed_unit([r["measured"] for r in runs] + [r["predicted"] for r in runs])
     fig = new_figure(f"Measured against predicted speed [{unit}]")
     top = max(max(r["measured"], r["predicted"]) for r in runs) * k * 1.08
-    fig.add_trace(go.Scatter(x=[0.0, top], y=[0.0, top], mode="lines", name="equal",
-                             line={"color": MUTED, "dash": "dot"}, hoverinfo="skip"))
-    fig.add_trace(go.Scatter(
-        x=[r["predicted"] * k for r in runs], y=[r["measured"] * k for r in runs],
-        mode="markers", name="runs", error_y=_error(runs, k),
-        marker={"color": [SERIES[1] if r["outlier"] else SERIES[0] for r in runs], "size": 8},
-        text=[f"run {r['row']}" for r in runs],
-        hovertemplate="%{text}<br>predicted %{x:.4g}<br>measured %{y:.4g}<extra></extra>"))
+    fig.add_trace(
+        go.Scatter(
+            x=[0.0, top],
+            y=[0.0, top],
+            mode="lines",
+            name="equal",
+            line={"color": MUTED, "dash": "dot"},
+            hoverinfo="skip",
+        )
+    )
+    fig.add_trace(
+        go.Scatter(
+            x=[r["predicted"] * k for r in runs],
+            y=[r["measured"] * k for r in runs],
+            mode="markers",
+            name="runs",
+            error_y=_error(runs, k),
+            marker={"color": [SERIES[1] if r["outlier"] else SERIES[0] for r in runs], "size": 8},
+            text=[f"run {r['row']}" for r in runs],
+            hovertemplate="%{text}<br>predicted %{x:.4g}<br>measured %{y:.4g}<extra></extra>",
+        )
+    )
     fig.update_xaxes(title_text=f"predicted (calibrated) [{unit}]", rangemode="tozero")
     fig.update_yaxes(title_text=f"measured [{unit}]", rangemode="tozero")
     return fig
@@ -113,20 +145,31 @@ def residual_figure(runs: list[dict]) -> go.Figure:
     """Residuals (measured - predicted) against motor speed [rpm] and inclination [deg]."""
     unit, k = _speed_unit([r["measured"] - r["predicted"] for r in runs] or [1.0])
     fig = make_subplots(rows=1, cols=2, shared_yaxes=True, horizontal_spacing=0.06)
-    fig.update_layout(template=TEMPLATE, height=400, showlegend=False,
-                      title={"text": f"Residuals, measured - predicted [{unit}]", "x": 0.0,
-                             "xanchor": "left"})
-    axes = (("omega", 60.0 / (2.0 * math.pi), "motor speed [rpm]"),
-            ("alpha", 180.0 / math.pi, "inclination [deg]"))
+    fig.update_layout(
+        template=TEMPLATE,
+        height=400,
+        showlegend=False,
+        title={"text": f"Residuals, measured - predicted [{unit}]", "x": 0.0, "xanchor": "left"},
+    )
+    axes = (
+        ("omega", 60.0 / (2.0 * math.pi), "motor speed [rpm]"),
+        ("alpha", 180.0 / math.pi, "inclination [deg]"),
+    )
     for col, (key, scale, label) in enumerate(axes, start=1):
         shown = [r for r in runs if r[key] is not None]
-        fig.add_trace(go.Scatter(
-            x=[r[key] * scale for r in shown], y=[(r["measured"] - r["predicted"]) * k
-                                                   for r in shown],
-            mode="markers", error_y=_error(shown, k), marker={"color": SERIES[0], "size": 8},
-            text=[f"run {r['row']}" for r in shown],
-            hovertemplate="%{text}<br>%{x:.4g}<br>residual %{y:.3g}<extra></extra>"),
-            row=1, col=col)
+        fig.add_trace(
+            go.Scatter(
+                x=[r[key] * scale for r in shown],
+                y=[(r["measured"] - r["predicted"]) * k for r in shown],
+                mode="markers",
+                error_y=_error(shown, k),
+                marker={"color": SERIES[0], "size": 8},
+                text=[f"run {r['row']}" for r in shown],
+                hovertemplate="%{text}<br>%{x:.4g}<br>residual %{y:.3g}<extra></extra>",
+            ),
+            row=1,
+            col=col,
+        )
         fig.add_hline(y=0.0, line={"color": INK, "width": 1}, row=1, col=col)
         fig.update_xaxes(title_text=label, row=1, col=col)
     return fig
@@ -145,12 +188,19 @@ def _rows(data: dict) -> list[list[str]]:
         if not isinstance(entry, dict):
             continue
         value, initial = _number(entry.get("value")), _number(entry.get("initial"))
-        rows.append([str(path), f"{value:.4g}" if value is not None else "",
-                     f"{initial:.4g}" if initial is not None else "", _interval(entry)])
+        rows.append(
+            [
+                str(path),
+                f"{value:.4g}" if value is not None else "",
+                f"{initial:.4g}" if initial is not None else "",
+                _interval(entry),
+            ]
+        )
     for combo in data.get("combinations") or []:
         if isinstance(combo, dict) and _number(combo.get("value")) is not None:
-            rows.append([str(combo.get("expression", "")), f"{combo['value']:.4g}", "",
-                         _interval(combo)])
+            rows.append(
+                [str(combo.get("expression", "")), f"{combo['value']:.4g}", "", _interval(combo)]
+            )
     return rows
 
 
@@ -171,27 +221,39 @@ def calibration_context(design_path: Path, spec: Spec) -> dict:
     figures = []
     if runs:
         figures = [
-            {"id": "fig-calibration-measured", "figure": measured_figure(runs),
-             "caption": "Each run's measured speed against the calibrated model's prediction; "
-                        "bars: 95 % of the stated measurement uncertainty; orange: outliers "
-                        "(more than 3 standard deviations)."},
-            {"id": "fig-calibration-residuals", "figure": residual_figure(runs),
-             "caption": "A trend in the residuals against motor speed or inclination is what "
-                        "the fitted model does not explain."},
+            {
+                "id": "fig-calibration-measured",
+                "figure": measured_figure(runs),
+                "caption": "Each run's measured speed against the calibrated model's prediction; "
+                "bars: 95 % of the stated measurement uncertainty; orange: outliers "
+                "(more than 3 standard deviations).",
+            },
+            {
+                "id": "fig-calibration-residuals",
+                "figure": residual_figure(runs),
+                "caption": "A trend in the residuals against motor speed or inclination is what "
+                "the fitted model does not explain.",
+            },
         ]
     rms = _number(data.get("residual_rms_m_s"))
     source = data.get("data") if isinstance(data.get("data"), dict) else {}
     facts = [
-        ("runs used", f"{data.get('n_used', len(runs))} of "
-                      f"{data.get('n_runs', len(data['runs']))}"),
+        (
+            "runs used",
+            f"{data.get('n_used', len(runs))} of {data.get('n_runs', len(data['runs']))}",
+        ),
         ("residual rms", _speed_text(rms)),
         ("uncertainty", str(data.get("uncertainty", ""))),
         ("data", str(source.get("source", ""))),
         ("data SHA-256", str(source.get("sha256", ""))),
         ("calibrated spec", str(data.get("calibrated_spec", ""))),
     ]
-    return {"reason": "", "figures": figures, "rows": _rows(data),
-            "identifiable": data.get("identifiable") is True,
-            "statement": str(data.get("identifiability", "")),
-            "facts": [(k, v) for k, v in facts if v],
-            "runs_out": [f"run {r.get('row')}: {r.get('note', '')}" for r in out]}
+    return {
+        "reason": "",
+        "figures": figures,
+        "rows": _rows(data),
+        "identifiable": data.get("identifiable") is True,
+        "statement": str(data.get("identifiability", "")),
+        "facts": [(k, v) for k, v in facts if v],
+        "runs_out": [f"run {r.get('row')}: {r.get('note', '')}" for r in out],
+    }

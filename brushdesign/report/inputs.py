@@ -91,11 +91,13 @@ def _read_json(path: Path, limit: int) -> object:
         raise ValueError(f"{name} is not allowed")
 
     try:
-        return json.loads(text, parse_constant=refuse_constant, parse_int=parse_int,
-                          parse_float=parse_float)
+        return json.loads(
+            text, parse_constant=refuse_constant, parse_int=parse_int, parse_float=parse_float
+        )
     except json.JSONDecodeError as exc:
-        raise DesignFileError(f"is not valid JSON: {exc.msg}", file=source,
-                              line=exc.lineno) from None
+        raise DesignFileError(
+            f"is not valid JSON: {exc.msg}", file=source, line=exc.lineno
+        ) from None
     except ValueError as exc:
         raise DesignFileError(f"is not valid JSON: {exc}", file=source) from None
     except RecursionError:
@@ -104,9 +106,15 @@ def _read_json(path: Path, limit: int) -> object:
 
 #: Fields of design.json the report reads beyond the required ones, and their JSON kinds.
 _OPTIONAL_KINDS: dict[str, tuple[type, ...]] = {
-    "version": (str,), "margins": (dict,), "binding_constraints": (list,),
-    "sensitivities": (list,), "solver": (dict,), "objective": (dict,),
-    "explanation": (list,), "reachable": (dict,), "files": (dict,),
+    "version": (str,),
+    "margins": (dict,),
+    "binding_constraints": (list,),
+    "sensitivities": (list,),
+    "solver": (dict,),
+    "objective": (dict,),
+    "explanation": (list,),
+    "reachable": (dict,),
+    "files": (dict,),
 }
 
 
@@ -123,8 +131,7 @@ def _require(document: dict, key: str, kind: type | tuple, source: str) -> objec
         raise DesignFileError("is missing", path=key, file=source)
     value = document[key]
     if not isinstance(value, kind) or isinstance(value, bool) and kind is not bool:
-        raise DesignFileError(f"has the wrong type ({_json_kind(value)})", path=key,
-                              file=source)
+        raise DesignFileError(f"has the wrong type ({_json_kind(value)})", path=key, file=source)
     return value
 
 
@@ -144,14 +151,19 @@ def read_design_document(path: Path) -> dict:
         raise DesignFileError("is not a brushdesign design file", path="tool", file=source)
     fmt = document.get("format")
     if isinstance(fmt, int) and not isinstance(fmt, bool) and fmt > 1:
-        raise DesignFileError(f"format {fmt} is newer than this tool reads (1); update "
-                              "brushdesign", path="format", file=source)
+        raise DesignFileError(
+            f"format {fmt} is newer than this tool reads (1); update brushdesign",
+            path="format",
+            file=source,
+        )
     if fmt != 1:
-        raise DesignFileError(f"format {document.get('format')!r} is not supported (expected 1)",
-                              path="format", file=source)
+        raise DesignFileError(
+            f"format {document.get('format')!r} is not supported (expected 1)",
+            path="format",
+            file=source,
+        )
     if _require(document, "status", str, source) not in _STATUSES:
-        raise DesignFileError(f"must be one of {', '.join(_STATUSES)}", path="status",
-                              file=source)
+        raise DesignFileError(f"must be one of {', '.join(_STATUSES)}", path="status", file=source)
     _require(document, "name", str, source)
     for key in ("design", "values", "predicted", "spec"):
         _require(document, key, dict, source)
@@ -160,18 +172,25 @@ def read_design_document(path: Path) -> dict:
             raise DesignFileError("is missing or not text", path=f"spec.{key}", file=source)
     for key, kinds in _OPTIONAL_KINDS.items():
         if key in document and not isinstance(document[key], kinds):
-            raise DesignFileError(f"has the wrong type ({_json_kind(document[key])})", path=key,
-                                  file=source)
+            raise DesignFileError(
+                f"has the wrong type ({_json_kind(document[key])})", path=key, file=source
+            )
     _check_items(document, source)
     if not isinstance(document["spec"].get("source", ""), str):
         raise DesignFileError("is not text", path="spec.source", file=source)
     size = len(document["spec"]["text"].encode("utf-8", errors="surrogatepass"))
     if size > MAX_SPEC_BYTES:  # before it is hashed or parsed
-        raise DesignFileError(f"the stored spec is too large ({size} bytes, limit "
-                              f"{MAX_SPEC_BYTES})", path="spec.text", file=source)
+        raise DesignFileError(
+            f"the stored spec is too large ({size} bytes, limit {MAX_SPEC_BYTES})",
+            path="spec.text",
+            file=source,
+        )
     for name, value in document["values"].items():
-        if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(
-                value):
+        if (
+            not isinstance(value, (int, float))
+            or isinstance(value, bool)
+            or not math.isfinite(value)
+        ):
             raise DesignFileError("must be a finite number", path=f"values.{name}", file=source)
     return document
 
@@ -180,22 +199,28 @@ def _check_items(document: dict, source: str) -> None:
     """The entries of the lists and mappings the report shows have the kinds it expects."""
     for i, line in enumerate(document.get("explanation") or []):
         if not isinstance(line, str):
-            raise DesignFileError(f"has the wrong type ({_json_kind(line)}), expected text",
-                                  path=f"explanation[{i}]", file=source)
+            raise DesignFileError(
+                f"has the wrong type ({_json_kind(line)}), expected text",
+                path=f"explanation[{i}]",
+                file=source,
+            )
     for key in ("binding_constraints", "sensitivities"):
         for i, item in enumerate(document.get(key) or []):
             if not isinstance(item, (dict, str)):
-                raise DesignFileError(f"has the wrong type ({_json_kind(item)})",
-                                      path=f"{key}[{i}]", file=source)
+                raise DesignFileError(
+                    f"has the wrong type ({_json_kind(item)})", path=f"{key}[{i}]", file=source
+                )
             if isinstance(item, dict):
                 for name in ("name", "message", "parameter", "kind"):
                     if name in item and not isinstance(item[name], str):
-                        raise DesignFileError("is not text", path=f"{key}[{i}].{name}",
-                                              file=source)
+                        raise DesignFileError("is not text", path=f"{key}[{i}].{name}", file=source)
     for name, value in (document.get("margins") or {}).items():
         if not isinstance(value, (int, float)) or isinstance(value, bool):
-            raise DesignFileError(f"has the wrong type ({_json_kind(value)}), expected a number",
-                                  path=f"margins.{name}", file=source)
+            raise DesignFileError(
+                f"has the wrong type ({_json_kind(value)}), expected a number",
+                path=f"margins.{name}",
+                file=source,
+            )
 
 
 def load_spec_from_document(path: Path, document: dict) -> tuple[Spec, Spec | None]:
@@ -209,14 +234,16 @@ def load_spec_from_document(path: Path, document: dict) -> tuple[Spec, Spec | No
     text = document["spec"]["text"]
     digest = hashlib.sha256(text.encode("utf-8", errors="surrogatepass")).hexdigest()
     if digest != document["spec"]["sha256"]:
-        raise DesignFileError("does not match the stored spec text (edited by hand?)",
-                              path="spec.sha256", file=source)
+        raise DesignFileError(
+            "does not match the stored spec text (edited by hand?)", path="spec.sha256", file=source
+        )
     spec_source = str(document["spec"].get("source") or source)
     try:
         original = parse_spec(text, source=spec_source)
     except SpecError as exc:
-        raise DesignFileError(f"the stored spec does not parse: {exc}", path="spec.text",
-                              file=source) from exc
+        raise DesignFileError(
+            f"the stored spec does not parse: {exc}", path="spec.text", file=source
+        ) from exc
     try:
         from brushdesign.optimize.designfile import load_design_file
     except ModuleNotFoundError as exc:
@@ -230,16 +257,20 @@ def load_spec_from_document(path: Path, document: dict) -> tuple[Spec, Spec | No
         fixed = load_design_file(path)
     if not fixed.is_fixed:
         missing = ", ".join(fixed.free_variables())
-        raise DesignFileError(f"does not fix every design variable (open: {missing})",
-                              path="values", file=source)
+        raise DesignFileError(
+            f"does not fix every design variable (open: {missing})", path="values", file=source
+        )
     return fixed, original
 
 
 def read_optional_json(path: Path, what: str, command: str) -> Companion:
     """An optional companion file: its data, or why it is absent or unusable."""
     if not path.exists():
-        return Companion(None, f"no {what} yet: {path.name} was not found beside the design "
-                        f"(run '{command}')", path)
+        return Companion(
+            None,
+            f"no {what} yet: {path.name} was not found beside the design (run '{command}')",
+            path,
+        )
     try:
         data = _read_json(path, MAX_COMPANION_BYTES)
     except DesignFileError as exc:
@@ -267,10 +298,13 @@ def same_design(companion: Companion, design_sha256: str) -> Companion:
     if not isinstance(recorded, str):
         why = "it records no design.json it was run on (a run of a spec or an older version)"
     else:
-        why = f"it was run on another design (sha256 {recorded[:12]}..., this design.json is " \
-              f"{design_sha256[:12]}...)"
-    return Companion(None, f"{name} is stale: {why}; re-run '{command}' on this design.json",
-                     companion.path)
+        why = (
+            f"it was run on another design (sha256 {recorded[:12]}..., this design.json is "
+            f"{design_sha256[:12]}...)"
+        )
+    return Companion(
+        None, f"{name} is stale: {why}; re-run '{command}' on this design.json", companion.path
+    )
 
 
 def cad_folder(design_path: Path, document: dict) -> tuple[Path | None, str]:
@@ -299,8 +333,9 @@ def default_cad_folders(design_path: Path, name: str) -> list[Path]:
     return found
 
 
-def find_cad_folder(design_path: Path, document: dict,
-                    parts_dir: str | Path | None = None) -> tuple[Path | None, str]:
+def find_cad_folder(
+    design_path: Path, document: dict, parts_dir: str | Path | None = None
+) -> tuple[Path | None, str]:
     """The parts folder: ``parts_dir`` when given, else ``files.cad``, else a default
     ``brushdesign cad`` folder that holds a ``parts.json``; or why there is none."""
     if parts_dir is not None:
@@ -318,10 +353,12 @@ def find_cad_folder(design_path: Path, document: dict,
     files = document.get("files")
     if isinstance(files, dict) and files.get("cad"):
         return None, reason
-    return None, ("no parts found: the design file names no parts folder, and neither cad/ "
-                  "beside the design nor cad/<name>/ beside its reports/ folder holds a "
-                  "parts.json (run 'brushdesign cad DESIGN.json', or pass "
-                  "'brushdesign report --parts DIR')")
+    return None, (
+        "no parts found: the design file names no parts folder, and neither cad/ "
+        "beside the design nor cad/<name>/ beside its reports/ folder holds a "
+        "parts.json (run 'brushdesign cad DESIGN.json', or pass "
+        "'brushdesign report --parts DIR')"
+    )
 
 
 def gather(design_path: str | Path, *, parts_dir: str | Path | None = None) -> ReportInputs:
@@ -334,12 +371,16 @@ def gather(design_path: str | Path, *, parts_dir: str | Path | None = None) -> R
     document = read_design_document(path)
     spec, original = load_spec_from_document(path, document)
     folder = path.parent
-    tracking = read_optional_json(folder / "tracking.json", "tracking experiment",
-                                  "brushdesign track")
+    tracking = read_optional_json(
+        folder / "tracking.json", "tracking experiment", "brushdesign track"
+    )
     if spec.robot.layout == "single" and tracking.data is None:
-        tracking = Companion(None, "no tracking experiment: a single brush set cannot steer, "
-                             "so 'brushdesign track' needs a differential or holonomic layout",
-                             tracking.path)
+        tracking = Companion(
+            None,
+            "no tracking experiment: a single brush set cannot steer, "
+            "so 'brushdesign track' needs a differential or holonomic layout",
+            tracking.path,
+        )
     swarm = read_optional_json(folder / "swarm.json", "swarm run", "brushdesign swarm")
     digest = hashlib.sha256(path.read_bytes()).hexdigest()
     tracking, swarm = same_design(tracking, digest), same_design(swarm, digest)

@@ -33,18 +33,20 @@ def part_rows(data: dict, folder: Path) -> list[dict]:
         if not isinstance(entry, dict):
             continue
         name, file_name = entry.get("name"), entry.get("file")
-        rows.append({
-            "name": str(name) if name is not None else "(unnamed)",
-            "file": str(file_name) if file_name is not None else "",
-            "path": safe_member(folder, file_name),
-            "quantity": int(number(entry.get("quantity")) or 1),
-            "description": str(entry.get("description") or ""),
-            "mass_g": _scaled(entry.get("mass_kg"), 1e3),
-            "print_time_min": _scaled(entry.get("print_time_s"), 1 / 60),
-            "thinnest_wall_mm": _scaled(entry.get("thinnest_wall_m"), 1e3),
-            "volume_cm3": _scaled(entry.get("volume_m3"), 1e6),
-            "size_mm": _size(entry.get("bounding_box_m")),
-        })
+        rows.append(
+            {
+                "name": str(name) if name is not None else "(unnamed)",
+                "file": str(file_name) if file_name is not None else "",
+                "path": safe_member(folder, file_name),
+                "quantity": int(number(entry.get("quantity")) or 1),
+                "description": str(entry.get("description") or ""),
+                "mass_g": _scaled(entry.get("mass_kg"), 1e3),
+                "print_time_min": _scaled(entry.get("print_time_s"), 1 / 60),
+                "thinnest_wall_mm": _scaled(entry.get("thinnest_wall_m"), 1e3),
+                "volume_cm3": _scaled(entry.get("volume_m3"), 1e6),
+                "size_mm": _size(entry.get("bounding_box_m")),
+            }
+        )
     return rows
 
 
@@ -61,8 +63,9 @@ def _size(box: object) -> str:
     return " x ".join(f"{abs(v) * 1e3:.3g}" for v in size) + " mm"
 
 
-def decimate(vertices: np.ndarray, faces: np.ndarray, max_faces: int = MAX_FACES
-             ) -> tuple[np.ndarray, np.ndarray]:
+def decimate(
+    vertices: np.ndarray, faces: np.ndarray, max_faces: int = MAX_FACES
+) -> tuple[np.ndarray, np.ndarray]:
     """Fewer triangles by vertex clustering on a grid (deterministic).
 
     Parameters
@@ -83,8 +86,11 @@ def decimate(vertices: np.ndarray, faces: np.ndarray, max_faces: int = MAX_FACES
         keys = np.floor((vertices - vertices.min(axis=0)) / extent * cells).astype(np.int64)
         _, index, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
         new_faces = inverse.reshape(-1)[faces]
-        keep = ((new_faces[:, 0] != new_faces[:, 1]) & (new_faces[:, 1] != new_faces[:, 2])
-                & (new_faces[:, 0] != new_faces[:, 2]))
+        keep = (
+            (new_faces[:, 0] != new_faces[:, 1])
+            & (new_faces[:, 1] != new_faces[:, 2])
+            & (new_faces[:, 0] != new_faces[:, 2])
+        )
         new_faces = np.unique(new_faces[keep], axis=0)
         if len(new_faces) <= max_faces:
             return vertices[index], new_faces
@@ -124,13 +130,22 @@ def parts_figure(rows: list[dict]) -> tuple[go.Figure | None, list[str]]:
     for index, (row, (vertices, faces)) in enumerate(meshes):
         shifted = vertices - vertices.min(axis=0) + np.array([offset, 0.0, 0.0])
         offset += float(np.ptp(vertices[:, 0])) + 10.0
-        fig.add_trace(go.Mesh3d(
-            x=np.round(shifted[:, 0], 4), y=np.round(shifted[:, 1], 4),
-            z=np.round(shifted[:, 2], 4), i=faces[:, 0].astype(np.int32),
-            j=faces[:, 1].astype(np.int32), k=faces[:, 2].astype(np.int32),
-            name=row["name"], color=SERIES[index % len(SERIES)], flatshading=True,
-            lighting=dict(ambient=0.45, diffuse=0.8, specular=0.15),
-            hovertemplate=row["name"] + "<extra></extra>", showlegend=True))
+        fig.add_trace(
+            go.Mesh3d(
+                x=np.round(shifted[:, 0], 4),
+                y=np.round(shifted[:, 1], 4),
+                z=np.round(shifted[:, 2], 4),
+                i=faces[:, 0].astype(np.int32),
+                j=faces[:, 1].astype(np.int32),
+                k=faces[:, 2].astype(np.int32),
+                name=row["name"],
+                color=SERIES[index % len(SERIES)],
+                flatshading=True,
+                lighting=dict(ambient=0.45, diffuse=0.8, specular=0.15),
+                hovertemplate=row["name"] + "<extra></extra>",
+                showlegend=True,
+            )
+        )
     count = len(meshes)
     buttons = [dict(label="all parts", method="restyle", args=[{"visible": [True] * count}])]
     for index, (row, _) in enumerate(meshes):
@@ -138,11 +153,26 @@ def parts_figure(rows: list[dict]) -> tuple[go.Figure | None, list[str]]:
         buttons.append(dict(label=row["name"], method="restyle", args=[{"visible": visible}]))
     fig.update_layout(
         # the camera stands back far enough that a long row of parts stays in view
-        scene=dict(aspectmode="data", xaxis_title="x [mm]", yaxis_title="y [mm]",
-                   zaxis_title="z [mm]", camera=dict(eye=dict(x=1.9, y=-2.4, z=1.7)),
-                   domain=dict(x=[0.0, 1.0], y=[0.0, 0.92])),
+        scene=dict(
+            aspectmode="data",
+            xaxis_title="x [mm]",
+            yaxis_title="y [mm]",
+            zaxis_title="z [mm]",
+            camera=dict(eye=dict(x=1.9, y=-2.4, z=1.7)),
+            domain=dict(x=[0.0, 1.0], y=[0.0, 0.92]),
+        ),
         # the menu sits at the right, clear of the title on the left
-        updatemenus=[dict(type="dropdown", buttons=buttons, x=1.0, xanchor="right", y=1.0,
-                          yanchor="top", showactive=True)],
-        margin=dict(l=10, r=10, t=64, b=10))
+        updatemenus=[
+            dict(
+                type="dropdown",
+                buttons=buttons,
+                x=1.0,
+                xanchor="right",
+                y=1.0,
+                yanchor="top",
+                showactive=True,
+            )
+        ],
+        margin=dict(l=10, r=10, t=64, b=10),
+    )
     return fig, unreadable

@@ -28,8 +28,10 @@ def _spec_state(source: str, sha256: str) -> tuple[str, str]:
     stamp = dt.datetime.fromtimestamp(path.stat().st_mtime, tz=dt.timezone.utc)
     date = stamp.strftime("%Y-%m-%d (UTC)")
     if hashlib.sha256(text).hexdigest() != sha256:
-        return date, ("the spec file has changed since this design was computed (its SHA-256 "
-                      "differs); the text below is the one the design used")
+        return date, (
+            "the spec file has changed since this design was computed (its SHA-256 "
+            "differs); the text below is the one the design used"
+        )
     return date, ""
 
 
@@ -47,7 +49,11 @@ def rows(inputs: ReportInputs) -> list[tuple[str, str]]:
         out.append(("spec file now", note))
     if source:
         out.append(("design computed with", f"brushdesign optimize {shlex.quote(source)}"))
-    out.append(("this report rebuilt with",
-                f"brushdesign report {shlex.quote(inputs.design_path.name)} "
-                "(in the folder of the design file)"))
+    out.append(
+        (
+            "this report rebuilt with",
+            f"brushdesign report {shlex.quote(inputs.design_path.name)} "
+            "(in the folder of the design file)",
+        )
+    )
     return out

@@ -25,12 +25,19 @@ from brushdesign.report.context import build_context
 from brushdesign.report.inputs import gather
 
 #: The page may run its own inline code and nothing may be fetched.
-CSP = ("default-src 'none'; script-src 'unsafe-inline'; "
-       "style-src 'unsafe-inline'; img-src data: blob:; font-src data:; worker-src blob:; "
-       "connect-src 'none'; base-uri 'none'; form-action 'none'")
+CSP = (
+    "default-src 'none'; script-src 'unsafe-inline'; "
+    "style-src 'unsafe-inline'; img-src data: blob:; font-src data:; worker-src blob:; "
+    "connect-src 'none'; base-uri 'none'; form-action 'none'"
+)
 
-_JSON_ESCAPES = {"<": "\\u003c", ">": "\\u003e", "&": "\\u0026", "\u2028": "\\u2028",
-                 "\u2029": "\\u2029"}
+_JSON_ESCAPES = {
+    "<": "\\u003c",
+    ">": "\\u003e",
+    "&": "\\u0026",
+    "\u2028": "\\u2028",
+    "\u2029": "\\u2029",
+}
 
 
 def script_json(text: str) -> Markup:
@@ -67,10 +74,14 @@ def _asset(name: str) -> str:
 
 
 def _embed_figures(context: dict) -> None:
-    groups = [context["physics_figures"], context["tracking"]["figures"],
-              context["swarm"]["figures"], context["parts"]["figures"],
-              context.get("sweep", {}).get("figures", []),
-              context.get("tolerance", {}).get("figures", [])]
+    groups = [
+        context["physics_figures"],
+        context["tracking"]["figures"],
+        context["swarm"]["figures"],
+        context["parts"]["figures"],
+        context.get("sweep", {}).get("figures", []),
+        context.get("tolerance", {}).get("figures", []),
+    ]
     groups.append(context["calibration"]["figures"])
     groups.append(context["parts"].get("built", {}).get("figures", []))
     for group in groups:
@@ -113,9 +124,14 @@ def render_report(design_path: str | Path, *, parts_dir: str | Path | None = Non
     return _environment().get_template("report.html.j2").render(context)
 
 
-def write_report(design_path: str | Path, out_path: str | Path | None = None, *,
-                 force: bool = False, output_dir: OutputDir | None = None,
-                 parts_dir: str | Path | None = None) -> Path:
+def write_report(
+    design_path: str | Path,
+    out_path: str | Path | None = None,
+    *,
+    force: bool = False,
+    output_dir: OutputDir | None = None,
+    parts_dir: str | Path | None = None,
+) -> Path:
     """Render the report and write it atomically through :class:`~brushdesign.io.OutputDir`.
 
     Parameters

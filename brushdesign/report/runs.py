@@ -23,9 +23,18 @@ from brushdesign.formats.tracking import (  # noqa: F401  (re-exported)
 #: Most points drawn per figure (longer series are thinned evenly).
 MAX_POINTS = 60_000
 #: Scalars of swarm.json shown as the section's table.
-SWARM_STATS = ("robots", "steps", "stopped", "simulated_time_s", "step_s",
-               "max_centroid_distance_m", "centroid_tolerance_m", "collisions", "contacts",
-               "seed")
+SWARM_STATS = (
+    "robots",
+    "steps",
+    "stopped",
+    "simulated_time_s",
+    "step_s",
+    "max_centroid_distance_m",
+    "centroid_tolerance_m",
+    "collisions",
+    "contacts",
+    "seed",
+)
 
 
 def number(value: object) -> float | None:
@@ -66,17 +75,26 @@ def tracking_runs(data: dict) -> list[dict]:
     document = read_tracking(data)
     runs = []
     for run in document.runs:
-        controllers = {name: {"xy": (list(ctrl.x), list(ctrl.y)), "error": list(ctrl.error),
-                              "iterations": (None if ctrl.iterations is None
-                                             else list(ctrl.iterations)),
-                              "solve_times": (None if ctrl.solve_times is None
-                                              else list(ctrl.solve_times)),
-                              "stats": dict(ctrl.stats)}
-                       for name, ctrl in run.controllers.items()}
-        runs.append({"speed_m_s": run.speed, "trajectory": document.trajectory,
-                     "limits": dict(run.limits), "t": list(run.t),
-                     "reference": (list(run.reference_x), list(run.reference_y)),
-                     "controllers": controllers})
+        controllers = {
+            name: {
+                "xy": (list(ctrl.x), list(ctrl.y)),
+                "error": list(ctrl.error),
+                "iterations": (None if ctrl.iterations is None else list(ctrl.iterations)),
+                "solve_times": (None if ctrl.solve_times is None else list(ctrl.solve_times)),
+                "stats": dict(ctrl.stats),
+            }
+            for name, ctrl in run.controllers.items()
+        }
+        runs.append(
+            {
+                "speed_m_s": run.speed,
+                "trajectory": document.trajectory,
+                "limits": dict(run.limits),
+                "t": list(run.t),
+                "reference": (list(run.reference_x), list(run.reference_y)),
+                "controllers": controllers,
+            }
+        )
     return runs
 
 
@@ -104,8 +122,10 @@ def swarm_run(data: dict) -> dict:
     if not steps or any(len(xs) != robots for xs, _ in steps):
         raise read.fail("frames.positions_m", f"needs frames of {robots} positions each")
     budget = max(MAX_POINTS // max(robots, 1), 2)
-    paths = [(thin([s[0][r] for s in steps], budget), thin([s[1][r] for s in steps], budget))
-             for r in range(robots)]
+    paths = [
+        (thin([s[0][r] for s in steps], budget), thin([s[1][r] for s in steps], budget))
+        for r in range(robots)
+    ]
     width, height = read.numbers(data, "domain_m", "domain_m", 2)
     return {
         "cells": cells,

@@ -61,17 +61,24 @@ def variable_rows(original: Spec | None, spec: Spec) -> list[dict]:
         width = bounds.max - bounds.min
         position = 0.5 if width <= 0 else min(max((value - bounds.min) / width, 0.0), 1.0)
         tolerance = 1e-6 * max(abs(bounds.max), abs(bounds.min), 1e-300)
-        at = ("lower" if value - bounds.min <= tolerance else
-              "upper" if bounds.max - value <= tolerance else "")
-        rows.append({
-            "path": path,
-            "label": VARIABLE_DISPLAY.get(path, (path,))[0],
-            "min": variable_value(path, bounds.min),
-            "value": variable_value(path, value),
-            "max": variable_value(path, bounds.max),
-            "position_percent": f"{position * 100:.1f}",
-            "at_bound": at,
-        })
+        at = (
+            "lower"
+            if value - bounds.min <= tolerance
+            else "upper"
+            if bounds.max - value <= tolerance
+            else ""
+        )
+        rows.append(
+            {
+                "path": path,
+                "label": VARIABLE_DISPLAY.get(path, (path,))[0],
+                "min": variable_value(path, bounds.min),
+                "value": variable_value(path, value),
+                "max": variable_value(path, bounds.max),
+                "position_percent": f"{position * 100:.1f}",
+                "at_bound": at,
+            }
+        )
     return rows
 
 
@@ -115,20 +122,26 @@ def _actual_allowed(name: str, spec: Spec, predicted: dict) -> tuple[str, str]:
     regime1 = predicted.get("regime1") if isinstance(predicted.get("regime1"), dict) else {}
     degrees = 180.0 / math.pi
     if name == "liftoff":
-        return (f"m r w^2 / (M g) = {fmt(predicted.get('liftoff_ratio'), 3)}",
-                f"<= 1 / {fmt(limits.liftoff_margin, 3)} = {fmt(1 / limits.liftoff_margin, 3)}")
+        return (
+            f"m r w^2 / (M g) = {fmt(predicted.get('liftoff_ratio'), 3)}",
+            f"<= 1 / {fmt(limits.liftoff_margin, 3)} = {fmt(1 / limits.liftoff_margin, 3)}",
+        )
     if name in ("bend_static", "bend_dynamic"):
         key = "bend_angle_rad" if name == "bend_static" else "bend_amplitude_rad"
         angle = regime1.get(key)
         shown = fmt(angle * degrees, 3) if isinstance(angle, (int, float)) else "?"
         return f"{shown} deg", f"<= {fmt(limits.max_bend_angle * degrees, 3)} deg"
     if name == "stress":
-        return (f"safety factor {fmt(predicted.get('stress_safety_factor'), 3)}",
-                f">= {fmt(limits.stress_safety_factor, 3)}")
+        return (
+            f"safety factor {fmt(predicted.get('stress_safety_factor'), 3)}",
+            f">= {fmt(limits.stress_safety_factor, 3)}",
+        )
     if name == "brush_length":
         allowed = limits.max_length_to_body * spec.robot.body.length
-        return (f"{fmt(float(spec.brush.length) * 1e3, 3)} mm",  # type: ignore[arg-type]
-                f"<= {fmt(allowed * 1e3, 3)} mm")
+        return (
+            f"{fmt(float(spec.brush.length) * 1e3, 3)} mm",  # type: ignore[arg-type]
+            f"<= {fmt(allowed * 1e3, 3)} mm",
+        )
     return "", ""
 
 
@@ -148,18 +161,28 @@ def constraint_rows(document: dict, spec: Spec, predicted: dict) -> list[dict]:
             state = "binding"
         else:
             state = "met"
-        rows.append({"name": name, "label": margin_words(name), "actual": actual,
-                     "allowed": allowed, "margin": fmt(value, 4), "margin_value": value,
-                     "state": state,
-                     "bar_percent": f"{min(max(value or 0.0, 0.0) / 3.0, 1.0) * 100:.1f}"})
+        rows.append(
+            {
+                "name": name,
+                "label": margin_words(name),
+                "actual": actual,
+                "allowed": allowed,
+                "margin": fmt(value, 4),
+                "margin_value": value,
+                "state": state,
+                "bar_percent": f"{min(max(value or 0.0, 0.0) / 3.0, 1.0) * 100:.1f}",
+            }
+        )
     return rows
 
 
 def generic_table(value: object) -> tuple[list[str], list[list[str]]]:
     """A list of dicts (or a dict of values) as ``(columns, rows)`` of text."""
     if isinstance(value, dict):
-        value = [{"name": key, **(item if isinstance(item, dict) else {"value": item})}
-                 for key, item in value.items()]
+        value = [
+            {"name": key, **(item if isinstance(item, dict) else {"value": item})}
+            for key, item in value.items()
+        ]
     if not isinstance(value, list):
         return [], []
     columns: list[str] = []
@@ -223,14 +246,20 @@ def performance_rows(predicted: dict) -> list[tuple[str, str]]:
 
     speeds = model_speeds(predicted)
     rows = [
-        (f"body speed ({predicted.get('model', '?')} model)",
-         scaled(predicted.get("velocity_m_s"), 100.0, "cm/s")),
+        (
+            f"body speed ({predicted.get('model', '?')} model)",
+            scaled(predicted.get("velocity_m_s"), 100.0, "cm/s"),
+        ),
         ("  quasi-static model", scaled(speeds["quasi-static"], 100.0, "cm/s")),
         ("  resonant model", scaled(speeds["resonant"], 100.0, "cm/s")),
-        ("first mode (body on brushes)",
-         scaled(predicted.get("natural_frequency_rad_s"), 1.0 / (2.0 * math.pi), "Hz")),
-        ("brush's own mode", scaled((predicted.get("modes") or {}).get("brush_rad_s"),
-                                    1.0 / (2.0 * math.pi), "Hz")),
+        (
+            "first mode (body on brushes)",
+            scaled(predicted.get("natural_frequency_rad_s"), 1.0 / (2.0 * math.pi), "Hz"),
+        ),
+        (
+            "brush's own mode",
+            scaled((predicted.get("modes") or {}).get("brush_rad_s"), 1.0 / (2.0 * math.pi), "Hz"),
+        ),
         ("motor speed / first mode", scaled(predicted.get("resonance_ratio"), 1.0, "")),
         ("sag under the weight", scaled(r1.get("sag_angle_rad"), degrees, "deg", 3)),
         ("outside the model", predicted.get("outside_model_reason") or "no"),
@@ -244,8 +273,9 @@ def performance_rows(predicted: dict) -> list[tuple[str, str]]:
     rows += regime2_rows(predicted)
     layout = predicted.get("layout") if isinstance(predicted.get("layout"), dict) else {}
     if "max_turn_rate_rad_s" in layout:
-        rows.append(("largest turn rate", scaled(layout["max_turn_rate_rad_s"], degrees,
-                                                 "deg/s", 3)))
+        rows.append(
+            ("largest turn rate", scaled(layout["max_turn_rate_rad_s"], degrees, "deg/s", 3))
+        )
     return rows
 
 
@@ -268,16 +298,20 @@ def reachable_view(document: dict, spec: Spec) -> dict:
     lines = []
     best = raw.get("max_velocity_m_s")
     if isinstance(best, (int, float)) and not isinstance(best, bool):
-        lines.append(f"The largest body speed reachable under the limits is "
-                     f"{display.show('target.velocity', best)}, against the target of "
-                     f"{display.show('target.velocity', spec.target.velocity)}.")
+        lines.append(
+            f"The largest body speed reachable under the limits is "
+            f"{display.show('target.velocity', best)}, against the target of "
+            f"{display.show('target.velocity', spec.target.velocity)}."
+        )
     ratio = raw.get("closest_resonance_ratio")
     natural = raw.get("natural_frequency_rad_s")
     if isinstance(ratio, (int, float)) and isinstance(natural, (int, float)):
-        lines.append(f"Closest to resonance under the limits, the motor runs at "
-                     f"{fmt(float(ratio), 3)} times the brush natural frequency of "
-                     f"{display.show('natural_frequency', natural / (2 * math.pi))}; the "
-                     f"target band is 1 ± {fmt(spec.target.resonance_tolerance, 3)}.")
+        lines.append(
+            f"Closest to resonance under the limits, the motor runs at "
+            f"{fmt(float(ratio), 3)} times the brush natural frequency of "
+            f"{display.show('natural_frequency', natural / (2 * math.pi))}; the "
+            f"target band is 1 ± {fmt(spec.target.resonance_tolerance, 3)}."
+        )
     changes = []
     for item in raw.get("single_changes") or []:
         if not isinstance(item, dict) or not isinstance(item.get("parameter"), str):
@@ -285,16 +319,27 @@ def reachable_view(document: dict, spec: Spec) -> dict:
         path = item["parameter"]
         base = path[:-4] if path.endswith((".min", ".max")) else path
         needed = item.get("needed")
-        changes.append({
-            "targets": str(item.get("targets", "the targets")),
-            "label": display.label(base) + (" (upper bound)" if path.endswith(".max") else
-                                            " (lower bound)" if path.endswith(".min") else ""),
-            "path": path,
-            "current": _show(base, item.get("current")),
-            "needed": (_show(base, needed) if isinstance(needed, (int, float))
-                       else "not reachable by this change alone within its admissible "
-                            "values (searched up to 1000 times the present value)"),
-        })
+        changes.append(
+            {
+                "targets": str(item.get("targets", "the targets")),
+                "label": display.label(base)
+                + (
+                    " (upper bound)"
+                    if path.endswith(".max")
+                    else " (lower bound)"
+                    if path.endswith(".min")
+                    else ""
+                ),
+                "path": path,
+                "current": _show(base, item.get("current")),
+                "needed": (
+                    _show(base, needed)
+                    if isinstance(needed, (int, float))
+                    else "not reachable by this change alone within its admissible "
+                    "values (searched up to 1000 times the present value)"
+                ),
+            }
+        )
     return {"lines": lines, "changes": changes}
 
 
@@ -304,8 +349,7 @@ def sensitivity_view(document: dict) -> tuple[list[str], list[list[str]]]:
     if not isinstance(raw, list) or not raw:
         return [], []
     feasible = document.get("status") != "infeasible"
-    effect_column = ("smallest margin changes by" if feasible
-                     else "target miss changes by")
+    effect_column = "smallest margin changes by" if feasible else "target miss changes by"
     columns = ["parameter", "present value", "better", f"a 1 % change: {effect_column}"]
     rows = []
     for item in raw:
@@ -315,14 +359,26 @@ def sensitivity_view(document: dict) -> tuple[list[str], list[list[str]]]:
         base = path[:-4] if path.endswith((".min", ".max")) else path
         elasticity = item.get("elasticity")
         if isinstance(elasticity, (int, float)) and not isinstance(elasticity, bool):
-            effect = (f"+{fmt(abs(elasticity), 3)} %" if feasible
-                      else f"-{fmt(abs(elasticity), 3)} percentage points")
+            effect = (
+                f"+{fmt(abs(elasticity), 3)} %"
+                if feasible
+                else f"-{fmt(abs(elasticity), 3)} percentage points"
+            )
         else:
             effect = "not given"
-        bound = " (upper bound)" if path.endswith(".max") else (
-            " (lower bound)" if path.endswith(".min") else "")
-        rows.append([f"{display.label(base)}{bound} ({path})", _show(base, item.get("value")),
-                     str(item.get("better", "")), effect])
+        bound = (
+            " (upper bound)"
+            if path.endswith(".max")
+            else (" (lower bound)" if path.endswith(".min") else "")
+        )
+        rows.append(
+            [
+                f"{display.label(base)}{bound} ({path})",
+                _show(base, item.get("value")),
+                str(item.get("better", "")),
+                effect,
+            ]
+        )
     return columns, rows
 
 
@@ -347,8 +403,10 @@ OBJECTIVE_LABELS: dict[str, str] = {
     "target_miss": "target miss (sum of relative misses)",
 }
 
-_STAGE_WORDS = {"max_min_margin": "largest smallest margin",
-                "closest_to_target": "closest to the targets"}
+_STAGE_WORDS = {
+    "max_min_margin": "largest smallest margin",
+    "closest_to_target": "closest to the targets",
+}
 
 
 def labelled_rows(value: object, labels: dict[str, str]) -> list[tuple[str, str]]:
@@ -376,10 +434,14 @@ def regime2_rows(predicted: dict) -> list[tuple[str, str]]:
     lifts = r2.get("lifts_off")
     steps = r2.get("steps_per_second")
     if lifts is False or not isinstance(steps, (int, float)) or steps <= 0:
-        return [("regime II body speed", "not in regime II (the body does not lift off)"),
-                ("regime II steps per second", "not in regime II")]
-    return [("regime II body speed", _show("target.velocity", r2.get("velocity_m_s"))),
-            ("regime II steps per second", f"{fmt(float(steps), 4)} steps/s")]
+        return [
+            ("regime II body speed", "not in regime II (the body does not lift off)"),
+            ("regime II steps per second", "not in regime II"),
+        ]
+    return [
+        ("regime II body speed", _show("target.velocity", r2.get("velocity_m_s"))),
+        ("regime II steps per second", f"{fmt(float(steps), 4)} steps/s"),
+    ]
 
 
 #: Plain words and display units of the swarm statistics: key -> (label, unit, factor).
@@ -390,8 +452,7 @@ SWARM_LABELS: dict[str, tuple[str, str, float]] = {
     "simulated_time_s": ("simulated time", "s", 1.0),
     "step_s": ("time step", "ms", 1e3),
     "max_centroid_distance_m": ("largest distance of a robot to its cell centroid", "mm", 1e3),
-    "centroid_tolerance_m": ("converged when every robot is this close to its centroid",
-                             "mm", 1e3),
+    "centroid_tolerance_m": ("converged when every robot is this close to its centroid", "mm", 1e3),
     "collisions": ("collisions (bodies overlapping)", "", 1.0),
     "contacts": ("contacts (bodies touching)", "", 1.0),
     "seed": ("random seed of the start positions", "", 1.0),
@@ -422,6 +483,11 @@ def binding_label(name: str) -> str:
         return "the speed target"
     if "." not in name:
         return f"{name.replace('_', ' ')} margin"
-    bound = (" (lower bound)" if name.endswith(".min") else
-             " (upper bound)" if name.endswith(".max") else "")
+    bound = (
+        " (lower bound)"
+        if name.endswith(".min")
+        else " (upper bound)"
+        if name.endswith(".max")
+        else ""
+    )
     return display.label(name) + bound

@@ -21,18 +21,31 @@ SERIES = ("#0b6bcb", "#d9480f", "#2f9e44", "#9c36b5", "#c2255c", "#1098ad", "#5c
 #: A small template (plotly's default one adds ~10 kB to every figure).
 TEMPLATE = go.layout.Template(
     layout=dict(
-        font=dict(family="system-ui, -apple-system, 'Segoe UI', Roboto, sans-serif",
-                  size=13, color=INK),
+        font=dict(
+            family="system-ui, -apple-system, 'Segoe UI', Roboto, sans-serif", size=13, color=INK
+        ),
         colorway=list(SERIES),
         paper_bgcolor="white",
         plot_bgcolor="white",
         margin=dict(l=64, r=24, t=48, b=56),
         hovermode="closest",
         legend=dict(bgcolor="rgba(255,255,255,0.85)", borderwidth=0),
-        xaxis=dict(showline=True, linecolor="#9aa5b1", ticks="outside", gridcolor="#e4e7eb",
-                   zeroline=False, automargin=True),
-        yaxis=dict(showline=True, linecolor="#9aa5b1", ticks="outside", gridcolor="#e4e7eb",
-                   zeroline=False, automargin=True),
+        xaxis=dict(
+            showline=True,
+            linecolor="#9aa5b1",
+            ticks="outside",
+            gridcolor="#e4e7eb",
+            zeroline=False,
+            automargin=True,
+        ),
+        yaxis=dict(
+            showline=True,
+            linecolor="#9aa5b1",
+            ticks="outside",
+            gridcolor="#e4e7eb",
+            zeroline=False,
+            automargin=True,
+        ),
     )
 )
 
@@ -40,8 +53,9 @@ TEMPLATE = go.layout.Template(
 def new_figure(title: str, height: int = 440, **layout: object) -> go.Figure:
     """An empty figure in the report's template."""
     fig = go.Figure()
-    fig.update_layout(template=TEMPLATE, title=dict(text=title, x=0.0, xanchor="left"),
-                      height=height, **layout)
+    fig.update_layout(
+        template=TEMPLATE, title=dict(text=title, x=0.0, xanchor="left"), height=height, **layout
+    )
     return fig
 
 
@@ -62,13 +76,12 @@ def log_ticks(low: float, high: float) -> dict:
     values = []
     for decade in range(math.floor(math.log10(low)) - 1, math.ceil(math.log10(high)) + 1):
         for digit in (1, 2, 5):
-            value = digit * 10.0 ** decade
+            value = digit * 10.0**decade
             if low <= value * (1 + 1e-9) and value <= high * (1 + 1e-9):
                 values.append(value)
     if len(values) > 10:  # many decades: powers of ten only
         values = [v for v in values if f"{v:e}".startswith("1")]
-    return {"tickvals": values, "ticktext": [_tick_text(v) for v in values],
-            "tickmode": "array"}
+    return {"tickvals": values, "ticktext": [_tick_text(v) for v in values], "tickmode": "array"}
 
 
 def _tick_text(value: float) -> str:

@@ -21,8 +21,11 @@ def _number(value: object) -> float | None:
 
 def sweep_context(inputs: ReportInputs) -> dict:
     """``{"reason", "columns", "rows", "figures", "note"}`` of the sweep beside the design."""
-    companion = read_optional_json(inputs.design_path.parent / "sweep.json", "sweep",
-                                   "brushdesign sweep SPEC --vary PATH=START:STOP:COUNT")
+    companion = read_optional_json(
+        inputs.design_path.parent / "sweep.json",
+        "sweep",
+        "brushdesign sweep SPEC --vary PATH=START:STOP:COUNT",
+    )
     empty = {"reason": companion.reason, "columns": [], "rows": [], "figures": [], "note": ""}
     data = companion.data
     if data is None:
@@ -32,26 +35,37 @@ def sweep_context(inputs: ReportInputs) -> dict:
     points = [p for p in data.get("points") or [] if isinstance(p, dict)]
     if not axes or not points:
         return {**empty, "reason": "sweep.json holds no grid points"}
-    columns = [f"{display.label(a)} [{display.unit_of(a)}]" if display.unit_of(a)
-               else display.label(a) for a in axes]
+    columns = [
+        f"{display.label(a)} [{display.unit_of(a)}]" if display.unit_of(a) else display.label(a)
+        for a in axes
+    ]
     columns += ["status", "body speed [cm/s]", "smallest margin", "binding"]
     rows = []
     for point in points[:MAX_ROWS]:
         cells = []
         for axis in axes:
             value = _number(point.get(axis))
-            cells.append("not given" if value is None else
-                         display.number(display.in_unit(display.dimension_of(axis), value), 4))
+            cells.append(
+                "not given"
+                if value is None
+                else display.number(display.in_unit(display.dimension_of(axis), value), 4)
+            )
         speed = _number(point.get("velocity_m_s"))
         margin = _number(point.get("min_margin"))
-        cells += [str(point.get("status", "")),
-                  "no design" if speed is None else fmt(speed * 100.0, 4),
-                  "no design" if margin is None else
-                  f"{fmt(margin, 3)} ({point.get('min_margin_name', '')})",
-                  str(point.get("binding", "")).replace(";", ", ") or "none"]
+        cells += [
+            str(point.get("status", "")),
+            "no design" if speed is None else fmt(speed * 100.0, 4),
+            "no design"
+            if margin is None
+            else f"{fmt(margin, 3)} ({point.get('min_margin_name', '')})",
+            str(point.get("binding", "")).replace(";", ", ") or "none",
+        ]
         rows.append(cells)
-    note = (f"The first {MAX_ROWS} of {len(points)} grid points are listed; sweep.csv "
-            "holds them all." if len(points) > MAX_ROWS else "")
+    note = (
+        f"The first {MAX_ROWS} of {len(points)} grid points are listed; sweep.csv holds them all."
+        if len(points) > MAX_ROWS
+        else ""
+    )
     figures = []
     axis = axes[0]
     xs, ys, bad = [], [], []
@@ -64,17 +78,35 @@ def sweep_context(inputs: ReportInputs) -> dict:
         bad.append(point.get("status") != "optimal")
     if xs:
         fig = go.Figure()
-        fig.add_trace(go.Scatter(
-            x=xs, y=ys, mode="markers+lines", name="optimized design",
-            marker=dict(color=[BAD if b else INK for b in bad], size=9,
-                        symbol=["x" if b else "circle" for b in bad]),
-            line=dict(color=INK, width=1)))
+        fig.add_trace(
+            go.Scatter(
+                x=xs,
+                y=ys,
+                mode="markers+lines",
+                name="optimized design",
+                marker=dict(
+                    color=[BAD if b else INK for b in bad],
+                    size=9,
+                    symbol=["x" if b else "circle" for b in bad],
+                ),
+                line=dict(color=INK, width=1),
+            )
+        )
         unit = display.unit_of(axis)
-        fig.update_layout(template=TEMPLATE, height=380, title=dict(
-            text=f"Sweep: body speed against {display.label(axis)}", x=0.0), showlegend=False)
+        fig.update_layout(
+            template=TEMPLATE,
+            height=380,
+            title=dict(text=f"Sweep: body speed against {display.label(axis)}", x=0.0),
+            showlegend=False,
+        )
         fig.update_xaxes(title_text=f"{axis} [{unit}]" if unit else axis)
         fig.update_yaxes(title_text="body speed [cm/s]", rangemode="tozero")
-        figures.append({"id": "fig-sweep", "figure": fig,
-                        "caption": "Each point re-optimizes the spec at that value; crosses: "
-                                   "the targets are out of reach there (closest design)."})
+        figures.append(
+            {
+                "id": "fig-sweep",
+                "figure": fig,
+                "caption": "Each point re-optimizes the spec at that value; crosses: "
+                "the targets are out of reach there (closest design).",
+            }
+        )
     return {"reason": "", "columns": columns, "rows": rows, "figures": figures, "note": note}

@@ -6,8 +6,9 @@ from __future__ import annotations
 STANDSTILL = 1e-5
 
 
-def compare(fast: float | None, simulated: float, band: tuple[float, float]) -> tuple[
-        float | None, str, bool]:
+def compare(
+    fast: float | None, simulated: float, band: tuple[float, float]
+) -> tuple[float | None, str, bool]:
     """``(ratio simulated / fast, verdict, is_disagreement)``.
 
     A fast prediction inside the band the engine's timestep study spans is never a

@@ -147,11 +147,15 @@ class RobotModel:
     def rest_height(self) -> float:
         """Height of the body centre with the brushes unloaded and the tips on the floor [m]."""
         link = self.links[0]
-        return (-link.root[2] + link.length * math.sin(link.inclination) + link.tip_radius)
+        return -link.root[2] + link.length * math.sin(link.inclination) + link.tip_radius
 
-    def with_settings(self, friction: float | None = None, timestep: float | None = None,
-                      contact_time_constant: float | None = None,
-                      motor_speed: float | None = None) -> RobotModel:
+    def with_settings(
+        self,
+        friction: float | None = None,
+        timestep: float | None = None,
+        contact_time_constant: float | None = None,
+        motor_speed: float | None = None,
+    ) -> RobotModel:
         """A copy with other floor friction, step, contact time constant or motor speed."""
         out = self
         if friction is not None:
@@ -161,8 +165,11 @@ class RobotModel:
         if contact_time_constant is not None:
             out = replace(out, contact_time_constant=float(contact_time_constant))
         if motor_speed is not None:
-            out = replace(out, motor_speed=float(motor_speed),
-                          rotors=tuple(replace(r, speed=float(motor_speed)) for r in out.rotors))
+            out = replace(
+                out,
+                motor_speed=float(motor_speed),
+                rotors=tuple(replace(r, speed=float(motor_speed)) for r in out.rotors),
+            )
         return out
 
 
@@ -176,12 +183,15 @@ def _tip_layout(design: Design) -> list[tuple[int, float, float]]:
     if robot.layout == "single":
         return [(0, x, y) for x in (length / 4, -length / 4) for y in (width / 4, -width / 4)]
     radius = 0.3 * min(length, width)
-    return [(s, radius * math.cos(2 * math.pi * s / 3), radius * math.sin(2 * math.pi * s / 3))
-            for s in range(3)]
+    return [
+        (s, radius * math.cos(2 * math.pi * s / 3), radius * math.sin(2 * math.pi * s / 3))
+        for s in range(3)
+    ]
 
 
-def robot_model(design: Design, friction: float | None = None,
-                timestep: float | None = None) -> RobotModel:
+def robot_model(
+    design: Design, friction: float | None = None, timestep: float | None = None
+) -> RobotModel:
     """The MuJoCo model of a design.
 
     Parameters
@@ -213,10 +223,12 @@ def robot_model(design: Design, friction: float | None = None,
     rotor_mass = motor.unbalance / rotor_radius
     body_mass = robot.mass - sets * (brush.brush_mass + rotor_mass)
     if body_mass <= 0.05 * robot.mass:
-        raise SpecError(f"the brushes ({brush.brush_mass * 1e3:.3g} g per set) and eccentric "
-                        f"masses ({rotor_mass * 1e3:.3g} g each, unbalance over a quarter of the "
-                        "motor diameter) leave almost nothing of the robot's mass",
-                        path="robot.mass")
+        raise SpecError(
+            f"the brushes ({brush.brush_mass * 1e3:.3g} g per set) and eccentric "
+            f"masses ({rotor_mass * 1e3:.3g} g each, unbalance over a quarter of the "
+            "motor diameter) leave almost nothing of the robot's mass",
+            path="robot.mass",
+        )
     # Body on its brushes, along the brush normal: springs 3EI/l^3 in parallel.
     normal_stiffness = sets * 3.0 * brush.bending_stiffness / length**3
     body_mode = math.sqrt(normal_stiffness / robot.mass)
@@ -224,31 +236,51 @@ def robot_model(design: Design, friction: float | None = None,
     natural = math.sqrt(link_k / link_inertia)
     cap = MODE_SEPARATION * max(omega, body_mode)
     armature = 0.0
-    notes = [f"brush mode {natural:.4g} rad/s, body mode {body_mode:.4g} rad/s, motor "
-             f"{omega:.4g} rad/s"]
+    notes = [
+        f"brush mode {natural:.4g} rad/s, body mode {body_mode:.4g} rad/s, motor {omega:.4g} rad/s"
+    ]
     if sets > 1:
-        notes.append(f"the {sets} motors start in phase and run at one speed, so their forces "
-                     "add (the strongest case for lift-off)")
+        notes.append(
+            f"the {sets} motors start in phase and run at one speed, so their forces "
+            "add (the strongest case for lift-off)"
+        )
     if natural > cap:
         armature = link_k / cap**2 - link_inertia
-        notes.append(f"brush mode lowered to {cap:.4g} rad/s with joint armature {armature:.3g} "
-                     f"kg m^2: it lies more than {MODE_SEPARATION:g}x above the motor and the "
-                     "body mode, so the brush acts as a rigid rod either way")
+        notes.append(
+            f"brush mode lowered to {cap:.4g} rad/s with joint armature {armature:.3g} "
+            f"kg m^2: it lies more than {MODE_SEPARATION:g}x above the motor and the "
+            "body mode, so the brush acts as a rigid rod either way"
+        )
     mode = math.sqrt(link_k / (link_inertia + armature))
     damping = 2.0 * brush.damping_ratio * math.sqrt(link_k * (link_inertia + armature))
-    chosen = min(MAX_TIMESTEP, 2 * math.pi / mode / STEPS_PER_PERIOD,
-                 2 * math.pi / omega / 200.0 if omega > 0 else MAX_TIMESTEP)
+    chosen = min(
+        MAX_TIMESTEP,
+        2 * math.pi / mode / STEPS_PER_PERIOD,
+        2 * math.pi / omega / 200.0 if omega > 0 else MAX_TIMESTEP,
+    )
     chosen = float(f"{chosen:.2g}")
-    notes.append(f"timestep {chosen:.3g} s: at most {MAX_TIMESTEP:g} s (the tips stick and "
-                 f"slip over micrometres), {STEPS_PER_PERIOD} steps per brush-mode period, "
-                 "200 per motor revolution")
+    notes.append(
+        f"timestep {chosen:.3g} s: at most {MAX_TIMESTEP:g} s (the tips stick and "
+        f"slip over micrometres), {STEPS_PER_PERIOD} steps per brush-mode period, "
+        "200 per motor revolution"
+    )
     links = tuple(
         BrushLink(
-            name=f"brush{s}_{i}", brush_set=s, bristles=bristles,
-            root=(x + length * math.cos(alpha), y, -height / 2.0), length=length,
-            inclination=alpha, stiffness=link_k, damping=damping, mass=link_mass,
-            inertia=link_inertia, armature=armature, tip_radius=tip_radius)
-        for i, (s, x, y) in enumerate(tips))
+            name=f"brush{s}_{i}",
+            brush_set=s,
+            bristles=bristles,
+            root=(x + length * math.cos(alpha), y, -height / 2.0),
+            length=length,
+            inclination=alpha,
+            stiffness=link_k,
+            damping=damping,
+            mass=link_mass,
+            inertia=link_inertia,
+            armature=armature,
+            tip_radius=tip_radius,
+        )
+        for i, (s, x, y) in enumerate(tips)
+    )
     rotor_positions: dict[int, list[tuple[float, float]]] = {}
     for s, x, y in tips:
         rotor_positions.setdefault(s, []).append((x, y))
@@ -256,18 +288,30 @@ def robot_model(design: Design, friction: float | None = None,
     for s in range(sets):
         xs, ys = zip(*rotor_positions[s], strict=True)
         inertia = ROTOR_ARMATURE + rotor_mass * rotor_radius**2
-        rotors.append(Rotor(name=f"motor{s}", position=(sum(xs) / len(xs), sum(ys) / len(ys),
-                                                          0.0),
-                            mass=rotor_mass, radius=rotor_radius, speed=omega,
-                            gain=inertia / MOTOR_TIME_CONSTANT))
+        rotors.append(
+            Rotor(
+                name=f"motor{s}",
+                position=(sum(xs) / len(xs), sum(ys) / len(ys), 0.0),
+                mass=rotor_mass,
+                radius=rotor_radius,
+                speed=omega,
+                gain=inertia / MOTOR_TIME_CONSTANT,
+            )
+        )
     return RobotModel(
-        name=spec.name, total_mass=robot.mass, body_mass=body_mass,
-        body_size=(robot.body.length, robot.body.width, height), links=links,
+        name=spec.name,
+        total_mass=robot.mass,
+        body_mass=body_mass,
+        body_size=(robot.body.length, robot.body.width, height),
+        links=links,
         rotors=tuple(rotors),
         friction=spec.floor.friction if friction is None else float(friction),
         timestep=chosen if timestep is None else float(timestep),
-        contact_time_constant=CONTACT_TIME_CONSTANT, body_mode=body_mode, motor_speed=omega,
-        notes=tuple(notes))
+        contact_time_constant=CONTACT_TIME_CONSTANT,
+        body_mode=body_mode,
+        motor_speed=omega,
+        notes=tuple(notes),
+    )
 
 
 def _num(value: float) -> str:
@@ -334,8 +378,10 @@ def mjcf_xml(model: RobotModel, keyframe: Keyframe | None = None) -> str:
         The settled state, written as the keyframe ``run``.
     """
     length, width, height = model.body_size
-    inertia = tuple(model.body_mass / 12.0 * (a**2 + b**2)
-                    for a, b in ((width, height), (length, height), (length, width)))
+    inertia = tuple(
+        model.body_mass / 12.0 * (a**2 + b**2)
+        for a, b in ((width, height), (length, height), (length, width))
+    )
     tc = model.contact_time_constant
     solref = f"{_num(tc)} 1"
     solimp = _vec(CONTACT_SOLIMP)
@@ -343,7 +389,8 @@ def mjcf_xml(model: RobotModel, keyframe: Keyframe | None = None) -> str:
     rotors = "".join(_rotor_xml(rotor) for rotor in model.rotors)
     actuators = "".join(
         f'\n    <velocity name="{r.name}" joint="{r.name}" kv="{_num(r.gain)}"/>'
-        for r in model.rotors)
+        for r in model.rotors
+    )
     notes = "".join(f"\n     - {note}" for note in model.notes)
     key = ""
     if keyframe is not None:

@@ -42,8 +42,15 @@ STICK_RATIO = 0.95
 SAMPLES_PER_REVOLUTION = 32
 #: Default divisors of the file's step for the timestep study.
 STUDY_DIVISORS = (1, 2, 4)
-_UNSTABLE = ("mjWARN_BADQACC", "mjWARN_BADQPOS", "mjWARN_BADQVEL", "mjWARN_CNSTRFULL",
-             "mjWARN_CONTACTFULL", "mjWARN_BADCTRL", "mjWARN_INERTIA")
+_UNSTABLE = (
+    "mjWARN_BADQACC",
+    "mjWARN_BADQPOS",
+    "mjWARN_BADQVEL",
+    "mjWARN_CNSTRFULL",
+    "mjWARN_CONTACTFULL",
+    "mjWARN_BADCTRL",
+    "mjWARN_INERTIA",
+)
 
 
 def engine_version() -> str:
@@ -61,14 +68,21 @@ def _load(xml: str) -> mujoco.MjModel:
 def _ids(m: mujoco.MjModel, model: RobotModel) -> dict:
     return {
         "robot": mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "robot"),
-        "tips": [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"{link.name}_tip")
-                 for link in model.links],
-        "links": [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, link.name)
-                  for link in model.links],
-        "rotors": [m.jnt_dofadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, r.name)]
-                   for r in model.rotors],
-        "rotor_qpos": [m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, r.name)]
-                       for r in model.rotors],
+        "tips": [
+            mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"{link.name}_tip")
+            for link in model.links
+        ],
+        "links": [
+            mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, link.name) for link in model.links
+        ],
+        "rotors": [
+            m.jnt_dofadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, r.name)]
+            for r in model.rotors
+        ],
+        "rotor_qpos": [
+            m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, r.name)]
+            for r in model.rotors
+        ],
     }
 
 
@@ -77,8 +91,10 @@ def _check(m: mujoco.MjModel, d: mujoco.MjData, what: str) -> None:
     for name in _UNSTABLE:
         count = d.warning[int(getattr(mujoco.mjtWarning, name))].number
         if count:
-            raise SolverError(f"MuJoCo warned {name} ({count} times) during {what}; the "
-                              "simulation is not trustworthy")
+            raise SolverError(
+                f"MuJoCo warned {name} ({count} times) during {what}; the "
+                "simulation is not trustworthy"
+            )
     if not (np.all(np.isfinite(d.qpos)) and np.all(np.isfinite(d.qvel))):
         raise SolverError(f"the state became non-finite during {what}")
 
@@ -115,8 +131,11 @@ def settle(model: RobotModel) -> Keyframe:
     mujoco.mj_forward(m, d)
     mujoco.mj_subtreeVel(m, d)
     d.qvel[0:3] -= d.subtree_linvel[ids["robot"]]
-    return Keyframe(qpos=tuple(float(x) for x in d.qpos), qvel=tuple(float(x) for x in d.qvel),
-                    ctrl=tuple(float(r.speed) for r in model.rotors))
+    return Keyframe(
+        qpos=tuple(float(x) for x in d.qpos),
+        qvel=tuple(float(x) for x in d.qvel),
+        ctrl=tuple(float(r.speed) for r in model.rotors),
+    )
 
 
 @dataclass(frozen=True)
@@ -173,9 +192,14 @@ def _loaded_inclination(d: mujoco.MjData, ids: dict) -> float:
     return float(np.mean(angles))
 
 
-def run_model(model: RobotModel, keyframe: Keyframe, duration: float, settle_s: float,
-              timestep: float | None = None,
-              contact_time_constant: float | None = None) -> RunMeasure:
+def run_model(
+    model: RobotModel,
+    keyframe: Keyframe,
+    duration: float,
+    settle_s: float,
+    timestep: float | None = None,
+    contact_time_constant: float | None = None,
+) -> RunMeasure:
     """Run the file's model from the keyframe and measure it.
 
     Parameters
@@ -244,10 +268,15 @@ def run_model(model: RobotModel, keyframe: Keyframe, duration: float, settle_s: 
     span = (total - start) * dt
     moved = d.xpos[robot] - x0
     samples = max(samples, 1)
-    tips = tuple(TipContact(name=link.name, contact_fraction=float(touching[i] / samples),
-                            stick_fraction=float(sticking[i] / samples),
-                            airborne_fraction=float(1.0 - touching[i] / samples))
-                 for i, link in enumerate(model.links))
+    tips = tuple(
+        TipContact(
+            name=link.name,
+            contact_fraction=float(touching[i] / samples),
+            stick_fraction=float(sticking[i] / samples),
+            airborne_fraction=float(1.0 - touching[i] / samples),
+        )
+        for i, link in enumerate(model.links)
+    )
     return RunMeasure(
         timestep_s=dt,
         contact_time_constant_s=float(m.geom_solref[0, 0]),
@@ -317,8 +346,12 @@ def fast_prediction(design: Design) -> FastModel:
     regime1 = getattr(performance, "regime1", None) or {}
     if isinstance(regime1, dict) and regime1.get("within_model") is False:
         note = str(regime1.get("model_note", ""))
-    return FastModel(None if velocity is None else float(velocity), str(performance.model),
-                     str(performance.regime), note)
+    return FastModel(
+        None if velocity is None else float(velocity),
+        str(performance.model),
+        str(performance.regime),
+        note,
+    )
 
 
 @dataclass(frozen=True)
@@ -396,11 +429,17 @@ def default_settle(duration: float) -> float:
     return duration / 4.0
 
 
-def simulate(design: Design, duration: float = 2.0, friction: float | None = None,
-             settle_s: float | None = None, study: tuple[int, ...] = STUDY_DIVISORS,
-             contact_study: bool = True, mjcf_path: str = "",
-             model: RobotModel | None = None,
-             keyframe: Keyframe | None = None) -> SimulationResult:
+def simulate(
+    design: Design,
+    duration: float = 2.0,
+    friction: float | None = None,
+    settle_s: float | None = None,
+    study: tuple[int, ...] = STUDY_DIVISORS,
+    contact_study: bool = True,
+    mjcf_path: str = "",
+    model: RobotModel | None = None,
+    keyframe: Keyframe | None = None,
+) -> SimulationResult:
     """Run a design in MuJoCo with a timestep study and compare with the fast model.
 
     Parameters
@@ -425,14 +464,20 @@ def simulate(design: Design, duration: float = 2.0, friction: float | None = Non
 
     settle_s = default_settle(duration) if settle_s is None else settle_s
     if not duration > 0.0 or not 0.0 <= settle_s < duration:
-        raise InputError(f"the duration ({duration:g} s) must be positive and longer than the "
-                         f"start-up time discarded ({settle_s:g} s)")
+        raise InputError(
+            f"the duration ({duration:g} s) must be positive and longer than the "
+            f"start-up time discarded ({settle_s:g} s)"
+        )
     if model is None:
         model = robot_model(design, friction=friction)
     if keyframe is None:
         keyframe = settle(model)
-    runs = [run_model(model, keyframe, duration, settle_s,
-                      timestep=None if k == 1 else model.timestep / k) for k in study]
+    runs = [
+        run_model(
+            model, keyframe, duration, settle_s, timestep=None if k == 1 else model.timestep / k
+        )
+        for k in study
+    ]
     main = runs[0]
     steps = [r.timestep_s for r in runs]
     speeds = [r.velocity_m_s for r in runs]
@@ -445,39 +490,56 @@ def simulate(design: Design, duration: float = 2.0, friction: float | None = Non
         for factor in (0.5, 2.0):
             tc = model.contact_time_constant * factor
             dt = model.timestep * min(factor, 1.0)
-            r = run_model(model, keyframe, duration, settle_s, timestep=dt,
-                          contact_time_constant=tc)
-            contact.append({"time_constant_s": tc, "timestep_s": dt,
-                            "velocity_m_s": r.velocity_m_s})
+            r = run_model(
+                model, keyframe, duration, settle_s, timestep=dt, contact_time_constant=tc
+            )
+            contact.append(
+                {"time_constant_s": tc, "timestep_s": dt, "velocity_m_s": r.velocity_m_s}
+            )
     fast = fast_prediction(design)
     ratio, verdict, _ = compare(fast.velocity_m_s, main.velocity_m_s, band)
     return SimulationResult(
-        name=model.name, engine_version=engine_version(), duration_s=float(duration),
-        settle_s=float(settle_s), timestep_s=main.timestep_s, friction=model.friction,
-        motor_speed_rad_s=model.motor_speed, velocity_m_s=main.velocity_m_s,
-        timestep_study=tuple({"timestep_s": r.timestep_s, "velocity_m_s": r.velocity_m_s}
-                             for r in runs),
-        velocity_extrapolated_m_s=float(extrapolated), extrapolation=how,
+        name=model.name,
+        engine_version=engine_version(),
+        duration_s=float(duration),
+        settle_s=float(settle_s),
+        timestep_s=main.timestep_s,
+        friction=model.friction,
+        motor_speed_rad_s=model.motor_speed,
+        velocity_m_s=main.velocity_m_s,
+        timestep_study=tuple(
+            {"timestep_s": r.timestep_s, "velocity_m_s": r.velocity_m_s} for r in runs
+        ),
+        velocity_extrapolated_m_s=float(extrapolated),
+        extrapolation=how,
         velocity_range_m_s=(float(band[0]), float(band[1])),
         spread_m_s=float(band[1] - band[0]),
         contact_time_constant_study=tuple(contact),
-        lateral_velocity_m_s=main.lateral_velocity_m_s, yaw_rate_rad_s=main.yaw_rate_rad_s,
-        contact_fraction=main.contact_fraction, stick_fraction=main.stick_fraction,
-        airborne_fraction=main.airborne_fraction, bounce_m=main.bounce_m,
-        loaded_inclination_rad=main.loaded_inclination_rad, tips=main.tips,
-        fast_model=fast, ratio=ratio, agreement=verdict, mjcf=mjcf_path)
+        lateral_velocity_m_s=main.lateral_velocity_m_s,
+        yaw_rate_rad_s=main.yaw_rate_rad_s,
+        contact_fraction=main.contact_fraction,
+        stick_fraction=main.stick_fraction,
+        airborne_fraction=main.airborne_fraction,
+        bounce_m=main.bounce_m,
+        loaded_inclination_rad=main.loaded_inclination_rad,
+        tips=main.tips,
+        fast_model=fast,
+        ratio=ratio,
+        agreement=verdict,
+        mjcf=mjcf_path,
+    )
 
 
-def settled_mjcf(design: Design, friction: float | None = None) -> tuple[
-        RobotModel, Keyframe, str]:
+def settled_mjcf(design: Design, friction: float | None = None) -> tuple[RobotModel, Keyframe, str]:
     """Build, settle and write a design's MJCF with its keyframe ``run``."""
     model = robot_model(design, friction=friction)
     keyframe = settle(model)
     return model, keyframe, mjcf_xml(model, keyframe)
 
 
-def validity_map(design: Design, speeds, duration: float = 1.0,
-                 friction: float | None = None) -> tuple[dict, ...]:
+def validity_map(
+    design: Design, speeds, duration: float = 1.0, friction: float | None = None
+) -> tuple[dict, ...]:
     """Fast model against the engine over motor speeds, the geometry held fixed.
 
     Each point is a full settle and one run at the step chosen for that speed (no
@@ -493,17 +555,20 @@ def validity_map(design: Design, speeds, duration: float = 1.0,
     points = []
     for omega in speeds:
         point = Design.from_spec(design.spec.with_values({"motor.speed": float(omega)}))
-        result = simulate(point, duration=duration, friction=friction, study=(1,),
-                          contact_study=False)
-        points.append({
-            "motor_speed_rad_s": float(omega),
-            "fast_velocity_m_s": result.fast_model.velocity_m_s,
-            "fast_regime": result.fast_model.regime,
-            "velocity_m_s": result.velocity_m_s,
-            "contact_fraction": result.contact_fraction,
-            "stick_fraction": result.stick_fraction,
-            "airborne_fraction": result.airborne_fraction,
-            "bounce_m": result.bounce_m,
-            "timestep_s": result.timestep_s,
-        })
+        result = simulate(
+            point, duration=duration, friction=friction, study=(1,), contact_study=False
+        )
+        points.append(
+            {
+                "motor_speed_rad_s": float(omega),
+                "fast_velocity_m_s": result.fast_model.velocity_m_s,
+                "fast_regime": result.fast_model.regime,
+                "velocity_m_s": result.velocity_m_s,
+                "contact_fraction": result.contact_fraction,
+                "stick_fraction": result.stick_fraction,
+                "airborne_fraction": result.airborne_fraction,
+                "bounce_m": result.bounce_m,
+                "timestep_s": result.timestep_s,
+            }
+        )
     return tuple(points)

@@ -20,7 +20,24 @@ from brushdesign.spec.model import (
 from brushdesign.spec.units import format_quantity, parse_quantity
 
 __all__ = [
-    "Body", "Brush", "Cad", "Control", "Design", "Limits", "Material", "Motor", "Range",
-    "Robot", "Section", "Spec", "Stewart", "Target", "format_quantity", "load_spec",
-    "material_library", "parse_quantity", "parse_spec", "read_text",
+    "Body",
+    "Brush",
+    "Cad",
+    "Control",
+    "Design",
+    "Limits",
+    "Material",
+    "Motor",
+    "Range",
+    "Robot",
+    "Section",
+    "Spec",
+    "Stewart",
+    "Target",
+    "format_quantity",
+    "load_spec",
+    "material_library",
+    "parse_quantity",
+    "parse_spec",
+    "read_text",
 ]

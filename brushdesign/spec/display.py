@@ -176,8 +176,16 @@ def hint(number_text: str, dimension: str) -> str:
 
 #: A round typical size of each dimension in its display unit (for hints).
 _TYPICAL: dict[str, float | int] = {
-    "length": 10, "mass": 50, "time": 30, "angle": 45, "angular_velocity": 10000,
-    "velocity": 3, "pressure": 3000, "density": 1100, "inertia": 2e-5, "unbalance": 0.1,
+    "length": 10,
+    "mass": 50,
+    "time": 30,
+    "angle": 45,
+    "angular_velocity": 10000,
+    "velocity": 3,
+    "pressure": 3000,
+    "density": 1100,
+    "inertia": 2e-5,
+    "unbalance": 0.1,
 }
 
 

@@ -77,11 +77,18 @@ def check_text(value: str, path: str | None = None, source: str | None = None) -
     for ch in value:
         category = unicodedata.category(ch)
         if category == "Cs":
-            raise SpecError(f"holds a lone surrogate (U+{ord(ch):04X}), which is not text "
-                            "that can be written", path=path, file=source)
+            raise SpecError(
+                f"holds a lone surrogate (U+{ord(ch):04X}), which is not text that can be written",
+                path=path,
+                file=source,
+            )
         if category == "Cc":
-            raise SpecError(f"holds a control character (U+{ord(ch):04X}: tab, newline, NUL, "
-                            "escape, ...): write plain text", path=path, file=source)
+            raise SpecError(
+                f"holds a control character (U+{ord(ch):04X}: tab, newline, NUL, "
+                "escape, ...): write plain text",
+                path=path,
+                file=source,
+            )
     return value
 
 
@@ -112,15 +119,17 @@ def parse_yaml(text: str, source: str = "<spec>") -> tuple[object, dict[str, int
     except yaml.reader.ReaderError as exc:
         line = text[: max(exc.position, 0)].count("\n") + 1
         code = exc.character if isinstance(exc.character, int) else ord(exc.character)
-        raise SpecError(f"malformed YAML: control character #x{code:02x} is not allowed",
-                        file=source, line=line) from exc
+        raise SpecError(
+            f"malformed YAML: control character #x{code:02x} is not allowed", file=source, line=line
+        ) from exc
     except yaml.YAMLError as exc:
         raise SpecError(f"malformed YAML: {_one_line(str(exc))}", file=source) from exc
     except SpecError:
         raise
     except (ValueError, OverflowError, RecursionError):  # a number Python refuses to build
-        raise SpecError("malformed YAML: a value that cannot be read as a number",
-                        file=source) from None
+        raise SpecError(
+            "malformed YAML: a value that cannot be read as a number", file=source
+        ) from None
     lines: dict[str, int] = {}
     if node is not None:
         _collect_lines(node, "", lines, source)
@@ -139,8 +148,9 @@ def _check_events(text: str, source: str) -> None:
         if isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
             depth += 1
             if depth > MAX_YAML_DEPTH:
-                raise SpecError(f"YAML nested deeper than {MAX_YAML_DEPTH} levels",
-                                file=source, line=line)
+                raise SpecError(
+                    f"YAML nested deeper than {MAX_YAML_DEPTH} levels", file=source, line=line
+                )
         elif isinstance(event, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
             depth -= 1
 
@@ -151,11 +161,15 @@ def _check_scalar(event: yaml.ScalarEvent, source: str, line: int) -> None:
     if event.style is None and len(value) > MAX_DIGITS:
         longest = max((len(run) for run in _DIGITS.findall(value)), default=0)
         if longest > MAX_DIGITS:
-            raise SpecError(f"a number with {longest} digits is too large (at most "
-                            f"{MAX_DIGITS})", file=source, line=line)
+            raise SpecError(
+                f"a number with {longest} digits is too large (at most {MAX_DIGITS})",
+                file=source,
+                line=line,
+            )
     if any(unicodedata.category(ch) == "Cs" for ch in value):
-        raise SpecError("a lone surrogate in the text, which cannot be written", file=source,
-                        line=line)
+        raise SpecError(
+            "a lone surrogate in the text, which cannot be written", file=source, line=line
+        )
 
 
 def _one_line(message: str) -> str:
@@ -241,8 +255,11 @@ def schema_field(path: str) -> Field | None:
         if fields is None or part not in fields:
             return None
         found = fields[part]
-        fields = found.children if found.kind == "group" else (
-            MATERIAL_FIELDS if found.kind == "material" else None)
+        fields = (
+            found.children
+            if found.kind == "group"
+            else (MATERIAL_FIELDS if found.kind == "material" else None)
+        )
     return found
 
 
@@ -281,8 +298,9 @@ def _set_path(data: dict, path: str, value: object, source: str) -> None:
         if child is None:
             child = node[part] = {}
         if not isinstance(child, dict):
-            raise SpecError("cannot set a field below a value", path=".".join(parts[: i + 1]),
-                            file=source)
+            raise SpecError(
+                "cannot set a field below a value", path=".".join(parts[: i + 1]), file=source
+            )
         node = child
     node[parts[-1]] = value
 
@@ -322,8 +340,10 @@ class _Reader:
             if name in data and data[name] is not None:
                 out[name] = self.value(data[name], spec_field, path)
             elif spec_field.required:
-                raise self.error(path if name in data else prefix or path, f"missing field {path!r}"
-                                 if name not in data else "is empty")
+                raise self.error(
+                    path if name in data else prefix or path,
+                    f"missing field {path!r}" if name not in data else "is empty",
+                )
             elif spec_field.default is not None:
                 out[name] = self.value(spec_field.default, spec_field, path)
             elif spec_field.kind == "group" and name not in ("body", "stewart"):
@@ -392,8 +412,7 @@ class _Reader:
         if isinstance(raw, int) and not isinstance(raw, bool) and abs(raw).bit_length() > 1024:
             raise self.error(path, "the number is too large")
         if isinstance(raw, str) and len(raw) > 200:
-            raise self.error(path, f"a value of {len(raw)} characters is too long for a "
-                             "quantity")
+            raise self.error(path, f"a value of {len(raw)} characters is too long for a quantity")
         try:
             dimension = spec_field.dimension if kind == "quantity" else "dimensionless"
             value = parse_quantity(raw, dimension)
@@ -455,7 +474,8 @@ def _kind(value: object) -> str:
     if isinstance(value, str):
         return f"the text {value!r}"
     return {dict: "a mapping", list: "a list", type(None): "nothing"}.get(
-        type(value), f"a YAML {type(value).__name__} ({value})")
+        type(value), f"a YAML {type(value).__name__} ({value})"
+    )
 
 
 def _describe_bounds(spec_field: Field) -> str:
@@ -484,13 +504,17 @@ def _build(v: dict, source: str, text: str) -> Spec:
         raise SpecError(
             f"max bend angle ({math.degrees(v['limits']['max_bend_angle']):g} deg) must be below "
             f"the smallest brush inclination ({math.degrees(smallest):g} deg): past it the "
-            "bent brush would cross the vertical", path="limits.max_bend_angle")
+            "bent brush would cross the vertical",
+            path="limits.max_bend_angle",
+        )
     if v["model"] is None:
         v["model"] = "resonant" if v["target"]["resonance"] else "quasi-static"
     if v["target"]["resonance"] and v["model"] == "quasi-static":
         raise SpecError(
             "target.resonance needs model: resonant (the quasi-static model ignores the brush "
-            "dynamics, so the speed it predicts at resonance would be wrong)", path="model")
+            "dynamics, so the speed it predicts at resonance would be wrong)",
+            path="model",
+        )
     motor_defaults = {"cylinder": (0.007, 0.020), "coin": (0.010, 0.0034)}[motor_raw["shape"]]
     named_motor = v["components"]["motor"]
     if named_motor is not None:
@@ -506,8 +530,14 @@ def _build(v: dict, source: str, text: str) -> Spec:
     body = _body(robot_raw, motor, layout)
     stewart = None
     if layout == "holonomic":
-        stewart = Stewart(**(robot_raw["stewart"] or _Reader(source, {}).group({}, SCHEMA[
-            "robot"].children["stewart"].children, "robot.stewart")))
+        stewart = Stewart(
+            **(
+                robot_raw["stewart"]
+                or _Reader(source, {}).group(
+                    {}, SCHEMA["robot"].children["stewart"].children, "robot.stewart"
+                )
+            )
+        )
     elif robot_raw["stewart"] is not None:
         raise SpecError("is only used by layout 'holonomic'", path="robot.stewart")
     body_radius = robot_raw["body_radius"] or 0.5 * math.hypot(body.length, body.width)
@@ -559,8 +589,9 @@ def _build(v: dict, source: str, text: str) -> Spec:
     if robot_raw["mass"] is None:
         from brushdesign.components import provisional_mass
 
-        spec = dataclasses.replace(spec, robot=dataclasses.replace(
-            robot, mass=provisional_mass(spec)))
+        spec = dataclasses.replace(
+            spec, robot=dataclasses.replace(robot, mass=provisional_mass(spec))
+        )
     return spec
 
 

@@ -92,16 +92,26 @@ def field_rows() -> list[FieldRow]:
     def walk(table: dict[str, Field], prefix: str) -> None:
         for name, f in table.items():
             path = f"{prefix}{name}"
-            rows.append(FieldRow(path, f.kind, _unit(path, f), _default(f), _allowed(f),
-                                 f.required, f.doc))
+            rows.append(
+                FieldRow(path, f.kind, _unit(path, f), _default(f), _allowed(f), f.required, f.doc)
+            )
             if f.kind == "group":
                 walk(f.children, path + ".")
             if f.kind == "material":
                 walk(MATERIAL_FIELDS, path + ".")
             if f.kind == "section":
                 for shape, fields in SECTION_FIELDS.items():
-                    rows.append(FieldRow(f"{path}.shape", "choice", "", "", shape, True,
-                                         f"cross-section shape '{shape}' with:"))
+                    rows.append(
+                        FieldRow(
+                            f"{path}.shape",
+                            "choice",
+                            "",
+                            "",
+                            shape,
+                            True,
+                            f"cross-section shape '{shape}' with:",
+                        )
+                    )
                     walk(fields, path + ".")
 
     walk(SCHEMA, "")
@@ -148,14 +158,20 @@ def markdown() -> str:
         "|---|---|---|---|---|---|",
     ]
     for row in field_rows():
-        out.append(f"| `{row.path}` | {'yes' if row.required else ''} | {_cell(row.unit)} | "
-                   f"{_cell(row.default)} | {_cell(row.allowed)} | {_cell(row.doc)} |")
-    out += ["", "Bundled specs (`brushdesign spec --example NAME` copies one into the current "
-            "folder): " + ", ".join(f"`{name}`" for name in bundled_specs()) + ".", ""]
+        out.append(
+            f"| `{row.path}` | {'yes' if row.required else ''} | {_cell(row.unit)} | "
+            f"{_cell(row.default)} | {_cell(row.allowed)} | {_cell(row.doc)} |"
+        )
+    out += [
+        "",
+        "Bundled specs (`brushdesign spec --example NAME` copies one into the current "
+        "folder): " + ", ".join(f"`{name}`" for name in bundled_specs()) + ".",
+        "",
+    ]
     return "\n".join(out)
 
 
-_QUANTITY_PATTERN = (r"^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*[A-Za-z_*/^()0-9. -]*$")
+_QUANTITY_PATTERN = r"^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*[A-Za-z_*/^()0-9. -]*$"
 
 
 def _value_schema(f: Field) -> dict:
@@ -171,8 +187,13 @@ def _value_schema(f: Field) -> dict:
     if f.kind == "string":
         return {**doc, "type": "string", "minLength": 1}
     if f.kind == "material":
-        return {**doc, "anyOf": [{"type": "string", "enum": sorted(_material_names())},
-                                 _object(MATERIAL_FIELDS)]}
+        return {
+            **doc,
+            "anyOf": [
+                {"type": "string", "enum": sorted(_material_names())},
+                _object(MATERIAL_FIELDS),
+            ],
+        }
     if f.kind == "section":
         options = []
         for shape, fields in SECTION_FIELDS.items():
@@ -182,8 +203,11 @@ def _value_schema(f: Field) -> dict:
             options.append(shaped)
         return {**doc, "oneOf": options}
     if f.kind == "quantity":
-        one: dict[str, object] = {"type": "string", "pattern": _QUANTITY_PATTERN,
-               "examples": [display.example_for(f)]}
+        one: dict[str, object] = {
+            "type": "string",
+            "pattern": _QUANTITY_PATTERN,
+            "examples": [display.example_for(f)],
+        }
     elif f.kind == "integer":
         one = {"type": "integer"}
         if f.lower is not None:
@@ -195,15 +219,22 @@ def _value_schema(f: Field) -> dict:
     else:  # a kind this module does not know yet: documented, checked by the loader only
         return doc
     if f.variable:
-        ranged = {"type": "object", "properties": {"min": one, "max": one},
-                  "required": ["min", "max"], "additionalProperties": False}
+        ranged = {
+            "type": "object",
+            "properties": {"min": one, "max": one},
+            "required": ["min", "max"],
+            "additionalProperties": False,
+        }
         return {**doc, "anyOf": [one, ranged]}
     return {**doc, **one}
 
 
 def _object(table: dict[str, Field]) -> dict:
-    schema: dict = {"type": "object", "additionalProperties": False,
-                    "properties": {name: _value_schema(f) for name, f in table.items()}}
+    schema: dict = {
+        "type": "object",
+        "additionalProperties": False,
+        "properties": {name: _value_schema(f) for name, f in table.items()},
+    }
     required = [name for name, f in table.items() if f.required]
     if required:
         schema["required"] = required
@@ -216,8 +247,12 @@ def json_schema() -> dict:
     It checks the structure (field names, kinds, choices, required fields, ranges
     of integers); units and ranges of quantities are checked by the loader.
     """
-    return {"$schema": DIALECT, "$id": "https://brushdesign.invalid/spec.schema.json",
-            "title": "brushdesign spec", **_object(SCHEMA)}
+    return {
+        "$schema": DIALECT,
+        "$id": "https://brushdesign.invalid/spec.schema.json",
+        "title": "brushdesign spec",
+        **_object(SCHEMA),
+    }
 
 
 def bundled_specs() -> list[str]:

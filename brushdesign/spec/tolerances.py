@@ -46,8 +46,9 @@ def field_for(path: str) -> Field | None:
 def read_tolerances(reader, raw: object, path: str) -> tuple[Tolerance, ...]:
     """Validate the raw ``tolerances`` mapping with the loader's ``reader``."""
     if not isinstance(raw, dict):
-        raise reader.error(path, "expected a mapping of spec paths to {std | relative_std | "
-                                 "half_width}")
+        raise reader.error(
+            path, "expected a mapping of spec paths to {std | relative_std | half_width}"
+        )
     out = []
     for key, spread in raw.items():
         where = f"{path}.{key}"
@@ -55,14 +56,22 @@ def read_tolerances(reader, raw: object, path: str) -> tuple[Tolerance, ...]:
         if target is None or target.kind not in _NUMERIC:
             raise reader.error(where, f"{key!r} is not a numeric spec field")
         if not isinstance(spread, dict) or len(spread) != 1 or next(iter(spread)) not in KINDS:
-            raise reader.error(where, "expected one of {std: VALUE}, {relative_std: NUMBER}, "
-                                      "{half_width: VALUE}")
+            raise reader.error(
+                where, "expected one of {std: VALUE}, {relative_std: NUMBER}, {half_width: VALUE}"
+            )
         kind, value = next(iter(spread.items()))
         with_unit = KINDS[kind] and target.kind == "quantity"
         spread_field = dataclasses.replace(
-            target, kind="quantity" if with_unit else "number",
-            dimension=target.dimension if with_unit else "dimensionless", lower=0.0,
-            lower_open=False, upper=None, variable=False, required=False, default=None)
+            target,
+            kind="quantity" if with_unit else "number",
+            dimension=target.dimension if with_unit else "dimensionless",
+            lower=0.0,
+            lower_open=False,
+            upper=None,
+            variable=False,
+            required=False,
+            default=None,
+        )
         number = reader.scalar(value, spread_field, f"{where}.{kind}")
         out.append(Tolerance(path=str(key), kind=kind, value=float(number)))
     return tuple(out)

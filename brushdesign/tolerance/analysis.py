@@ -83,10 +83,15 @@ class ToleranceResult:
     def to_json(self) -> dict:
         """The ``tolerance --json`` object."""
         return {
-            "samples": self.samples, "seed": self.seed, "yield": self.yield_fraction,
-            "speed_tolerance": self.speed_tolerance, "velocity_m_s": dict(self.velocity),
-            "regime_fractions": dict(self.regime_fractions), "sobol": dict(self.sobol),
-            "tolerances": dict(self.tolerances), "speed_histogram": dict(self.speed_histogram),
+            "samples": self.samples,
+            "seed": self.seed,
+            "yield": self.yield_fraction,
+            "speed_tolerance": self.speed_tolerance,
+            "velocity_m_s": dict(self.velocity),
+            "regime_fractions": dict(self.regime_fractions),
+            "sobol": dict(self.sobol),
+            "tolerances": dict(self.tolerances),
+            "speed_histogram": dict(self.speed_histogram),
         }
 
 
@@ -94,8 +99,10 @@ def nominal_value(spec: Spec, path: str) -> float:
     """The design's value at a toleranced path (the spec must fix it)."""
     value = spec.get(path)
     if hasattr(value, "min") and hasattr(value, "max"):
-        raise InputError(f"{path} is still a range {{min, max}}: run optimize first and give "
-                         "its design.json, or fix the value")
+        raise InputError(
+            f"{path} is still a range {{min, max}}: run optimize first and give "
+            "its design.json, or fix the value"
+        )
     if value is None:
         raise InputError(f"tolerances.{path}: the spec gives no value to spread")
     return float(value)  # type: ignore[arg-type]
@@ -134,14 +141,14 @@ def evaluate_robots(job: tuple) -> dict[str, np.ndarray]:
     design: dict = {}
     for path, value in values.items():
         if path in DESIGN_ARGUMENTS:
-            design[DESIGN_ARGUMENTS[path]] = (np.round(value) if path == "brush.bristles"
-                                              else value)
+            design[DESIGN_ARGUMENTS[path]] = np.round(value) if path == "brush.bristles" else value
         else:
             arrays = _with_arrays(arrays, path.split("."), value)
     n = len(next(iter(values.values()))) if values else 1
     for path, name in DESIGN_ARGUMENTS.items():
-        if name not in design and (path != "brush.section.diameter"
-                                   or spec.brush.section.shape == "circle"):
+        if name not in design and (
+            path != "brush.section.diameter" or spec.brush.section.shape == "circle"
+        ):
             design[name] = np.full(n, nominal_value(spec, path))
     batch = evaluate_batch(arrays, **design)
     target = np.broadcast_to(np.asarray(arrays.target.velocity, dtype=float), (n,))
@@ -152,24 +159,40 @@ def evaluate_robots(job: tuple) -> dict[str, np.ndarray]:
     return {"velocity": speed, "met": met, "regime": batch.regime}
 
 
-def _run(spec: Spec, values: dict[str, np.ndarray], n: int, speed_tolerance: float,
-         workers: int | None, scheduler: str | None, processes: bool) -> dict:
+def _run(
+    spec: Spec,
+    values: dict[str, np.ndarray],
+    n: int,
+    speed_tolerance: float,
+    workers: int | None,
+    scheduler: str | None,
+    processes: bool,
+) -> dict:
     starts = range(0, n, CHUNK)
-    jobs = [(spec, {p: v[i:i + CHUNK] for p, v in values.items()} if values else {},
-             speed_tolerance) for i in starts]
+    jobs = [
+        (spec, {p: v[i : i + CHUNK] for p, v in values.items()} if values else {}, speed_tolerance)
+        for i in starts
+    ]
     if not values:  # nothing toleranced: every robot is the nominal design
         jobs = [(spec, {}, speed_tolerance)]
-    parts = map_chunks(evaluate_robots, jobs, workers=workers, scheduler=scheduler,
-                       processes=processes)
+    parts = map_chunks(
+        evaluate_robots, jobs, workers=workers, scheduler=scheduler, processes=processes
+    )
     out = {key: np.concatenate([part[key] for part in parts]) for key in parts[0]}
     if not values:
         out = {key: np.repeat(value, n) for key, value in out.items()}
     return out
 
 
-def run_tolerance(spec: Spec, samples: int = 100_000, seed: int = 0,
-                  speed_tolerance: float = SPEED_TOLERANCE, workers: int | None = None,
-                  scheduler: str | None = None, processes: bool = True) -> ToleranceResult:
+def run_tolerance(
+    spec: Spec,
+    samples: int = 100_000,
+    seed: int = 0,
+    speed_tolerance: float = SPEED_TOLERANCE,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    processes: bool = True,
+) -> ToleranceResult:
     """Tolerance analysis of a fixed design (see the module notes).
 
     Parameters
@@ -184,8 +207,10 @@ def run_tolerance(spec: Spec, samples: int = 100_000, seed: int = 0,
     if samples < 16:
         raise InputError(f"--samples must be at least 16, got {samples}")
     if spec.free_variables():
-        raise InputError(f"{', '.join(spec.free_variables())} still a range: run optimize first "
-                         "and give its design.json, or fix the values")
+        raise InputError(
+            f"{', '.join(spec.free_variables())} still a range: run optimize first "
+            "and give its design.json, or fix the values"
+        )
     rng = np.random.default_rng(seed)
     values = draw(spec, samples, rng)
     run = _run(spec, values, samples, speed_tolerance, workers, scheduler, processes)
@@ -198,13 +223,15 @@ def run_tolerance(spec: Spec, samples: int = 100_000, seed: int = 0,
         v = speed[covered]
         low, high = float(v.min()), float(v.max())
         constant = low == high  # exactly no spread (np.std would leave a rounding residue)
-        velocity = {"mean": low if constant else float(np.mean(v)),
-                    "std": 0.0 if constant else float(np.std(v)),
-                    "p5": float(np.percentile(v, 5)), "p95": float(np.percentile(v, 95))}
+        velocity = {
+            "mean": low if constant else float(np.mean(v)),
+            "std": 0.0 if constant else float(np.std(v)),
+            "p5": float(np.percentile(v, 5)),
+            "p95": float(np.percentile(v, 95)),
+        }
         if high > low:
             counts, edges = np.histogram(v, bins=40, range=(low, high))
-            histogram = {"edges_m_s": [float(e) for e in edges],
-                         "counts": [int(c) for c in counts]}
+            histogram = {"edges_m_s": [float(e) for e in edges], "counts": [int(c) for c in counts]}
         else:
             histogram = {"edges_m_s": [low, high], "counts": [int(v.size)]}
     fractions = {name: float(np.mean(regime == name)) for name in REGIMES}
@@ -212,15 +239,28 @@ def run_tolerance(spec: Spec, samples: int = 100_000, seed: int = 0,
     sobol = _sobol(spec, samples, seed, speed_tolerance, workers, scheduler, processes)
     gains = np.where(covered, speed, 0.0) / nominal if nominal > 0 else np.zeros(samples)
     return ToleranceResult(
-        samples=samples, seed=seed, speed_tolerance=speed_tolerance,
-        yield_fraction=float(np.mean(met)), velocity=velocity, regime_fractions=fractions,
+        samples=samples,
+        seed=seed,
+        speed_tolerance=speed_tolerance,
+        yield_fraction=float(np.mean(met)),
+        velocity=velocity,
+        regime_fractions=fractions,
         sobol=sobol,
         tolerances={t.path: {t.kind: t.value} for t in spec.tolerances},
-        speed_histogram=histogram, speed_gains=gains)
+        speed_histogram=histogram,
+        speed_gains=gains,
+    )
 
 
-def _sobol(spec: Spec, samples: int, seed: int, speed_tolerance: float,
-           workers: int | None, scheduler: str | None, processes: bool) -> dict:
+def _sobol(
+    spec: Spec,
+    samples: int,
+    seed: int,
+    speed_tolerance: float,
+    workers: int | None,
+    scheduler: str | None,
+    processes: bool,
+) -> dict:
     """First-order and total Sobol indices of the speed, by SALib."""
     varied = [t for t in spec.tolerances if t.value > 0]
     out: dict = {t.path: {"first": 0.0, "total": 0.0} for t in spec.tolerances}
@@ -244,8 +284,9 @@ def _sobol(spec: Spec, samples: int, seed: int, speed_tolerance: float,
     if float(np.var(speed)) == 0.0:
         return {name: {"first": None, "total": None} for name in out}
     # the bootstrap only sets confidence intervals, which are not reported
-    indices = sobol_analyze.analyze(problem, speed, calc_second_order=False, num_resamples=10,
-                                    seed=seed)
+    indices = sobol_analyze.analyze(
+        problem, speed, calc_second_order=False, num_resamples=10, seed=seed
+    )
     for i, name in enumerate(names):
         out[name] = {"first": float(indices["S1"][i]), "total": float(indices["ST"][i])}
     return out

@@ -76,16 +76,26 @@ def _translation(item) -> np.ndarray:
 
 
 def _catalogue_mass(component_name: str, kind: str) -> float:
-    entries = {**catalogue()["motors"], **catalogue()["batteries"], **catalogue()["boards"],
-               **catalogue()["servos"]}
+    entries = {
+        **catalogue()["motors"],
+        **catalogue()["batteries"],
+        **catalogue()["boards"],
+        **catalogue()["servos"],
+    }
     return entries[component_name.split(" #")[0]].mass
 
 
 def _bristle_mass(fixed) -> float:
     design = Design.from_spec(fixed)
     d = design.bristle_diameter
-    return design.bristle_count * 0.25 * math.pi * d**2 * design.brush_length \
+    return (
+        design.bristle_count
+        * 0.25
+        * math.pi
+        * d**2
+        * design.brush_length
         * fixed.brush.material.density
+    )
 
 
 def _measured_contacts(fixed, folder, summary) -> np.ndarray:
@@ -103,8 +113,9 @@ def _measured_contacts(fixed, folder, summary) -> np.ndarray:
         loops = [p for p in loops if 4 * math.pi * p.area / p.length**2 > 0.9]
     holes = [np.array([p.centroid.x, p.centroid.y]) for p in loops]
     assert holes, "no hole outlines on the mount's lower face"
-    centres = [trimesh.transform_points(np.array([[x, y, 0.0]]), to_3d)[0, :2] * 1e-3
-               for x, y in holes]
+    centres = [
+        trimesh.transform_points(np.array([[x, y, 0.0]]), to_3d)[0, :2] * 1e-3 for x, y in holes
+    ]
     tips = []
     for placed in summary["assembly"]["parts"]:
         if placed["name"] == name:
@@ -175,8 +186,11 @@ def test_motor_pocket_clearance_against_the_catalogue(built, name):
         low_x, low_y, high_x, high_y = min(around, key=lambda r: r.area).bounds
         along, across = sorted((high_x - low_x, high_y - low_y), reverse=True)
         d, length = part.size[1], part.size[0]
-        want = (d + 2 * clearance, d + 2 * clearance) if part.shape == "coin" else \
-            (length + 2 * clearance, d + 2 * clearance)
+        want = (
+            (d + 2 * clearance, d + 2 * clearance)
+            if part.shape == "coin"
+            else (length + 2 * clearance, d + 2 * clearance)
+        )
         assert along * 1e-3 >= want[0] * (1 - 1e-6)
         assert across * 1e-3 >= want[1] * (1 - 1e-6) - 2e-5  # polygon sagitta
         assert along * 1e-3 <= want[0] / math.cos(math.pi / 48) + 1e-5
@@ -204,8 +218,9 @@ def test_mounts_locate_on_pins(built, name):
             assert 2 * math.sqrt(pin.area / math.pi) == pytest.approx(pin_d * 1e3, rel=0.02)
             c = np.array([pin.centroid.x, pin.centroid.y, 0.0])
             world = trimesh.transform_points(c[None], to_3d)[0] + shift
-            local = trimesh.transform_points(world[None] * [1, 1, 0] + [0, 0, 0.5 * pin_h * 1e3],
-                                             np.linalg.inv(r_to_3d))[0, :2]
+            local = trimesh.transform_points(
+                world[None] * [1, 1, 0] + [0, 0, 0.5 * pin_h * 1e3], np.linalg.inv(r_to_3d)
+            )[0, :2]
             home = [h for h in holes if h.contains(shapely.Point(*local))]
             assert home, f"{name}: a pin has no recess in the body"
             width = 2 * math.sqrt(home[0].area / math.pi) * 1e-3
@@ -253,22 +268,34 @@ def test_mass_closes_without_robot_mass(specs_dir, tmp_path, monkeypatch):
     monkeypatch.setattr(slicer, "find_slicer", lambda: None)
     # the bundled head is the robot meant to be sized this way (its targets are reachable
     # at the mass it closes on); drop a robot.mass should one ever be added to it
-    text = re.sub(r"^  mass: .*\n", "", (specs_dir / "toothbrush-head.yaml").read_text(),
-                  count=1, flags=re.MULTILINE)
+    text = re.sub(
+        r"^  mass: .*\n",
+        "",
+        (specs_dir / "toothbrush-head.yaml").read_text(),
+        count=1,
+        flags=re.MULTILINE,
+    )
     spec = tmp_path / "no-mass.yaml"
     spec.write_text(text)
     assert load_spec(spec).robot.mass_source == "built"
-    assert main(["optimize", str(spec), "-o", str(tmp_path / "out"), "--no-report",
-                 "--starts", "4"]) == 0
+    assert (
+        main(["optimize", str(spec), "-o", str(tmp_path / "out"), "--no-report", "--starts", "4"])
+        == 0
+    )
     design = json.loads((tmp_path / "out" / "design.json").read_text())
     parts = json.loads((tmp_path / "out" / "cad" / "parts.json").read_text())
     assert design["mass"]["source"] == "built" and design["mass"]["iterations"] >= 2
     fixed = load_spec(spec)
-    printed = sum(printed_mass(trimesh.load_mesh(tmp_path / "out" / "cad" / e["file"]),
-                               fixed.cad).mass * e["quantity"] for e in parts["parts"])
-    bought = sum(_catalogue_mass(c["name"], c["kind"]) for c in parts["assembly"]["components"]
-                 if c["kind"] != "bristles")
-    bristles = sum(c["mass_kg"] for c in parts["assembly"]["components"]
-                   if c["kind"] == "bristles")
+    printed = sum(
+        printed_mass(trimesh.load_mesh(tmp_path / "out" / "cad" / e["file"]), fixed.cad).mass
+        * e["quantity"]
+        for e in parts["parts"]
+    )
+    bought = sum(
+        _catalogue_mass(c["name"], c["kind"])
+        for c in parts["assembly"]["components"]
+        if c["kind"] != "bristles"
+    )
+    bristles = sum(c["mass_kg"] for c in parts["assembly"]["components"] if c["kind"] == "bristles")
     assert bristles < 0.2 * (printed + bought)
     assert design["mass"]["used_kg"] == pytest.approx(printed + bought + bristles, rel=0.01)

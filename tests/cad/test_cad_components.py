@@ -13,9 +13,18 @@ from brushdesign.components import SECTIONS, catalogue, components_mass, resolve
 from brushdesign.errors import SpecError
 from brushdesign.spec import load_spec, parse_spec
 
-HEAD_FIXED = ["--set", "motor.speed=9000rpm", "--set", "brush.inclination=40deg",
-              "--set", "brush.length=10mm", "--set", "brush.section.diameter=0.2mm",
-              "--set", "brush.bristles=600"]
+HEAD_FIXED = [
+    "--set",
+    "motor.speed=9000rpm",
+    "--set",
+    "brush.inclination=40deg",
+    "--set",
+    "brush.length=10mm",
+    "--set",
+    "brush.section.diameter=0.2mm",
+    "--set",
+    "brush.bristles=600",
+]
 
 
 def test_every_catalogue_number_has_a_source():
@@ -23,8 +32,9 @@ def test_every_catalogue_number_has_a_source():
     appears in that source line unless the entry marks it as estimated."""
     from importlib import resources
 
-    raw = yaml.safe_load(resources.files("brushdesign").joinpath("components.yaml")
-                         .read_text("utf-8"))
+    raw = yaml.safe_load(
+        resources.files("brushdesign").joinpath("components.yaml").read_text("utf-8")
+    )
     for section in SECTIONS.values():
         assert raw[section], section
         for name, entry in raw[section].items():
@@ -49,8 +59,9 @@ def test_spec_names_components_or_gives_them_inline(specs_dir):
     text = (specs_dir / "toothbrush-head.yaml").read_text()
     named = parse_spec(text + "components:\n  motor: coin-10x2.7\n  battery: cr1220\n")
     assert named.components.motor == catalogue()["motors"]["coin-10x2.7"]
-    inline = parse_spec(text + "components:\n  battery: {mass: 2 g, diameter: 12 mm, "
-                        "length: 2 mm, shape: coin}\n")
+    inline = parse_spec(
+        text + "components:\n  battery: {mass: 2 g, diameter: 12 mm, length: 2 mm, shape: coin}\n"
+    )
     assert inline.components.battery.mass == pytest.approx(0.002)
     assert inline.components.battery.size == pytest.approx((0.002, 0.012, 0.012))
     with pytest.raises(SpecError, match="unknown motor 'coin-10x3'.*did you mean"):
@@ -87,8 +98,9 @@ def test_defaults_are_listed_in_the_output(tmp_path, specs_dir, capsys):
     """Reference: the defaults chosen for the spec (resolve) named in parts.json and on
     stdout, marked as defaults."""
     out = tmp_path / "parts"
-    code = main(["cad", str(specs_dir / "toothbrush-head.yaml"), "-o", str(out), "--no-slice",
-                 *HEAD_FIXED])
+    code = main(
+        ["cad", str(specs_dir / "toothbrush-head.yaml"), "-o", str(out), "--no-slice", *HEAD_FIXED]
+    )
     assert code == 0
     text = capsys.readouterr().out
     chosen = json.loads((out / "parts.json").read_text())["assembly"]["chosen_components"]

@@ -13,8 +13,14 @@ from brushdesign.cad import write_parts
 from brushdesign.cli import main
 from brushdesign.io import OutputDir
 
-DIFFDRIVE_SETS = ["--set", "brush.length=6mm", "--set", "brush.inclination=45deg",
-                  "--set", "motor.speed=10000rpm"]
+DIFFDRIVE_SETS = [
+    "--set",
+    "brush.length=6mm",
+    "--set",
+    "brush.inclination=45deg",
+    "--set",
+    "motor.speed=10000rpm",
+]
 
 
 def test_same_input_same_bytes(tmp_path, head_design):
@@ -67,8 +73,7 @@ def test_cli_refuses_foreign_files_and_free_variables(tmp_path, specs_dir, capsy
     (tmp_path / "notes.txt").write_text("mine")
     assert main(["cad", spec, *DIFFDRIVE_SETS, "-o", str(tmp_path), "--no-slice"]) == 2
     assert "did not write" in capsys.readouterr().err
-    assert main(["cad", spec, *DIFFDRIVE_SETS, "-o", str(tmp_path), "--force",
-                 "--no-slice"]) == 0
+    assert main(["cad", spec, *DIFFDRIVE_SETS, "-o", str(tmp_path), "--force", "--no-slice"]) == 0
     assert (tmp_path / "notes.txt").read_text() == "mine"
     assert main(["cad", spec, "-o", str(tmp_path / "x"), "--no-slice"]) == 2
     assert "brush.length" in capsys.readouterr().err

@@ -18,18 +18,23 @@ from brushdesign.spec import Design
 
 @pytest.fixture(scope="module")
 def checked(head_design, diffdrive_design, paper_design):
-    return {name: check_parts(build_parts(design), design.spec)
-            for name, design in (("head", head_design), ("diffdrive", diffdrive_design),
-                                 ("paper", paper_design))}
+    return {
+        name: check_parts(build_parts(design), design.spec)
+        for name, design in (
+            ("head", head_design),
+            ("diffdrive", diffdrive_design),
+            ("paper", paper_design),
+        )
+    }
 
 
 def test_layouts_give_the_intended_parts(checked):
-    names = {key: [(part.name, part.quantity) for part, _, _ in value]
-             for key, value in checked.items()}
+    names = {
+        key: [(part.name, part.quantity) for part, _, _ in value] for key, value in checked.items()
+    }
     assert names["head"] == [("brush-mount", 1), ("body", 1)]
     assert names["diffdrive"] == [("body", 1), ("brush-mount", 2)]
-    assert names["paper"] == [("stewart-platform", 1), ("link", 3), ("crank", 3),
-                              ("main-body", 1)]
+    assert names["paper"] == [("stewart-platform", 1), ("link", 3), ("crank", 3), ("main-body", 1)]
 
 
 def test_every_part_is_a_printable_solid(checked):
@@ -102,9 +107,17 @@ def test_rods_get_one_hole_each(paper_design):
 
 
 def test_too_many_bristles_is_a_geometry_error(head_spec):
-    design = Design.from_spec(head_spec.with_values({
-        "motor.speed": 1000.0, "brush.inclination": math.radians(20), "brush.length": 0.01,
-        "brush.section.diameter": 0.0003, "brush.bristles": 1500}))
+    design = Design.from_spec(
+        head_spec.with_values(
+            {
+                "motor.speed": 1000.0,
+                "brush.inclination": math.radians(20),
+                "brush.length": 0.01,
+                "brush.section.diameter": 0.0003,
+                "brush.bristles": 1500,
+            }
+        )
+    )
     with pytest.raises(GeometryError) as info:
         build_parts(design)
     assert info.value.part == "brush-mount" and info.value.parameter == "brush.bristles"
@@ -145,7 +158,12 @@ def test_hole_axis_off_design_is_caught(head_spec):
 
     plate = box((0.02, 0.02, 0.004), (0, 0, 0.002))
     cutter = cylinder((0, 0, 0.002), (math.cos(0.7), 0, math.sin(0.7)), 0.03, 0.001)
-    part = Part("tilted", on_bed(plate - cutter), 1, "test",
-                holes=(Hole("h", cutter.original_id(), 0.002, 0.7 + math.radians(1)),))
+    part = Part(
+        "tilted",
+        on_bed(plate - cutter),
+        1,
+        "test",
+        holes=(Hole("h", cutter.original_id(), 0.002, 0.7 + math.radians(1)),),
+    )
     with pytest.raises(GeometryError, match="hole axis"):
         check_part(part, head_spec.cad)

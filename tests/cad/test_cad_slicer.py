@@ -9,8 +9,9 @@ from brushdesign.io import OutputDir
 
 pytestmark = [
     pytest.mark.slicer,
-    pytest.mark.skipif(slicer.find_slicer() is None,
-                       reason="prusa-slicer is not installed (CI installs it)"),
+    pytest.mark.skipif(
+        slicer.find_slicer() is None, reason="prusa-slicer is not installed (CI installs it)"
+    ),
 ]
 
 

@@ -43,8 +43,11 @@ def test_unbuildable_parts_keep_the_design(tmp_path, capsys, monkeypatch):
     assert design["status"] == "optimal"
     assert design["build"]["status"] == "not buildable"
     assert design["build"]["parameter"] == "robot.track_width"
-    smallest = float(design["build"]["message"].split("smallest track width that fits them is ")
-                     [1].split(" m")[0])
+    smallest = float(
+        design["build"]["message"]
+        .split("smallest track width that fits them is ")[1]
+        .split(" m")[0]
+    )
     assert smallest > 0.026
     report = (out / "report.html").read_text()
     assert "The parts cannot be built" in report

@@ -53,8 +53,7 @@ target:
 def reference_speed(omega, inclination, modulus=TRUE_MODULUS, unbalance=UNBALANCE):
     """v = w / (2 pi) * l (cos(a - th) - cos a), th = m r w^2 l^2 cos a / (3 E I) [m/s]."""
     omega, inclination = np.asarray(omega, float), np.asarray(inclination, float)
-    theta = unbalance * omega**2 * LENGTH**2 * np.cos(inclination) / (
-        3.0 * modulus * SECOND_MOMENT)
+    theta = unbalance * omega**2 * LENGTH**2 * np.cos(inclination) / (3.0 * modulus * SECOND_MOMENT)
     return omega / (2.0 * math.pi) * LENGTH * (np.cos(inclination - theta) - np.cos(inclination))
 
 

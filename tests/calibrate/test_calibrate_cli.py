@@ -13,8 +13,9 @@ import pytest
 from brushdesign.cli import main
 from brushdesign.spec.loader import load_spec
 
-_SPEC = importlib.util.spec_from_file_location("calibrate_bench_cli", Path(__file__).with_name(
-    "conftest.py"))
+_SPEC = importlib.util.spec_from_file_location(
+    "calibrate_bench_cli", Path(__file__).with_name("conftest.py")
+)
 bench = importlib.util.module_from_spec(_SPEC)
 _SPEC.loader.exec_module(bench)
 
@@ -39,15 +40,28 @@ def test_calibrate_json_and_calibrated_spec(files, tmp_path, capsys):
     code = main(["calibrate", str(spec), str(data), "--fit", MODULUS, "-o", str(out), "--json"])
     assert code == 0
     printed = json.loads(capsys.readouterr().out)
-    for key in ("parameters", "identifiable", "combinations", "correlation", "residual_rms_m_s",
-                "runs", "n_runs", "calibrated_spec"):
+    for key in (
+        "parameters",
+        "identifiable",
+        "combinations",
+        "correlation",
+        "residual_rms_m_s",
+        "runs",
+        "n_runs",
+        "calibrated_spec",
+    ):
         assert key in printed
     estimate = printed["parameters"][MODULUS]
     assert set(estimate) >= {"value", "initial", "std", "ci95"}
     assert estimate["ci95"][0] < bench.TRUE_MODULUS < estimate["ci95"][1]
     assert printed["n_runs"] == 12 and printed["identifiable"] is True
-    assert set(printed["runs"][0]) >= {"row", "measured_m_s", "predicted_m_s", "residual_m_s",
-                                       "within_model"}
+    assert set(printed["runs"][0]) >= {
+        "row",
+        "measured_m_s",
+        "predicted_m_s",
+        "residual_m_s",
+        "within_model",
+    }
     assert json.loads((out / "calibration.json").read_text()) == printed
     calibrated = Path(printed["calibrated_spec"])
     assert calibrated == out / "steel-rod-bench-calibrated.yaml"
@@ -79,9 +93,10 @@ def test_calibrate_out_of_reach_exit_three(files, tmp_path, capsys):
     """Speeds 1e4 times the numpy truth put the modulus on its bound: exit 3, what helps."""
     spec, data = files
     lines = data.read_text().splitlines()
-    scaled = [lines[0]] + [", ".join(c if i < 2 else repr(float(c) * 1e4)
-                                     for i, c in enumerate(line.split(", ")))
-                           for line in lines[1:]]
+    scaled = [lines[0]] + [
+        ", ".join(c if i < 2 else repr(float(c) * 1e4) for i, c in enumerate(line.split(", ")))
+        for line in lines[1:]
+    ]
     data.write_text("\n".join(scaled) + "\n")
     code = main(["calibrate", str(spec), str(data), "--fit", MODULUS, "-o", str(tmp_path / "o")])
     err = capsys.readouterr().err
@@ -91,8 +106,9 @@ def test_calibrate_out_of_reach_exit_three(files, tmp_path, capsys):
 
 def test_calibrate_bad_fit_path_exit_two(files, tmp_path, capsys):
     spec, data = files
-    code = main(["calibrate", str(spec), str(data), "--fit", "brush.colour",
-                 "-o", str(tmp_path / "o")])
+    code = main(
+        ["calibrate", str(spec), str(data), "--fit", "brush.colour", "-o", str(tmp_path / "o")]
+    )
     assert code == 2 and "not a parameter calibrate can fit" in capsys.readouterr().err
 
 
@@ -101,8 +117,18 @@ def test_bundled_example(tmp_path, capsys):
     material is a library name, so the calibrated spec writes it out as a mapping."""
     folder = Path(__file__).resolve().parents[2] / "examples" / "calibration"
     out = tmp_path / "sled"
-    code = main(["calibrate", str(folder / "sled-bot.yaml"), str(folder / "runs.csv"),
-                 "--fit", MODULUS, "-o", str(out), "--json"])
+    code = main(
+        [
+            "calibrate",
+            str(folder / "sled-bot.yaml"),
+            str(folder / "runs.csv"),
+            "--fit",
+            MODULUS,
+            "-o",
+            str(out),
+            "--json",
+        ]
+    )
     printed = json.loads(capsys.readouterr().out)
     assert code == 0
     low, high = printed["parameters"][MODULUS]["ci95"]
@@ -110,7 +136,8 @@ def test_bundled_example(tmp_path, capsys):
     assert [run["within_model"] for run in printed["runs"]] == [True] * 12 + [False]
     fitted = load_spec(out / "sled-bot-calibrated.yaml")
     assert fitted.brush.material.youngs_modulus == pytest.approx(
-        printed["parameters"][MODULUS]["value"], rel=1e-6)
+        printed["parameters"][MODULUS]["value"], rel=1e-6
+    )
     assert fitted.brush.material.density == pytest.approx(1140.0)
 
 
@@ -133,14 +160,26 @@ def test_calibrate_from_raw_tracks(tmp_path, capsys):
         v = float(bench.reference_speed(w, a))
         x = v * t + 0.1 * v * rng.standard_normal(t.size)
         y = 0.1 * v * rng.standard_normal(t.size)
-        rows = ["t [s], x [um], y [um]"] + [f"{a_!r}, {b * 1e6!r}, {c * 1e6!r}" for a_, b, c
-                                            in zip(t.tolist(), x.tolist(), y.tolist(),
-                                                   strict=True)]
+        rows = ["t [s], x [um], y [um]"] + [
+            f"{a_!r}, {b * 1e6!r}, {c * 1e6!r}"
+            for a_, b, c in zip(t.tolist(), x.tolist(), y.tolist(), strict=True)
+        ]
         (folder / f"run{k:02d}.csv").write_text("\n".join(rows) + "\n")
         (folder / f"run{k:02d}.yaml").write_text(
-            f"motor.speed: {float(w)!r} rad/s\nbrush.inclination: {math.degrees(a)!r} deg\n")
-    code = main(["calibrate", str(spec), str(folder), "--fit", MODULUS,
-                 "-o", str(tmp_path / "out"), "--json"])
+            f"motor.speed: {float(w)!r} rad/s\nbrush.inclination: {math.degrees(a)!r} deg\n"
+        )
+    code = main(
+        [
+            "calibrate",
+            str(spec),
+            str(folder),
+            "--fit",
+            MODULUS,
+            "-o",
+            str(tmp_path / "out"),
+            "--json",
+        ]
+    )
     printed = json.loads(capsys.readouterr().out)
     assert code == 0 and printed["n_runs"] == 12 and printed["data"]["kind"] == "tracks"
     estimate = printed["parameters"][MODULUS]

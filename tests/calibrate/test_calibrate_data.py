@@ -14,8 +14,9 @@ from brushdesign.calibrate.data import read_table, read_tracks, track_speed
 from brushdesign.cli import main
 from brushdesign.errors import InputError
 
-_SPEC = importlib.util.spec_from_file_location("calibrate_bench_data", Path(__file__).with_name(
-    "conftest.py"))
+_SPEC = importlib.util.spec_from_file_location(
+    "calibrate_bench_data", Path(__file__).with_name("conftest.py")
+)
 bench = importlib.util.module_from_spec(_SPEC)
 _SPEC.loader.exec_module(bench)
 
@@ -38,28 +39,43 @@ def test_track_speed_within_its_uncertainty():
     speed, std, used = track_speed(t, x, y, steady_after=0.6)
     assert abs(speed - 0.03) < 2 * std
     assert 0 < std < 1e-3 and used < t.size
-    hits = sum(abs(v - 0.03) < 1.96 * s for v, s, _ in
-               (track_speed(*_track(seed), steady_after=0.6) for seed in range(300)))
+    hits = sum(
+        abs(v - 0.03) < 1.96 * s
+        for v, s, _ in (track_speed(*_track(seed), steady_after=0.6) for seed in range(300))
+    )
     assert 0.90 <= hits / 300 <= 0.99
 
 
-def _write_track(folder: Path, name: str, seed: int, speed: float, settings: str,
-                 units=("s", "mm", "mm")) -> None:
+def _write_track(
+    folder: Path, name: str, seed: int, speed: float, settings: str, units=("s", "mm", "mm")
+) -> None:
     t, x, y = _track(seed, speed=speed)
     scale = {"s": 1.0, "mm": 1e3, "m": 1.0, "rpm": 1.0}
     lines = [f"t [{units[0]}], x [{units[1]}], y [{units[2]}]"]
-    lines += [f"{a!r}, {b * scale[units[1]]!r}, {c * scale[units[2]]!r}"
-              for a, b, c in zip(t.tolist(), x.tolist(), y.tolist(), strict=True)]
+    lines += [
+        f"{a!r}, {b * scale[units[1]]!r}, {c * scale[units[2]]!r}"
+        for a, b, c in zip(t.tolist(), x.tolist(), y.tolist(), strict=True)
+    ]
     (folder / f"{name}.csv").write_text("\n".join(lines) + "\n")
     (folder / f"{name}.yaml").write_text(settings)
 
 
 def test_track_folder(tmp_path):
     """Reference: the speeds the tracks were drawn with; settings come from each YAML."""
-    _write_track(tmp_path, "run-a", 1, 0.02, "motor.speed: 6000 rpm\nbrush.inclination: 40 deg\n"
-                 "steady_after: 0.6 s\n")
-    _write_track(tmp_path, "run-b", 2, 0.04, "motor.speed: 9000 rpm\nbrush.inclination: 40 deg\n"
-                 "steady_after: 600 ms\n")
+    _write_track(
+        tmp_path,
+        "run-a",
+        1,
+        0.02,
+        "motor.speed: 6000 rpm\nbrush.inclination: 40 deg\nsteady_after: 0.6 s\n",
+    )
+    _write_track(
+        tmp_path,
+        "run-b",
+        2,
+        0.04,
+        "motor.speed: 9000 rpm\nbrush.inclination: 40 deg\nsteady_after: 600 ms\n",
+    )
     data = read_tracks(tmp_path)
     assert data.kind == "tracks" and len(data.runs) == 2
     for run, truth in zip(data.runs, (0.02, 0.04), strict=True):
@@ -71,13 +87,15 @@ def test_track_folder(tmp_path):
 def test_table_units_are_converted(tmp_path):
     """Reference: unit conversions by hand (rpm -> rad/s, deg -> rad, cm/s -> m/s, g -> kg)."""
     path = tmp_path / "runs.csv"
-    path.write_text("# bench runs\nmotor.speed [rpm], brush.inclination [deg], robot.mass [g], "
-                    "velocity [cm/s]\n6000, 45, 50, 1.5\n\n9000, 30, 60, 2.5\n")
+    path.write_text(
+        "# bench runs\nmotor.speed [rpm], brush.inclination [deg], robot.mass [g], "
+        "velocity [cm/s]\n6000, 45, 50, 1.5\n\n9000, 30, 60, 2.5\n"
+    )
     data = read_table(path)
     first = data.runs[0]
-    assert first.settings == pytest.approx({"motor.speed": 200 * math.pi,
-                                            "brush.inclination": math.pi / 4,
-                                            "robot.mass": 0.05})
+    assert first.settings == pytest.approx(
+        {"motor.speed": 200 * math.pi, "brush.inclination": math.pi / 4, "robot.mass": 0.05}
+    )
     assert first.velocity == pytest.approx(0.015) and first.velocity_std is None
     assert [run.row for run in data.runs] == [1, 2]
 
@@ -85,16 +103,24 @@ def test_table_units_are_converted(tmp_path):
 _GOOD_HEADER = "motor.speed [rpm], brush.inclination [deg], velocity [cm/s]"
 
 BAD_TABLES = {
-    "unknown column": ("motor.sped [rpm], brush.inclination [deg], velocity [cm/s]\n"
-                       "6000, 45, 1.0\n", "unknown column 'motor.sped'"),
-    "unit mismatch": ("motor.speed [rpm], brush.inclination [deg], velocity [rpm]\n"
-                      "6000, 45, 1.0\n", "not a unit of velocity"),
-    "missing unit": ("motor.speed, brush.inclination [deg], velocity [cm/s]\n6000, 45, 1.0\n",
-                     "needs its unit"),
+    "unknown column": (
+        "motor.sped [rpm], brush.inclination [deg], velocity [cm/s]\n6000, 45, 1.0\n",
+        "unknown column 'motor.sped'",
+    ),
+    "unit mismatch": (
+        "motor.speed [rpm], brush.inclination [deg], velocity [rpm]\n6000, 45, 1.0\n",
+        "not a unit of velocity",
+    ),
+    "missing unit": (
+        "motor.speed, brush.inclination [deg], velocity [cm/s]\n6000, 45, 1.0\n",
+        "needs its unit",
+    ),
     "not finite": (f"{_GOOD_HEADER}\n6000, 45, nan\n7000, 45, 1.0\n", "not a finite number"),
     "infinite": (f"{_GOOD_HEADER}\n6000, inf, 1.0\n7000, 45, 1.0\n", "not a finite number"),
-    "duplicated run": (f"{_GOOD_HEADER}\n6000, 45, 1.0\n7000, 45, 1.2\n6000, 45, 1.0\n",
-                       "duplicates run 1"),
+    "duplicated run": (
+        f"{_GOOD_HEADER}\n6000, 45, 1.0\n7000, 45, 1.2\n6000, 45, 1.0\n",
+        "duplicates run 1",
+    ),
     "out of range": (f"{_GOOD_HEADER}\n6000, 95, 1.0\n", "brush.inclination"),
     "no velocity": ("motor.speed [rpm], brush.inclination [deg]\n6000, 45\n", "no 'velocity"),
     "ragged row": (f"{_GOOD_HEADER}\n6000, 45\n", "has 2 cells"),
@@ -113,14 +139,25 @@ def test_bad_table_is_refused(case, tmp_path):
     assert str(path) in str(info.value)
 
 
-@pytest.mark.parametrize("case", ["unknown column", "unit mismatch", "not finite",
-                                  "duplicated run", "fewer runs than parameters"])
+@pytest.mark.parametrize(
+    "case",
+    [
+        "unknown column",
+        "unit mismatch",
+        "not finite",
+        "duplicated run",
+        "fewer runs than parameters",
+    ],
+)
 def test_bad_data_exit_two(case, tmp_path, capsys):
     """Each bad-data case through the command line: exit 2 and exactly one line on stderr."""
     spec = tmp_path / "bench.yaml"
     spec.write_text(bench.BENCH_YAML)
-    text = (f"{_GOOD_HEADER}\n6000, 45, 1.0\n" if case == "fewer runs than parameters"
-            else BAD_TABLES[case][0])
+    text = (
+        f"{_GOOD_HEADER}\n6000, 45, 1.0\n"
+        if case == "fewer runs than parameters"
+        else BAD_TABLES[case][0]
+    )
     data = tmp_path / "runs.csv"
     data.write_text(text)
     code = main(["calibrate", str(spec), str(data), "-o", str(tmp_path / "out")])

@@ -15,8 +15,9 @@ from brushdesign.errors import InfeasibleError
 from brushdesign.physics.evaluate import evaluate
 from brushdesign.spec import Design
 
-_SPEC = importlib.util.spec_from_file_location("calibrate_bench", Path(__file__).with_name(
-    "conftest.py"))
+_SPEC = importlib.util.spec_from_file_location(
+    "calibrate_bench", Path(__file__).with_name("conftest.py")
+)
 bench = importlib.util.module_from_spec(_SPEC)
 _SPEC.loader.exec_module(bench)
 
@@ -35,8 +36,9 @@ def test_bench_model_is_the_published_speed(bench_spec):
     the bench (true modulus) equals it, so the synthetic data test the fit, not the model."""
     omega, alpha = bench.grid()
     for w, a in zip(omega, alpha, strict=True):
-        spec = bench_spec.with_values({"motor.speed": w, "brush.inclination": a,
-                                       MODULUS: bench.TRUE_MODULUS})
+        spec = bench_spec.with_values(
+            {"motor.speed": w, "brush.inclination": a, MODULUS: bench.TRUE_MODULUS}
+        )
         performance = evaluate(Design.from_spec(spec))
         assert performance.regime == "I" and performance.regime1["within_model"]
         got = performance.regime1["velocity_quasi_static_m_s"]
@@ -115,8 +117,9 @@ def test_outlier_is_flagged(tmp_path, bench_spec):
     cells = lines[6].split(", ")
     cells[2] = repr(float(cells[2]) * 1.5)
     lines[6] = ", ".join(cells)
-    result = calibrate(bench_spec, _measurements(tmp_path, 9, text="\n".join(lines) + "\n"),
-                       (MODULUS,))
+    result = calibrate(
+        bench_spec, _measurements(tmp_path, 9, text="\n".join(lines) + "\n"), (MODULUS,)
+    )
     flagged = [run.row for run in result.runs if run.outlier]
     assert flagged == [6]
 
@@ -125,12 +128,12 @@ def test_parameter_on_bound_is_out_of_reach(tmp_path, bench_spec):
     """Reference: speeds 1e4 times the numpy truth need a modulus 1e4 times smaller, past
     the factor-100 bound."""
     lines = bench.table_csv(1).splitlines()
-    scaled = [lines[0]] + [", ".join(c if i < 2 else repr(float(c) * 1e4)
-                                     for i, c in enumerate(line.split(", ")))
-                           for line in lines[1:]]
+    scaled = [lines[0]] + [
+        ", ".join(c if i < 2 else repr(float(c) * 1e4) for i, c in enumerate(line.split(", ")))
+        for line in lines[1:]
+    ]
     with pytest.raises(InfeasibleError, match="bound"):
-        calibrate(bench_spec, _measurements(tmp_path, 1, text="\n".join(scaled) + "\n"),
-                  (MODULUS,))
+        calibrate(bench_spec, _measurements(tmp_path, 1, text="\n".join(scaled) + "\n"), (MODULUS,))
 
 
 def test_least_squares_matches_closed_form():
@@ -141,8 +144,9 @@ def test_least_squares_matches_closed_form():
     t = np.linspace(0, 1, 30)
     y = 0.3 + 1.7 * t + 0.01 * rng.standard_normal(t.size)
     design = np.column_stack([np.ones_like(t), t])
-    solution = least_squares(lambda q: (design @ q - y, design), np.zeros(2),
-                             -10 * np.ones(2), 10 * np.ones(2))
+    solution = least_squares(
+        lambda q: (design @ q - y, design), np.zeros(2), -10 * np.ones(2), 10 * np.ones(2)
+    )
     expected = np.linalg.lstsq(design, y, rcond=None)[0]
     assert solution.converged
     np.testing.assert_allclose(solution.q, expected, rtol=1e-9)
@@ -185,5 +189,4 @@ def test_symbolic_model_matches_the_float_model(tmp_path, bench_spec):
     roundoff = 8 * np.finfo(float).eps * bench_spec.brush.length * omega / (2 * math.pi) / h
     for j in range(3):
         column = (4 * central(j, h / 2) - central(j, h)) / 3
-        np.testing.assert_allclose(jacobian[:, j], column, rtol=1e-5,
-                                   atol=float(roundoff.max()))
+        np.testing.assert_allclose(jacobian[:, j], column, rtol=1e-5, atol=float(roundoff.max()))

@@ -20,8 +20,9 @@ from brushdesign.physics.evaluate import evaluate
 from brushdesign.report.render import render_report
 from brushdesign.spec import Design, parse_spec
 
-_SPEC = importlib.util.spec_from_file_location("calibrate_bench_report", Path(__file__).with_name(
-    "conftest.py"))
+_SPEC = importlib.util.spec_from_file_location(
+    "calibrate_bench_report", Path(__file__).with_name("conftest.py")
+)
 bench = importlib.util.module_from_spec(_SPEC)
 _SPEC.loader.exec_module(bench)
 
@@ -35,13 +36,24 @@ def _design_file(folder: Path) -> Path:
     predicted = performance.to_json()
     margins = fixed_margins(spec, performance)  # what optimize stores (the loader recomputes)
     document = {
-        "tool": "brushdesign", "version": __version__, "format": 1, "status": "optimal",
-        "name": spec.name, "design": Design.from_spec(spec).values(), "values": {},
-        "predicted": predicted, "margins": margins,
-        "binding_constraints": [min(margins, key=margins.get)], "sensitivities": [],
-        "solver": {"name": "ipopt", "status": "Solve_Succeeded"}, "objective": {},
-        "spec": {"source": "bench.yaml", "text": bench.BENCH_YAML,
-                 "sha256": hashlib.sha256(bench.BENCH_YAML.encode()).hexdigest()},
+        "tool": "brushdesign",
+        "version": __version__,
+        "format": 1,
+        "status": "optimal",
+        "name": spec.name,
+        "design": Design.from_spec(spec).values(),
+        "values": {},
+        "predicted": predicted,
+        "margins": margins,
+        "binding_constraints": [min(margins, key=margins.get)],
+        "sensitivities": [],
+        "solver": {"name": "ipopt", "status": "Solve_Succeeded"},
+        "objective": {},
+        "spec": {
+            "source": "bench.yaml",
+            "text": bench.BENCH_YAML,
+            "sha256": hashlib.sha256(bench.BENCH_YAML.encode()).hexdigest(),
+        },
         "files": {"design": "design.json", "report": "report.html", "cad": "cad"},
     }
     return OutputDir(folder).write_json("design.json", document)
@@ -63,14 +75,20 @@ def test_calibrate_design_file_and_report(tmp_path, capsys):
     fitted = printed["parameters"][MODULUS]["value"]
     alpha, omega = math.radians(45.0), 5000 * 2 * math.pi / 60
     assert moved["original_model_velocity_m_s"] == pytest.approx(
-        float(bench.reference_speed(omega, alpha, modulus=150e9)), rel=2e-3)
+        float(bench.reference_speed(omega, alpha, modulus=150e9)), rel=2e-3
+    )
     assert moved["calibrated_model_velocity_m_s"] == pytest.approx(
-        float(bench.reference_speed(omega, alpha, modulus=fitted)), rel=2e-3)
+        float(bench.reference_speed(omega, alpha, modulus=fitted)), rel=2e-3
+    )
     assert "original_velocity_m_s" in moved and "calibrated_velocity_m_s" in moved
     assert moved["relative_change"] < 0  # the true rod is stiffer than the guess
     html = render_report(design)
-    for needle in ("fig-calibration-measured", "fig-calibration-residuals",
-                   "every fitted parameter is identifiable", MODULUS):
+    for needle in (
+        "fig-calibration-measured",
+        "fig-calibration-residuals",
+        "every fitted parameter is identifiable",
+        MODULUS,
+    ):
         assert needle in html
     assert render_report(design) == html  # same inputs, same bytes
 

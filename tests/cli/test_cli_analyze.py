@@ -10,8 +10,14 @@ import pytest
 from brushdesign.cli import main
 from brushdesign.physics.regime1 import GRAVITY
 
-FIXED = ["--set", "motor.speed=2100rpm", "--set", "brush.inclination=75deg",
-         "--set", "brush.length=6.8mm"]
+FIXED = [
+    "--set",
+    "motor.speed=2100rpm",
+    "--set",
+    "brush.inclination=75deg",
+    "--set",
+    "brush.length=6.8mm",
+]
 
 
 def _line_of(text: str, needle: str) -> int:
@@ -41,25 +47,70 @@ CATALOGUE = [
     ("wrong-dimension", "mass: 40 g", "mass: 40 mm", "robot.mass", "expected mass", "mass:"),
     ("negative-mass", "mass: 40 g", "mass: -40 g", "robot.mass", "out of range", "mass:"),
     ("bare-number", "mass: 40 g", "mass: 40", "robot.mass", "has no unit", "mass:"),
-    ("inclination-0", "inclination: {min: 15 deg, max: 75 deg}", "inclination: 0 deg",
-     "brush.inclination", "out of range", "inclination:"),
-    ("inclination-90", "inclination: {min: 15 deg, max: 75 deg}", "inclination: 90 deg",
-     "brush.inclination", "out of range", "inclination:"),
-    ("min-above-max", "length: {min: 4 mm, max: 25 mm}", "length: {min: 25 mm, max: 4 mm}",
-     "brush.length", "greater than max", "length: {min"),
-    ("missing-field", "  layout: differential\n", "", "robot", "missing field 'robot.layout'",
-     "robot:"),
-    ("ambiguous-hz", "speed: {min: 600 rpm, max: 6000 rpm}", "speed: 200 Hz", "motor.speed",
-     "ambiguous", "speed:"),
-    ("duplicate-key", "  mass: 40 g", "  mass: 40 g\n  mass: 70 g", "robot.mass", "twice",
-     "mass: 70 g"),
-    ("unknown-material", "material: nylon-6", "material: nylon6", "brush.material",
-     "did you mean 'nylon-6'", "material:"),
+    (
+        "inclination-0",
+        "inclination: {min: 15 deg, max: 75 deg}",
+        "inclination: 0 deg",
+        "brush.inclination",
+        "out of range",
+        "inclination:",
+    ),
+    (
+        "inclination-90",
+        "inclination: {min: 15 deg, max: 75 deg}",
+        "inclination: 90 deg",
+        "brush.inclination",
+        "out of range",
+        "inclination:",
+    ),
+    (
+        "min-above-max",
+        "length: {min: 4 mm, max: 25 mm}",
+        "length: {min: 25 mm, max: 4 mm}",
+        "brush.length",
+        "greater than max",
+        "length: {min",
+    ),
+    (
+        "missing-field",
+        "  layout: differential\n",
+        "",
+        "robot",
+        "missing field 'robot.layout'",
+        "robot:",
+    ),
+    (
+        "ambiguous-hz",
+        "speed: {min: 600 rpm, max: 6000 rpm}",
+        "speed: 200 Hz",
+        "motor.speed",
+        "ambiguous",
+        "speed:",
+    ),
+    (
+        "duplicate-key",
+        "  mass: 40 g",
+        "  mass: 40 g\n  mass: 70 g",
+        "robot.mass",
+        "twice",
+        "mass: 70 g",
+    ),
+    (
+        "unknown-material",
+        "material: nylon-6",
+        "material: nylon6",
+        "brush.material",
+        "did you mean 'nylon-6'",
+        "material:",
+    ),
 ]
 
 
-@pytest.mark.parametrize(("name", "old", "new", "path", "words", "marker"), CATALOGUE,
-                         ids=[case[0] for case in CATALOGUE])
+@pytest.mark.parametrize(
+    ("name", "old", "new", "path", "words", "marker"),
+    CATALOGUE,
+    ids=[case[0] for case in CATALOGUE],
+)
 def test_bad_field_catalogue(capsys, tmp_path, specs_dir, name, old, new, path, words, marker):
     """Reference: the documented bad-input list; file, line, field path, what is wrong."""
     text = (specs_dir / "toothbrush-diffdrive.yaml").read_text()
@@ -81,8 +132,12 @@ def test_bad_field_catalogue(capsys, tmp_path, specs_dir, name, old, new, path, 
     ("name", "content", "words", "line"),
     [
         ("malformed", b"name: x\nrobot: [1, 2\n", "malformed YAML", 3),
-        ("python-tag", b"name: !!python/object/apply:os.system ['echo hi']\n",
-         "tags that build objects", 1),
+        (
+            "python-tag",
+            b"name: !!python/object/apply:os.system ['echo hi']\n",
+            "tags that build objects",
+            1,
+        ),
         ("alias", b"name: &a x\nrobot: *a\n", "anchors and aliases", 1),
         ("empty", b"", "empty", None),
         ("comments-only", b"# nothing here\n", "empty", None),
@@ -140,10 +195,13 @@ def test_range_left_is_named(capsys, specs_dir):
     with its line in the spec."""
     spec = specs_dir / "toothbrush-diffdrive.yaml"
     line = _line_of(spec.read_text(), "  length: {min")
-    status, _, err = _run(capsys, ["analyze", str(spec), "--set", "motor.speed=9000rpm",
-                                   "--set", "brush.inclination=30deg"])
-    _assert_one_line_error(status, err, f"{spec}:{line}:", "brush.length:", "is a range",
-                           "--set brush.length=")
+    status, _, err = _run(
+        capsys,
+        ["analyze", str(spec), "--set", "motor.speed=9000rpm", "--set", "brush.inclination=30deg"],
+    )
+    _assert_one_line_error(
+        status, err, f"{spec}:{line}:", "brush.length:", "is a range", "--set brush.length="
+    )
 
 
 def test_usage_errors_are_one_line(capsys):
@@ -162,8 +220,13 @@ def _analyze_json(capsys, spec, *sets):
     return json.loads(out)
 
 
-REQUIRED = ["velocity_m_s", "natural_frequency_rad_s", "liftoff_ratio", "stress_safety_factor",
-            "regime"]
+REQUIRED = [
+    "velocity_m_s",
+    "natural_frequency_rad_s",
+    "liftoff_ratio",
+    "stress_safety_factor",
+    "regime",
+]
 
 
 def test_json_fields_and_consistency(capsys, specs_dir):
@@ -173,12 +236,24 @@ def test_json_fields_and_consistency(capsys, specs_dir):
     ``sqrt(K / (M_s + 17/35 M_b))``, ``F l^2 cos a / (3 E I)``, the sag under ``M_s g`` and
     the step at the loaded inclination."""
     data = _analyze_json(capsys, specs_dir / "toothbrush-diffdrive.yaml", *FIXED[1::2])
-    for key in (*REQUIRED, "modes", "frequency_ratio", "above_first_mode", "within_model",
-                "outside_model_reason", "slips"):
+    for key in (
+        *REQUIRED,
+        "modes",
+        "frequency_ratio",
+        "above_first_mode",
+        "within_model",
+        "outside_model_reason",
+        "slips",
+    ):
         assert key in data
     regime1 = data["regime1"]
-    for key in ("velocity_quasi_static_m_s", "velocity_resonant_m_s", "bend_angle_rad",
-                "bend_angle_dynamic_rad", "sag_angle_rad"):
+    for key in (
+        "velocity_quasi_static_m_s",
+        "velocity_resonant_m_s",
+        "bend_angle_rad",
+        "bend_angle_dynamic_rad",
+        "sag_angle_rad",
+    ):
         assert key in regime1
     for key in ("peak_angle_rad", "steps_per_second", "velocity_m_s"):
         assert key in data["regime2"]
@@ -194,7 +269,8 @@ def test_json_fields_and_consistency(capsys, specs_dir):
     share = 0.020
     assert data["liftoff_ratio"] == pytest.approx(1e-6 * omega**2 / (share * GRAVITY))
     assert data["modes"]["brush_rad_s"] == pytest.approx(
-        math.sqrt(6 * EI / (brush_mass * length**3)))
+        math.sqrt(6 * EI / (brush_mass * length**3))
+    )
     body = math.sqrt(3 * EI / length**3 / (share + 17 / 35 * brush_mass))
     assert data["natural_frequency_rad_s"] == pytest.approx(body, rel=1e-3)
     assert data["modes"]["body_rad_s"] == data["natural_frequency_rad_s"]
@@ -206,25 +282,35 @@ def test_json_fields_and_consistency(capsys, specs_dir):
     assert data["margins"]["sag"] == pytest.approx(math.radians(8) / sag)
     loaded = alpha - sag
     assert regime1["velocity_quasi_static_m_s"] == pytest.approx(
-        omega / (2 * math.pi) * length * (math.cos(loaded - theta) - math.cos(loaded)))
-    assert data["stress_safety_factor"] == pytest.approx(70e6 / (3 * 2.5e9 * 1.5e-4 * (max(
-        theta, regime1["bend_angle_dynamic_rad"]) + sag) / length))
+        omega / (2 * math.pi) * length * (math.cos(loaded - theta) - math.cos(loaded))
+    )
+    assert data["stress_safety_factor"] == pytest.approx(
+        70e6 / (3 * 2.5e9 * 1.5e-4 * (max(theta, regime1["bend_angle_dynamic_rad"]) + sag) / length)
+    )
 
 
 def test_json_model_switch(capsys, specs_dir):
     """Reference: the quasi-static model's validity ``w <= w_b / 3``: switched to it, the
     design at its first mode is outside the model, with no speed and the reason."""
     spec = specs_dir / "toothbrush-diffdrive.yaml"
-    data = _analyze_json(capsys, spec, *FIXED[1::2], "model=quasi-static",
-                         "target.resonance=false")
+    data = _analyze_json(capsys, spec, *FIXED[1::2], "model=quasi-static", "target.resonance=false")
     assert data["model"] == "quasi-static"
     assert data["velocity_m_s"] is None and data["within_model"] is False
     assert "quasi_static_ratio" in data["outside_model_reason"]
     assert data["margins"]["quasi_static"] < 1
-    assert data["regime1"]["velocity_quasi_static_m_s"] != data["regime1"][
-        "velocity_resonant_m_s"]
-    status, out, _ = _run(capsys, ["analyze", str(spec), *FIXED, "--set", "model=quasi-static",
-                                   "--set", "target.resonance=false"])
+    assert data["regime1"]["velocity_quasi_static_m_s"] != data["regime1"]["velocity_resonant_m_s"]
+    status, out, _ = _run(
+        capsys,
+        [
+            "analyze",
+            str(spec),
+            *FIXED,
+            "--set",
+            "model=quasi-static",
+            "--set",
+            "target.resonance=false",
+        ],
+    )
     assert status == 0 and "outside the model:" in out
 
 
@@ -246,9 +332,16 @@ def test_json_regime2_only_with_its_geometry(capsys, tmp_path, specs_dir):
     [
         ("paper-fully-actuated.yaml", ["motor.speed=8000rpm", "brush.inclination=75deg"]),
         ("toothbrush-diffdrive.yaml", FIXED[1::2]),
-        ("toothbrush-head.yaml", ["motor.speed=2950rpm", "brush.inclination=74deg",
-                                  "brush.length=6.2mm", "brush.section.diameter=0.17mm",
-                                  "brush.bristles=750"]),
+        (
+            "toothbrush-head.yaml",
+            [
+                "motor.speed=2950rpm",
+                "brush.inclination=74deg",
+                "brush.length=6.2mm",
+                "brush.section.diameter=0.17mm",
+                "brush.bristles=750",
+            ],
+        ),
     ],
 )
 def test_bundled_specs_give_sane_numbers(capsys, specs_dir, name, sets):

@@ -16,12 +16,21 @@ HEAVY = ("casadi", "scipy.stats", "trimesh", "plotly", "numba", "dask", "SALib",
 
 
 def _loaded_after(argv: list[str]) -> list[str]:
-    code = ("import sys, json\nfrom brushdesign.cli import main\n"
-            f"main({argv!r})\n"
-            f"print(json.dumps([m for m in {HEAVY!r} if m in sys.modules]))")
+    code = (
+        "import sys, json\nfrom brushdesign.cli import main\n"
+        f"main({argv!r})\n"
+        f"print(json.dumps([m for m in {HEAVY!r} if m in sys.modules]))"
+    )
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         env=env, cwd=ROOT, timeout=120, check=True)
+    out = subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=ROOT,
+        timeout=120,
+        check=True,
+    )
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 

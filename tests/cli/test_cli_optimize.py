@@ -14,8 +14,19 @@ FLAGS = ["--no-cad", "--no-report"]
 def test_optimize_json_and_analyze_reproduce(tmp_path, specs_dir, capsys):
     """Reference: analyze --json of the written design.json equals the stored predictions."""
     out = tmp_path / "out"
-    assert main(["optimize", str(specs_dir / "toothbrush-diffdrive.yaml"), "-o", str(out),
-                 "--json", *FLAGS]) == 0
+    assert (
+        main(
+            [
+                "optimize",
+                str(specs_dir / "toothbrush-diffdrive.yaml"),
+                "-o",
+                str(out),
+                "--json",
+                *FLAGS,
+            ]
+        )
+        == 0
+    )
     summary = json.loads(capsys.readouterr().out)
     assert summary["status"] == "optimal"
     assert {"brush_length_m", "inclination_rad", "motor_speed_rad_s"} <= set(summary["design"])
@@ -32,13 +43,17 @@ def test_same_spec_gives_byte_identical_design_json(tmp_path, specs_dir):
     assert main(["optimize", spec, "-o", str(tmp_path / "a"), *FLAGS]) == 0
     assert main(["optimize", spec, "-o", str(tmp_path / "b"), *FLAGS]) == 0
     assert (tmp_path / "a" / "design.json").read_bytes() == (
-        tmp_path / "b" / "design.json").read_bytes()
+        tmp_path / "b" / "design.json"
+    ).read_bytes()
 
 
 def test_infeasible_spec_exits_3_and_names_the_binding_constraint(tmp_path, specs_dir, capsys):
     """Reference: the lift-off bound sqrt(M g / (1.5 m r)) of a spec whose target needs more."""
-    text = (specs_dir / "toothbrush-diffdrive.yaml").read_text().replace(
-        "velocity: 1 cm/s", "velocity: 300 cm/s")
+    text = (
+        (specs_dir / "toothbrush-diffdrive.yaml")
+        .read_text()
+        .replace("velocity: 1 cm/s", "velocity: 300 cm/s")
+    )
     spec = tmp_path / "fast.yaml"
     spec.write_text(text)
     out = tmp_path / "out"
@@ -72,8 +87,9 @@ def test_default_output_folder_uses_the_safe_name(tmp_path, specs_dir, monkeypat
     assert (tmp_path / "reports" / "toothbrush-diffdrive" / "design.json").is_file()
 
 
-def test_printed_parts_heavier_than_the_robot_are_reported(tmp_path, specs_dir, capsys,
-                                                          monkeypatch):
+def test_printed_parts_heavier_than_the_robot_are_reported(
+    tmp_path, specs_dir, capsys, monkeypatch
+):
     """Reference: the built mass in ``parts.json`` (printed parts at the print settings +
     components + bristles) against the spec's ``robot.mass``; a 4 g toothbrush head cannot
     carry its own parts, so the design fails the named constraint ``mass_closure`` (exit 3)
@@ -85,8 +101,9 @@ def test_printed_parts_heavier_than_the_robot_are_reported(tmp_path, specs_dir, 
     monkeypatch.setattr(slicer, "find_slicer", lambda: None)
     spec = tmp_path / "light.yaml"
     # the bundled head leaves robot.mass out (mass closure); give it one, at 4 g
-    text = re.sub(r"^  mass: .*\n", "", (specs_dir / "toothbrush-head.yaml").read_text(),
-                  flags=re.MULTILINE)
+    text = re.sub(
+        r"^  mass: .*\n", "", (specs_dir / "toothbrush-head.yaml").read_text(), flags=re.MULTILINE
+    )
     text, count = re.subn(r"^robot:\n", "robot:\n  mass: 4 g\n", text, flags=re.MULTILINE)
     assert count == 1
     spec.write_text(text)

@@ -11,18 +11,43 @@ from brushdesign.cli.swarm import parse_density, parse_domain
 from brushdesign.control.coverage import GaussianDensity
 from brushdesign.errors import SpecError
 
-FIXED = ["--set", "motor.speed=10000rpm", "--set", "brush.inclination=45deg",
-         "--set", "brush.length=6mm"]
+FIXED = [
+    "--set",
+    "motor.speed=10000rpm",
+    "--set",
+    "brush.inclination=45deg",
+    "--set",
+    "brush.length=6mm",
+]
 
 
 def test_json_and_saved_run(specs_dir, tmp_path, capsys):
     spec = str(specs_dir / "toothbrush-diffdrive.yaml")
-    argv = ["swarm", spec, *FIXED, "--robots", "6", "--steps", "15", "--seed", "3",
-            "--density", "gaussian:x=0.3m,y=0.4m,sigma=0.2m", "--json"]
+    argv = [
+        "swarm",
+        spec,
+        *FIXED,
+        "--robots",
+        "6",
+        "--steps",
+        "15",
+        "--seed",
+        "3",
+        "--density",
+        "gaussian:x=0.3m,y=0.4m,sigma=0.2m",
+        "--json",
+    ]
     assert main([*argv, "-o", str(tmp_path / "a")]) == 0
     summary = json.loads(capsys.readouterr().out)
-    for key in ("robots", "steps", "positions_m", "coverage_cost", "max_centroid_distance_m",
-                "collisions", "stopped"):
+    for key in (
+        "robots",
+        "steps",
+        "positions_m",
+        "coverage_cost",
+        "max_centroid_distance_m",
+        "collisions",
+        "stopped",
+    ):
         assert key in summary
     assert summary["robots"] == 6 and summary["steps"] == 15 and summary["stopped"] == "steps"
     assert len(summary["positions_m"]) == 6 and len(summary["coverage_cost"]) == 16
@@ -33,7 +58,8 @@ def test_json_and_saved_run(specs_dir, tmp_path, capsys):
     assert main([*argv, "-o", str(tmp_path / "b")]) == 0
     capsys.readouterr()
     assert (tmp_path / "a" / "swarm.json").read_bytes() == (
-        tmp_path / "b" / "swarm.json").read_bytes()
+        tmp_path / "b" / "swarm.json"
+    ).read_bytes()
 
 
 def test_default_folder_is_reports_name(specs_dir, tmp_path, monkeypatch, capsys):
@@ -44,13 +70,16 @@ def test_default_folder_is_reports_name(specs_dir, tmp_path, monkeypatch, capsys
     assert (tmp_path / "reports" / "toothbrush-diffdrive" / "swarm.json").is_file()
 
 
-@pytest.mark.parametrize("extra, named", [
-    (["--domain", "1.2 m by 0.8 m"], "--domain"),
-    (["--domain", "1.2 kg x 0.8 m"], "--domain"),
-    (["--density", "gaussian:x=0.3m,y=0.4m"], "--density"),
-    (["--density", "triangle"], "--density"),
-    (["--robots", "500"], "--robots"),
-])
+@pytest.mark.parametrize(
+    "extra, named",
+    [
+        (["--domain", "1.2 m by 0.8 m"], "--domain"),
+        (["--domain", "1.2 kg x 0.8 m"], "--domain"),
+        (["--density", "gaussian:x=0.3m,y=0.4m"], "--density"),
+        (["--density", "triangle"], "--density"),
+        (["--robots", "500"], "--robots"),
+    ],
+)
 def test_bad_options_exit_2_naming_them(specs_dir, tmp_path, capsys, extra, named):
     spec = str(specs_dir / "toothbrush-diffdrive.yaml")
     assert main(["swarm", spec, *FIXED, "-o", str(tmp_path), *extra]) == 2
@@ -60,8 +89,16 @@ def test_bad_options_exit_2_naming_them(specs_dir, tmp_path, capsys, extra, name
 
 def test_holonomic_design_is_refused(specs_dir, tmp_path, capsys):
     spec = str(specs_dir / "paper-fully-actuated.yaml")
-    argv = ["swarm", spec, "--set", "motor.speed=10000rpm", "--set", "brush.inclination=45deg",
-            "-o", str(tmp_path)]
+    argv = [
+        "swarm",
+        spec,
+        "--set",
+        "motor.speed=10000rpm",
+        "--set",
+        "brush.inclination=45deg",
+        "-o",
+        str(tmp_path),
+    ]
     assert main(argv) == 2
     assert "robot.layout" in capsys.readouterr().err
 

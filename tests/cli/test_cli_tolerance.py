@@ -28,11 +28,20 @@ def test_tolerance_json(tmp_path, capsys):
     spec = tmp_path / "spec.yaml"
     spec.write_text(SPEC)
     out = tmp_path / "out"
-    assert main(["tolerance", str(spec), "--samples", "500", "--seed", "1", "--json",
-                 "-o", str(out)]) == 0
+    assert (
+        main(["tolerance", str(spec), "--samples", "500", "--seed", "1", "--json", "-o", str(out)])
+        == 0
+    )
     data = json.loads(capsys.readouterr().out)
-    for key in ("samples", "seed", "yield", "velocity_m_s", "regime_fractions", "sobol",
-                "tolerances"):
+    for key in (
+        "samples",
+        "seed",
+        "yield",
+        "velocity_m_s",
+        "regime_fractions",
+        "sobol",
+        "tolerances",
+    ):
         assert key in data
     assert set(data["velocity_m_s"]) == {"mean", "std", "p5", "p95"}
     assert set(data["sobol"]) == {"brush.length", "brush.inclination"}

@@ -34,14 +34,27 @@ def spec_file(tmp_path) -> Path:
     path = tmp_path / "userday.yaml"
     path.write_text(MINIMAL)
     return path
-OVERSTRESSED = ["--set", "brush.length=25mm", "--set", "brush.inclination=20deg",
-                "--set", "motor.speed=14000rpm"]
+
+
+OVERSTRESSED = [
+    "--set",
+    "brush.length=25mm",
+    "--set",
+    "brush.inclination=20deg",
+    "--set",
+    "motor.speed=14000rpm",
+]
 
 
 def test_python_dash_m_runs_the_command_line():
-    done = subprocess.run([sys.executable, "-m", "brushdesign", "--version"],
-                          capture_output=True, text=True, cwd=ROOT, timeout=120,
-                          env={"PYTHONPATH": str(ROOT), "PATH": ""})
+    done = subprocess.run(
+        [sys.executable, "-m", "brushdesign", "--version"],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=120,
+        env={"PYTHONPATH": str(ROOT), "PATH": ""},
+    )
     assert done.returncode == 0, done.stderr
     assert done.stdout.startswith("brushdesign ")
 
@@ -62,8 +75,14 @@ def test_analyze_names_every_failed_margin_and_check_exits_3(spec_file, capsys):
 
 
 def test_analyze_check_passes_a_sound_design(spec_file, capsys):
-    sound = ["--set", "brush.length=8mm", "--set", "brush.inclination=45deg",
-             "--set", "motor.speed=6000rpm"]
+    sound = [
+        "--set",
+        "brush.length=8mm",
+        "--set",
+        "brush.inclination=45deg",
+        "--set",
+        "motor.speed=6000rpm",
+    ]
     assert main(["analyze", str(spec_file), *sound, "--json"]) == 0
     margins = json.loads(capsys.readouterr().out)["margins"]
     expected = 0 if min(margins.values()) >= 1.0 else 3
@@ -120,8 +139,14 @@ def test_completion_script_is_valid_bash_and_names_every_command(capsys):
 
 
 def test_quiet_and_verbose_are_accepted_before_and_after_the_command(spec_file, capsys):
-    sound = ["--set", "brush.length=8mm", "--set", "brush.inclination=45deg",
-             "--set", "motor.speed=6000rpm"]
+    sound = [
+        "--set",
+        "brush.length=8mm",
+        "--set",
+        "brush.inclination=45deg",
+        "--set",
+        "motor.speed=6000rpm",
+    ]
     assert main(["-q", "analyze", str(spec_file), *sound]) == 0
     assert main(["analyze", "--verbose", str(spec_file), *sound]) == 0
     assert main(["analyze", "-q", "-v", str(spec_file)]) == 2  # one or the other

@@ -22,8 +22,9 @@ def test_console_script_bad_input_is_one_line_exit_two(tmp_path):
     file, line and field, without a traceback, from the real entry point."""
     spec = tmp_path / "bad.yaml"
     spec.write_text("name: x\nrobot:\n  layout: single\n  mass: 60 mm\n")
-    run = subprocess.run([_script(), "analyze", str(spec)], capture_output=True, text=True,
-                         timeout=120, check=False)
+    run = subprocess.run(
+        [_script(), "analyze", str(spec)], capture_output=True, text=True, timeout=120, check=False
+    )
     assert run.returncode == 2
     lines = run.stderr.strip().splitlines()
     assert len(lines) == 1 and "Traceback" not in run.stderr
@@ -34,9 +35,21 @@ def test_console_script_bad_input_is_one_line_exit_two(tmp_path):
 def test_console_script_analyze_json(specs_dir):
     """Reference: --json prints exactly one JSON object (parsed back here)."""
     run = subprocess.run(
-        [_script(), "analyze", str(specs_dir / "paper-fully-actuated.yaml"), "--json",
-         "--set", "motor.speed=1000rpm", "--set", "brush.inclination=75deg"],
-        capture_output=True, text=True, timeout=120, check=False)
+        [
+            _script(),
+            "analyze",
+            str(specs_dir / "paper-fully-actuated.yaml"),
+            "--json",
+            "--set",
+            "motor.speed=1000rpm",
+            "--set",
+            "brush.inclination=75deg",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+    )
     assert run.returncode == 0, run.stderr
     data = json.loads(run.stdout)
     assert data["name"] == "paper-fully-actuated"

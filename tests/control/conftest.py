@@ -36,7 +36,6 @@ target:
 """
 
 
-
 @pytest.fixture
 def diffdrive_text() -> str:
     """:data:`SPEC`: a differential-drive spec with every design variable fixed."""

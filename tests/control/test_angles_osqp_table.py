@@ -25,8 +25,9 @@ def test_wrap_matches_the_replaced_expressions_bit_for_bit():
         assert wrap_angle(np.float64(value)) == old
     wrapped = wrap_angle(values)
     assert np.all((wrapped >= -math.pi) & (wrapped < math.pi))
-    assert np.allclose(np.cos(wrapped), np.cos(values)) and np.allclose(np.sin(wrapped),
-                                                                        np.sin(values))
+    assert np.allclose(np.cos(wrapped), np.cos(values)) and np.allclose(
+        np.sin(wrapped), np.sin(values)
+    )
 
 
 def test_the_controllers_take_their_settings_from_the_table():
@@ -34,8 +35,11 @@ def test_the_controllers_take_their_settings_from_the_table():
     from brushdesign.control.mpc_diffdrive import DiffDriveMPC
     from brushdesign.control.mpc_holonomic import HolonomicMPC
 
-    assert DiffDriveMPC.DEFAULT_SETTINGS == HolonomicMPC.DEFAULT_SETTINGS == dict(
-        OSQP_SETTINGS["loop"])
+    assert (
+        DiffDriveMPC.DEFAULT_SETTINGS
+        == HolonomicMPC.DEFAULT_SETTINGS
+        == dict(OSQP_SETTINGS["loop"])
+    )
     assert CHECK_SETTINGS == dict(OSQP_SETTINGS["check"])
     assert HOLONOMIC_CHECK_SETTINGS == {**CHECK_SETTINGS, "adaptive_rho": False, "rho": 10.0}
     copy = osqp_settings("loop")

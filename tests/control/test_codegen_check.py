@@ -60,8 +60,9 @@ limits:
 
 def _build_and_compare(folder: Path, bound: float) -> int:
     subprocess.run(["make", "-s", "-C", str(folder)], check=True, capture_output=True)
-    out = subprocess.run([str(folder / "mpc_check")], cwd=folder, check=True,
-                         capture_output=True, text=True).stdout
+    out = subprocess.run(
+        [str(folder / "mpc_check")], cwd=folder, check=True, capture_output=True, text=True
+    ).stdout
     got = np.array([[float(v) for v in line.split()] for line in out.splitlines()])
     expected = np.loadtxt(folder / "check_expected.txt", ndmin=2)
     assert got.shape == expected.shape
@@ -82,8 +83,22 @@ def test_generated_c_matches_python_differential(diffdrive_text, tmp_path):
     speed = 0.5 * limits.side_speed_max
     size = speed * 150 * 0.05 / (2 * math.pi)  # a circle of 150 control steps
     code = tmp_path / "c code"
-    status = main(["track", str(spec_file), "--controller", "mpc", "--speed", f"{speed}m/s",
-                   "--size", f"{size}m", "--codegen", str(code), "-o", str(tmp_path / "out")])
+    status = main(
+        [
+            "track",
+            str(spec_file),
+            "--controller",
+            "mpc",
+            "--speed",
+            f"{speed}m/s",
+            "--size",
+            f"{size}m",
+            "--codegen",
+            str(code),
+            "-o",
+            str(tmp_path / "out"),
+        ]
+    )
     assert status in (0, 3)
     assert _build_and_compare(code, limits.side_speed_max) >= 100
 
@@ -98,9 +113,24 @@ def test_generated_c_matches_python_holonomic(diffdrive_text, tmp_path):
     speed = 0.5 * setup.actuation.speed_max
     size = speed * 110 * 0.05 / (2 * math.pi)
     code = tmp_path / "c"
-    status = main(["track", str(spec_file), "--controller",
-                   "mpc", "--plant", "ideal", "--speed", f"{speed}m/s", "--size", f"{size}m",
-                   "--codegen", str(code), "-o", str(tmp_path / "out")])
+    status = main(
+        [
+            "track",
+            str(spec_file),
+            "--controller",
+            "mpc",
+            "--plant",
+            "ideal",
+            "--speed",
+            f"{speed}m/s",
+            "--size",
+            f"{size}m",
+            "--codegen",
+            str(code),
+            "-o",
+            str(tmp_path / "out"),
+        ]
+    )
     assert status in (0, 3)
     assert _build_and_compare(code, setup.actuation.speed_max) >= 100
 

@@ -60,12 +60,18 @@ def design(diffdrive_text):
 def test_a_registered_controller_runs_in_closed_loop(design, monkeypatch):
     """Reference: the same law with zero gains (open loop on the reference's side speeds)
     run on the same perturbed plant; closing the loop must track clearly better."""
-    monkeypatch.setitem(registry.CONTROLLERS, "correction",
-                        ControllerEntry("correction", "side-speed correction", "#9c36b5",
-                                        SideCorrection))
-    monkeypatch.setitem(registry.CONTROLLERS, "open-loop",
-                        ControllerEntry("open-loop", "reference side speeds", "#c2255c",
-                                        lambda c: SideCorrection(c, 0.0, 0.0)))
+    monkeypatch.setitem(
+        registry.CONTROLLERS,
+        "correction",
+        ControllerEntry("correction", "side-speed correction", "#9c36b5", SideCorrection),
+    )
+    monkeypatch.setitem(
+        registry.CONTROLLERS,
+        "open-loop",
+        ControllerEntry(
+            "open-loop", "reference side speeds", "#c2255c", lambda c: SideCorrection(c, 0.0, 0.0)
+        ),
+    )
     trajectory = resolve_trajectory("circle", 0.02, 0.1)
     result = simulate_tracking(design, trajectory, ("correction", "open-loop", "point"))
     closed, open_ = result.runs["correction"], result.runs["open-loop"]

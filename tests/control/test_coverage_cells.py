@@ -23,15 +23,20 @@ WIDTH, HEIGHT = 1.2, 0.8
 
 
 def _random_points(seed: int, n: int = 26) -> np.ndarray:
-    return np.random.default_rng(seed).uniform([0.02, 0.02], [WIDTH - 0.02, HEIGHT - 0.02],
-                                               size=(n, 2))
+    return np.random.default_rng(seed).uniform(
+        [0.02, 0.02], [WIDTH - 0.02, HEIGHT - 0.02], size=(n, 2)
+    )
 
 
-@pytest.mark.parametrize("density", [
-    UniformDensity(),
-    GaussianDensity((0.3, 0.4), 0.2),
-    GaussianDensity((0.0, 0.0), 0.15),  # centre on a corner of the domain
-], ids=["uniform", "gaussian", "gaussian-corner"])
+@pytest.mark.parametrize(
+    "density",
+    [
+        UniformDensity(),
+        GaussianDensity((0.3, 0.4), 0.2),
+        GaussianDensity((0.0, 0.0), 0.15),  # centre on a corner of the domain
+    ],
+    ids=["uniform", "gaussian", "gaussian-corner"],
+)
 def test_moments_match_monte_carlo(density):
     """Masses, centroids and costs against a Monte Carlo estimate over the same cells.
 
@@ -93,11 +98,15 @@ def test_two_halves_exact():
     np.testing.assert_allclose(moments.costs, [expected, expected], rtol=1e-12)
 
 
-@pytest.mark.parametrize("center, sigma, tolerance, mass_tolerance", [
-    ((0.3, 0.4), 0.2, 1e-10, 1e-10),
-    ((0.0, 0.0), 0.1, 1e-5, 1e-5),  # the far cell holds 2e-9 of the mass: fewer digits
-    ((5.0, -3.0), 0.2, 1e-3, None),
-], ids=["inside", "corner", "far-tail"])
+@pytest.mark.parametrize(
+    "center, sigma, tolerance, mass_tolerance",
+    [
+        ((0.3, 0.4), 0.2, 1e-10, 1e-10),
+        ((0.0, 0.0), 0.1, 1e-5, 1e-5),  # the far cell holds 2e-9 of the mass: fewer digits
+        ((5.0, -3.0), 0.2, 1e-3, None),
+    ],
+    ids=["inside", "corner", "far-tail"],
+)
 def test_gaussian_rectangle_cells_closed_form(center, sigma, tolerance, mass_tolerance):
     """Gaussian mass and centroid of rectangular cells against closed forms.
 
@@ -115,13 +124,18 @@ def test_gaussian_rectangle_cells_closed_form(center, sigma, tolerance, mass_tol
         mean_y = center[1] + sigma * truncnorm.mean(*bounds_y)
         np.testing.assert_allclose(moments.centroids[i], [mean_x, mean_y], atol=tolerance)
         if mass_tolerance is not None:
-            mass = 2 * math.pi * sigma**2 * np.prod(
-                [norm.cdf(b) - norm.cdf(a) for a, b in (bounds_x, bounds_y)])
+            mass = (
+                2
+                * math.pi
+                * sigma**2
+                * np.prod([norm.cdf(b) - norm.cdf(a) for a, b in (bounds_x, bounds_y)])
+            )
             assert math.isclose(moments.masses[i], mass, rel_tol=mass_tolerance)
 
 
-@pytest.mark.parametrize("density", [UniformDensity(), GaussianDensity((0.8, 0.3), 0.25)],
-                         ids=["uniform", "gaussian"])
+@pytest.mark.parametrize(
+    "density", [UniformDensity(), GaussianDensity((0.8, 0.3), 0.25)], ids=["uniform", "gaussian"]
+)
 def test_lloyd_steps_never_increase_the_cost(density):
     """Lloyd's algorithm does not increase the locational cost (Du, Faber, Gunzburger 1999).
 
@@ -182,8 +196,9 @@ def test_tracked_cells_are_geos_polygons_after_flips():
     tracker = CellTracker(WIDTH, HEIGHT)
     box = shapely.box(0, 0, WIDTH, HEIGHT)
     for _ in range(60):
-        points = np.clip(points + rng.normal(0.0, 0.002, points.shape), 0.01,
-                         [WIDTH - 0.01, HEIGHT - 0.01])
+        points = np.clip(
+            points + rng.normal(0.0, 0.002, points.shape), 0.01, [WIDTH - 0.01, HEIGHT - 0.01]
+        )
         cells = tracker.cells(points)
     assert tracker.flips > 0
     reference = shapely.voronoi_polygons(shapely.MultiPoint(points), extend_to=box)

@@ -62,8 +62,8 @@ def test_diffdrive_osqp_matches_cvxpy():
         pose = states[k] + rng.normal(size=3) * [0.01, 0.01, 0.3]
         last = rng.uniform(0.0, 0.05, 2)
         mpc.last_sides = last / config.side_speed_max
-        ours = mpc.step(pose, states[k:k + 11], sides[k:k + 11])
-        theirs = twin.solve(pose, states[k:k + 11], sides[k:k + 11], last)
+        ours = mpc.step(pose, states[k : k + 11], sides[k : k + 11])
+        theirs = twin.solve(pose, states[k : k + 11], sides[k : k + 11], last)
         assert np.allclose(ours.input, theirs, atol=1e-6 * config.side_speed_max)
         bounded += int(ours.saturated)
     assert bounded > 0
@@ -72,8 +72,9 @@ def test_diffdrive_osqp_matches_cvxpy():
 def test_long_horizon_gain_approaches_lqr():
     """Reference: scipy's discrete Riccati solver with the cross term of the input change."""
     weights = MPCWeights(tracking=1.0, input=0.3, change=2.0)
-    config = HolonomicMPCConfig(horizon=200, step=0.05, speed_max=1.0, change_max=1.0,
-                                weights=weights)
+    config = HolonomicMPCConfig(
+        horizon=200, step=0.05, speed_max=1.0, change_max=1.0, weights=weights
+    )
     I, Z = np.eye(2), np.zeros((2, 2))
     A = np.block([[I, Z], [Z, Z]])
     B = np.vstack([I, I])
@@ -104,8 +105,12 @@ def _holonomic_cases(config, rng, count):
     for index in range(count):
         spread = 200.0 if index % 3 == 1 else 3.0  # every third reference far out of reach
         speed = 3.0 if index % 3 == 2 else 0.6  # and another third faster than the robot
-        yield (rng.normal(size=2) * L, rng.normal(size=(N, 2)) * spread * L,
-               rng.normal(size=(N, 2)) * speed * v, rng.uniform(-0.5, 0.5, 2) * v)
+        yield (
+            rng.normal(size=2) * L,
+            rng.normal(size=(N, 2)) * spread * L,
+            rng.normal(size=(N, 2)) * speed * v,
+            rng.uniform(-0.5, 0.5, 2) * v,
+        )
 
 
 def test_holonomic_step_fills_the_vectors_of_the_plain_statement():
@@ -113,8 +118,9 @@ def test_holonomic_step_fills_the_vectors_of_the_plain_statement():
     config = HolonomicMPCConfig(horizon=9, step=0.05, speed_max=0.02, change_max=0.4)
     mpc = HolonomicMPC(config)
     scale, N = config.length_scale, config.horizon
-    for position, reference, velocity, last in _holonomic_cases(config, np.random.default_rng(1),
-                                                                9):
+    for position, reference, velocity, last in _holonomic_cases(
+        config, np.random.default_rng(1), 9
+    ):
         mpc.reset(last)
         mpc.step(position, reference, velocity)
         x0 = position / scale
@@ -141,8 +147,9 @@ def test_two_sided_rows_are_the_polygon():
 
 def test_speed_limit_is_the_polygon_projection():
     """Reference: max(G u) / g from the polygon's matrix, against the closed form of the step."""
-    config = HolonomicMPCConfig(horizon=4, step=0.05, speed_max=1.0, change_max=0.4,
-                                polygon_sides=8)
+    config = HolonomicMPCConfig(
+        horizon=4, step=0.05, speed_max=1.0, change_max=0.4, polygon_sides=8
+    )
     mpc = HolonomicMPC(config)
     G, g = mpc.qp["G_speed"], mpc.qp["g_speed"]
     rng = np.random.default_rng(3)
@@ -171,8 +178,10 @@ def test_direct_osqp_calls_match_the_public_methods():
         t = 0.05 * k
         reference = trajectory.position(t + 0.05 * np.arange(1, 9))
         velocity = trajectory.velocity(t + 0.05 * np.arange(8))
-        ours, theirs = direct.step(position, reference, velocity), public.step(
-            position, reference, velocity)
+        ours, theirs = (
+            direct.step(position, reference, velocity),
+            public.step(position, reference, velocity),
+        )
         assert ours.iterations == theirs.iterations and ours.status == theirs.status
         assert np.allclose(ours.input, theirs.input, rtol=1e-12, atol=1e-15)
         position = position + ours.input * 0.05
@@ -180,9 +189,10 @@ def test_direct_osqp_calls_match_the_public_methods():
 
 def _diffdrive_window(config, start):
     trajectory = make_trajectory("circle", 0.6 * config.side_speed_max, size=0.2)
-    states, sides = unicycle_reference(trajectory, np.arange(0, 20, config.step),
-                                       config.track_width)
-    return states[start:start + config.horizon + 1], sides[start:start + config.horizon + 1]
+    states, sides = unicycle_reference(
+        trajectory, np.arange(0, 20, config.step), config.track_width
+    )
+    return states[start : start + config.horizon + 1], sides[start : start + config.horizon + 1]
 
 
 def test_diffdrive_matrix_values_are_the_linearization():
@@ -190,29 +200,37 @@ def test_diffdrive_matrix_values_are_the_linearization():
     config = DiffDriveMPCConfig(horizon=6, step=0.05, side_speed_max=0.05, track_width=0.04)
     mpc = DiffDriveMPC(config)
     states, sides = _diffdrive_window(config, 37)
-    A = sparse.csc_matrix((mpc.matrices(states, sides), mpc._pattern.indices,
-                           mpc._pattern.indptr), shape=mpc._pattern.shape).toarray()
+    A = sparse.csc_matrix(
+        (mpc.matrices(states, sides), mpc._pattern.indices, mpc._pattern.indptr),
+        shape=mpc._pattern.shape,
+    ).toarray()
     N, kappa = config.horizon, config.turn_scale
     expected = np.zeros((5 * N, 5 * N))
     for k in range(N):
         psi = states[k, 2]
         v = 0.5 * (sides[k, 0] + sides[k, 1]) / config.side_speed_max
         rows = slice(3 * k, 3 * k + 3)
-        expected[rows, 3 * k:3 * k + 3] = np.eye(3)
+        expected[rows, 3 * k : 3 * k + 3] = np.eye(3)
         if k > 0:
-            expected[rows, 3 * k - 3:3 * k] = -np.array(
-                [[1.0, 0.0, -v * np.sin(psi)], [0.0, 1.0, v * np.cos(psi)], [0.0, 0.0, 1.0]])
-        expected[rows, 3 * N + 2 * k:3 * N + 2 * k + 2] = -np.array(
-            [[0.5 * np.cos(psi)] * 2, [0.5 * np.sin(psi)] * 2, [-kappa, kappa]])
-    expected[3 * N:, 3 * N:] = np.eye(2 * N)
+            expected[rows, 3 * k - 3 : 3 * k] = -np.array(
+                [[1.0, 0.0, -v * np.sin(psi)], [0.0, 1.0, v * np.cos(psi)], [0.0, 0.0, 1.0]]
+            )
+        expected[rows, 3 * N + 2 * k : 3 * N + 2 * k + 2] = -np.array(
+            [[0.5 * np.cos(psi)] * 2, [0.5 * np.sin(psi)] * 2, [-kappa, kappa]]
+        )
+    expected[3 * N :, 3 * N :] = np.eye(2 * N)
     assert np.allclose(A, expected, rtol=1e-13, atol=1e-13)
 
 
 def test_diffdrive_step_fills_the_vectors_of_the_plain_statement():
     """Reference: the residuals d_k, A_0 e_0, the box and S D^T (D s_ref - b), written plainly."""
     config = DiffDriveMPCConfig(horizon=6, step=0.05, side_speed_max=0.05, track_width=0.04)
-    mpc, N, smax, L = DiffDriveMPC(config), config.horizon, config.side_speed_max, \
-        config.length_scale
+    mpc, N, smax, L = (
+        DiffDriveMPC(config),
+        config.horizon,
+        config.side_speed_max,
+        config.length_scale,
+    )
     rng = np.random.default_rng(4)
     for start in (3, 50, 120):
         states, sides = _diffdrive_window(config, start)
@@ -223,10 +241,19 @@ def test_diffdrive_step_fills_the_vectors_of_the_plain_statement():
         scaled = sides / smax
         residual = _reference_residual(states, scaled, config)
         v0, psi0 = 0.5 * (scaled[0, 0] + scaled[0, 1]), states[0, 2]
-        e0 = np.array([(pose[0] - states[0, 0]) / L, (pose[1] - states[0, 1]) / L,
-                       (pose[2] - psi0 + np.pi) % (2 * np.pi) - np.pi])
-        residual[:3] += np.array([[1.0, 0.0, -v0 * np.sin(psi0)], [0.0, 1.0, v0 * np.cos(psi0)],
-                                  [0.0, 0.0, 1.0]]) @ e0
+        e0 = np.array(
+            [
+                (pose[0] - states[0, 0]) / L,
+                (pose[1] - states[0, 1]) / L,
+                (pose[2] - psi0 + np.pi) % (2 * np.pi) - np.pi,
+            ]
+        )
+        residual[:3] += (
+            np.array(
+                [[1.0, 0.0, -v0 * np.sin(psi0)], [0.0, 1.0, v0 * np.cos(psi0)], [0.0, 0.0, 1.0]]
+            )
+            @ e0
+        )
         s_ref = scaled[:N].ravel()
         D = np.kron(np.eye(N) - np.eye(N, k=-1), np.eye(2))
         b = np.concatenate([last, np.zeros(2 * N - 2)])

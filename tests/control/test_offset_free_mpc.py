@@ -75,16 +75,20 @@ def test_compiled_fill_matches_numpy(diffdrive_text):
     N, dt = 20, 0.05
     config = DiffDriveMPCConfig(N, dt, limits.side_speed_max, limits.track_width)
     trajectory = resolve_trajectory("circle", 0.3 * limits.side_speed_max, 0.1)
-    states, sides = unicycle_reference(trajectory, dt * np.arange(80 + N + 1),
-                                       limits.track_width)
+    states, sides = unicycle_reference(trajectory, dt * np.arange(80 + N + 1), limits.track_width)
     compiled, plain = OffsetFreeDiffDriveMPC(config), NumpyFill(config)
     if compiled._kernel is None:
         pytest.skip("numba is not installed: only the numpy fill exists")
     rng = np.random.default_rng(5)
     for k in range(80):
         pose = states[k] + rng.normal(0.0, [1e-3, 1e-3, 0.05])
-        args = (pose, states[k:k + N + 1], sides[k:k + N + 1],
-                1.0 + rng.normal(0.0, 0.1, 2), rng.normal(0.0, 1e-3, 2))
+        args = (
+            pose,
+            states[k : k + N + 1],
+            sides[k : k + N + 1],
+            1.0 + rng.normal(0.0, 0.1, 2),
+            rng.normal(0.0, 1e-3, 2),
+        )
         a, b = compiled.step_estimated(*args), plain.step_estimated(*args)
         np.testing.assert_allclose(compiled._data, plain._data, atol=1e-12)
         np.testing.assert_allclose(compiled._matrix_values, plain._matrix_values, atol=1e-12)

@@ -31,15 +31,27 @@ def test_limit_is_valid_and_on_the_increasing_branch(diffdrive_design):
     grid = np.linspace(1.0, omega_max, 4000)
     assert np.all(np.diff(speed_curve(diffdrive_design, grid)) > 0)
     brush = brush_set(diffdrive_design)
-    terms = design_terms(diffdrive_design.spec, diffdrive_design.brush_length,
-                         diffdrive_design.inclination, grid, brush.bending_stiffness,
-                         brush.brush_mass, brush.fiber_distance)
+    terms = design_terms(
+        diffdrive_design.spec,
+        diffdrive_design.brush_length,
+        diffdrive_design.inclination,
+        grid,
+        brush.bending_stiffness,
+        brush.brush_mass,
+        brush.fiber_distance,
+    )
     for name in ("liftoff", "bend_static", "stress"):
         assert np.all(np.asarray(terms["margins"][name]) >= 1 - 1e-9)
     # just past the limit the binding margin fails
-    past = design_terms(diffdrive_design.spec, diffdrive_design.brush_length,
-                        diffdrive_design.inclination, omega_max * 1.001, brush.bending_stiffness,
-                        brush.brush_mass, brush.fiber_distance)["margins"]
+    past = design_terms(
+        diffdrive_design.spec,
+        diffdrive_design.brush_length,
+        diffdrive_design.inclination,
+        omega_max * 1.001,
+        brush.bending_stiffness,
+        brush.brush_mass,
+        brush.fiber_distance,
+    )["margins"]
     binding = speed_map.binding[0]
     key = {"bend": "bend_static", "liftoff": "liftoff", "stress": "stress"}.get(binding)
     if key:

@@ -26,8 +26,13 @@ def _finite_difference(geometry: StewartGeometry, pose, step: float = 1e-6) -> n
     columns = []
     for k in range(3):
         delta = np.eye(3)[k] * step
-        columns.append((geometry.inverse_kinematics(*(pose + delta))
-                        - geometry.inverse_kinematics(*(pose - delta))) / (2 * step))
+        columns.append(
+            (
+                geometry.inverse_kinematics(*(pose + delta))
+                - geometry.inverse_kinematics(*(pose - delta))
+            )
+            / (2 * step)
+        )
     return np.stack(columns, 1)
 
 
@@ -49,8 +54,9 @@ def test_exact_jacobian_matches_finite_differences(geometry):
     """Reference: central finite differences of the exact inverse kinematics."""
     for pose in ([0.0, 0.0, 0.0], [0.1, -0.05, 0.0005]):
         pose = np.array(pose)
-        assert np.allclose(geometry.crank_jacobian(*pose), _finite_difference(geometry, pose),
-                           rtol=1e-6, atol=1e-6)
+        assert np.allclose(
+            geometry.crank_jacobian(*pose), _finite_difference(geometry, pose), rtol=1e-6, atol=1e-6
+        )
 
 
 def test_paper_rate_relation_is_first_order_exact_with_horizontal_cranks(geometry):
@@ -61,8 +67,14 @@ def test_paper_rate_relation_is_first_order_exact_with_horizontal_cranks(geometr
     cranks sit at -2.4 deg and the relation holds within the factor that angle gives.
     """
     d, L = geometry.crank_length, geometry.link_length
-    level = StewartGeometry(d, L, geometry.joint_radius, geometry.servo_range,
-                            geometry.servo_rate, math.sqrt(L * L - d * d))
+    level = StewartGeometry(
+        d,
+        L,
+        geometry.joint_radius,
+        geometry.servo_range,
+        geometry.servo_rate,
+        math.sqrt(L * L - d * d),
+    )
     assert abs(level.nominal_crank_angle) < 1e-12
     paper = np.stack([level.servo_rates(*np.eye(3)[k]) for k in range(3)], 1)
     assert np.allclose(paper, _finite_difference(level, np.zeros(3)), rtol=1e-6, atol=1e-6)
@@ -85,8 +97,9 @@ def test_workspace_boundary(geometry):
     tilt = geometry.max_tilt
     directions = np.radians(np.arange(360.0))
     slope_in, slope_out = math.tan(tilt - 1e-4), math.tan(tilt + 2e-4)
-    inside = geometry.solve_legs(slope_in * np.cos(directions), slope_in * np.sin(directions),
-                                 0.0)[1]
+    inside = geometry.solve_legs(slope_in * np.cos(directions), slope_in * np.sin(directions), 0.0)[
+        1
+    ]
     assert np.all(inside)
     worst = None
     for degree in np.arange(0.0, 60.0, 0.01):
@@ -96,8 +109,9 @@ def test_workspace_boundary(geometry):
             worst = math.radians(degree)
             break
     assert worst is not None and abs(worst - tilt) < math.radians(0.02)
-    outside = geometry.solve_legs(slope_out * np.cos(directions), slope_out * np.sin(directions),
-                                  0.0)[1]
+    outside = geometry.solve_legs(
+        slope_out * np.cos(directions), slope_out * np.sin(directions), 0.0
+    )[1]
     assert not np.all(outside)
 
 

@@ -36,10 +36,15 @@ def default_run(diffdrive_design):
     return run_swarm(diffdrive_design, SwarmConfig())
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
-    "the bundled differential-drive design reaches only about 1 cm/s: a forward-only robot "
-    "whose nearby centroid lies behind it pivots round it on a loop it never closes, so the "
-    "run ends at the step limit instead of centroidal"))
+@pytest.mark.xfail(
+    strict=True,
+    raises=AssertionError,
+    reason=(
+        "the bundled differential-drive design reaches only about 1 cm/s: a forward-only robot "
+        "whose nearby centroid lies behind it pivots round it on a loop it never closes, so the "
+        "run ends at the step limit instead of centroidal"
+    ),
+)
 def test_default_swarm_becomes_centroidal(default_run, diffdrive_design):
     """26 robots: the stopping rule ends centroidal, the cost falls, nobody overlaps.
 
@@ -52,8 +57,9 @@ def test_default_swarm_becomes_centroidal(default_run, diffdrive_design):
     result = default_run
     config = result.config
     assert result.stopped == "centroidal"
-    moments = cell_moments(voronoi_cells(result.positions, config.width, config.height),
-                           config.density)
+    moments = cell_moments(
+        voronoi_cells(result.positions, config.width, config.height), config.density
+    )
     assert np.max(moments.centroid_distances(result.positions)) < config.centroid_tolerance
     costs = result.costs
     assert len(costs) == result.steps + 1
@@ -98,8 +104,9 @@ def test_same_seed_same_run(diffdrive_design):
     config = SwarmConfig(robots=8, steps=30, seed=5)
     first = dumps_json(run_swarm(diffdrive_design, config).to_json())
     again = dumps_json(run_swarm(diffdrive_design, config).to_json())
-    other = dumps_json(run_swarm(diffdrive_design, SwarmConfig(robots=8, steps=30, seed=6))
-                       .to_json())
+    other = dumps_json(
+        run_swarm(diffdrive_design, SwarmConfig(robots=8, steps=30, seed=6)).to_json()
+    )
     assert first == again
     assert first != other
 
@@ -126,11 +133,13 @@ def test_motor_lag_matches_the_step_response(limits):
     """
     command = np.array([[0.05, 0.05]])
     tau, dt = limits.time_constant, 0.05
-    moved, heading, sides = advance(np.zeros((1, 2)), np.array([0.3]), np.zeros((1, 2)),
-                                    command, limits, dt)
+    moved, heading, sides = advance(
+        np.zeros((1, 2)), np.array([0.3]), np.zeros((1, 2)), command, limits, dt
+    )
     distance = 0.05 * (dt - tau * (1 - math.exp(-dt / tau)))
-    np.testing.assert_allclose(moved[0], distance * np.array([math.cos(0.3), math.sin(0.3)]),
-                               rtol=1e-12)
+    np.testing.assert_allclose(
+        moved[0], distance * np.array([math.cos(0.3), math.sin(0.3)]), rtol=1e-12
+    )
     np.testing.assert_allclose(sides, command * (1 - math.exp(-dt / tau)), rtol=1e-12)
     assert heading[0] == pytest.approx(0.3)
 
@@ -141,8 +150,9 @@ def test_arc_matches_the_unicycle_closed_form(limits):
     moved, heading, _ = advance(np.zeros((1, 2)), np.zeros(1), sides, sides, limits, 0.5)
     v, omega = 0.03, 0.02 / limits.track_width
     turn = omega * 0.5
-    np.testing.assert_allclose(moved[0], [v / omega * math.sin(turn),
-                                          v / omega * (1 - math.cos(turn))], rtol=1e-12)
+    np.testing.assert_allclose(
+        moved[0], [v / omega * math.sin(turn), v / omega * (1 - math.cos(turn))], rtol=1e-12
+    )
     assert heading[0] == pytest.approx(turn)
 
 
@@ -185,8 +195,9 @@ def test_closed_form_projection_matches_project_sides(limits):
     for lookahead in (0.002, 0.02):
         jacobian = point_ahead_jacobian(headings, lookahead, limits.track_width)
         reference, clipped = project_sides(jacobian, wanted, limits.side_speed_max)
-        ours = box_projection(np.cos(headings), np.sin(headings), wanted[:, 0], wanted[:, 1],
-                              lookahead, limits)
+        ours = box_projection(
+            np.cos(headings), np.sin(headings), wanted[:, 0], wanted[:, 1], lookahead, limits
+        )
         np.testing.assert_allclose(ours, reference, rtol=0, atol=1e-12)
         assert min(clipped.sum(), (~clipped).sum()) > 50  # free and edge solutions both tested
 

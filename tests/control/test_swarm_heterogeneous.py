@@ -45,8 +45,9 @@ def test_unit_gains_are_the_identical_swarm(diffdrive_design):
 def test_a_robot_with_zero_gain_stays_put(diffdrive_design):
     """Reference: the start positions of ``initial_state``; a robot that cannot move
     stays there unless pushed (robots far apart: no contact in a few steps)."""
-    config = SwarmConfig(robots=4, width=2.0, height=2.0, steps=10, seed=1,
-                         speed_gains=(0.0, 1.0, 1.0, 1.0))
+    config = SwarmConfig(
+        robots=4, width=2.0, height=2.0, steps=10, seed=1, speed_gains=(0.0, 1.0, 1.0, 1.0)
+    )
     result = run_swarm(diffdrive_design, config)
     start, _ = initial_state(config, float(diffdrive_design.spec.robot.body_radius))
     assert result.contacts == 0  # far apart: nobody pushes the robot that cannot move

@@ -21,9 +21,23 @@ def _run_json(capsys, argv, status: int = 0) -> dict:
 def test_paper_robot_reports_out_of_reach_reference(capsys, specs_dir, tmp_path):
     """Reference: the paper's robot, whose lift-off bound caps regime I far below 3.5 cm/s;
     the reference cannot be followed (exit 3)."""
-    out = _run_json(capsys, ["track", str(specs_dir.parent / PAPER), "--size", "2cm",
-                             "--speed", "3.5cm/s", "--controller", "both", "--json", "-o",
-                             str(tmp_path)], status=3)
+    out = _run_json(
+        capsys,
+        [
+            "track",
+            str(specs_dir.parent / PAPER),
+            "--size",
+            "2cm",
+            "--speed",
+            "3.5cm/s",
+            "--controller",
+            "both",
+            "--json",
+            "-o",
+            str(tmp_path),
+        ],
+        status=3,
+    )
     assert out["followed"] is False and "liftoff" in out["runs"][0]["verdict"]["reasons"][0]
     assert out["limits"]["reference_exceeds_reachable"] is True
     assert out["limits"]["limit"] == "liftoff"
@@ -31,16 +45,30 @@ def test_paper_robot_reports_out_of_reach_reference(capsys, specs_dir, tmp_path)
     for name in ("mpc", "point"):
         metrics = out["controllers"][name]
         assert metrics["saturated_steps"] > 0.5 * metrics["steps"]
-        for key in ("rms_error_m", "max_error_m", "solve_time_median_s", "solve_time_p95_s",
-                    "infeasible_steps"):
+        for key in (
+            "rms_error_m",
+            "max_error_m",
+            "solve_time_median_s",
+            "solve_time_p95_s",
+            "infeasible_steps",
+        ):
             assert key in metrics
     assert abs(out["speed_m_s"] - 0.035) < 1e-6
 
 
 def test_saved_files_are_reproducible(capsys, specs_dir, tmp_path):
     """Reference: a second run of the same command (byte-identical outputs)."""
-    argv = ["track", str(specs_dir.parent / DIFF), *FIXED, "--trajectory", "circle",
-            "--size", "6cm", "--speed", "0.5cm/s"]
+    argv = [
+        "track",
+        str(specs_dir.parent / DIFF),
+        *FIXED,
+        "--trajectory",
+        "circle",
+        "--size",
+        "6cm",
+        "--speed",
+        "0.5cm/s",
+    ]
     assert main([*argv, "-o", str(tmp_path / "a")]) == 0
     assert main([*argv, "-o", str(tmp_path / "b")]) == 0
     capsys.readouterr()
@@ -65,8 +93,16 @@ def test_default_speeds_come_from_the_design(capsys, specs_dir, tmp_path):
     from brushdesign.control.trajectories import resolve_trajectory
     from brushdesign.spec import load_spec
 
-    argv = ["track", str(specs_dir.parent / DIFF), *FIXED, "--size", "3cm", "--json",
-            "-o", str(tmp_path)]
+    argv = [
+        "track",
+        str(specs_dir.parent / DIFF),
+        *FIXED,
+        "--size",
+        "3cm",
+        "--json",
+        "-o",
+        str(tmp_path),
+    ]
     status = main(argv)
     out = json.loads(capsys.readouterr().out)
     assert status in (0, 3)
@@ -91,8 +127,20 @@ def test_default_speeds_come_from_the_design(capsys, specs_dir, tmp_path):
 
 
 def test_speed_lists_and_timings(capsys, specs_dir, tmp_path):
-    argv = ["track", str(specs_dir.parent / DIFF), *FIXED, "--size", "3cm", "--controller",
-            "point", "--speed", "7cm/s, 5 cm/s", "--save-timings", "-o", str(tmp_path)]
+    argv = [
+        "track",
+        str(specs_dir.parent / DIFF),
+        *FIXED,
+        "--size",
+        "3cm",
+        "--controller",
+        "point",
+        "--speed",
+        "7cm/s, 5 cm/s",
+        "--save-timings",
+        "-o",
+        str(tmp_path),
+    ]
     assert main(argv) in (0, 3)  # 3: 7 cm/s on a 3 cm circle is beyond the outer side's reach
     printed = capsys.readouterr().out
     assert "circle at 7 cm/s" in printed and "circle at 5 cm/s" in printed
@@ -106,16 +154,27 @@ def test_speed_lists_and_timings(capsys, specs_dir, tmp_path):
 
 def test_codegen_is_reproducible(capsys, specs_dir, tmp_path):
     """Reference: two runs of OSQP's code generation give the same files."""
-    argv = ["track", str(specs_dir.parent / DIFF), *FIXED, "--size", "1cm", "--speed",
-            "2cm/s", "--controller", "mpc", "--codegen"]
+    argv = [
+        "track",
+        str(specs_dir.parent / DIFF),
+        *FIXED,
+        "--size",
+        "1cm",
+        "--speed",
+        "2cm/s",
+        "--controller",
+        "mpc",
+        "--codegen",
+    ]
     assert main([*argv, "-o", str(tmp_path / "a")]) in (0, 3)
     assert main([*argv, "-o", str(tmp_path / "b")]) in (0, 3)
     capsys.readouterr()
     first = sorted(p.relative_to(tmp_path / "a") for p in (tmp_path / "a").rglob("*.[ch]"))
     assert (tmp_path / "a" / "controller_c" / "Makefile").is_file()
     for name in ("check_input.txt", "check_expected.txt"):
-        assert ((tmp_path / "a" / "controller_c" / name).read_bytes()
-                == (tmp_path / "b" / "controller_c" / name).read_bytes())
+        assert (tmp_path / "a" / "controller_c" / name).read_bytes() == (
+            tmp_path / "b" / "controller_c" / name
+        ).read_bytes()
     assert first
     for relative in first:
         assert (tmp_path / "a" / relative).read_bytes() == (tmp_path / "b" / relative).read_bytes()
@@ -141,6 +200,19 @@ def test_bad_inputs_exit_2(capsys, specs_dir, tmp_path):
     bad.write_text("t,x,y\n0,0,0\n0,1,1\n")
     assert main(["track", str(root / PAPER), "--trajectory", str(bad), "-o", str(tmp_path)]) == 2
     assert f"{bad}:3" in capsys.readouterr().err
-    assert main(["track", str(root / PAPER), "--trajectory", str(bad), "--speed", "3cm/s",
-                 "-o", str(tmp_path)]) == 2
+    assert (
+        main(
+            [
+                "track",
+                str(root / PAPER),
+                "--trajectory",
+                str(bad),
+                "--speed",
+                "3cm/s",
+                "-o",
+                str(tmp_path),
+            ]
+        )
+        == 2
+    )
     assert "CSV trajectory carries its own timing" in capsys.readouterr().err

@@ -26,12 +26,15 @@ def test_csv_round_trip(tmp_path):
     assert np.allclose(trajectory.position([0.5, 1.5]), [[0.005, 0.0], [0.01, 0.01]])
 
 
-@pytest.mark.parametrize(("text", "line", "message"), [
-    ("t,x\n0,0\n1,1\n", 1, "lacks column"),
-    ("t,x,y\n0,0,0\n1,1,1\n1,2,2\n", 4, "does not increase"),
-    ("t,x,y\n0,0,0\n1,a,1\n", 3, "numbers"),
-    ("t,x,y\n0,0,0\n", 2, "at least two"),
-])
+@pytest.mark.parametrize(
+    ("text", "line", "message"),
+    [
+        ("t,x\n0,0\n1,1\n", 1, "lacks column"),
+        ("t,x,y\n0,0,0\n1,1,1\n1,2,2\n", 4, "does not increase"),
+        ("t,x,y\n0,0,0\n1,a,1\n", 3, "numbers"),
+        ("t,x,y\n0,0,0\n", 2, "at least two"),
+    ],
+)
 def test_csv_errors_name_file_and_line(tmp_path, text, line, message):
     """Reference: the line of the bad row, counted by hand."""
     path = tmp_path / "bad.csv"

@@ -38,14 +38,21 @@ class _Run:
     solve_times: np.ndarray
 
     def metrics(self) -> dict:
-        return {"rms_error_m": float(np.sqrt(np.mean(self.errors**2))),
-                "max_error_m": float(self.errors.max()), "final_error_m": float(self.errors[-1]),
-                "steps": len(self.t) - 1, "infeasible_steps": 0, "saturated_steps": 1,
-                "outside_validity_substeps": 0}
+        return {
+            "rms_error_m": float(np.sqrt(np.mean(self.errors**2))),
+            "max_error_m": float(self.errors.max()),
+            "final_error_m": float(self.errors[-1]),
+            "steps": len(self.t) - 1,
+            "infeasible_steps": 0,
+            "saturated_steps": 1,
+            "outside_validity_substeps": 0,
+        }
 
     def timing(self) -> dict:
-        return {"solve_time_median_s": float(np.median(self.solve_times)),
-                "solve_time_p95_s": float(np.percentile(self.solve_times, 95))}
+        return {
+            "solve_time_median_s": float(np.median(self.solve_times)),
+            "solve_time_p95_s": float(np.percentile(self.solve_times, 95)),
+        }
 
 
 @dataclass(frozen=True)
@@ -65,9 +72,18 @@ def _result(speed: float) -> _Result:
     rng = np.random.default_rng(7)
     t = 0.05 * np.arange(6)
     xy = rng.normal(size=(6, 2)) * 0.1
-    runs = {name: _Run(f"{name} law", t, xy + 1e-3 * i, np.abs(rng.normal(size=6)) * 1e-3,
-                       rng.uniform(500, 1400, 6), iterations, rng.uniform(1e-5, 1e-4, 5))
-            for i, (name, iterations) in enumerate((("mpc", np.arange(1, 6)), ("point", None)))}
+    runs = {
+        name: _Run(
+            f"{name} law",
+            t,
+            xy + 1e-3 * i,
+            np.abs(rng.normal(size=6)) * 1e-3,
+            rng.uniform(500, 1400, 6),
+            iterations,
+            rng.uniform(1e-5, 1e-4, 5),
+        )
+        for i, (name, iterations) in enumerate((("mpc", np.arange(1, 6)), ("point", None)))
+    }
     return _Result(runs, xy / 3.0, speed=speed)
 
 
@@ -75,15 +91,20 @@ def _result(speed: float) -> _Result:
 def test_round_trip(timings):
     results = [_result(0.035), _result(0.07)]
     verdicts = [{"followed": True, "reasons": []}, {"followed": False, "reasons": ["slow"]}]
-    text = dumps_json(tracking_document(results, timings=timings, design_sha256="ab" * 32,
-                                       verdicts=verdicts))
-    assert text == dumps_json(tracking_document(results, timings=timings,
-                                                design_sha256="ab" * 32, verdicts=verdicts))
+    text = dumps_json(
+        tracking_document(results, timings=timings, design_sha256="ab" * 32, verdicts=verdicts)
+    )
+    assert text == dumps_json(
+        tracking_document(results, timings=timings, design_sha256="ab" * 32, verdicts=verdicts)
+    )
     data = json.loads(text)
     assert data["format"] == TRACKING_FORMAT
     document = read_tracking(data)
     assert (document.name, document.layout, document.trajectory) == (
-        "round-trip", "differential", "circle")
+        "round-trip",
+        "differential",
+        "circle",
+    )
     assert document.step == 0.05 and document.timings is timings
     assert document.design_sha256 == "ab" * 32 and document.plant["seed"] == 3
     for result, run, verdict in zip(results, document.runs, verdicts, strict=True):
@@ -105,15 +126,22 @@ def test_round_trip(timings):
         document.name = "other"  # frozen
 
 
-@pytest.mark.parametrize("damage, named", [
-    (lambda d: d.pop("layout"), "layout: is missing"),
-    (lambda d: d["runs"][0]["controllers"]["point"].pop("controller"),
-     "runs[0].controllers.point.controller: is missing"),
-    (lambda d: d["runs"][0]["controllers"]["mpc"]["motor_speed_rad_s"].pop(),
-     "runs[0].controllers.mpc.motor_speed_rad_s: has 5 values, expected 6"),
-    (lambda d: d.__setitem__("design_sha256", 3), "design_sha256: has the wrong type"),
-    (lambda d: d.__setitem__("format", 3), "format: is 3"),
-])
+@pytest.mark.parametrize(
+    "damage, named",
+    [
+        (lambda d: d.pop("layout"), "layout: is missing"),
+        (
+            lambda d: d["runs"][0]["controllers"]["point"].pop("controller"),
+            "runs[0].controllers.point.controller: is missing",
+        ),
+        (
+            lambda d: d["runs"][0]["controllers"]["mpc"]["motor_speed_rad_s"].pop(),
+            "runs[0].controllers.mpc.motor_speed_rad_s: has 5 values, expected 6",
+        ),
+        (lambda d: d.__setitem__("design_sha256", 3), "design_sha256: has the wrong type"),
+        (lambda d: d.__setitem__("format", 3), "format: is 3"),
+    ],
+)
 def test_reader_names_what_is_wrong(damage, named):
     data = json.loads(dumps_json(tracking_document([_result(0.035)])))
     damage(data)

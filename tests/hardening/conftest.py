@@ -10,8 +10,9 @@ import pytest
 
 from brushdesign.cli import main
 
-_SPEC = importlib.util.spec_from_file_location("hardening_support",
-                                               Path(__file__).with_name("support.py"))
+_SPEC = importlib.util.spec_from_file_location(
+    "hardening_support", Path(__file__).with_name("support.py")
+)
 support = importlib.util.module_from_spec(_SPEC)
 _SPEC.loader.exec_module(support)
 
@@ -41,7 +42,18 @@ def design_file(tmp_path_factory: pytest.TempPathFactory) -> Path:
     folder = tmp_path_factory.mktemp("good-design") / "out"
     with pytest.MonkeyPatch.context() as patch:
         patch.setenv("BRUSHDESIGN_SLICER", "brushdesign-no-such-slicer")
-        status = main(["optimize", str(support.DIFFDRIVE), "-o", str(folder), "--no-cad",
-                       "--no-report", "--starts", "1", "--json"])
+        status = main(
+            [
+                "optimize",
+                str(support.DIFFDRIVE),
+                "-o",
+                str(folder),
+                "--no-cad",
+                "--no-report",
+                "--starts",
+                "1",
+                "--json",
+            ]
+        )
     assert status == 0
     return folder / "design.json"

@@ -14,8 +14,14 @@ PAPER = SPECS / "paper-fully-actuated.yaml"
 HEAD = SPECS / "toothbrush-head.yaml"
 
 #: ``--set`` arguments that fix every variable of the differential-drive spec.
-FIXED_DIFFDRIVE = ("--set", "motor.speed=10000rpm", "--set", "brush.length=6mm",
-                   "--set", "brush.inclination=45deg")
+FIXED_DIFFDRIVE = (
+    "--set",
+    "motor.speed=10000rpm",
+    "--set",
+    "brush.length=6mm",
+    "--set",
+    "brush.inclination=45deg",
+)
 
 #: A Python class name leaking into a message (``ValueError``, ``OSQPException``, ...).
 CLASS_NAME = re.compile(r"\b[A-Z][A-Za-z]*(Error|Exception|Warning|Interrupt)\b")
@@ -50,4 +56,3 @@ def assert_no_nan_text(folder: Path) -> None:
         text = path.read_text("utf-8")
         assert not re.search(r"\b(NaN|-?Infinity)\b", text), path
         assert non_finite_paths(json.loads(text)) == [], path
-

@@ -16,8 +16,9 @@ from brushdesign import io
 from brushdesign.errors import OutputError
 from brushdesign.io import MANIFEST, OutputDir, safe_name
 
-_SPEC = importlib.util.spec_from_file_location("hardening_support",
-                                               Path(__file__).with_name("support.py"))
+_SPEC = importlib.util.spec_from_file_location(
+    "hardening_support", Path(__file__).with_name("support.py")
+)
 support = importlib.util.module_from_spec(_SPEC)
 _SPEC.loader.exec_module(support)
 
@@ -27,8 +28,10 @@ QUICK = ("--no-cad", "--no-report", "--starts", "1", "--json")
 def named_spec(folder: Path, name: str, comment: str = "") -> Path:
     """The differential-drive spec renamed (the name written as a quoted YAML string)."""
     text = support.DIFFDRIVE.read_text("utf-8")
-    lines = [f"name: {json.dumps(name)}" if line.startswith("name:") else line
-             for line in text.splitlines()]
+    lines = [
+        f"name: {json.dumps(name)}" if line.startswith("name:") else line
+        for line in text.splitlines()
+    ]
     path = folder / "named.yaml"
     path.write_text(comment + "\n".join(lines) + "\n", "utf-8")
     assert yaml.safe_load(path.read_text("utf-8"))["name"] == name
@@ -37,16 +40,18 @@ def named_spec(folder: Path, name: str, comment: str = "") -> Path:
 
 def snapshot(folder: Path) -> dict[str, bytes]:
     """Every file under ``folder`` (relative path -> bytes)."""
-    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*"))
-            if p.is_file()}
+    return {
+        str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()
+    }
 
 
 # --- atomic writes ---------------------------------------------------------------------------
 
+
 @pytest.mark.parametrize("failure", [KeyboardInterrupt, OSError])
-def test_interrupted_rewrite_keeps_the_previous_outputs(failure: type[BaseException],
-                                                        tmp_path: Path, run_cli,
-                                                        monkeypatch: pytest.MonkeyPatch) -> None:
+def test_interrupted_rewrite_keeps_the_previous_outputs(
+    failure: type[BaseException], tmp_path: Path, run_cli, monkeypatch: pytest.MonkeyPatch
+) -> None:
     """A run stopped inside its first write (at the rename) leaves the old files intact."""
     out = tmp_path / "out"
     status, _, err = run_cli("optimize", support.DIFFDRIVE, "-o", out, *QUICK)
@@ -67,8 +72,9 @@ def test_interrupted_rewrite_keeps_the_previous_outputs(failure: type[BaseExcept
     assert snapshot(out) == before  # same names, same bytes: no temporary file left behind
 
 
-def test_interrupted_mid_write_leaves_no_half_file(tmp_path: Path,
-                                                   monkeypatch: pytest.MonkeyPatch) -> None:
+def test_interrupted_mid_write_leaves_no_half_file(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     """Interrupted while the bytes go out: the real name never holds a partial file."""
     outdir = OutputDir(tmp_path)
     outdir.write_text("parts.json", "old\n")
@@ -85,13 +91,26 @@ def test_interrupted_mid_write_leaves_no_half_file(tmp_path: Path,
 
 # --- names cannot steer paths ------------------------------------------------------------------
 
-EVIL_NAMES = ["../../evil", "/abs/path", "a/b", "..", ".", "C:\\x", "...", "~root",
-              "-", "\u202e\u0301", "CON", "x" * 500]
+EVIL_NAMES = [
+    "../../evil",
+    "/abs/path",
+    "a/b",
+    "..",
+    ".",
+    "C:\\x",
+    "...",
+    "~root",
+    "-",
+    "\u202e\u0301",
+    "CON",
+    "x" * 500,
+]
 
 
 @pytest.mark.parametrize("name", EVIL_NAMES)
-def test_spec_name_cannot_steer_output_paths(name: str, tmp_path: Path, run_cli,
-                                             monkeypatch: pytest.MonkeyPatch) -> None:
+def test_spec_name_cannot_steer_output_paths(
+    name: str, tmp_path: Path, run_cli, monkeypatch: pytest.MonkeyPatch
+) -> None:
     """Default folders ``reports/<safe name>/`` and ``cad/<safe name>/``: nothing outside."""
     work = tmp_path / "work"
     work.mkdir()
@@ -139,6 +158,7 @@ def test_a_tool_subfolder_is_not_replaced_by_a_file(tmp_path: Path) -> None:
 
 
 # --- foreign files -----------------------------------------------------------------------------
+
 
 def test_foreign_files_block_the_folder_without_force(tmp_path: Path, run_cli) -> None:
     out = tmp_path / "out"
@@ -195,6 +215,7 @@ def test_force_never_replaces_a_foreign_file_of_a_tool_name(tmp_path: Path, run_
 
 # --- escaping ----------------------------------------------------------------------------------
 
+
 def test_report_escapes_user_strings(tmp_path: Path, run_cli) -> None:
     """A spec named with a script tag (and one in a comment): never raw in report.html."""
     payload = "<script>alert(1)</script>"
@@ -211,11 +232,13 @@ def test_report_escapes_user_strings(tmp_path: Path, run_cli) -> None:
 
 # --- determinism -------------------------------------------------------------------------------
 
+
 def test_same_spec_gives_byte_identical_files(tmp_path: Path, run_cli) -> None:
     """Two runs in two folders: identical design.json, STL and 3MF bytes."""
     for folder in ("first", "second"):
-        status, _, err = run_cli("optimize", support.DIFFDRIVE, "-o", tmp_path / folder,
-                                 "--no-report", "--json")
+        status, _, err = run_cli(
+            "optimize", support.DIFFDRIVE, "-o", tmp_path / folder, "--no-report", "--json"
+        )
         assert status == 0, err
     first, second = snapshot(tmp_path / "first"), snapshot(tmp_path / "second")
     compared = [name for name in first if name.endswith((".json", ".stl", ".3mf"))]

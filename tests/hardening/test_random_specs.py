@@ -48,8 +48,10 @@ DESIGN_FIELDS = {
 def fixed_specs(draw):
     """A bundled spec with every design variable fixed and its parameters redrawn."""
     name = draw(st.sampled_from(sorted(TEXTS)))
-    overrides = {path: f"{draw(strategy)!r} {unit}".strip() for path, (strategy, unit) in
-                 {**FIXED_FIELDS, **DESIGN_FIELDS}.items()}
+    overrides = {
+        path: f"{draw(strategy)!r} {unit}".strip()
+        for path, (strategy, unit) in {**FIXED_FIELDS, **DESIGN_FIELDS}.items()
+    }
     inclination = float(overrides["brush.inclination"].split()[0])
     overrides["limits.max_bend_angle"] = f"{0.5 * inclination!r} rad"
     overrides["brush.material.damping_ratio"] = repr(draw(log_uniform(1e-6, 0.5)))
@@ -58,7 +60,8 @@ def fixed_specs(draw):
         spec_text = spec_text.replace(
             "material: nylon-6-6" if "nylon-6-6" in spec_text else "material: nylon-6",
             "material: {youngs_modulus: 2.7 GPa, density: 1140 kg/m^3, yield_strength: 70 MPa, "
-            "damping_ratio: 0.02}")
+            "damping_ratio: 0.02}",
+        )
     if "diameter: {min" in spec_text:
         overrides["brush.section.diameter"] = f"{draw(log_uniform(5e-5, 3e-3))!r} m"
     if "bristles: {min" in spec_text:
@@ -83,8 +86,10 @@ def test_analyze_succeeds_finite_or_raises_our_error(drawn) -> None:
 def ranged_specs(draw):
     """The differential-drive spec with random (valid) ranges and parameters."""
     text = TEXTS["toothbrush-diffdrive"]
-    overrides = {path: f"{draw(strategy)!r} {unit}".strip() for path, (strategy, unit) in
-                 FIXED_FIELDS.items()}
+    overrides = {
+        path: f"{draw(strategy)!r} {unit}".strip()
+        for path, (strategy, unit) in FIXED_FIELDS.items()
+    }
     for path, (strategy, unit) in DESIGN_FIELDS.items():
         low, high = sorted((draw(strategy), draw(strategy)))
         overrides[path] = {"min": f"{low!r} {unit}", "max": f"{high!r} {unit}"}

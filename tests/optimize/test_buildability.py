@@ -24,8 +24,12 @@ from brushdesign.optimize.buildability import (
 )
 from brushdesign.spec import Design
 
-SETTINGS = settings(max_examples=300, deadline=None, derandomize=True,
-                    suppress_health_check=[HealthCheck.function_scoped_fixture])
+SETTINGS = settings(
+    max_examples=300,
+    deadline=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.function_scoped_fixture],
+)
 
 
 def _fixed(spec, inclination, diameter=None, bristles=None, track=None):
@@ -44,8 +48,10 @@ def _parts_accept(fixed_spec) -> bool:
     design = Design.from_spec(fixed_spec)
     body = fixed_spec.robot.body
     try:
-        mount_layout(design, *mount_footprint(fixed_spec.robot.layout, body.length, body.width,
-                                              design.track_width))
+        mount_layout(
+            design,
+            *mount_footprint(fixed_spec.robot.layout, body.length, body.width, design.track_width),
+        )
     except GeometryError:
         return False
     return True
@@ -55,10 +61,19 @@ def _margins(fixed_spec, ranges=None, exact=False) -> dict:
     design = Design.from_spec(fixed_spec)
     robot = fixed_spec.robot
     ranges = ranges or {}
-    return mount_margins(robot.layout, design.bristle_count, design.bristle_diameter,
-                         design.inclination, robot.body.length, robot.body.width,
-                         design.track_width, fixed_spec.cad, ranges.get("brush.section.diameter"),
-                         ranges.get("brush.bristles"), exact=exact)
+    return mount_margins(
+        robot.layout,
+        design.bristle_count,
+        design.bristle_diameter,
+        design.inclination,
+        robot.body.length,
+        robot.body.width,
+        design.track_width,
+        fixed_spec.cad,
+        ranges.get("brush.section.diameter"),
+        ranges.get("brush.bristles"),
+        exact=exact,
+    )
 
 
 def _ranges(spec) -> dict:
@@ -66,10 +81,14 @@ def _ranges(spec) -> dict:
 
 
 @SETTINGS
-@given(inclination=st.floats(20, 80), diameter=st.floats(0.00012, 0.0003),
-       bristles=st.integers(100, 1500))
-def test_relaxed_margin_is_conservative_over_the_head_box(head_spec, inclination, diameter,
-                                                          bristles):
+@given(
+    inclination=st.floats(20, 80),
+    diameter=st.floats(0.00012, 0.0003),
+    bristles=st.integers(100, 1500),
+)
+def test_relaxed_margin_is_conservative_over_the_head_box(
+    head_spec, inclination, diameter, bristles
+):
     """Reference: brushdesign.cad.mounts.mount_layout (the parts' integer layout): a relaxed
     margin >= 1 must mean the parts build; the exact-rule margin must agree both ways."""
     fixed = _fixed(head_spec, math.radians(inclination), diameter, bristles)
@@ -81,10 +100,15 @@ def test_relaxed_margin_is_conservative_over_the_head_box(head_spec, inclination
 
 
 @SETTINGS
-@given(inclination=st.floats(15, 75), diameter=st.floats(0.00005, 0.0025),
-       bristles=st.integers(1, 2000), track=st.floats(0.02, 0.045))
+@given(
+    inclination=st.floats(15, 75),
+    diameter=st.floats(0.00005, 0.0025),
+    bristles=st.integers(1, 2000),
+    track=st.floats(0.02, 0.045),
+)
 def test_relaxed_margin_is_conservative_for_diffdrive_rods_and_tufts(
-        diffdrive_spec, inclination, diameter, bristles, track):
+    diffdrive_spec, inclination, diameter, bristles, track
+):
     """Reference: mount_layout on the differential footprint, over the spec's inclination
     range and, beyond its fixed values, rods and tufts, single bristles and track widths
     (the diameter range straddles ROD_DIAMETER, so the per-point branch is used)."""
@@ -117,9 +141,17 @@ def test_casadi_margins_equal_the_float_ones(head_spec):
         fixed = head_spec.with_values(values)
         design = Design.from_spec(fixed)
         margins = buildability_margins(
-            "single", values["brush.bristles"], design.bristle_diameter, design.inclination,
-            0.030, 0.014, None, fixed.cad, _ranges(head_spec)["brush.section.diameter"],
-            _ranges(head_spec)["brush.bristles"])
+            "single",
+            values["brush.bristles"],
+            design.bristle_diameter,
+            design.inclination,
+            0.030,
+            0.014,
+            None,
+            fixed.cad,
+            _ranges(head_spec)["brush.section.diameter"],
+            _ranges(head_spec)["brush.bristles"],
+        )
         for name, value in margins.items():
             assert terms["margins"][name] == pytest.approx(value, rel=1e-12)
 
@@ -137,8 +169,9 @@ def test_branch_follows_the_diameter_range():
     assert rods == straddle
     assert rods["mount_hole"] == pytest.approx((0.0015 + 0.0002) / 0.0008 / (1 + 1e-6))
     d = casadi.SX.sym("d")
-    symbolic = mount_margins("single", 4, d, math.radians(60), 0.03, 0.014, None, cad,
-                                    diameter_range=(0.0002, 0.002))
+    symbolic = mount_margins(
+        "single", 4, d, math.radians(60), 0.03, 0.014, None, cad, diameter_range=(0.0002, 0.002)
+    )
     value = casadi.Function("m", [d], [symbolic["mount_packing"]])(0.0015)
     assert float(value) == pytest.approx(float(rods["mount_packing"]), rel=1e-12)
 
@@ -153,8 +186,15 @@ def test_optimize_head_writes_parts(tmp_path, monkeypatch, specs_dir):
     monkeypatch.setattr("brushdesign.cad.slicer.find_slicer", lambda: None)
     out = tmp_path / "out"
     spec = tmp_path / "head.yaml"
-    spec.write_text(re.sub(r"^  mass: .*\n", "", (specs_dir / "toothbrush-head.yaml").read_text(),
-                           count=1, flags=re.MULTILINE))
+    spec.write_text(
+        re.sub(
+            r"^  mass: .*\n",
+            "",
+            (specs_dir / "toothbrush-head.yaml").read_text(),
+            count=1,
+            flags=re.MULTILINE,
+        )
+    )
     code = main(["optimize", str(spec), "-o", str(out), "--no-report", "--json"])
     assert code == 0
     design = json.loads((out / "design.json").read_text())

@@ -45,15 +45,18 @@ def test_overrides_win_over_stored_values(design_path):
     assert spec.brush.length == pytest.approx(0.007)
 
 
-@pytest.mark.parametrize(("edit", "field"), [
-    (lambda d: d.update(format=2), "format"),
-    (lambda d: d.update(version="99.0.0"), "version"),
-    (lambda d: d["predicted"].update(velocity_m_s=0.05), "predicted.velocity_m_s"),
-    (lambda d: d["values"].update({"brush.length": 1.0}), "values.brush.length"),
-    (lambda d: d["values"].update({"robot.mass": 1.0}), "values.robot.mass"),
-    (lambda d: d["spec"].update(text=d["spec"]["text"] + "\n# edited\n"), "spec.sha256"),
-    (lambda d: d.update(tool="other"), "tool"),
-])
+@pytest.mark.parametrize(
+    ("edit", "field"),
+    [
+        (lambda d: d.update(format=2), "format"),
+        (lambda d: d.update(version="99.0.0"), "version"),
+        (lambda d: d["predicted"].update(velocity_m_s=0.05), "predicted.velocity_m_s"),
+        (lambda d: d["values"].update({"brush.length": 1.0}), "values.brush.length"),
+        (lambda d: d["values"].update({"robot.mass": 1.0}), "values.robot.mass"),
+        (lambda d: d["spec"].update(text=d["spec"]["text"] + "\n# edited\n"), "spec.sha256"),
+        (lambda d: d.update(tool="other"), "tool"),
+    ],
+)
 def test_bad_design_files_name_the_field(tmp_path, design_path, edit, field):
     """Reference: the design.json (format 1) contract in CONTRIBUTING.md."""
     path = _edited(tmp_path, design_path, edit)

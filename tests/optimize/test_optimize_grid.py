@@ -17,20 +17,34 @@ from brushdesign.spec import Design, parse_spec
 def grid_terms(spec, length, inclination, omega):
     """Velocity and smallest margin of a fixed-section spec on numpy arrays (numpy path)."""
     brush = spec.brush
-    size = dict(diameter=brush.section.diameter, width=brush.section.width,
-                thickness=brush.section.thickness)
+    size = dict(
+        diameter=brush.section.diameter,
+        width=brush.section.width,
+        thickness=brush.section.thickness,
+    )
     n = brush.bristles
-    stiffness, mass, fiber = brush_properties(brush.section.shape, brush.material, n, length,
-                                              **size)
-    terms = design_terms(spec, length, inclination, omega, stiffness, mass,
-                         fiber)
+    stiffness, mass, fiber = brush_properties(
+        brush.section.shape, brush.material, n, length, **size
+    )
+    terms = design_terms(spec, length, inclination, omega, stiffness, mass, fiber)
     robot = spec.robot
-    build = buildability_margins(robot.layout, n,
-                                 bristle_outer_diameter(brush.section.shape, **size),
-                                 inclination, robot.body.length, robot.body.width,
-                                 robot.track_width, spec.cad, exact=True)
-    margins = np.minimum.reduce([np.broadcast_to(m, np.shape(length)) for m in
-                                 [*terms["margins"].values(), *build.values()]])
+    build = buildability_margins(
+        robot.layout,
+        n,
+        bristle_outer_diameter(brush.section.shape, **size),
+        inclination,
+        robot.body.length,
+        robot.body.width,
+        robot.track_width,
+        spec.cad,
+        exact=True,
+    )
+    margins = np.minimum.reduce(
+        [
+            np.broadcast_to(m, np.shape(length))
+            for m in [*terms["margins"].values(), *build.values()]
+        ]
+    )
     return terms["velocity"], margins, terms["resonance_error"]
 
 
@@ -42,16 +56,20 @@ def _resonance_grid_best(spec, lengths: int, inclinations: int, band_points: int
     tolerance = float(resonance_tolerance(spec))
     length, inclination, band = np.meshgrid(
         np.linspace(free["brush.length"].min, free["brush.length"].max, lengths),
-        np.linspace(free["brush.inclination"].min, free["brush.inclination"].max,
-                    inclinations),
-        np.linspace(-tolerance, tolerance, band_points), indexing="ij")
+        np.linspace(free["brush.inclination"].min, free["brush.inclination"].max, inclinations),
+        np.linspace(-tolerance, tolerance, band_points),
+        indexing="ij",
+    )
     _, _, error = grid_terms(spec, length, inclination, np.ones_like(length))
     omega_n = 1.0 / (error + 1.0)
     omega = omega_n * (1.0 + band)
     velocity, margins, _ = grid_terms(spec, length, inclination, omega)
     speed = free["motor.speed"]
-    ok = (np.abs(velocity / spec.target.velocity - 1) < 3e-3) & (omega >= speed.min) & (
-        omega <= speed.max)
+    ok = (
+        (np.abs(velocity / spec.target.velocity - 1) < 3e-3)
+        & (omega >= speed.min)
+        & (omega <= speed.max)
+    )
     assert ok.sum() > 10
     return float(np.max(margins[ok]))
 

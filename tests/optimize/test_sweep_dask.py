@@ -42,14 +42,14 @@ def test_sweep_and_tolerance_on_local_cluster_match_in_process(monkeypatch):
     spec = load_spec("specs/toothbrush-diffdrive.yaml")
     axes = [parse_axis(spec, "target.velocity=2cm/s:5cm/s:6")]
     here = dumps_json(sweep_json(spec, axes, run_sweep(spec, axes)))
-    there = dumps_json(sweep_json(spec, axes, run_sweep(spec, axes, workers=2,
-                                                        processes=False)))
+    there = dumps_json(sweep_json(spec, axes, run_sweep(spec, axes, workers=2, processes=False)))
     assert here == there
     toleranced = parse_spec(TOLERANCED)
     monkeypatch.setattr("brushdesign.tolerance.analysis.CHUNK", 500)
     here = dumps_json(run_tolerance(toleranced, samples=2000, seed=4).to_json())
-    there = dumps_json(run_tolerance(toleranced, samples=2000, seed=4, workers=2,
-                                     processes=False).to_json())
+    there = dumps_json(
+        run_tolerance(toleranced, samples=2000, seed=4, workers=2, processes=False).to_json()
+    )
     assert here == there
 
 

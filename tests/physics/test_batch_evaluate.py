@@ -46,19 +46,23 @@ def _spec(model="quasi-static", unbalance="1e-7 kg*m"):
 
 def _random_designs(n: int, seed: int) -> dict:
     rng = np.random.default_rng(seed)
-    return {"brush_length": rng.uniform(0.004, 0.025, n),
-            "inclination": rng.uniform(math.radians(15), math.radians(75), n),
-            "motor_speed": rng.uniform(100.0, 3500.0, n),
-            "bristle_count": rng.integers(10, 81, n).astype(float),
-            "bristle_diameter": rng.uniform(0.1e-3, 0.4e-3, n)}
+    return {
+        "brush_length": rng.uniform(0.004, 0.025, n),
+        "inclination": rng.uniform(math.radians(15), math.radians(75), n),
+        "motor_speed": rng.uniform(100.0, 3500.0, n),
+        "bristle_count": rng.integers(10, 81, n).astype(float),
+        "bristle_diameter": rng.uniform(0.1e-3, 0.4e-3, n),
+    }
 
 
 def _scalar(spec, designs: dict, i: int):
-    values = {"brush.length": float(designs["brush_length"][i]),
-              "brush.inclination": float(designs["inclination"][i]),
-              "motor.speed": float(designs["motor_speed"][i]),
-              "brush.bristles": int(designs["bristle_count"][i]),
-              "brush.section.diameter": float(designs["bristle_diameter"][i])}
+    values = {
+        "brush.length": float(designs["brush_length"][i]),
+        "brush.inclination": float(designs["inclination"][i]),
+        "motor.speed": float(designs["motor_speed"][i]),
+        "brush.bristles": int(designs["bristle_count"][i]),
+        "brush.section.diameter": float(designs["bristle_diameter"][i]),
+    }
     return evaluate(Design.from_spec(spec.with_values(values)))
 
 
@@ -100,13 +104,22 @@ def test_batch_equals_evaluate_on_random_designs(model):
         for name, value in performance.margins.items():
             assert _close(batch.margins[name][i], value, REGIME1_REL), name
         r1 = performance.regime1
-        for key in ("velocity_quasi_static_m_s", "velocity_resonant_m_s", "bend_angle_rad",
-                    "bend_amplitude_rad", "root_stress_pa"):
+        for key in (
+            "velocity_quasi_static_m_s",
+            "velocity_resonant_m_s",
+            "bend_angle_rad",
+            "bend_amplitude_rad",
+            "root_stress_pa",
+        ):
             assert _close(batch.regime1[key][i], r1[key], REGIME1_REL), key
-        assert _close(batch.regime1["liftoff_ratio"][i], performance.liftoff_ratio,
-                      REGIME1_REL)
-        for key in ("peak_angle_rad", "steps_per_second", "velocity_m_s",
-                    "velocity_one_step_per_revolution_m_s", "revolutions_per_step"):
+        assert _close(batch.regime1["liftoff_ratio"][i], performance.liftoff_ratio, REGIME1_REL)
+        for key in (
+            "peak_angle_rad",
+            "steps_per_second",
+            "velocity_m_s",
+            "velocity_one_step_per_revolution_m_s",
+            "revolutions_per_step",
+        ):
             assert _close(batch.regime2[key][i], performance.regime2[key]), key
         assert batch.regime2["flights"][i] == performance.regime2["flights"]
     assert regimes["II"] >= 10 and regimes["I"] >= 10  # both paths really compared
@@ -161,8 +174,10 @@ def test_spec_numbers_as_arrays_broadcast():
     designs = {k: v[:3] for k, v in _random_designs(3, seed=1).items()}
     together = evaluate_batch(Proxy(), **designs)
     for i, mass in enumerate(masses):
-        one = evaluate_batch(spec.with_values({"robot.mass": float(mass)}),
-                             **{k: v[i:i + 1] for k, v in designs.items()})
+        one = evaluate_batch(
+            spec.with_values({"robot.mass": float(mass)}),
+            **{k: v[i : i + 1] for k, v in designs.items()},
+        )
         assert together.margins["liftoff"][i] == one.margins["liftoff"][0]
         assert together.regime[i] == one.regime[0]
 
@@ -170,5 +185,10 @@ def test_spec_numbers_as_arrays_broadcast():
 def test_a_range_left_unset_is_refused():
     """A design variable that is still a range in the spec must be given."""
     with pytest.raises(SpecError, match="motor.speed"):
-        evaluate_batch(_spec(), brush_length=[0.01], inclination=[0.5], bristle_count=[40],
-                       bristle_diameter=[2e-4])
+        evaluate_batch(
+            _spec(),
+            brush_length=[0.01],
+            inclination=[0.5],
+            bristle_count=[40],
+            bristle_diameter=[2e-4],
+        )

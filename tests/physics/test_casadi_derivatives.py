@@ -13,9 +13,20 @@ from brushdesign.physics.brush import section_fiber_distance, section_second_mom
 from brushdesign.physics.evaluate import design_terms, margin_names
 from brushdesign.spec.loader import parse_spec
 
-OUTPUTS = ("velocity", "velocity_quasi_static", "velocity_resonant", "omega_n", "omega_brush",
-           "theta_static", "theta_dynamic", "liftoff_ratio", "stress", "sag", "slip_ratio",
-           "contact_ratio")
+OUTPUTS = (
+    "velocity",
+    "velocity_quasi_static",
+    "velocity_resonant",
+    "omega_n",
+    "omega_brush",
+    "theta_static",
+    "theta_dynamic",
+    "liftoff_ratio",
+    "stress",
+    "sag",
+    "slip_ratio",
+    "contact_ratio",
+)
 
 SPEC = """
 name: derivatives
@@ -46,11 +57,19 @@ def _terms(spec, x):
     length, inclination, omega, diameter = x[0], x[1], x[2], x[3]
     brush = spec.brush
     count = 40
-    stiffness = count * brush.material.youngs_modulus * section_second_moment(
-        "circle", diameter=diameter)
+    stiffness = (
+        count * brush.material.youngs_modulus * section_second_moment("circle", diameter=diameter)
+    )
     mass = count * brush.material.density * math.pi * diameter**2 / 4 * length
-    return design_terms(spec, length, inclination, omega, stiffness, mass,
-                        section_fiber_distance("circle", diameter=diameter))
+    return design_terms(
+        spec,
+        length,
+        inclination,
+        omega,
+        stiffness,
+        mass,
+        section_fiber_distance("circle", diameter=diameter),
+    )
 
 
 def _flatten(spec, terms) -> list:
@@ -61,9 +80,9 @@ def _flatten(spec, terms) -> list:
 @pytest.mark.parametrize(
     "point",
     [
-        (0.006, math.radians(45), 300.0, 0.2e-3),    # below the body mode
-        (0.012, math.radians(30), 100.0, 0.15e-3),   # above the body mode
-        (0.020, math.radians(70), 60.0, 0.25e-3),    # near the body mode
+        (0.006, math.radians(45), 300.0, 0.2e-3),  # below the body mode
+        (0.012, math.radians(30), 100.0, 0.15e-3),  # above the body mode
+        (0.020, math.radians(70), 60.0, 0.25e-3),  # near the body mode
     ],
 )
 def test_casadi_jacobian_matches_central_differences(model, point):
@@ -72,8 +91,9 @@ def test_casadi_jacobian_matches_central_differences(model, point):
     spec = _spec(model)
     symbols = casadi.SX.sym("x", 4)
     expressions = casadi.vertcat(*_flatten(spec, _terms(spec, [symbols[i] for i in range(4)])))
-    function = casadi.Function("terms", [symbols], [expressions,
-                                                    casadi.jacobian(expressions, symbols)])
+    function = casadi.Function(
+        "terms", [symbols], [expressions, casadi.jacobian(expressions, symbols)]
+    )
     x0 = np.array(point)
     value, jacobian = (np.array(v) for v in function(x0))
     numeric = np.array([float(v) for v in _flatten(spec, _terms(spec, x0))])
@@ -83,12 +103,14 @@ def test_casadi_jacobian_matches_central_differences(model, point):
         up, down = x0.copy(), x0.copy()
         up[j] += step
         down[j] -= step
-        difference = (np.array([float(v) for v in _flatten(spec, _terms(spec, up))])
-                      - np.array([float(v) for v in _flatten(spec, _terms(spec, down))])
-                      ) / (2 * step)
+        difference = (
+            np.array([float(v) for v in _flatten(spec, _terms(spec, up))])
+            - np.array([float(v) for v in _flatten(spec, _terms(spec, down))])
+        ) / (2 * step)
         scale = np.maximum(np.abs(difference), 1e-9 * np.abs(numeric) / x0[j])
         assert np.all(np.abs(jacobian[:, j] - difference) <= 1e-5 * scale + 1e-300), (
-            f"column {j}: {jacobian[:, j]} vs {difference}")
+            f"column {j}: {jacobian[:, j]} vs {difference}"
+        )
 
 
 @pytest.mark.parametrize("model", ["quasi-static", "resonant"])
@@ -98,23 +120,32 @@ def test_spec_numbers_may_be_symbols_or_arrays(model):
     as CasADi symbols and as numpy arrays, and both give the float values."""
     spec = _spec(model)
     names = ("unbalance", "mass", "damping", "youngs", "friction")
-    values = np.array([spec.motor.unbalance, spec.robot.mass,
-                       spec.brush.material.damping_ratio, spec.brush.material.youngs_modulus,
-                       spec.floor.friction])
+    values = np.array(
+        [
+            spec.motor.unbalance,
+            spec.robot.mass,
+            spec.brush.material.damping_ratio,
+            spec.brush.material.youngs_modulus,
+            spec.floor.friction,
+        ]
+    )
 
     def proxy(u, m, z, e, f):
         material = dataclasses.replace(spec.brush.material, damping_ratio=z, youngs_modulus=e)
         return dataclasses.replace(
-            spec, motor=dataclasses.replace(spec.motor, unbalance=u),
+            spec,
+            motor=dataclasses.replace(spec.motor, unbalance=u),
             robot=dataclasses.replace(spec.robot, mass=m),
             brush=dataclasses.replace(spec.brush, material=material),
-            floor=dataclasses.replace(spec.floor, friction=f))
+            floor=dataclasses.replace(spec.floor, friction=f),
+        )
 
     point = (0.006, math.radians(45), 300.0, 0.2e-3)
     symbols = casadi.SX.sym("p", len(names))
     symbolic = proxy(*[symbols[i] for i in range(len(names))])
-    function = casadi.Function("terms", [symbols], [casadi.vertcat(
-        *_flatten(symbolic, _terms(symbolic, point)))])
+    function = casadi.Function(
+        "terms", [symbols], [casadi.vertcat(*_flatten(symbolic, _terms(symbolic, point)))]
+    )
     reference = np.array([float(v) for v in _flatten(spec, _terms(spec, point))])
     assert np.allclose(np.array(function(values)).ravel(), reference, rtol=1e-12)
     arrays = proxy(*[np.array([v, v]) for v in values])

@@ -31,8 +31,10 @@ def test_brush_mode_matches_guided_pinned_beam_at_every_inclination(degrees):
 
 def _exact_end_mass_root(mu: float) -> float:
     """First root x = beta l of ``2 cos x = mu x (sin x - cos x tanh x)`` (bracketed)."""
+
     def equation(x):
         return 2 * math.cos(x) - mu * x * (math.sin(x) - math.cos(x) * math.tanh(x))
+
     grid = np.linspace(1e-3, math.pi / 2 + 1e-9, 4000)
     values = np.array([equation(x) for x in grid])
     i = int(np.flatnonzero(np.sign(values[:-1]) != np.sign(values[1:]))[0])
@@ -50,8 +52,9 @@ def test_body_mode_matches_beam_with_end_mass(mass_ratio):
     brush_mass = RHO_A * LENGTH
     first, _ = coupled.modes(mass_ratio * brush_mass, brush_mass, r1.body_spring(LENGTH, EI))
     assert float(first) == pytest.approx(exact, rel=0.03)
-    rayleigh = coupled.body_mode_rayleigh(mass_ratio * brush_mass, brush_mass,
-                                          r1.body_spring(LENGTH, EI))
+    rayleigh = coupled.body_mode_rayleigh(
+        mass_ratio * brush_mass, brush_mass, r1.body_spring(LENGTH, EI)
+    )
     assert float(rayleigh) == pytest.approx(exact, rel=0.03)
 
 
@@ -89,9 +92,16 @@ def test_forced_response_matches_time_integration(ratio):
     decay = 8.0 / (zeta * w[0])
     period = 2 * math.pi / omega
     end = decay + 4 * period
-    solution = solve_ivp(rhs, (0.0, end), np.zeros(4), method="DOP853", rtol=1e-10, atol=1e-15,
-                         max_step=period / 20,
-                         t_eval=np.linspace(end - 3 * period, end, 6001))
+    solution = solve_ivp(
+        rhs,
+        (0.0, end),
+        np.zeros(4),
+        method="DOP853",
+        rtol=1e-10,
+        atol=1e-15,
+        max_step=period / 20,
+        t_eval=np.linspace(end - 3 * period, end, 6001),
+    )
     amplitude = 0.5 * (solution.y[0].max() - solution.y[0].min())
     re, im = coupled.response(omega, body, brush_mass, spring, zeta)
     assert math.hypot(float(re), float(im)) * force == pytest.approx(amplitude, rel=2e-3)
@@ -101,7 +111,8 @@ def test_static_limit_is_the_papers_model():
     """Reference: ``eq:vertdisp`` and ``eq:motorrobotspeeds`` of Notomista et al. 2019,
     written out here, at the loaded inclination; far below the first mode the coupled
     model's bend and speed equal them."""
-    spec = parse_spec("""
+    spec = parse_spec(
+        """
 name: static-limit
 model: resonant
 robot: {layout: single, mass: 12 g, body: {length: 30 mm, width: 14 mm, height: 10 mm}}
@@ -109,7 +120,9 @@ motor: {unbalance: 4e-7 kg*m, speed: 1 rad/s}
 brush: {material: nylon-6-6, section: {shape: circle, diameter: 0.2 mm}, bristles: 300,
         length: 8 mm, inclination: 60 deg}
 target: {velocity: 1 cm/s}
-""", source="<test>")
+""",
+        source="<test>",
+    )
     d, n, l, a = 2e-4, 300, 0.008, math.radians(60)
     stiffness = n * 2.8e9 * math.pi * d**4 / 64
     brush_mass = n * 1140 * math.pi * d**2 / 4 * l
@@ -144,14 +157,24 @@ def test_resonance_band_holds_ninety_percent_of_the_peak(zeta):
 def test_slip_ratio_matches_sampled_cycle(ratio):
     """Reference: the floor's tangential and normal force sampled over one cycle on a
     dense time grid from the phasors, ``max_t (|T(t)| - mu N_dyn(t)) / (mu M_s g)``."""
-    force, alpha, body, brush_mass, spring, zeta, mu, g = 0.02, 0.9, 0.02, 5e-5, 900.0, 0.02, \
-        0.6, 9.80665
+    force, alpha, body, brush_mass, spring, zeta, mu, g = (
+        0.02,
+        0.9,
+        0.02,
+        5e-5,
+        900.0,
+        0.02,
+        0.6,
+        9.80665,
+    )
     omega = ratio * float(coupled.modes(body, brush_mass, spring)[0])
-    t_re, t_im, n_re, n_im = (float(v) for v in coupled.tip_forces(
-        force, omega, alpha, body, brush_mass, spring, zeta))
+    t_re, t_im, n_re, n_im = (
+        float(v) for v in coupled.tip_forces(force, omega, alpha, body, brush_mass, spring, zeta)
+    )
     phase = np.linspace(0, 2 * math.pi, 200001)
     tangential = t_re * np.cos(phase) - t_im * np.sin(phase)
     normal = n_re * np.cos(phase) - n_im * np.sin(phase)
     sampled = np.max(np.abs(tangential) - mu * normal) / (mu * body * g)
-    assert float(coupled.slip_ratio(force, omega, alpha, body, brush_mass, spring, zeta, mu,
-                                    g)) == pytest.approx(sampled, rel=1e-6)
+    assert float(
+        coupled.slip_ratio(force, omega, alpha, body, brush_mass, spring, zeta, mu, g)
+    ) == pytest.approx(sampled, rel=1e-6)

@@ -40,8 +40,15 @@ def _integrated_amplitude(omega: float) -> float:
     def rhs(t, y):
         return [y[1], (force * math.sin(omega * t) - damping * y[1] - stiffness * y[0]) / inertia]
 
-    sol = solve_ivp(rhs, (0.0, end), [0.0, 0.0], method="DOP853", rtol=1e-10,
-                    atol=1e-12 * force / stiffness, dense_output=True)
+    sol = solve_ivp(
+        rhs,
+        (0.0, end),
+        [0.0, 0.0],
+        method="DOP853",
+        rtol=1e-10,
+        atol=1e-12 * force / stiffness,
+        dense_output=True,
+    )
     assert sol.success
     window = np.linspace(end - 2 * period, end, 4001)
     return float(np.max(np.abs(sol.sol(window)[0])))
@@ -56,11 +63,15 @@ def test_dynamic_amplitude_matches_ode_integration(ratio):
     """
     stiffness, inertia, _ = _lumped_parameters()
     omega_n = math.sqrt(stiffness / inertia)
-    assert float(r1.natural_frequency(LENGTH, INCLINATION, BENDING_STIFFNESS, BRUSH_MASS)) == \
-        pytest.approx(omega_n, rel=1e-12)
+    assert float(
+        r1.natural_frequency(LENGTH, INCLINATION, BENDING_STIFFNESS, BRUSH_MASS)
+    ) == pytest.approx(omega_n, rel=1e-12)
     omega = ratio * omega_n
-    model = float(r1.bend_angle_dynamic(UNBALANCE, omega, LENGTH, INCLINATION, BENDING_STIFFNESS,
-                                        BRUSH_MASS, DAMPING))
+    model = float(
+        r1.bend_angle_dynamic(
+            UNBALANCE, omega, LENGTH, INCLINATION, BENDING_STIFFNESS, BRUSH_MASS, DAMPING
+        )
+    )
     assert model == pytest.approx(_integrated_amplitude(omega), rel=2e-4)
 
 
@@ -83,16 +94,25 @@ def test_static_limit_is_vertdisp_and_quasi_static_speed(alpha_deg):
     omega = 1e-4 * omega_n
     force = UNBALANCE * omega**2
     vertdisp = force * LENGTH**3 * math.cos(alpha) / (3 * BENDING_STIFFNESS)
-    dynamic = float(r1.bend_angle_dynamic(UNBALANCE, omega, LENGTH, alpha, BENDING_STIFFNESS,
-                                          BRUSH_MASS, DAMPING))
+    dynamic = float(
+        r1.bend_angle_dynamic(
+            UNBALANCE, omega, LENGTH, alpha, BENDING_STIFFNESS, BRUSH_MASS, DAMPING
+        )
+    )
     assert dynamic * LENGTH == pytest.approx(vertdisp, rel=1e-7)
-    resonant = float(r1.velocity_resonant(UNBALANCE, omega, LENGTH, alpha, BENDING_STIFFNESS,
-                                          BRUSH_MASS, DAMPING))
-    quasi_static = float(r1.velocity_quasi_static(UNBALANCE, omega, LENGTH, alpha,
-                                                  BENDING_STIFFNESS))
+    resonant = float(
+        r1.velocity_resonant(
+            UNBALANCE, omega, LENGTH, alpha, BENDING_STIFFNESS, BRUSH_MASS, DAMPING
+        )
+    )
+    quasi_static = float(
+        r1.velocity_quasi_static(UNBALANCE, omega, LENGTH, alpha, BENDING_STIFFNESS)
+    )
     assert resonant == pytest.approx(quasi_static, rel=1e-7)
     # away from the limit the two models differ (the test can tell them apart)
     near = 0.9 * omega_n
-    assert float(r1.bend_angle_dynamic(UNBALANCE, near, LENGTH, alpha, BENDING_STIFFNESS,
-                                       BRUSH_MASS, DAMPING)) > 4 * float(
-        r1.bend_angle_static(UNBALANCE, near, LENGTH, alpha, BENDING_STIFFNESS))
+    assert float(
+        r1.bend_angle_dynamic(
+            UNBALANCE, near, LENGTH, alpha, BENDING_STIFFNESS, BRUSH_MASS, DAMPING
+        )
+    ) > 4 * float(r1.bend_angle_static(UNBALANCE, near, LENGTH, alpha, BENDING_STIFFNESS))

@@ -30,12 +30,14 @@ def _guided_pinned_matrix(beta_l: float) -> np.ndarray:
     c, s = math.cos(beta_l), math.sin(beta_l)
     ch, sh = math.cosh(beta_l), math.sinh(beta_l)
     scale = 1.0 / ch
-    return np.array([
-        [0.0, 1.0, 0.0, 1.0 * scale],    # v'(0)   = b (-A sin0 + B cos0 + C sinh0 + D cosh0)
-        [0.0, -1.0, 0.0, 1.0 * scale],   # v'''(0) = b^3 (A sin0 - B cos0 + C sinh0 + D cosh0)
-        [c, s, ch * scale, sh * scale],  # v(l)
-        [-c, -s, ch * scale, sh * scale],  # v''(l) = b^2 (-A cos - B sin + C cosh + D sinh)
-    ])
+    return np.array(
+        [
+            [0.0, 1.0, 0.0, 1.0 * scale],  # v'(0)   = b (-A sin0 + B cos0 + C sinh0 + D cosh0)
+            [0.0, -1.0, 0.0, 1.0 * scale],  # v'''(0) = b^3 (A sin0 - B cos0 + C sinh0 + D cosh0)
+            [c, s, ch * scale, sh * scale],  # v(l)
+            [-c, -s, ch * scale, sh * scale],  # v''(l) = b^2 (-A cos - B sin + C cosh + D sinh)
+        ]
+    )
 
 
 def _first_guided_pinned_root() -> float:
@@ -45,8 +47,9 @@ def _first_guided_pinned_root() -> float:
     change = np.nonzero(np.sign(values[:-1]) != np.sign(values[1:]))[0]
     assert change.size, "no root of the frequency equation in (0.05, 6)"
     i = change[0]
-    return brentq(lambda x: np.linalg.det(_guided_pinned_matrix(x)), grid[i], grid[i + 1],
-                  xtol=1e-14)
+    return brentq(
+        lambda x: np.linalg.det(_guided_pinned_matrix(x)), grid[i], grid[i + 1], xtol=1e-14
+    )
 
 
 def test_frequency_equation_root_is_found_numerically():
@@ -65,8 +68,9 @@ def test_frequency_equation_root_is_found_numerically():
         (1.0, 1.0, 1.0),
     ],
 )
-def test_lumped_natural_frequency_matches_exact_first_mode(bending_stiffness, mass_per_length,
-                                                          length):
+def test_lumped_natural_frequency_matches_exact_first_mode(
+    bending_stiffness, mass_per_length, length
+):
     """Reference: exact first mode of a guided-pinned Euler-Bernoulli beam.
 
     ``omega_1 = (beta_1 l)^2 / l^2 * sqrt(E I / (rho A))`` with ``beta_1 l`` the first
@@ -106,11 +110,13 @@ def test_motor_robot_speed_as_published():
     ``v = w / (2 pi) (l cos(a - theta) - l cos a) = 0.0611845 m/s``.
     """
     assert PAPER_EI == pytest.approx(0.342006, rel=1e-5)
-    theta = float(r1.bend_angle_static(PAPER_UNBALANCE, 2000.0, PAPER_LENGTH, math.pi / 4,
-                                       PAPER_EI))
+    theta = float(
+        r1.bend_angle_static(PAPER_UNBALANCE, 2000.0, PAPER_LENGTH, math.pi / 4, PAPER_EI)
+    )
     assert theta == pytest.approx(0.0275670, rel=1e-5)
-    speed = float(r1.velocity_quasi_static(PAPER_UNBALANCE, 2000.0, PAPER_LENGTH, math.pi / 4,
-                                           PAPER_EI))
+    speed = float(
+        r1.velocity_quasi_static(PAPER_UNBALANCE, 2000.0, PAPER_LENGTH, math.pi / 4, PAPER_EI)
+    )
     assert speed == pytest.approx(0.0611845, rel=1e-5)
 
 

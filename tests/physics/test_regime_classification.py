@@ -16,12 +16,12 @@ from brushdesign.spec.loader import parse_spec
 @pytest.mark.parametrize(
     ("liftoff_ratio", "step1", "step2", "regime"),
     [
-        (0.2, 1e-4, None, "I"),             # heavy body: stays down with margin 1.5
-        (1 / 1.5, 1e-4, 1e-6, "I"),         # exactly at the margin
-        (0.8, 1e-4, 0.0, "transition"),     # does not lift, margin not met
-        (40.0, 1e-6, 1e-4, "II"),           # lifts, rigid hop dominates (stiff brush)
-        (40.0, 1e-4, 1e-6, "transition"),   # lifts, but the brushes bend more
-        (40.0, 1e-4, None, "transition"),   # lifts, no regime II geometry to decide
+        (0.2, 1e-4, None, "I"),  # heavy body: stays down with margin 1.5
+        (1 / 1.5, 1e-4, 1e-6, "I"),  # exactly at the margin
+        (0.8, 1e-4, 0.0, "transition"),  # does not lift, margin not met
+        (40.0, 1e-6, 1e-4, "II"),  # lifts, rigid hop dominates (stiff brush)
+        (40.0, 1e-4, 1e-6, "transition"),  # lifts, but the brushes bend more
+        (40.0, 1e-4, None, "transition"),  # lifts, no regime II geometry to decide
     ],
 )
 def test_classification_table(liftoff_ratio, step1, step2, regime):
@@ -107,8 +107,10 @@ def test_speed_curve_agrees_with_evaluate(diffdrive_design):
     from brushdesign.physics.evaluate import speed_curve
 
     omegas = [600.0, diffdrive_design.motor_speed, 1400.0]
-    for model, key in (("quasi-static", "velocity_quasi_static_m_s"),
-                       ("resonant", "velocity_resonant_m_s")):
+    for model, key in (
+        ("quasi-static", "velocity_quasi_static_m_s"),
+        ("resonant", "velocity_resonant_m_s"),
+    ):
         curve = speed_curve(diffdrive_design, omegas, model=model)
         for omega, value in zip(omegas, curve, strict=True):
             spec = diffdrive_design.spec.with_values({"motor.speed": omega})

@@ -18,10 +18,19 @@ import time
 from pathlib import Path
 
 FLAGS = (
-    "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
-    "--disable-background-networking", "--disable-component-update", "--disable-sync",
-    "--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--hide-scrollbars",
-    "--disable-extensions", "--disable-default-apps", "--mute-audio",
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--use-angle=swiftshader",
+    "--enable-unsafe-swiftshader",
+    "--hide-scrollbars",
+    "--disable-extensions",
+    "--disable-default-apps",
+    "--mute-audio",
 )
 
 
@@ -54,10 +63,18 @@ class Browser:
         self._read, from_child_write = os.pipe()
         env = {**os.environ, "HOME": self.home}
         self._process = subprocess.Popen(
-            [executable, *FLAGS, f"--user-data-dir={profile}", "--remote-debugging-pipe",
-             "about:blank"],
-            stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-            close_fds=False, env=env,
+            [
+                executable,
+                *FLAGS,
+                f"--user-data-dir={profile}",
+                "--remote-debugging-pipe",
+                "about:blank",
+            ],
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+            close_fds=False,
+            env=env,
             preexec_fn=lambda: _pipe_fds(to_child_read, from_child_write),
         )
         os.close(to_child_read)
@@ -140,8 +157,13 @@ _CHECK_PLOTS = """(() => {
 })()"""
 
 
-def load_page(browser: Browser, path: Path, screenshot: Path | None = None,
-              width: int = 1280, height: int = 900) -> dict:
+def load_page(
+    browser: Browser,
+    path: Path,
+    screenshot: Path | None = None,
+    width: int = 1280,
+    height: int = 900,
+) -> dict:
     """Open a file, wait for its plots, and report console errors, requests and plots.
 
     Returns
@@ -152,33 +174,49 @@ def load_page(browser: Browser, path: Path, screenshot: Path | None = None,
     """
     target = browser.call("Target.createTarget", {"url": "about:blank"})["targetId"]
     session = browser.call("Target.attachToTarget", {"targetId": target, "flatten": True})[
-        "sessionId"]
+        "sessionId"
+    ]
     for domain in ("Runtime", "Log", "Network", "Page"):
         browser.call(f"{domain}.enable", session=session)
-    browser.call("Emulation.setDeviceMetricsOverride", {
-        "width": width, "height": height, "deviceScaleFactor": 1, "mobile": False},
-        session=session)
+    browser.call(
+        "Emulation.setDeviceMetricsOverride",
+        {"width": width, "height": height, "deviceScaleFactor": 1, "mobile": False},
+        session=session,
+    )
     browser.events.clear()
     browser.call("Page.navigate", {"url": path.resolve().as_uri()}, session=session)
     deadline = time.monotonic() + browser.timeout
     browser.wait_event("Page.loadEventFired", deadline)
     ready = False
     while time.monotonic() < deadline:
-        value = browser.call("Runtime.evaluate", {
-            "expression": "document.body && document.body.getAttribute('data-plots')",
-            "returnByValue": True}, session=session)["result"].get("value")
+        value = browser.call(
+            "Runtime.evaluate",
+            {
+                "expression": "document.body && document.body.getAttribute('data-plots')",
+                "returnByValue": True,
+            },
+            session=session,
+        )["result"].get("value")
         if value == "ready":
             ready = True
             break
         time.sleep(0.1)
     time.sleep(0.3)  # let WebGL scenes draw their first frame
-    plots = json.loads(browser.call("Runtime.evaluate", {
-        "expression": _CHECK_PLOTS, "returnByValue": True}, session=session)["result"]["value"])
-    info = browser.call("Runtime.evaluate", {
-        "expression": "JSON.stringify({title: document.title, text: document.body.innerText,"
-                      " h1: document.querySelector('h1').textContent,"
-                      " scripts: document.scripts.length})",
-        "returnByValue": True}, session=session)["result"]["value"]
+    plots = json.loads(
+        browser.call(
+            "Runtime.evaluate", {"expression": _CHECK_PLOTS, "returnByValue": True}, session=session
+        )["result"]["value"]
+    )
+    info = browser.call(
+        "Runtime.evaluate",
+        {
+            "expression": "JSON.stringify({title: document.title, text: document.body.innerText,"
+            " h1: document.querySelector('h1').textContent,"
+            " scripts: document.scripts.length})",
+            "returnByValue": True,
+        },
+        session=session,
+    )["result"]["value"]
     if screenshot is not None:
         shot = browser.call("Page.captureScreenshot", {"format": "png"}, session=session)
         screenshot.write_bytes(base64.b64decode(shot["data"]))
@@ -186,15 +224,28 @@ def load_page(browser: Browser, path: Path, screenshot: Path | None = None,
     for event in browser.events:
         method, params = event.get("method"), event.get("params", {})
         if method == "Runtime.consoleAPICalled" and params.get("type") in ("error", "assert"):
-            errors.append(" ".join(str(a.get("value", a.get("description", "")))
-                                   for a in params.get("args", [])))
+            errors.append(
+                " ".join(
+                    str(a.get("value", a.get("description", ""))) for a in params.get("args", [])
+                )
+            )
         elif method == "Runtime.exceptionThrown":
-            errors.append(str(params.get("exceptionDetails", {}).get("exception", {}).get(
-                "description", params)))
+            errors.append(
+                str(
+                    params.get("exceptionDetails", {})
+                    .get("exception", {})
+                    .get("description", params)
+                )
+            )
         elif method == "Log.entryAdded" and params.get("entry", {}).get("level") == "error":
             errors.append(params["entry"].get("text", ""))
         elif method == "Network.requestWillBeSent":
             requests.append(params.get("request", {}).get("url", ""))
     browser.call("Target.closeTarget", {"targetId": target})
-    return {"ready": ready, "plots": plots, "errors": errors, "requests": requests,
-            **json.loads(info)}
+    return {
+        "ready": ready,
+        "plots": plots,
+        "errors": errors,
+        "requests": requests,
+        **json.loads(info),
+    }

@@ -30,8 +30,12 @@ DIFFDRIVE_VALUES = {
 }
 
 
-def design_document(spec_text: str, values: dict, status: str = "optimal",
-                    source: str = "specs/toothbrush-diffdrive.yaml") -> dict:
+def design_document(
+    spec_text: str,
+    values: dict,
+    status: str = "optimal",
+    source: str = "specs/toothbrush-diffdrive.yaml",
+) -> dict:
     """A design.json (format 1) for a spec text with the given values fixed."""
     spec = parse_spec(spec_text, source=source).with_values(values)
     design = Design.from_spec(spec)
@@ -40,7 +44,10 @@ def design_document(spec_text: str, values: dict, status: str = "optimal",
     margins = fixed_margins(spec, performance)  # what optimize stores (the loader recomputes)
     smallest = min(margins, key=margins.get)
     return {
-        "tool": "brushdesign", "version": __version__, "format": 1, "status": status,
+        "tool": "brushdesign",
+        "version": __version__,
+        "format": 1,
+        "status": status,
         "name": spec.name,
         "design": design.values(),
         "values": dict(values),
@@ -49,15 +56,25 @@ def design_document(spec_text: str, values: dict, status: str = "optimal",
         "binding_constraints": [smallest],
         "sensitivities": [
             {"constraint": smallest, "multiplier": 0.0123, "objective_gain_per_unit": 0.0123},
-            {"constraint": "motor.speed upper bound", "multiplier": 0.0,
-             "objective_gain_per_unit": 0.0},
+            {
+                "constraint": "motor.speed upper bound",
+                "multiplier": 0.0,
+                "objective_gain_per_unit": 0.0,
+            },
         ],
-        "solver": {"name": "ipopt", "status": "Solve_Succeeded", "iterations": 27,
-                   "starts": 8, "wall_time_s": 0.21},
-        "objective": {"kind": "target velocity, then the largest smallest margin",
-                      "value": 0.0},
-        "spec": {"source": source, "sha256": hashlib.sha256(spec_text.encode()).hexdigest(),
-                 "text": spec_text},
+        "solver": {
+            "name": "ipopt",
+            "status": "Solve_Succeeded",
+            "iterations": 27,
+            "starts": 8,
+            "wall_time_s": 0.21,
+        },
+        "objective": {"kind": "target velocity, then the largest smallest margin", "value": 0.0},
+        "spec": {
+            "source": source,
+            "sha256": hashlib.sha256(spec_text.encode()).hexdigest(),
+            "text": spec_text,
+        },
         "files": {"design": "design.json", "report": "report.html", "cad": "cad"},
     }
 
@@ -77,14 +94,17 @@ def run_companions(folder: Path, *track_options: str) -> tuple[dict, dict]:
     through ``main(argv)`` and returns the two files' contents.
     """
     text = (ROOT / "specs" / "toothbrush-diffdrive.yaml").read_text("utf-8")
-    design = OutputDir(folder).write_json("design.json",
-                                          design_document(text, DIFFDRIVE_VALUES))
-    for argv in (["track", str(design), *TRACK_OPTIONS, *track_options],
-                 ["swarm", str(design), *SWARM_OPTIONS]):
+    design = OutputDir(folder).write_json("design.json", design_document(text, DIFFDRIVE_VALUES))
+    for argv in (
+        ["track", str(design), *TRACK_OPTIONS, *track_options],
+        ["swarm", str(design), *SWARM_OPTIONS],
+    ):
         if main(argv) not in (0, 3):  # 3: written, but a reference was not followed
             raise RuntimeError(f"brushdesign {' '.join(argv)} failed")
-    return (json.loads((folder / "tracking.json").read_text("utf-8")),
-            json.loads((folder / "swarm.json").read_text("utf-8")))
+    return (
+        json.loads((folder / "tracking.json").read_text("utf-8")),
+        json.loads((folder / "swarm.json").read_text("utf-8")),
+    )
 
 
 @pytest.fixture(scope="session")
@@ -104,10 +124,17 @@ def write_parts(folder: Path) -> None:
     for name, mesh in (("body", box), ("brush mount", mount)):
         file_name = name.replace(" ", "-") + ".stl"
         out.write_bytes(file_name, mesh.export(file_type="stl"))
-        parts.append({"name": name, "file": file_name, "volume_m3": mesh.volume * 1e-9,
-                      "mass_kg": mesh.volume * 1e-9 * 1240.0, "print_time_s": 1800.0,
-                      "thinnest_wall_m": 0.0012,
-                      "bounding_box_mm": (mesh.bounds[1] - mesh.bounds[0]).tolist()})
+        parts.append(
+            {
+                "name": name,
+                "file": file_name,
+                "volume_m3": mesh.volume * 1e-9,
+                "mass_kg": mesh.volume * 1e-9 * 1240.0,
+                "print_time_s": 1800.0,
+                "thinnest_wall_m": 0.0012,
+                "bounding_box_mm": (mesh.bounds[1] - mesh.bounds[0]).tolist(),
+            }
+        )
     out.write_json("parts.json", {"parts": parts})
 
 
@@ -115,8 +142,12 @@ def write_parts(folder: Path) -> None:
 def make_design(tmp_path, companions):
     """Factory: ``make_design(name=None, status="optimal", extras=True) -> design.json path``."""
 
-    def make(name: str | None = None, status: str = "optimal", extras: bool = True,
-             folder: Path | None = None) -> Path:
+    def make(
+        name: str | None = None,
+        status: str = "optimal",
+        extras: bool = True,
+        folder: Path | None = None,
+    ) -> Path:
         text = (ROOT / "specs" / "toothbrush-diffdrive.yaml").read_text("utf-8")
         if name is not None:
             text = text.replace("name: toothbrush-diffdrive", "name: " + json.dumps(name), 1)

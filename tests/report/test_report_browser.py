@@ -37,9 +37,17 @@ def test_report_renders_offline_without_errors(browser, make_design, artifacts_d
     assert page["errors"] == []
     assert page["requests"] == [report.resolve().as_uri()]
     ids = [plot["id"] for plot in page["plots"]]
-    assert ids == ["fig-speed", "fig-resonance", "fig-regime", "fig-tracking-paths",
-                   "fig-tracking-error", "fig-solver-iterations", "fig-swarm", "fig-coverage-cost",
-                   "fig-parts"]
+    assert ids == [
+        "fig-speed",
+        "fig-resonance",
+        "fig-regime",
+        "fig-tracking-paths",
+        "fig-tracking-error",
+        "fig-solver-iterations",
+        "fig-swarm",
+        "fig-coverage-cost",
+        "fig-parts",
+    ]
     for plot in page["plots"]:
         assert plot["svg"] >= 1 and plot["traces"] >= 1, plot
     (parts,) = [plot for plot in page["plots"] if plot["id"] == "fig-parts"]

@@ -16,8 +16,9 @@ import pytest
 
 from brushdesign.cli import main
 
-_SPEC = importlib.util.spec_from_file_location("report_cdp_readable",
-                                               Path(__file__).with_name("cdp.py"))
+_SPEC = importlib.util.spec_from_file_location(
+    "report_cdp_readable", Path(__file__).with_name("cdp.py")
+)
 cdp = importlib.util.module_from_spec(_SPEC)
 _SPEC.loader.exec_module(cdp)
 
@@ -27,14 +28,22 @@ UNITS = r"(mm|g|cm/s|Hz|rpm|deg|MPa|kg/m\^3|g\*mm|%|percentage points|times)"
 
 def _section(text: str, start: str, end: str) -> str:
     head = text.index(start)
-    return text[head:text.index(end, head)]
+    return text[head : text.index(end, head)]
 
 
 @pytest.fixture(scope="module")
 def infeasible_report(tmp_path_factory) -> Path:
     folder = tmp_path_factory.mktemp("infeasible")
-    code = main(["optimize", str(ROOT / "specs" / "paper-fully-actuated.yaml"), "-o",
-                 str(folder), "--no-cad", "--json"])
+    code = main(
+        [
+            "optimize",
+            str(ROOT / "specs" / "paper-fully-actuated.yaml"),
+            "-o",
+            str(folder),
+            "--no-cad",
+            "--json",
+        ]
+    )
     assert code == 3
     return folder / "report.html"
 
@@ -56,22 +65,27 @@ def test_infeasible_report_has_no_raw_mapping_and_units(infeasible_report, artif
     assert page["ready"] and page["errors"] == []
     assert shot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     text = page["text"]
-    shown = text[:text.index("The spec as written")]  # the spec itself is YAML, rightly
+    shown = text[: text.index("The spec as written")]  # the spec itself is YAML, rightly
     assert "{" not in shown and "}" not in shown
     assert not re.search(r":\s*,", shown) and "single_changes" not in shown
-    reachable = _section(text, "What would make the targets reachable",
-                         "Design variables against their bounds")
+    reachable = _section(
+        text, "What would make the targets reachable", "Design variables against their bounds"
+    )
     sensitivities = _section(text, "Sensitivities", "Solver")
     assert "not reachable by this change alone" in reachable
     for block in (reachable, sensitivities):
         for line in block.splitlines()[1:]:
             for match in re.finditer(r"(?<![\w.^*/])[-+]?\d[\d,]*(\.\d+)?(e-?\d+)?(?![\w.])", line):
-                after = line[match.end():match.end() + 22].strip()
-                before = line[:match.start()]
-                dimensionless = (after.startswith("±") or before.rstrip().endswith("±")
-                                 or re.search(r"(bristles|margin|1 %: |1000 times)", line))
+                after = line[match.end() : match.end() + 22].strip()
+                before = line[: match.start()]
+                dimensionless = (
+                    after.startswith("±")
+                    or before.rstrip().endswith("±")
+                    or re.search(r"(bristles|margin|1 %: |1000 times)", line)
+                )
                 assert re.match(UNITS, after) or dimensionless, (
-                    f"number {match.group(0)!r} without a unit in: {line!r}")
+                    f"number {match.group(0)!r} without a unit in: {line!r}"
+                )
     assert "cm/s" in reachable and "Hz" in reachable
     assert "eq." not in text and "motorrobotspeeds" not in text
 
@@ -154,8 +168,7 @@ target: {velocity: 2 cm/s}
         tracking_design(parse_spec(text, source="single.yaml"))
     spec_path = tmp_path / "single.yaml"
     spec_path.write_text(text)
-    code = main(["optimize", str(spec_path), "-o", str(tmp_path / "out"), "--no-cad",
-                 "--json"])
+    code = main(["optimize", str(spec_path), "-o", str(tmp_path / "out"), "--no-cad", "--json"])
     assert code in (0, 3)
     html = render_report(tmp_path / "out" / "design.json")
     assert "a single brush set cannot steer" in html

@@ -21,9 +21,17 @@ from brushdesign.report.parts3d import decimate
 from brushdesign.report.render import script_json
 from brushdesign.spec import Design
 
-FIGURE_IDS = ("fig-speed", "fig-resonance", "fig-regime", "fig-tracking-paths",
-              "fig-tracking-error", "fig-solver-iterations", "fig-swarm", "fig-coverage-cost",
-              "fig-parts")
+FIGURE_IDS = (
+    "fig-speed",
+    "fig-resonance",
+    "fig-regime",
+    "fig-tracking-paths",
+    "fig-tracking-error",
+    "fig-solver-iterations",
+    "fig-swarm",
+    "fig-coverage-cost",
+    "fig-parts",
+)
 
 
 def test_full_report_shows_every_section(make_design):
@@ -31,10 +39,19 @@ def test_full_report_shows_every_section(make_design):
     assert "<h1>toothbrush-diffdrive</h1>" in html
     for figure_id in FIGURE_IDS:
         assert f'<div id="{figure_id}" class="plot" data-plot>' in html
-    for text in ("Design variables against their bounds", "Constraints", "Sensitivities",
-                 "Bill of materials", "unit cost estimate", "body.stl", "brush-mount.stl",
-                 "Solve_Succeeded", "spec SHA-256", "body: {length: 45 mm",
-                 "speed: {min: 600 rpm"):
+    for text in (
+        "Design variables against their bounds",
+        "Constraints",
+        "Sensitivities",
+        "Bill of materials",
+        "unit cost estimate",
+        "body.stl",
+        "brush-mount.stl",
+        "Solve_Succeeded",
+        "spec SHA-256",
+        "body: {length: 45 mm",
+        "speed: {min: 600 rpm",
+    ):
         assert text in html, text
     assert 'class="tag tag-binding">binding' in html
     assert "no tracking experiment yet" not in html
@@ -69,8 +86,9 @@ def test_markup_in_the_name_is_escaped_everywhere(make_design):
     assert "<!-- x" not in html
     # the only <script> elements are the plot data blocks and the two inlined scripts
     assert html.count("<script") == len(FIGURE_IDS) + 2
-    for block in re.findall(r'<script type="application/json"[^>]*>(.*?)</script>', html,
-                            re.DOTALL):
+    for block in re.findall(
+        r'<script type="application/json"[^>]*>(.*?)</script>', html, re.DOTALL
+    ):
         assert "<" not in block
         json.loads(block)
 
@@ -133,8 +151,7 @@ def test_speed_curve_validity_matches_the_closed_form(make_design, diffdrive_des
     fig = speed_figure(design, None, 0.03)
     brush = brush_set(design)
     share = spec.robot.mass / 2
-    liftoff_speed = math.sqrt(share * 9.80665 / (spec.limits.liftoff_margin
-                                                 * spec.motor.unbalance))
+    liftoff_speed = math.sqrt(share * 9.80665 / (spec.limits.liftoff_margin * spec.motor.unbalance))
     spring = 3 * brush.bending_stiffness / design.brush_length**3
     body = math.sqrt(spring / (share + 17 / 35 * brush.brush_mass))
     checked = 0
@@ -144,15 +161,26 @@ def test_speed_curve_validity_matches_the_closed_form(make_design, diffdrive_des
         if not trace.name.split()[0].replace(".", "").isdigit():
             continue
         alpha = math.radians(float(trace.name.split()[0]))
-        sag = share * 9.80665 * design.brush_length**2 * math.cos(alpha) / (
-            3 * brush.bending_stiffness)
+        sag = (
+            share
+            * 9.80665
+            * design.brush_length**2
+            * math.cos(alpha)
+            / (3 * brush.bending_stiffness)
+        )
         assert sag < spec.limits.max_bend_angle
         for rpm, value in zip(trace.x, trace.y, strict=True):
             omega = rpm * 2 * math.pi / 60
-            theta = spec.motor.unbalance * omega**2 * design.brush_length**2 * math.cos(
-                alpha) / (3 * brush.bending_stiffness)
-            inside = (theta <= spec.limits.max_bend_angle and omega <= liftoff_speed
-                      and omega <= body / 3)
+            theta = (
+                spec.motor.unbalance
+                * omega**2
+                * design.brush_length**2
+                * math.cos(alpha)
+                / (3 * brush.bending_stiffness)
+            )
+            inside = (
+                theta <= spec.limits.max_bend_angle and omega <= liftoff_speed and omega <= body / 3
+            )
             if abs(omega / (body / 3) - 1) > 2e-3:  # the Rayleigh estimate's resolution
                 assert (value is not None) == inside
                 checked += 1
@@ -176,7 +204,8 @@ def test_bill_of_materials_adds_up(paper_design):
     assert total == pytest.approx(sum(line["cost_usd"] for line in lines))
     by_item = {line["item"]: line for line in lines}
     assert by_item["micro servo (9 g class)"]["cost_usd"] == pytest.approx(
-        3 * prices["micro servo (9 g class)"])
+        3 * prices["micro servo (9 g class)"]
+    )
     assert by_item["PLA filament"]["cost_usd"] == pytest.approx(0.05 * prices["PLA filament"])
     assert by_item["steel rod or wire"]["quantity"] == "6 g"
     assert notes == ["wires, glue and fasteners are not included"]
@@ -187,5 +216,3 @@ def test_fixed_variables_are_shown_at_their_bounds(make_design):
     rows = re.findall(r'<tr class="(at-bound)?">\s*<th scope="row">([a-z ]+) <code>', html)
     assert [label for _, label in rows] == ["brush length", "inclination", "motor speed"]
     assert Design  # the public dataclass the fixture builds on
-
-

@@ -40,8 +40,10 @@ def test_tracking_reader_takes_every_run_track_writes(companions):
         assert len(iterations) == n - 1 and min(iterations) >= 1
         assert run["controllers"]["point"]["iterations"] is None  # no QP to count
     # the faster reference is the harder one to follow
-    assert (runs[1]["controllers"]["mpc"]["stats"]["rms_error_m"]
-            > runs[0]["controllers"]["mpc"]["stats"]["rms_error_m"])
+    assert (
+        runs[1]["controllers"]["mpc"]["stats"]["rms_error_m"]
+        > runs[0]["controllers"]["mpc"]["stats"]["rms_error_m"]
+    )
 
 
 def test_swarm_reader_takes_what_swarm_writes(companions):
@@ -57,15 +59,20 @@ def test_swarm_reader_takes_what_swarm_writes(companions):
 
 def test_saved_timings_are_shown(tmp_path):
     """``track --save-timings``: the report shows the file's wall-clock figures."""
-    tracking, _ = run_companions(tmp_path, "--speed", "7cm/s", "--controller", "mpc",
-                                 "--save-timings")
+    tracking, _ = run_companions(
+        tmp_path, "--speed", "7cm/s", "--controller", "mpc", "--save-timings"
+    )
     (run,) = tracking_runs(tracking)
     mpc = run["controllers"]["mpc"]
     assert len(mpc["solve_times"]) == mpc["stats"]["steps"]
     assert mpc["stats"]["solve_time_p95_s"] >= mpc["stats"]["solve_time_median_s"] > 0
     html = render_report(tmp_path / "design.json")
-    for figure_id in ("fig-tracking-paths", "fig-tracking-error", "fig-solver-iterations",
-                      "fig-solve-times"):
+    for figure_id in (
+        "fig-tracking-paths",
+        "fig-tracking-error",
+        "fig-solver-iterations",
+        "fig-solve-times",
+    ):
         assert f'id="{figure_id}"' in html
     assert "holds wall-clock solve times" in html
     assert "one reference speed only" in html
@@ -83,13 +90,20 @@ def test_report_shows_both_speeds_and_says_timings_are_not_saved(make_design):
     assert titles == ["reference speed 0.5 cm/s", "reference speed 1 cm/s"]
 
 
-@pytest.mark.parametrize("damage, named", [
-    (lambda d: d["runs"][1]["controllers"]["mpc"].pop("error_m"),
-     "runs[1].controllers.mpc.error_m: is missing"),
-    (lambda d: d["runs"][0].__setitem__("t_s", d["runs"][0]["t_s"][:-1]),
-     "runs[0].reference_x_m: has"),
-    (lambda d: d.__setitem__("format", 1), "format: is 1"),
-])
+@pytest.mark.parametrize(
+    "damage, named",
+    [
+        (
+            lambda d: d["runs"][1]["controllers"]["mpc"].pop("error_m"),
+            "runs[1].controllers.mpc.error_m: is missing",
+        ),
+        (
+            lambda d: d["runs"][0].__setitem__("t_s", d["runs"][0]["t_s"][:-1]),
+            "runs[0].reference_x_m: has",
+        ),
+        (lambda d: d.__setitem__("format", 1), "format: is 1"),
+    ],
+)
 def test_a_tracking_file_of_another_shape_is_named(companions, damage, named):
     tracking = copy.deepcopy(companions[0])
     damage(tracking)

@@ -23,12 +23,28 @@ def test_tolerance_section_shows_distribution_and_indices(make_design, tmp_path)
     document = json.loads(design.read_text("utf-8"))
     spec.write_text(document["spec"]["text"] + TOLERANCES, encoding="utf-8")
     units = {"motor.speed": "rad/s", "brush.length": "m", "brush.inclination": "rad"}
-    values = [f"--set={path}={value!r} {units[path]}"
-              for path, value in document["values"].items()]
-    assert main(["tolerance", str(spec), *values, "--samples", "400", "--force", "-o",
-                 str(design.parent)]) == 0
+    values = [f"--set={path}={value!r} {units[path]}" for path, value in document["values"].items()]
+    assert (
+        main(
+            [
+                "tolerance",
+                str(spec),
+                *values,
+                "--samples",
+                "400",
+                "--force",
+                "-o",
+                str(design.parent),
+            ]
+        )
+        == 0
+    )
     html = render_report(design)
     assert "no tolerance analysis yet" not in html
-    for text in ('id="fig-tolerance-speed"', 'id="fig-tolerance-sobol"', "yield",
-                 "motor.unbalance"):
+    for text in (
+        'id="fig-tolerance-speed"',
+        'id="fig-tolerance-sobol"',
+        "yield",
+        "motor.unbalance",
+    ):
         assert text in html, text

@@ -31,8 +31,9 @@ def test_log_ticks_are_written_out_in_full():
     assert log_ticks(300.0, 2500.0)["ticktext"] == ["500", "1,000", "2,000"]
     assert log_ticks(1.0, 10.0)["tickvals"] == [1.0, 2.0, 5.0, 10.0]
     wide = log_ticks(1e-3, 1e6)
-    assert all(text.lstrip("0.,").startswith("1") or text.startswith("1")
-               for text in wide["ticktext"])
+    assert all(
+        text.lstrip("0.,").startswith("1") or text.startswith("1") for text in wide["ticktext"]
+    )
     assert log_ticks(0.0, 10.0) == {}
 
 
@@ -47,14 +48,27 @@ def test_display_units_come_from_the_schema_dimensions():
 
 def test_reachable_view_is_sentences_and_rows_in_user_units():
     spec = parse_spec(SPEC, source="units.yaml")
-    document = {"reachable": {
-        "max_velocity_m_s": 0.015, "closest_resonance_ratio": 0.5,
-        "natural_frequency_rad_s": 2 * math.pi * 200.0,
-        "single_changes": [
-            {"targets": "the velocity target alone", "parameter": "brush.length",
-             "current": 0.008, "needed": 0.012},
-            {"targets": "the velocity target alone", "parameter": "motor.speed.max",
-             "current": 2 * math.pi * 9000 / 60, "needed": None}]}}
+    document = {
+        "reachable": {
+            "max_velocity_m_s": 0.015,
+            "closest_resonance_ratio": 0.5,
+            "natural_frequency_rad_s": 2 * math.pi * 200.0,
+            "single_changes": [
+                {
+                    "targets": "the velocity target alone",
+                    "parameter": "brush.length",
+                    "current": 0.008,
+                    "needed": 0.012,
+                },
+                {
+                    "targets": "the velocity target alone",
+                    "parameter": "motor.speed.max",
+                    "current": 2 * math.pi * 9000 / 60,
+                    "needed": None,
+                },
+            ],
+        }
+    }
     view = reachable_view(document, spec)
     assert "1.5 cm/s" in view["lines"][0] and "2 cm/s" in view["lines"][0]
     assert "200 Hz" in view["lines"][1]
@@ -66,11 +80,17 @@ def test_reachable_view_is_sentences_and_rows_in_user_units():
 
 
 def test_regime_two_rows_say_when_the_body_stays_down():
-    rows = dict(regime2_rows({"regime2": {"steps_per_second": 0.0, "velocity_m_s": 0.0,
-                                          "lifts_off": False}}))
+    rows = dict(
+        regime2_rows(
+            {"regime2": {"steps_per_second": 0.0, "velocity_m_s": 0.0, "lifts_off": False}}
+        )
+    )
     assert rows["regime II body speed"].startswith("not in regime II")
-    rows = dict(regime2_rows({"regime2": {"steps_per_second": 40.0, "velocity_m_s": 0.05,
-                                          "lifts_off": True}}))
+    rows = dict(
+        regime2_rows(
+            {"regime2": {"steps_per_second": 40.0, "velocity_m_s": 0.05, "lifts_off": True}}
+        )
+    )
     assert rows["regime II body speed"] == "5 cm/s"
     assert binding_label("brush.inclination.min") == "brush inclination (lower bound)"
     assert binding_label("liftoff") == "liftoff margin"

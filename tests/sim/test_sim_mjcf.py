@@ -64,8 +64,11 @@ def test_brush_mass_matches_the_bristles(loaded):
     """Reference: closed-form bristle mass n rho (pi d^2 / 4) l per set."""
     m, _ = loaded
     per_set = N * DENSITY * math.pi * D**2 / 4 * L
-    links = [b for b in range(m.nbody)
-             if mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, b).startswith("brush")]
+    links = [
+        b
+        for b in range(m.nbody)
+        if mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, b).startswith("brush")
+    ]
     assert sum(m.body_mass[b] for b in links) == pytest.approx(2 * per_set, rel=1e-6)
 
 
@@ -86,15 +89,19 @@ def test_same_design_same_bytes(strong_design):
     assert settled_mjcf(strong_design)[2] == settled_mjcf(strong_design)[2]
 
 
-@pytest.mark.parametrize("layout, extra, links", [
-    ("single", "", 4),
-    ("holonomic", "", 3),
-])
+@pytest.mark.parametrize(
+    "layout, extra, links",
+    [
+        ("single", "", 4),
+        ("holonomic", "", 3),
+    ],
+)
 def test_other_layouts_stand(layout, extra, links):
     """Reference: MuJoCo's compiler and the spec mass (single: four tufts, holonomic:
     three rods)."""
     text = STRONG.replace("layout: differential", f"layout: {layout}{extra}").replace(
-        "  track_width: 40 mm\n", "")
+        "  track_width: 40 mm\n", ""
+    )
     model = robot_model(Design.from_spec(parse_spec(text)))
     assert len(model.links) == links
     m = mujoco.MjModel.from_xml_string(mjcf_xml(model))

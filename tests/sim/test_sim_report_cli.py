@@ -16,21 +16,29 @@ from .conftest import STRONG
 
 
 def _write(tmp_path, fast, speed, band):
-    data = {"engine": "mujoco", "engine_version": "x", "velocity_m_s": speed,
-            "velocity_range_m_s": list(band), "timestep_s": 1e-5,
-            "timestep_study": [{"timestep_s": 1e-5, "velocity_m_s": speed}],
-            "fast_model": {"velocity_m_s": fast, "model": "quasi-static", "regime": "I"}}
+    data = {
+        "engine": "mujoco",
+        "engine_version": "x",
+        "velocity_m_s": speed,
+        "velocity_range_m_s": list(band),
+        "timestep_s": 1e-5,
+        "timestep_study": [{"timestep_s": 1e-5, "velocity_m_s": speed}],
+        "fast_model": {"velocity_m_s": fast, "model": "quasi-static", "regime": "I"},
+    }
     (tmp_path / "simulation.json").write_text(json.dumps(data))
     return simulation_context(tmp_path / "design.json")
 
 
-@pytest.mark.parametrize("fast, speed, band, warn", [
-    (0.03, 0.012, (0.008, 0.035), False),   # inside the spread: never a disagreement
-    (0.03, 0.012, (0.010, 0.014), True),    # 2.5x apart, outside the spread
-    (0.03, -0.01, (-0.012, -0.008), True),  # opposite direction
-    (0.03, 0.02, (0.019, 0.021), False),    # within 2x
-    (None, 0.02, (0.019, 0.021), False),    # outside the fast model: nothing to compare
-])
+@pytest.mark.parametrize(
+    "fast, speed, band, warn",
+    [
+        (0.03, 0.012, (0.008, 0.035), False),  # inside the spread: never a disagreement
+        (0.03, 0.012, (0.010, 0.014), True),  # 2.5x apart, outside the spread
+        (0.03, -0.01, (-0.012, -0.008), True),  # opposite direction
+        (0.03, 0.02, (0.019, 0.021), False),  # within 2x
+        (None, 0.02, (0.019, 0.021), False),  # outside the fast model: nothing to compare
+    ],
+)
 def test_report_warns_only_outside_the_spread(tmp_path, fast, speed, band, warn):
     """Reference: the stated rule (a factor of 2 or the sign, outside the band)
     applied by hand to each case."""
@@ -48,7 +56,8 @@ def test_report_without_simulation_says_why(tmp_path):
 def test_sweep_parsing():
     """Reference: the unit conversion 60 rpm = 2 pi rad/s, written out."""
     assert parse_sweep("motor.speed=60rpm:120rpm:3") == pytest.approx(
-        [6.283185307179586, 9.42477796076938, 12.566370614359172])
+        [6.283185307179586, 9.42477796076938, 12.566370614359172]
+    )
     for bad in ("motor.speed=1:2:3", "brush.length=1rad/s:2rad/s:2", "motor.speed=2rad/s:1rad/s:2"):
         with pytest.raises(InputError):
             parse_sweep(bad)
@@ -82,8 +91,19 @@ def test_validity_map_over_motor_speed(tmp_path, capsys):
     design) and MuJoCo's runs; the map covers every requested speed."""
     spec = tmp_path / "strong.yaml"
     spec.write_text(STRONG)
-    status = main(["simulate", str(spec), "--duration", "0.15 s", "--json", "-o",
-                   str(tmp_path / "map"), "--sweep", "motor.speed=300rad/s:1000rad/s:2"])
+    status = main(
+        [
+            "simulate",
+            str(spec),
+            "--duration",
+            "0.15 s",
+            "--json",
+            "-o",
+            str(tmp_path / "map"),
+            "--sweep",
+            "motor.speed=300rad/s:1000rad/s:2",
+        ]
+    )
     assert status == 0
     out = json.loads(capsys.readouterr().out)
     assert [p["motor_speed_rad_s"] for p in out["points"]] == pytest.approx([300.0, 1000.0])
@@ -103,8 +123,20 @@ def test_optimize_writes_mjcf_and_simulation_unless_told_not_to(tmp_path, specs_
     simulated = json.loads((tmp_path / "with" / "simulation.json").read_text())
     assert simulated["mjcf"] == "robot.xml" and len(simulated["timestep_study"]) == 2
     mujoco.MjModel.from_xml_path(str(tmp_path / "with" / "robot.xml"))
-    assert main(["optimize", spec, "-o", str(tmp_path / "without"), "--no-mjcf",
-                 "--no-simulate", *quick]) == 0
+    assert (
+        main(
+            [
+                "optimize",
+                spec,
+                "-o",
+                str(tmp_path / "without"),
+                "--no-mjcf",
+                "--no-simulate",
+                *quick,
+            ]
+        )
+        == 0
+    )
     assert not (tmp_path / "without" / "robot.xml").exists()
     assert not (tmp_path / "without" / "simulation.json").exists()
     capsys.readouterr()

@@ -26,8 +26,14 @@ def settled(strong_design):
 @pytest.fixture(scope="module")
 def moving(strong_design, settled):
     model, keyframe = settled
-    return simulate(strong_design, duration=DURATION, study=(1,), contact_study=False,
-                    model=model, keyframe=keyframe)
+    return simulate(
+        strong_design,
+        duration=DURATION,
+        study=(1,),
+        contact_study=False,
+        model=model,
+        keyframe=keyframe,
+    )
 
 
 def test_the_strong_design_travels_forward(moving):
@@ -41,8 +47,9 @@ def test_the_strong_design_travels_forward(moving):
 def test_no_friction_no_travel(strong_design, moving):
     """Reference: Coulomb contact with mu = 0 transmits no force along the floor, so
     the mean speed falls below 10 % of the frictional case."""
-    slippery = simulate(strong_design, duration=DURATION, friction=0.0, study=(1,),
-                        contact_study=False)
+    slippery = simulate(
+        strong_design, duration=DURATION, friction=0.0, study=(1,), contact_study=False
+    )
     assert slippery.friction == 0.0
     assert abs(slippery.velocity_m_s) < 0.1 * moving.velocity_m_s
 
@@ -62,9 +69,18 @@ def test_doubling_the_duration_keeps_the_mean_speed(strong_design, settled):
     (within 10 %); the body rocks slowly on its brushes, so both runs average several
     rocking periods after the same start-up time."""
     model, keyframe = settled
-    runs = [simulate(strong_design, duration=duration, settle_s=0.1, study=(1,),
-                     contact_study=False, model=model, keyframe=keyframe)
-            for duration in (0.5, 1.0)]
+    runs = [
+        simulate(
+            strong_design,
+            duration=duration,
+            settle_s=0.1,
+            study=(1,),
+            contact_study=False,
+            model=model,
+            keyframe=keyframe,
+        )
+        for duration in (0.5, 1.0)
+    ]
     assert runs[1].velocity_m_s == pytest.approx(runs[0].velocity_m_s, rel=0.1)
 
 
@@ -110,5 +126,6 @@ def test_timestep_study_is_reported(strong_design, settled):
     assert out["spread_m_s"] == pytest.approx(high - low)
     assert all(math.isfinite(p["velocity_m_s"]) for p in out["contact_time_constant_study"])
     assert [p["time_constant_s"] for p in out["contact_time_constant_study"]] == pytest.approx(
-        [model.contact_time_constant / 2, model.contact_time_constant * 2])
+        [model.contact_time_constant / 2, model.contact_time_constant * 2]
+    )
     assert out["engine"] == "mujoco" and out["fast_model"]["model"] == "quasi-static"

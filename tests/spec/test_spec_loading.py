@@ -53,9 +53,15 @@ def test_materials_library_is_complete_and_valid(specs_dir):
 
 def test_overrides_fix_variables_in_si(specs_dir):
     """Reference: unit factors by hand (12 mm = 0.012 m, 30 deg = pi / 6)."""
-    spec = load_spec(specs_dir / "toothbrush-diffdrive.yaml", overrides={
-        "brush.length": "12mm", "brush.inclination": "30 deg", "motor.speed": "6000 rpm",
-        "brush.bristles": 80})
+    spec = load_spec(
+        specs_dir / "toothbrush-diffdrive.yaml",
+        overrides={
+            "brush.length": "12mm",
+            "brush.inclination": "30 deg",
+            "motor.speed": "6000 rpm",
+            "brush.bristles": 80,
+        },
+    )
     design = Design.from_spec(spec)
     assert design.brush_length == pytest.approx(0.012)
     assert design.inclination == pytest.approx(math.pi / 6)
@@ -93,8 +99,12 @@ def test_range_left_names_path_and_line(specs_dir):
         ("bristles: 100", "bristles: 0", "brush.bristles", "out of range"),
         ("shape: circle", "shape: hexagon", "brush.section.shape", "not one of"),
         ("resonance: true", "resonance: 3", "target.resonance", "true or false"),
-        ("max_bend_angle: 8 deg", "max_bend_angle: 60 deg", "limits.max_bend_angle",
-         "out of range"),
+        (
+            "max_bend_angle: 8 deg",
+            "max_bend_angle: 60 deg",
+            "limits.max_bend_angle",
+            "out of range",
+        ),
     ],
 )
 def test_validation_errors_carry_the_field_path(specs_dir, replace, by, path, words):
@@ -115,8 +125,11 @@ def test_deep_nesting_is_refused_without_recursion_error():
 def test_resonance_target_needs_the_resonant_model(tmp_path, specs_dir):
     """Reference: the quasi-static model has no brush dynamics, so a resonance target with it
     would promise a speed the model cannot predict; the loader refuses the pair."""
-    text = (specs_dir / "toothbrush-head.yaml").read_text().replace(
-        "model: resonant", "model: quasi-static")
+    text = (
+        (specs_dir / "toothbrush-head.yaml")
+        .read_text()
+        .replace("model: resonant", "model: quasi-static")
+    )
     with pytest.raises(SpecError, match="model: resonant") as info:
         parse_spec(text, source="head.yaml")
     assert info.value.path == "model"

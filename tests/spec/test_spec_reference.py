@@ -54,7 +54,8 @@ def test_docs_spec_md_is_current():
     written = (ROOT / "docs" / "spec.md").read_text("utf-8")
     assert written == reference.markdown(), (
         "docs/spec.md is out of date: regenerate it with "
-        "'brushdesign spec --markdown > docs/spec.md'")
+        "'brushdesign spec --markdown > docs/spec.md'"
+    )
 
 
 def test_every_schema_field_is_listed_with_its_meaning():
@@ -86,12 +87,24 @@ def test_the_schema_defaults_are_what_the_loader_fills_in():
             node = node.get(part) or {}
         assert path.split(".")[-1] not in node, path  # only fields the spec left out
         assert shown
-    minimal = parse_spec(yaml.safe_dump({
-        "name": "minimal", "robot": {"layout": "single", "mass": "40 g"},
-        "motor": {"unbalance": "1e-7 kg*m", "speed": "10000 rpm"},
-        "brush": {"material": "nylon-6", "section": {"shape": "circle", "diameter": "0.2 mm"},
-                  "bristles": 40, "length": "8 mm", "inclination": "45 deg"},
-        "target": {"velocity": "2 cm/s"}}), source="minimal.yaml")
+    minimal = parse_spec(
+        yaml.safe_dump(
+            {
+                "name": "minimal",
+                "robot": {"layout": "single", "mass": "40 g"},
+                "motor": {"unbalance": "1e-7 kg*m", "speed": "10000 rpm"},
+                "brush": {
+                    "material": "nylon-6",
+                    "section": {"shape": "circle", "diameter": "0.2 mm"},
+                    "bristles": 40,
+                    "length": "8 mm",
+                    "inclination": "45 deg",
+                },
+                "target": {"velocity": "2 cm/s"},
+            }
+        ),
+        source="minimal.yaml",
+    )
     filled = dict(reference.defaults_filled(minimal))
     assert filled["cad.nozzle"] == "0.4 mm"
     assert filled["limits.max_bend_angle"] == "8 deg"

@@ -23,13 +23,14 @@ UNITS = {
     "inertia": [("kg*m^2", 1.0), ("g*mm^2", 1e-9)],
     "unbalance": [("kg*m", 1.0), ("g*mm", 1e-6)],
 }
-CASES = [(dimension, unit, factor) for dimension, units in UNITS.items()
-         for unit, factor in units]
+CASES = [(dimension, unit, factor) for dimension, units in UNITS.items() for unit, factor in units]
 
 
-@given(case=st.sampled_from(CASES),
-       value=st.floats(min_value=1e-9, max_value=1e9, allow_nan=False, allow_infinity=False),
-       sign=st.sampled_from([1.0, -1.0]))
+@given(
+    case=st.sampled_from(CASES),
+    value=st.floats(min_value=1e-9, max_value=1e9, allow_nan=False, allow_infinity=False),
+    sign=st.sampled_from([1.0, -1.0]),
+)
 def test_format_then_parse_round_trip(case, value, sign):
     """Reference: the unit factors above, by hand; the SI value survives
     SI -> formatted in a display unit -> parsed."""
@@ -43,12 +44,19 @@ def test_format_then_parse_round_trip(case, value, sign):
 @pytest.mark.parametrize(
     ("text", "dimension", "si"),
     [
-        ("12 mm", "length", 0.012), ("12mm", "length", 0.012), ("1e-3 m", "length", 1e-3),
-        ("60 g", "mass", 0.060), ("15000 rpm", "angular_velocity", 15000 * 2 * math.pi / 60),
-        ("200 rps", "angular_velocity", 400 * math.pi), ("45 deg", "angle", math.pi / 4),
-        ("0.5 rad", "angle", 0.5), ("2.1e11 N/m^2", "pressure", 2.1e11),
-        ("3 cm/s", "velocity", 0.03), ("2e-5 kg*m^2", "inertia", 2e-5),
-        ("1e-7 kg*m", "unbalance", 1e-7), ("1.5", "dimensionless", 1.5),
+        ("12 mm", "length", 0.012),
+        ("12mm", "length", 0.012),
+        ("1e-3 m", "length", 1e-3),
+        ("60 g", "mass", 0.060),
+        ("15000 rpm", "angular_velocity", 15000 * 2 * math.pi / 60),
+        ("200 rps", "angular_velocity", 400 * math.pi),
+        ("45 deg", "angle", math.pi / 4),
+        ("0.5 rad", "angle", 0.5),
+        ("2.1e11 N/m^2", "pressure", 2.1e11),
+        ("3 cm/s", "velocity", 0.03),
+        ("2e-5 kg*m^2", "inertia", 2e-5),
+        ("1e-7 kg*m", "unbalance", 1e-7),
+        ("1.5", "dimensionless", 1.5),
         (2, "dimensionless", 2.0),
     ],
 )

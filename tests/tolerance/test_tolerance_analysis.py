@@ -41,10 +41,12 @@ tolerances:
 {tolerances}
 """
 
-SMALL = {"brush.length": ("std", "0.05 mm", 0.05e-3),
-         "motor.unbalance": ("relative_std", "0.02", 0.02),
-         "brush.inclination": ("half_width", "0.5 deg", None),
-         "brush.material.youngs_modulus": ("relative_std", "0.01", 0.01)}
+SMALL = {
+    "brush.length": ("std", "0.05 mm", 0.05e-3),
+    "motor.unbalance": ("relative_std", "0.02", 0.02),
+    "brush.inclination": ("half_width", "0.5 deg", None),
+    "brush.material.youngs_modulus": ("relative_std", "0.01", 0.01),
+}
 
 
 def _spec(scale: float = 1.0, target: str = "13 cm/s", zero: bool = False):
@@ -90,9 +92,12 @@ def test_sobol_indices_single_input_and_inert_input():
     """Reference: with only one varied input all of the speed's variance is due to it
     (first = total = 1), and the material's yield strength enters only the stress margin,
     never the regime I speed (0)."""
-    text = SPEC.format(target="4 cm/s", tolerances="  brush.length: {std: 0.05 mm}\n"
-                                                     "  brush.material.yield_strength: "
-                                                     "{relative_std: 0.1}")
+    text = SPEC.format(
+        target="4 cm/s",
+        tolerances="  brush.length: {std: 0.05 mm}\n"
+        "  brush.material.yield_strength: "
+        "{relative_std: 0.1}",
+    )
     result = run_tolerance(parse_spec(text), samples=4000, seed=2)
     assert result.sobol["brush.length"]["first"] == pytest.approx(1.0, abs=0.05)
     assert result.sobol["brush.length"]["total"] == pytest.approx(1.0, abs=0.05)
@@ -108,26 +113,37 @@ def test_chunks_give_the_same_result(monkeypatch):
     cut = dumps_json(run_tolerance(spec, samples=3000, seed=9).to_json())
     assert whole == cut
     data = json.loads(whole)
-    assert set(data) >= {"samples", "seed", "yield", "velocity_m_s", "regime_fractions",
-                         "sobol", "tolerances"}
+    assert set(data) >= {
+        "samples",
+        "seed",
+        "yield",
+        "velocity_m_s",
+        "regime_fractions",
+        "sobol",
+        "tolerances",
+    }
     assert sum(data["regime_fractions"].values()) == pytest.approx(1.0)
 
 
 def test_a_design_with_ranges_is_refused():
     """A spec that still has design ranges is not a built robot."""
     text = SPEC.format(target="4 cm/s", tolerances="  brush.length: {std: 0.05 mm}").replace(
-        "length: 4 mm", "length: {min: 4 mm, max: 25 mm}")
+        "length: 4 mm", "length: {min: 4 mm, max: 25 mm}"
+    )
     with pytest.raises(InputError, match="brush.length"):
         run_tolerance(parse_spec(text), samples=100)
 
 
-@pytest.mark.parametrize(("entry", "message"), [
-    ("brush.lenght: {std: 1 mm}", "not a numeric spec field"),
-    ("brush.length: {std: 1 kg}", "dimension"),
-    ("brush.length: {sigma: 1 mm}", "expected one of"),
-    ("brush.length: {std: -1 mm}", "out of range"),
-    ("name: {std: 1}", "not a numeric spec field"),
-])
+@pytest.mark.parametrize(
+    ("entry", "message"),
+    [
+        ("brush.lenght: {std: 1 mm}", "not a numeric spec field"),
+        ("brush.length: {std: 1 kg}", "dimension"),
+        ("brush.length: {sigma: 1 mm}", "expected one of"),
+        ("brush.length: {std: -1 mm}", "out of range"),
+        ("name: {std: 1}", "not a numeric spec field"),
+    ],
+)
 def test_bad_tolerance_entries_are_refused(entry, message):
     """Each bad entry names its path."""
     with pytest.raises(SpecError, match=message):
@@ -136,8 +152,10 @@ def test_bad_tolerance_entries_are_refused(entry, message):
 
 def test_tolerances_read_in_si():
     """Reference: the unit conversions 0.2 mm = 2e-4 m and 2 deg = pi/90 rad."""
-    text = SPEC.format(target="4 cm/s", tolerances="  brush.length: {std: 0.2 mm}\n"
-                                                     "  brush.inclination: {half_width: 2 deg}")
+    text = SPEC.format(
+        target="4 cm/s",
+        tolerances="  brush.length: {std: 0.2 mm}\n  brush.inclination: {half_width: 2 deg}",
+    )
     spec = parse_spec(text)
     values = {t.path: (t.kind, t.value) for t in spec.tolerances}
     assert values["brush.length"] == ("std", pytest.approx(2e-4))
