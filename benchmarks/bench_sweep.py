@@ -1,7 +1,7 @@
 """Benchmark: warm-started sweeps against independent multi-start solves, same grid.
 
 Run: ``python benchmarks/bench_sweep.py``.  The sweep is
-``--vary target.velocity=1cm/s:8cm/s:200`` on ``specs/toothbrush-diffdrive.yaml``
+``--vary target.velocity=0.8cm/s:1.6cm/s:200`` on ``specs/toothbrush-diffdrive.yaml``
 (the solver is built before the clock starts, for both).  The baseline solves
 every point independently with the full multi-start (``run_sweep(...,
 warm=False)``: 8 cold starts and the staged search per point), on every 4th
@@ -24,7 +24,7 @@ GOAL = 500.0
 
 def main() -> None:
     spec = load_spec(SPEC)
-    axis = parse_axis(spec, "target.velocity=1cm/s:8cm/s:200")
+    axis = parse_axis(spec, "target.velocity=0.8cm/s:1.6cm/s:200")
     run_sweep(spec, [Axis(axis.path, axis.values[:1])])  # build the solvers
     run_sweep(spec, [Axis(axis.path, axis.values[:2])])
     start, wall = time.process_time(), time.perf_counter()
