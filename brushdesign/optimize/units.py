@@ -58,18 +58,11 @@ def show(parameter: str, value: float, digits: int = 4) -> str:
 
 
 def number(value: float, digits: int = 4) -> str:
-    """A number with ``digits`` significant digits, without an exponent when it is readable.
+    """A number with ``digits`` significant digits (:func:`brushdesign.spec.display.number`).
 
     Examples
     --------
     >>> number(14000.4), number(0.0123456), number(2.5e-9)
     ('14000', '0.01235', '2.5e-09')
     """
-    if value == 0 or not math.isfinite(value):
-        return f"{value:g}"
-    magnitude = math.floor(math.log10(abs(value)))
-    if not -3 <= magnitude < 7:
-        return f"{value:.{digits}g}"
-    decimals = max(0, digits - 1 - magnitude)
-    text = f"{value:.{decimals}f}"
-    return text.rstrip("0").rstrip(".") if "." in text else text
+    return display.number(value, digits)
