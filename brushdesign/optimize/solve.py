@@ -18,6 +18,7 @@ solved with the count fixed and the better kept.
 from __future__ import annotations
 
 import math
+import threading
 import weakref
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -482,7 +483,75 @@ def kkt_function(problem: DesignProblem) -> casadi.Function:
     return _KKT_FUNCTIONS[problem]
 
 
-def continue_solution(solver: Solver, mode: Mode, warm):
+class _Buffered:
+    """A CasADi function of dense vectors evaluated in place on numpy arrays.
+
+    ``Function.buffer`` binds the inputs and outputs to arrays once, so one
+    evaluation is one native call without building CasADi matrices (a Newton
+    step is a handful of these; through ``Function.__call__`` the conversions
+    cost twice the evaluation).
+    """
+
+    def __init__(self, function: casadi.Function) -> None:
+        self.function = function
+        self.inputs = [np.zeros(function.size1_in(i)) for i in range(function.n_in())]
+        self.outputs = [np.zeros(function.numel_out(i)) for i in range(function.n_out())]
+        self.buffer, self.trigger = function.buffer()
+        # (CasADi's type stub asks for a byte size that its binding does not take)
+        for i, array in enumerate(self.inputs):
+            self.buffer.set_arg(i, memoryview(array))  # type: ignore[call-arg, arg-type]
+        for i, array in enumerate(self.outputs):
+            self.buffer.set_res(i, memoryview(array))  # type: ignore[call-arg, arg-type]
+        self.lock = threading.Lock()
+
+    def __call__(self, *arguments: np.ndarray) -> list[np.ndarray]:
+        """The outputs (copies) at the given inputs."""
+        with self.lock:
+            for array, value in zip(self.inputs, arguments, strict=True):
+                array[:] = value
+            self.trigger()
+            return [array.copy() for array in self.outputs]
+
+
+_NEWTON_FUNCTIONS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def newton_functions(problem: DesignProblem) -> tuple[_Buffered, _Buffered]:
+    """The Newton step's and the parameter gradient's functions of the Lagrangian.
+
+    ``(w, p, lam_g) -> [f; g; grad_w L; vec(hess_ww L); vec(jac_w g)]`` (one dense
+    column) and ``(w, p, lam_g) -> grad_p L``, of the same expressions as
+    :func:`kkt_function`, built once per problem.
+    """
+    if problem not in _NEWTON_FUNCTIONS:
+        oracle = problem.solver.oracle()
+        w = casadi.SX.sym("w", oracle.size1_in(0))
+        p = casadi.SX.sym("p", oracle.size1_in(1))
+        lam = casadi.SX.sym("lam_g", oracle.size1_out(1))
+        f, g = oracle(w, p)
+        lagrangian = f + casadi.dot(lam, g)
+        grad = casadi.gradient(lagrangian, w)
+        step = casadi.vertcat(
+            f,
+            g,
+            grad,
+            casadi.vec(casadi.densify(casadi.jacobian(grad, w))),
+            casadi.vec(casadi.densify(casadi.jacobian(g, w))),
+        )
+        _NEWTON_FUNCTIONS[problem] = (
+            _Buffered(casadi.Function("brushdesign_newton", [w, p, lam], [step])),
+            _Buffered(
+                casadi.Function(
+                    "brushdesign_lagrangian_p",
+                    [w, p, lam],
+                    [casadi.densify(casadi.gradient(lagrangian, p))],
+                )
+            ),
+        )
+    return _NEWTON_FUNCTIONS[problem]
+
+
+def continue_solution(solver: Solver, mode: Mode, warm, guess: tuple | None = None):
     """The local optimum of ``warm``'s active set at the solver's parameters, or None.
 
     ``warm`` is a :class:`~brushdesign.optimize.result.Solution` of the same stage
@@ -490,16 +559,19 @@ def continue_solution(solver: Solver, mode: Mode, warm):
     constraints and bounds are active; Newton's method solves the KKT conditions
     with exactly those active (stationarity of the Lagrangian on the free
     variables, the active constraints at their bounds) from its primal and dual
-    point.  The result is kept only as a strict local optimum with the same active
-    set: every inactive constraint and free variable within its bounds, every
-    active multiplier of the sign of its bound, the Hessian of the Lagrangian
-    positive definite on the active constraints' null space.  None otherwise (an
-    active-set change or no convergence): the caller then solves afresh.
+    point, or from ``guess`` (``(w, lam_g)``, e.g. extrapolated from the two
+    previous points; it changes where Newton's method starts, not what it
+    converges to).  The result is kept only as a strict local optimum with the
+    same active set: every inactive constraint and free variable within its
+    bounds, every active multiplier of the sign of its bound, the Hessian of the
+    Lagrangian positive definite on the active constraints' null space.  None
+    otherwise (an active-set change or no convergence): the caller then solves
+    afresh.
     """
     from brushdesign.optimize.result import Solution
 
     problem = solver.problem
-    function = kkt_function(problem)
+    newton, lagrangian_p = newton_functions(problem)
     lbx, ubx, lbg, ubg = solver.bounds(mode, {})
     p_all = np.concatenate([solver.p, mode.weights()])
     scale_g = max(1.0, float(np.max(np.abs(warm.lam_g), initial=0.0)))
@@ -509,19 +581,33 @@ def continue_solution(solver: Solver, mode: Mode, warm):
     upper_g = ~equal_g & (warm.lam_g > 0)
     fixed = (lbx == ubx) | (np.abs(warm.lam_x) > ACTIVE_MULTIPLIER * scale_x)
     upper_x = (lbx != ubx) & (warm.lam_x > 0)
-    w = np.concatenate([warm.u, [warm.log_min_margin], warm.slack])
+    if guess is None:
+        w = np.concatenate([warm.u, [warm.log_min_margin], warm.slack])
+        lam = np.where(active_g, warm.lam_g, 0.0)
+    else:
+        w = np.array(guess[0], dtype=float)
+        lam = np.where(active_g, guess[1], 0.0)
     w = np.where(fixed, np.where(upper_x, ubx, lbx), w)
     if np.any(~fixed & ((w < lbx) | (w > ubx))):
-        return None
+        if guess is None:
+            return None
+        return continue_solution(solver, mode, warm)  # the extrapolation left the box
     target = np.where(upper_g, ubg, lbg)[active_g]
     free = np.flatnonzero(~fixed)
     rows = np.flatnonzero(active_g)
-    lam = np.where(active_g, warm.lam_g, 0.0)
+    n_w, n_g = w.size, lbg.size
     k, m = free.size, rows.size
+    # layout of the Newton function's output column
+    at_g, at_grad = 1, 1 + n_g
+    at_hess = at_grad + n_w
+    at_jac = at_hess + n_w * n_w
+    hess_index = np.ix_(free, free)
+    jac_index = np.ix_(rows, free)
+    matrix = np.zeros((k + m, k + m))
     steps = 0
     while True:
-        f, g, grad, hess, jac, grad_p = (np.asarray(v) for v in function(w, p_all, lam))
-        g, grad, grad_p = g.ravel(), grad.ravel(), grad_p.ravel()
+        (out,) = newton(w, p_all, lam)
+        g, grad = out[at_g:at_grad], out[at_grad:at_hess]
         residual = np.concatenate([grad[free], g[rows] - target])
         if not np.all(np.isfinite(residual)):
             return None
@@ -529,8 +615,12 @@ def continue_solution(solver: Solver, mode: Mode, warm):
             break
         if steps == NEWTON_STEPS:
             return None
-        jac_a = jac[np.ix_(rows, free)]
-        matrix = np.block([[hess[np.ix_(free, free)], jac_a.T], [jac_a, np.zeros((m, m))]])
+        hess = out[at_hess:at_jac].reshape(n_w, n_w).T  # column-major
+        jac = out[at_jac:].reshape(n_w, n_g).T  # column-major
+        jac_a = jac[jac_index]
+        matrix[:k, :k] = hess[hess_index]
+        matrix[:k, k:] = jac_a.T
+        matrix[k:, :k] = jac_a
         try:
             step = np.linalg.solve(matrix, -residual)
         except np.linalg.LinAlgError:
@@ -538,6 +628,9 @@ def continue_solution(solver: Solver, mode: Mode, warm):
         w[free] += step[:k]
         lam[rows] += step[k:]
         steps += 1
+    f = float(out[0])
+    hess = out[at_hess:at_jac].reshape(n_w, n_w).T  # column-major
+    jac = out[at_jac:].reshape(n_w, n_g).T
     lam_x = -grad * fixed  # stationarity: grad f + jac' lam_g + lam_x = 0
     tolerance = 1e-9
     inactive = ~active_g
@@ -552,9 +645,9 @@ def continue_solution(solver: Solver, mode: Mode, warm):
         or np.any(lam_x[fixed & (lbx != ubx) & ~upper_x] >= 0.0)
     ):
         return None
-    reduced = hess[np.ix_(free, free)]
+    reduced = hess[hess_index]
     if m:
-        _, singular, vt = np.linalg.svd(jac[np.ix_(rows, free)])
+        _, singular, vt = np.linalg.svd(jac[jac_index])
         rank = int(np.sum(singular > 1e-12 * max(1.0, float(singular[0]))))
         basis = vt[rank:].T  # the directions along which the active constraints hold
         reduced = basis.T @ reduced @ basis
@@ -571,12 +664,13 @@ def continue_solution(solver: Solver, mode: Mode, warm):
     )
     if violation >= 1e-6:
         return None
+    (grad_p,) = lagrangian_p(w, p_all, lam)
     return Solution(
         mode=mode.name,
         u=w[:n].copy(),
         log_min_margin=float(w[n]),
         slack=w[n + 1 :].copy(),
-        objective=float(f.ravel()[0]),
+        objective=f,
         success=True,
         return_status="Newton_KKT_Converged",
         iterations=steps,

@@ -48,6 +48,7 @@ from brushdesign.formats.sweep import sweep_document
 from brushdesign.optimize import explain
 from brushdesign.optimize.optimizer import _values, exact_violations, fixed_margins, optimize_spec
 from brushdesign.optimize.problem import DesignProblem, get_problem
+from brushdesign.optimize.result import Solution
 from brushdesign.optimize.solve import (
     DEFAULT_STARTS,
     ROBUST,
@@ -229,6 +230,7 @@ def _solve_points(
 ) -> list[SweepPoint]:
     points: list[SweepPoint] = []
     branches: list = []
+    trail = _Trail()
     total = len(settings_list)
     for done, settings in enumerate(settings_list, start=1):
         try:
@@ -238,11 +240,13 @@ def _solve_points(
         point = None
         carried: list = []
         if warm and branches:
-            point, carried = _warm_point(point_spec, settings, branches)
+            point, carried = _warm_point(point_spec, settings, branches, trail)
         if point is None:
             point, branches = _full_point(point_spec, settings, starts, warm, carried)
         else:
             branches = carried
+        if warm and branches:
+            trail.advance(branches, get_problem(point_spec).parameter_values(point_spec))
         points.append(point)
         if progress is not None:
             progress(done, total)
@@ -328,33 +332,93 @@ def _best(solutions: list):
     return best
 
 
-def _warm_point(point_spec: Spec, settings: dict, branches: list) -> tuple:
+class _Trail:
+    """Where the branches were at the last two points, for a secant prediction.
+
+    ``p`` is the parameter vector of the current branches, ``p_before`` that of
+    the point before, ``before[id(branch)]`` a branch's solution there (when it
+    was continued from it).  The prediction only moves Newton's starting point.
+    """
+
+    def __init__(self) -> None:
+        self.p: np.ndarray | None = None
+        self.p_before: np.ndarray | None = None
+        self.before: dict[int, Solution] = {}
+        self.next_before: dict[int, Solution] = {}
+
+    def advance(self, branches: list, p: np.ndarray) -> None:
+        """The branches of the point just solved (at ``p``) become the current ones."""
+        self.p_before, self.p = self.p, p
+        live = {id(branch) for branch in branches}
+        self.before = {k: v for k, v in self.next_before.items() if k in live}
+        self.next_before = {}
+
+    def guess(self, branch, p: np.ndarray) -> tuple | None:
+        """``(w, lam_g)`` extrapolated to ``p`` along the branch, or None.
+
+        Only along a straight line of parameters (the step from the point before
+        to the current one, scaled), as on one sweep axis.
+        """
+        previous = self.before.get(id(branch))
+        if previous is None or self.p is None or self.p_before is None:
+            return None
+        step, ahead = self.p - self.p_before, p - self.p
+        size = float(step @ step)
+        if size == 0.0:
+            return None
+        ratio = float(ahead @ step) / size
+        if not 0.0 < ratio <= 2.0 or np.max(np.abs(ahead - ratio * step)) > 1e-12 * max(
+            1.0, float(np.max(np.abs(ahead)))
+        ):
+            return None
+        w = _primal(branch)
+        w = w + ratio * (w - _primal(previous))
+        lam = branch.lam_g + ratio * (branch.lam_g - previous.lam_g)
+        return w, lam
+
+
+def _primal(solution) -> np.ndarray:
+    return np.concatenate([solution.u, [solution.log_min_margin], solution.slack])
+
+
+def _warm_point(point_spec: Spec, settings: dict, branches: list, trail: _Trail) -> tuple:
     """``(point or None, branches carried here)`` by continuing every branch.
 
     Each branch (a local optimum reached by the multi-start or carried along) is
     continued to this point by :func:`~brushdesign.optimize.solve.continue_solution`
-    (its active set kept); the best of them is the point, as the best of the
-    starts is for an independent solve.  A branch whose active set changes is
-    carried by a warm IPOPT solve instead, and then the point is not taken from
-    the branches (None): the caller runs the multi-start here too, since the
-    starts may now reach another local optimum.
+    (its active set kept; Newton's method started from the secant prediction of
+    the last two points where there is one); the best of them is the point, as
+    the best of the starts is for an independent solve.  A branch whose active
+    set changes is carried by a warm IPOPT solve instead (and dropped if that
+    fails).  When that branch was the best one, or becomes it, the point is not
+    taken from the branches (None): the caller runs the multi-start here too,
+    since the starts may now reach another local optimum.  A change of a branch
+    that stays behind the best one does not decide the point, and the starts do
+    not run for it.
     """
     problem = get_problem(point_spec)
     if not _warm_capable(problem):
         return None, []
     solver = _solver(problem, point_spec)
-    continued, changed = [], False
+    continued, changed = [], []
     for branch in branches:
-        solution = continue_solution(solver, ROBUST, branch)
+        guess = trail.guess(branch, solver.p)
+        solution = continue_solution(solver, ROBUST, branch, guess)
+        if solution is None and guess is not None:
+            solution = continue_solution(solver, ROBUST, branch)
         if solution is None:
-            changed = True
             solution = solver.solve(ROBUST, branch.u, warm=branch, warm_methods=("ipopt",))
+            changed.append((branch, solution))
             if not solution.success:
                 continue
+        else:
+            trail.next_before[id(solution)] = branch
         continued.append(solution)
     continued = _distinct(continued)
     best = _best(continued)
-    if changed or best is None or not solver.is_met(best):
+    leader = _best(branches)
+    rerun = any(branch is leader or solution is best for branch, solution in changed)
+    if rerun or best is None or not solver.is_met(best):
         return None, continued
     point = _point_from(point_spec, settings, solver, best, warm=True)
     return point, continued
