@@ -57,3 +57,31 @@ def test_continuation_refuses_an_active_set_change():
     reference = far.best(ROBUST, starts)
     assert seed.u[1] == pytest.approx(1.0) and reference.u[1] < 1.0 - 1e-3
     assert continue_solution(far, ROBUST, seed) is None
+
+
+def test_a_secant_guess_moves_the_start_not_the_optimum():
+    """Reference: the continuation from the neighbour's own point (no guess) and IPOPT
+    at the new parameters.  Started from the secant extrapolation of two earlier
+    points, Newton's method reaches the same local optimum in fewer steps; a guess
+    outside the variable box falls back to the neighbour's point."""
+    spec = load_spec(SPEC)
+    solvers = [_solver(spec.with_values({"target.velocity": v})) for v in (0.0123, 0.0125, 0.0127)]
+    starts = starting_points(solvers[0].problem.n_free, 8)
+    first = solvers[0].best(ROBUST, starts)
+    second = continue_solution(solvers[1], ROBUST, first)
+    assert first is not None and second is not None
+
+    def primal(s):
+        return np.concatenate([s.u, [s.log_min_margin], s.slack])
+
+    guess = (2 * primal(second) - primal(first), 2 * second.lam_g - first.lam_g)
+    plain = continue_solution(solvers[2], ROBUST, second)
+    guessed = continue_solution(solvers[2], ROBUST, second, guess)
+    reference = solvers[2].solve(ROBUST, second.u)
+    assert plain is not None and guessed is not None and reference.success
+    assert np.allclose(guessed.u, plain.u, rtol=0, atol=1e-9)
+    assert np.allclose(guessed.u, reference.u, rtol=0, atol=1e-6)
+    assert guessed.iterations < plain.iterations
+    outside = (np.full_like(guess[0], -5.0), guess[1])
+    fallback = continue_solution(solvers[2], ROBUST, second, outside)
+    assert fallback is not None and np.allclose(fallback.u, plain.u, rtol=0, atol=1e-12)
