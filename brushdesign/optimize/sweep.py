@@ -336,22 +336,28 @@ class _Trail:
     """Where the branches were at the last two points, for a secant prediction.
 
     ``p`` is the parameter vector of the current branches, ``p_before`` that of
-    the point before, ``before[id(branch)]`` a branch's solution there (when it
-    was continued from it).  The prediction only moves Newton's starting point.
+    the point before; ``before`` pairs a current branch with its solution there
+    (when it was continued from it).  The prediction only moves Newton's
+    starting point.
     """
 
     def __init__(self) -> None:
         self.p: np.ndarray | None = None
         self.p_before: np.ndarray | None = None
-        self.before: dict[int, Solution] = {}
-        self.next_before: dict[int, Solution] = {}
+        self.before: dict[int, tuple[Solution, Solution]] = {}
+        self.continued: list[tuple[Solution, Solution]] = []
+
+    def record(self, solution: Solution, previous: Solution) -> None:
+        """``solution`` was continued from ``previous`` at the point being solved."""
+        self.continued.append((solution, previous))
 
     def advance(self, branches: list, p: np.ndarray) -> None:
         """The branches of the point just solved (at ``p``) become the current ones."""
         self.p_before, self.p = self.p, p
         live = {id(branch) for branch in branches}
-        self.before = {k: v for k, v in self.next_before.items() if k in live}
-        self.next_before = {}
+        # the pairs hold their solutions, so an id here is never a recycled one
+        self.before = {id(s): (s, prev) for s, prev in self.continued if id(s) in live}
+        self.continued = []
 
     def guess(self, branch, p: np.ndarray) -> tuple | None:
         """``(w, lam_g)`` extrapolated to ``p`` along the branch, or None.
@@ -359,9 +365,10 @@ class _Trail:
         Only along a straight line of parameters (the step from the point before
         to the current one, scaled), as on one sweep axis.
         """
-        previous = self.before.get(id(branch))
-        if previous is None or self.p is None or self.p_before is None:
+        pair = self.before.get(id(branch))
+        if pair is None or pair[0] is not branch or self.p is None or self.p_before is None:
             return None
+        previous = pair[1]
         step, ahead = self.p - self.p_before, p - self.p
         size = float(step @ step)
         if size == 0.0:
@@ -389,36 +396,34 @@ def _warm_point(point_spec: Spec, settings: dict, branches: list, trail: _Trail)
     (its active set kept; Newton's method started from the secant prediction of
     the last two points where there is one); the best of them is the point, as
     the best of the starts is for an independent solve.  A branch whose active
-    set changes is carried by a warm IPOPT solve instead (and dropped if that
-    fails).  When that branch was the best one, or becomes it, the point is not
-    taken from the branches (None): the caller runs the multi-start here too,
-    since the starts may now reach another local optimum.  A change of a branch
-    that stays behind the best one does not decide the point, and the starts do
-    not run for it.
+    set changes is carried by a warm IPOPT solve instead, and then the point is
+    not taken from the branches (None): the caller runs the multi-start here too,
+    since the starts may now reach another local optimum.  (Running them only
+    where the best branch changes is not enough: on a coarser grid of the
+    differential drive a second-best branch's change is where the starts find the
+    optimum that overtakes the best one a few points later.)
     """
     problem = get_problem(point_spec)
     if not _warm_capable(problem):
         return None, []
     solver = _solver(problem, point_spec)
-    continued, changed = [], []
+    continued, changed = [], False
     for branch in branches:
         guess = trail.guess(branch, solver.p)
         solution = continue_solution(solver, ROBUST, branch, guess)
         if solution is None and guess is not None:
             solution = continue_solution(solver, ROBUST, branch)
         if solution is None:
+            changed = True
             solution = solver.solve(ROBUST, branch.u, warm=branch, warm_methods=("ipopt",))
-            changed.append((branch, solution))
             if not solution.success:
                 continue
         else:
-            trail.next_before[id(solution)] = branch
+            trail.record(solution, branch)
         continued.append(solution)
     continued = _distinct(continued)
     best = _best(continued)
-    leader = _best(branches)
-    rerun = any(branch is leader or solution is best for branch, solution in changed)
-    if rerun or best is None or not solver.is_met(best):
+    if changed or best is None or not solver.is_met(best):
         return None, continued
     point = _point_from(point_spec, settings, solver, best, warm=True)
     return point, continued
