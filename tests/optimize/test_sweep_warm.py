@@ -53,14 +53,22 @@ def test_warm_sweep_matches_independent_solves(vary, every, count):
     _assert_same_optima(warm, cold)
 
 
+@pytest.mark.slow
 def test_two_axis_grid_order_and_warm_rows():
-    """Reference: ``itertools.product`` order of the axes (last axis fastest); a warm
-    point's CSV row has the same keys as a fully solved one."""
+    """Reference: ``itertools.product`` order of the axes (last axis fastest) and an
+    independent 8-start solve at every point; a warm point's CSV row has the same keys
+    as a fully solved one.  Along a row (the last axis) Newton's method starts from the
+    straight-line extrapolation of the two points before; where the last axis wraps
+    the parameters turn, and it starts from the neighbour."""
     spec = load_spec(SPEC)
-    axes = [Axis("target.velocity", (0.012, 0.014)), Axis("robot.mass", (0.04, 0.041))]
+    axes = [
+        Axis("target.velocity", (0.012, 0.0125, 0.013)),
+        Axis("robot.mass", (0.04, 0.0405, 0.041)),
+    ]
     points = run_sweep(spec, axes)
+    _assert_same_optima(points, run_sweep(spec, axes, warm=False))
     order = [(p.settings["target.velocity"], p.settings["robot.mass"]) for p in points]
-    assert order == [(0.012, 0.04), (0.012, 0.041), (0.014, 0.04), (0.014, 0.041)]
+    assert order == [(v, m) for v in axes[0].values for m in axes[1].values]
     rows = [p.row() for p in points]
     assert any(p.warm for p in points)
     assert all(r.keys() == rows[0].keys() for r in rows)
