@@ -6,7 +6,7 @@ Run: ``python benchmarks/bench_sweep.py``.  The sweep is
 out of reach and pays for the full staged search, warm or not; the solver is built
 before the clock starts, for both).  The warm sweep continues every local optimum
 the multi-start reached from point to point (Newton's method on the KKT conditions
-of its active set) and runs the starts again where the best one changes its active
+of its active set) and runs the starts again where any of them changes its active
 set.  The baseline solves every point independently with the full multi-start
 (``run_sweep(..., warm=False)``: the same NLP, exact derivatives and tolerances, 8
 cold starts and the staged search per point), on every 4th point of the same grid;

@@ -13,7 +13,8 @@ solve where it does not meet the targets).  Every distinct local optimum the
 starts reach becomes a *branch*.  At the next point each branch is continued
 by Newton's method on the KKT conditions of its own active set
 (:func:`~brushdesign.optimize.solve.continue_solution`, a few linear solves
-instead of an IPOPT run), and the best branch is the point, as the best start
+instead of an IPOPT run, started from the straight-line extrapolation of the
+branch's last two points), and the best branch is the point, as the best start
 is for an independent solve; so a second local optimum that overtakes the
 first is followed too.  Where any branch changes its active set (a constraint
 enters or leaves, or Newton's method does not converge to a strict local
