@@ -108,12 +108,13 @@ def optimize_spec(
                 "solve_s": result.timing["solve_s"],
             },
         )
-    first = _optimize(spec, problem, starts, progress, False)
+    stages: dict = {}
+    first = _optimize(spec, problem, starts, progress, False, stages)
     fixed = {path: first.values[path] for path in LAYOUT_VARIABLES if path in first.values}
     layout_spec = spec.with_values(fixed)
     chosen, stage = first, ""
     if layout_spec.free_variables():
-        second = _optimize(layout_spec, get_problem(layout_spec), starts, progress, False)
+        second = _optimize(layout_spec, get_problem(layout_spec), starts, progress, False, stages)
         if _rank(second) > _rank(first):
             chosen, stage = (
                 second,
@@ -134,7 +135,7 @@ def optimize_spec(
         solves, iterations = first.solver.solves, first.solver.iterations
     if not chosen.feasible and explain_infeasible:
         chosen_spec = spec if chosen is first else layout_spec
-        chosen = _optimize(chosen_spec, get_problem(chosen_spec), starts, progress, True)
+        chosen = _optimize(chosen_spec, get_problem(chosen_spec), starts, progress, True, stages)
         solves += chosen.solver.solves
         iterations += chosen.solver.iterations
     values = {
@@ -174,23 +175,39 @@ def _optimize(
     starts: int,
     progress: Progress | None,
     explain_infeasible: bool,
+    stages: dict | None = None,
 ) -> OptimizationResult:
-    """One optimization on one NLP (see :func:`optimize_spec`)."""
+    """One optimization on one NLP (see :func:`optimize_spec`).
+
+    ``stages``: solved stages by problem, parameters and start count, filled and
+    reused across the calls of one :func:`optimize_spec` (the explanation pass
+    repeats the solves of the pass before it; the same input gives the same IPOPT
+    runs, so they are taken as they are, and the solver statistics count only the
+    solves each call makes).
+    """
     clock = time.perf_counter()
     built = time.perf_counter()
     p = problem.parameter_values(spec)
-    solver = Solver(problem, p, spec.target.resonance, float(resonance_tolerance(spec)))
-    points = starting_points(problem.n_free, starts)
-    relaxed, met, (count, successful) = solver.pipeline(points, progress=progress)
-    final, met, candidates = solve_integer(solver, relaxed, met, progress)
-    fixed = {problem.bristle_index: float(final.u[problem.bristle_index])} if candidates else {}
-    goal_solution = (
-        final
-        if met
-        else solver.solve(closest_mode(min(0.0, final.log_min_margin - 1e-9)), final.u, fixed)
-    )
-    if not goal_solution.success:
-        goal_solution = final
+    key = (id(problem), p.tobytes(), starts)
+    reused = stages is not None and key in stages
+    if reused:
+        solver, points, count, successful, final, met, candidates, goal_solution = stages[key]
+    else:
+        solver = Solver(problem, p, spec.target.resonance, float(resonance_tolerance(spec)))
+        points = starting_points(problem.n_free, starts)
+        relaxed, met, (count, successful) = solver.pipeline(points, progress=progress)
+        final, met, candidates = solve_integer(solver, relaxed, met, progress)
+        fixed = {problem.bristle_index: float(final.u[problem.bristle_index])} if candidates else {}
+        goal_solution = (
+            final
+            if met
+            else solver.solve(closest_mode(min(0.0, final.log_min_margin - 1e-9)), final.u, fixed)
+        )
+        if not goal_solution.success:
+            goal_solution = final
+        if stages is not None:
+            stages[key] = (solver, points, count, successful, final, met, candidates, goal_solution)
+    solves_before, iterations_before = (solver.solves, solver.iterations) if reused else (0, 0)
     values = _values(problem, p, final.u)
     fixed_spec = spec.with_values(values)
     performance = evaluate(Design.from_spec(fixed_spec))
@@ -230,8 +247,8 @@ def _optimize(
         "ipopt",
         count,
         successful,
-        solver.solves,
-        solver.iterations,
+        solver.solves - solves_before,
+        solver.iterations - iterations_before,
         final.mode,
         final.return_status,
         candidates,

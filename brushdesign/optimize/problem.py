@@ -89,13 +89,22 @@ IPOPT_OPTIONS = {
 
 
 def structure_key(spec: Spec) -> tuple:
-    """What fixes the shape of the NLP: free variables, layout, model, section shape."""
+    """What fixes the shape of the NLP: free variables, layout, model, section shape.
+
+    Also the spec numbers the NLP holds as constants rather than parameters: the
+    pivot arms of the regime II geometry, which decide the lift-off ratio (the
+    moment ratio about the pivot with them, the force ratio without), so two
+    specs that differ there never share a solver.
+    """
+    robot = spec.robot
+    arms = (robot.motor_arm, robot.gravity_arm) if robot.has_regime2_geometry else None
     return (
         tuple(spec.free_variables()),
-        spec.robot.layout,
+        robot.layout,
         spec.model,
         spec.brush.section.shape,
-        spec.robot.track_width is not None,
+        robot.track_width is not None,
+        arms,
     )
 
 

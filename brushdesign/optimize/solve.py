@@ -342,8 +342,12 @@ class Solver:
     ) -> tuple:
         """``(best successful solve or None, number of successful starts)``."""
         best, count = None, 0
+        done: dict = {}  # a start given twice is solved once: same input, same IPOPT run
         for i, u0 in enumerate(starts):
-            solution = self.solve(mode, u0, fixed)
+            key = np.asarray(u0, dtype=float).tobytes()
+            solution = done.get(key)
+            if solution is None:
+                solution = done[key] = self.solve(mode, u0, fixed)
             if solution.success:
                 count += 1
                 if best is None or solution.objective < best.objective - 1e-12:
