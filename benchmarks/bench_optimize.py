@@ -1,14 +1,18 @@
 """Benchmark: CasADi/IPOPT design solves against scipy SLSQP on the same NLP.
 
-Run: ``python benchmarks/bench_optimize.py``.  Both solvers get the tool's own
-NLP (:class:`brushdesign.optimize.problem.DesignProblem`: the epigraph
-objective, the margin and target constraints, the bounds of the ``robust``
-stage) with exact derivatives: IPOPT through CasADi, SLSQP through CasADi
-functions of the same expressions (objective, its gradient, the constraints and
-their Jacobian), from the same starting points.  Prints the cost of building the
-solver, the median time of one multi-start robust solve, the full
-``optimize_spec`` time for reference, and sweep throughput, each as a ratio.
-The last line is ``RESULT ...``.
+Run: ``python benchmarks/bench_optimize.py``.  Both solvers get the NLP that
+``brushdesign optimize`` solves for the spec (:class:`brushdesign.optimize.problem.DesignProblem`:
+the epigraph objective, the margin and target constraints with the spec's own
+resonance target and band, the bounds of the ``robust`` stage) with exact
+derivatives: IPOPT through CasADi, SLSQP through CasADi functions of the same
+expressions (objective, its gradient, the constraints and their Jacobian), from
+the same starting points, with the same tolerance (SLSQP's ``ftol`` is IPOPT's
+``tol``), the same iteration limit and the same test of a solution (bounds and
+constraints met to 1e-6).  Prints the cost of building the solver, the median
+time of one multi-start robust solve with the IPOPT iterations and the share of
+its time spent evaluating the NLP's functions, the full ``optimize_spec`` time
+for reference, and sweep throughput, each as a ratio.  The last line is
+``RESULT ...``.
 """
 
 from __future__ import annotations
@@ -23,13 +27,16 @@ import numpy as np
 from scipy.optimize import minimize
 
 from brushdesign.optimize import optimize_spec
-from brushdesign.optimize.problem import DesignProblem
+from brushdesign.optimize.problem import IPOPT_OPTIONS, DesignProblem
 from brushdesign.optimize.solve import DEFAULT_STARTS, ROBUST, Solver, starting_points
+from brushdesign.physics.evaluate import resonance_tolerance
 from brushdesign.spec import load_spec
 
 SPEC = Path(__file__).resolve().parents[1] / "specs" / "toothbrush-diffdrive.yaml"
 REPEATS = 7
 SWEEP = np.linspace(0.01, 0.08, 15)
+#: What makes a solve a solution for both solvers (the tool's own test, ``Solver.solve``).
+VIOLATION = 1e-6
 
 
 class SlsqpNlp:
@@ -78,24 +85,48 @@ class SlsqpNlp:
                 "jac": lambda z: np.vstack([g_and_jac(z)[1][low], -g_and_jac(z)[1][high]]),
             },
         ]
-        return minimize(
+        out = minimize(
             fun,
             x0,
             jac=True,
             method="SLSQP",
             bounds=list(zip(lbx, ubx, strict=True)),
             constraints=constraints,
-            options={"maxiter": 200, "ftol": 1e-10},
+            options={
+                "maxiter": IPOPT_OPTIONS["ipopt.max_iter"],
+                "ftol": IPOPT_OPTIONS["ipopt.tol"],
+            },
         )
+        g = g_and_jac(out.x)[0]
+        violation = max(
+            np.max(lbg - g, initial=0.0),
+            np.max(g - ubg, initial=0.0),
+            np.max(lbx - out.x, initial=0.0),
+            np.max(out.x - ubx, initial=0.0),
+        )
+        out.success = bool(out.success and np.all(np.isfinite(out.x)) and violation < VIOLATION)
+        return out
 
     def best(self, solver: Solver, starts: np.ndarray):
         """Best successful SLSQP solution over ``starts`` (lowest objective)."""
         best = None
         for u0 in starts:
             out = self.solve(solver, u0)
-            if out.success and (best is None or out.fun < best.fun):
+            if out.success and (best is None or out.fun < best.fun - 1e-12):
                 best = out
         return best
+
+
+def ipopt_profile(solver: Solver, starts: np.ndarray) -> tuple[list[int], float]:
+    """IPOPT iterations per start and the share of IPOPT's time in the NLP functions."""
+    iterations, functions, total = [], 0.0, 0.0
+    for u0 in starts:
+        solution = solver.solve(ROBUST, u0)
+        stats = solver.problem.solver.stats()
+        iterations.append(solution.iterations)
+        functions += sum(v for k, v in stats.items() if k.startswith("t_wall_nlp_"))
+        total += stats["t_wall_total"]
+    return iterations, functions / total
 
 
 def timed(function, *args):
@@ -113,7 +144,12 @@ def main() -> None:
 
     def solver_for(velocity=None):
         point = spec if velocity is None else spec.with_values({"target.velocity": velocity})
-        return Solver(problem, problem.parameter_values(point), False, 0.1)
+        return Solver(
+            problem,
+            problem.parameter_values(point),
+            point.target.resonance,
+            float(resonance_tolerance(point)),
+        )
 
     ipopt_runs, slsqp_runs = [], []
     for _ in range(REPEATS):  # interleaved, same load on both
@@ -138,9 +174,15 @@ def main() -> None:
     slsqp_rate = len(SWEEP) / (time.perf_counter() - start)
 
     ratio = slsqp_solve / ipopt_solve
+    iterations, share = ipopt_profile(solver_for(), starts)
+    slsqp_iterations = [slsqp.solve(solver_for(), u0).nit for u0 in starts]
     print(
         f"spec: {SPEC.name}, {DEFAULT_STARTS} starts, median of {REPEATS}; same NLP, exact "
-        "CasADi derivatives for both"
+        f"CasADi derivatives, tolerance {IPOPT_OPTIONS['ipopt.tol']:g} for both"
+    )
+    print(
+        f"iterations per start: ipopt {iterations} (sum {sum(iterations)}; "
+        f"{100 * share:.0f} % of its time in the NLP functions), slsqp {slsqp_iterations}"
     )
     print(f"smallest margin found: casadi/ipopt {ipopt_margin:.6f}, scipy slsqp {slsqp_margin:.6f}")
     print(f"build solver (casadi):      {build * 1e3:8.2f} ms")
