@@ -190,7 +190,7 @@ def _optimize(
     p = problem.parameter_values(spec)
     key = (id(problem), p.tobytes(), starts)
     reused = stages is not None and key in stages
-    if reused:
+    if stages is not None and reused:
         solver, points, count, successful, final, met, candidates, goal_solution = stages[key]
     else:
         solver = Solver(problem, p, spec.target.resonance, float(resonance_tolerance(spec)))
