@@ -10,6 +10,7 @@ import math
 import re
 import sys
 from functools import lru_cache
+from pathlib import Path
 from typing import cast
 
 # pint loads its dask facet whenever dask is installed (it imports dask.base): a tenth
@@ -68,10 +69,26 @@ class UnitParseError(ValueError):
     """A quantity string that could not be read or has the wrong dimension."""
 
 
+#: pint definitions of every unit the package reads (the file beside this module).
+DEFINITIONS = Path(__file__).with_name("units.txt")
+#: What :data:`DEFINITIONS` offers, for the message that refuses any other unit.
+KNOWN_UNITS = (
+    "m, g, s, N, Pa, Hz with SI prefixes (mm, um, kg, mg, ms, GPa, ...), in, ft, yd, thou, "
+    "lb, oz, rad, deg, arcmin, rev (turn), rpm, rps, min, h, bar, psi, kgf, L, cc, percent, ppm"
+)
+
+
 @lru_cache(maxsize=1)
 def registry() -> pint.UnitRegistry:
-    """The one pint registry of the package (created on first use)."""
-    return pint.UnitRegistry(autoconvert_offset_to_baseunit=False)
+    """The one pint registry of the package, built on first use, once per process.
+
+    It reads :data:`DEFINITIONS`, a selection of pint's own default definitions copied
+    word for word (the same factors, so every unit reads to the same double as with
+    pint's full registry) covering the lengths, masses, times, angles, speeds,
+    pressures and densities a spec is written in.  Parsing pint's full list of some
+    thousand definitions would cost a few tenths of a second at every start.
+    """
+    return pint.UnitRegistry(str(DEFINITIONS), autoconvert_offset_to_baseunit=False)
 
 
 def _parse_units(text: str) -> pint.Unit:
@@ -84,7 +101,7 @@ def _parse_units(text: str) -> pint.Unit:
         return registry().parse_units(text.replace("^", "**"))
     except Exception as exc:  # noqa: BLE001 - pint fails in many ways (ZeroDivisionError,
         # KeyError, ...) on text it cannot take; every one is a unit the field cannot use
-        raise UnitParseError(f"unknown unit {text!r}") from exc
+        raise UnitParseError(f"unknown unit {text!r} (units read: {KNOWN_UNITS})") from exc
 
 
 def parse_quantity(value: object, dimension: str) -> float:
