@@ -255,7 +255,9 @@ def print_map(points) -> None:
     Console().print(table)
 
 
-#: The short run ``optimize`` makes of its design: simulated time [s] and study divisors.
+#: The short run ``optimize`` makes of its design: longest simulated time [s] (the run
+#: stops once its mean speed has converged, see :func:`brushdesign.sim.run.run_periods`)
+#: and study divisors.
 OPTIMIZE_DURATION = 0.4
 OPTIMIZE_STUDY = (1, 2)
 
@@ -263,8 +265,9 @@ OPTIMIZE_STUDY = (1, 2)
 def second_opinion_files(spec, mjcf: bool = True, run: bool = True) -> dict[str, tuple[str, str]]:
     """The MJCF and one short simulation of a fixed spec, as file texts by name.
 
-    Used by ``optimize`` (a fraction of a simulated second, the file's step and its half,
-    no contact study: a few seconds of wall time), which writes them after
+    Used by ``optimize`` (whole motor revolutions until the mean speed has converged,
+    at most a fraction of a simulated second, at the file's step and its half, no
+    contact study: about a second of wall time), which writes them after
     ``design.json``.  A run MuJoCo flags as unstable is reported on stderr and gives no
     ``simulation.json``.
 
@@ -294,6 +297,7 @@ def second_opinion_files(spec, mjcf: bool = True, run: bool = True) -> dict[str,
                 mjcf_path=MJCF_NAME if mjcf else "",
                 model=model,
                 keyframe=keyframe,
+                converge=True,
             )
             files["simulation"] = (RESULT_NAME, dumps_json(result.to_json()))
     except SolverError as exc:

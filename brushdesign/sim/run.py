@@ -164,6 +164,10 @@ class RunMeasure:
     bounce_m : float  [m]              peak-to-peak height of the body
     loaded_inclination_rad : float     mean tip angle from the floor at the start
     tips : tuple[TipContact, ...]
+    standard_error_m_s : float  [m/s]  of the mean speed over whole revolutions
+                                       (:func:`run_periods`; 0 for :func:`run_model`)
+    periods : int                      whole revolutions measured (:func:`run_periods`)
+    duration_s, settle_s : float  [s]  time simulated and discarded (:func:`run_periods`)
     """
 
     timestep_s: float
@@ -177,6 +181,10 @@ class RunMeasure:
     bounce_m: float
     loaded_inclination_rad: float
     tips: tuple[TipContact, ...]
+    standard_error_m_s: float = 0.0
+    periods: int = 0
+    duration_s: float = 0.0
+    settle_s: float = 0.0
 
 
 def _yaw(quat: np.ndarray) -> float:
@@ -190,6 +198,98 @@ def _loaded_inclination(d: mujoco.MjData, ids: dict) -> float:
         axis = d.xmat[body].reshape(3, 3)[:, 2]  # the link's z axis, root to tip
         angles.append(math.atan2(-axis[2], math.hypot(axis[0], axis[1])))
     return float(np.mean(angles))
+
+
+class _Tally:
+    """What a run samples of the state: tip contact and stick, height, yaw."""
+
+    def __init__(self, m: mujoco.MjModel, d: mujoco.MjData, ids: dict) -> None:
+        self.m, self.d, self.robot = m, d, ids["robot"]
+        self.tip_index = {geom: i for i, geom in enumerate(ids["tips"])}
+        self.touching = np.zeros(len(ids["tips"]))
+        self.sticking = np.zeros(len(ids["tips"]))
+        self.airborne = 0
+        self.heights: list[float] = []
+        self.force = np.zeros(6)
+        self.samples = 0
+        self.yaw_prev = _yaw(d.xquat[self.robot])
+        self.yaw_turn = 0.0
+
+    def sample(self) -> None:
+        m, d, robot, force = self.m, self.d, self.robot, self.force
+        self.samples += 1
+        self.heights.append(float(d.xpos[robot][2]))
+        yaw = _yaw(d.xquat[robot])
+        self.yaw_turn += math.remainder(yaw - self.yaw_prev, 2 * math.pi)
+        self.yaw_prev = yaw
+        seen = np.zeros(len(self.tip_index), dtype=bool)
+        for i in range(d.ncon):
+            contact = d.contact[i]
+            tip = self.tip_index.get(contact.geom1, self.tip_index.get(contact.geom2))
+            if tip is None or seen[tip]:
+                continue
+            mujoco.mj_contactForce(m, d, i, force)
+            if force[0] <= 0.0:
+                continue
+            seen[tip] = True
+            self.touching[tip] += 1
+            if math.hypot(force[1], force[2]) < STICK_RATIO * contact.friction[0] * force[0]:
+                self.sticking[tip] += 1
+        if not seen.any():
+            self.airborne += 1
+
+    def measure(
+        self, model: RobotModel, moved: np.ndarray, span: float, inclination: float, **extra
+    ) -> RunMeasure:
+        samples = max(self.samples, 1)
+        touching, sticking, heights = self.touching, self.sticking, self.heights
+        tips = tuple(
+            TipContact(
+                name=link.name,
+                contact_fraction=float(touching[i] / samples),
+                stick_fraction=float(sticking[i] / samples),
+                airborne_fraction=float(1.0 - touching[i] / samples),
+            )
+            for i, link in enumerate(model.links)
+        )
+        return RunMeasure(
+            timestep_s=float(self.m.opt.timestep),
+            contact_time_constant_s=float(self.m.geom_solref[0, 0]),
+            velocity_m_s=float(moved[0] / span),
+            lateral_velocity_m_s=float(moved[1] / span),
+            yaw_rate_rad_s=float(self.yaw_turn / span),
+            contact_fraction=float(np.mean(touching) / samples),
+            stick_fraction=float(np.mean(sticking) / samples),
+            airborne_fraction=float(self.airborne / samples),
+            bounce_m=float(max(heights) - min(heights)) if heights else 0.0,
+            loaded_inclination_rad=inclination,
+            tips=tips,
+            **extra,
+        )
+
+
+def _start(
+    model: RobotModel,
+    keyframe: Keyframe,
+    timestep: float | None,
+    contact_time_constant: float | None,
+) -> tuple[mujoco.MjModel, mujoco.MjData, dict, float]:
+    """The file's model reset to the keyframe ``run``: ``(m, d, ids, loaded inclination)``."""
+    m = _load(mjcf_xml(model, keyframe))
+    if timestep is not None:
+        m.opt.timestep = timestep
+    if contact_time_constant is not None:
+        m.geom_solref[:, 0] = contact_time_constant
+    d = mujoco.MjData(m)
+    mujoco.mj_resetDataKeyframe(m, d, mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, "run"))
+    ids = _ids(m, model)
+    mujoco.mj_forward(m, d)
+    return m, d, ids, _loaded_inclination(d, ids)
+
+
+def _period(model: RobotModel) -> float:
+    """One motor revolution [s] (one body-mode period with the motors stopped)."""
+    return 2 * math.pi / (model.motor_speed if model.motor_speed > 0 else model.body_mode)
 
 
 def run_model(
@@ -211,85 +311,140 @@ def run_model(
     timestep : float, optional  [s]  another step than the file's
     contact_time_constant : float, optional  [s]  another contact ``solref`` time constant
     """
-    xml = mjcf_xml(model, keyframe)
-    m = _load(xml)
-    if timestep is not None:
-        m.opt.timestep = timestep
-    if contact_time_constant is not None:
-        m.geom_solref[:, 0] = contact_time_constant
+    m, d, ids, inclination = _start(model, keyframe, timestep, contact_time_constant)
     dt = float(m.opt.timestep)
-    d = mujoco.MjData(m)
-    mujoco.mj_resetDataKeyframe(m, d, mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, "run"))
-    ids = _ids(m, model)
-    mujoco.mj_forward(m, d)
-    inclination = _loaded_inclination(d, ids)
     total = int(round(duration / dt))
     start = int(round(settle_s / dt))
-    period = 2 * math.pi / (model.motor_speed if model.motor_speed > 0 else model.body_mode)
-    stride = max(1, int(period / dt / SAMPLES_PER_REVOLUTION))
+    stride = max(1, int(_period(model) / dt / SAMPLES_PER_REVOLUTION))
     mujoco.mj_step(m, d, nstep=start)
     robot = ids["robot"]
     x0 = d.xpos[robot].copy()
-    yaw_prev = _yaw(d.xquat[robot])
-    yaw_turn = 0.0
-    tip_index = {geom: i for i, geom in enumerate(ids["tips"])}
-    touching = np.zeros(len(ids["tips"]))
-    sticking = np.zeros(len(ids["tips"]))
-    airborne = 0
-    heights = []
-    force = np.zeros(6)
-    samples = 0
+    tally = _Tally(m, d, ids)
     done = start
     while done < total:
         steps = min(stride, total - done)
         mujoco.mj_step(m, d, nstep=steps)
         done += steps
-        samples += 1
-        heights.append(float(d.xpos[robot][2]))
-        yaw = _yaw(d.xquat[robot])
-        yaw_turn += math.remainder(yaw - yaw_prev, 2 * math.pi)
-        yaw_prev = yaw
-        seen = np.zeros(len(ids["tips"]), dtype=bool)
-        for i in range(d.ncon):
-            contact = d.contact[i]
-            tip = tip_index.get(contact.geom1, tip_index.get(contact.geom2))
-            if tip is None or seen[tip]:
-                continue
-            mujoco.mj_contactForce(m, d, i, force)
-            if force[0] <= 0.0:
-                continue
-            seen[tip] = True
-            touching[tip] += 1
-            if math.hypot(force[1], force[2]) < STICK_RATIO * contact.friction[0] * force[0]:
-                sticking[tip] += 1
-        if not seen.any():
-            airborne += 1
+        tally.sample()
     _check(m, d, f"the run at step {dt:g} s")
     span = (total - start) * dt
-    moved = d.xpos[robot] - x0
-    samples = max(samples, 1)
-    tips = tuple(
-        TipContact(
-            name=link.name,
-            contact_fraction=float(touching[i] / samples),
-            stick_fraction=float(sticking[i] / samples),
-            airborne_fraction=float(1.0 - touching[i] / samples),
-        )
-        for i, link in enumerate(model.links)
+    return tally.measure(model, d.xpos[robot] - x0, span, inclination)
+
+
+#: Motor revolutions a converged run (:func:`run_periods`) discards as its start-up.
+START_PERIODS = 3
+#: Fewest whole revolutions a converged run measures before it may stop.
+MIN_PERIODS = 6
+#: Periods of the body mode (the body on its brushes) a converged run discards and
+#: at least measures: the start excites that mode, and it modulates the gait.
+BODY_PERIODS = 2
+#: A converged run stops once twice the standard error of its mean speed is below
+#: this fraction of the speed (or below :data:`~brushdesign.sim.compare.STANDSTILL`).
+SPEED_TOLERANCE = 0.05
+
+
+def run_periods(
+    model: RobotModel,
+    keyframe: Keyframe,
+    max_duration: float,
+    timestep: float | None = None,
+    contact_time_constant: float | None = None,
+    tolerance: float = SPEED_TOLERANCE,
+) -> RunMeasure:
+    """Run whole motor revolutions from the keyframe until the mean speed has converged.
+
+    The body rocks on its brushes by about as much in one revolution as it travels, so
+    a speed measured between two instants of different phase is off by that rocking
+    over the time measured.  Here the speed is measured between the same phase of the
+    motor: ``START_PERIODS`` revolutions, and at least ``BODY_PERIODS`` periods of
+    the body mode, are discarded, then each revolution's own mean speed is recorded.
+    Those scatter from revolution to revolution (the tips stick and slip a little
+    differently each time); their mean has the standard error ``std / sqrt(n)``, or
+    more when the speed wanders slowly (the halves and thirds of the run disagree: a
+    drift left from the start-up or a slow rocking; see :func:`_standard_error`).
+    The run stops once it has measured ``MIN_PERIODS`` revolutions (and
+    ``BODY_PERIODS`` body-mode periods) and twice that standard error is within
+    ``tolerance`` of the mean speed (or below the standstill speed), or when
+    ``max_duration`` is reached; it covers at least two revolutions past the
+    start-up whatever ``max_duration``.  The measure carries the standard error, the
+    revolutions measured and the time simulated and discarded.
+
+    Raises
+    ------
+    SolverError
+        When MuJoCo warns or the state is not finite.
+    """
+    from brushdesign.sim.compare import STANDSTILL
+
+    m, d, ids, inclination = _start(model, keyframe, timestep, contact_time_constant)
+    dt = float(m.opt.timestep)
+    period = _period(model)
+    robot = ids["robot"]
+
+    def boundary(p: float) -> int:  # the step nearest to revolution p
+        return int(round(p * period / dt))
+
+    body = 2 * math.pi / model.body_mode / period  # body-mode period in revolutions
+    start = max(START_PERIODS, math.ceil(BODY_PERIODS * body))
+    least = max(MIN_PERIODS, math.ceil(BODY_PERIODS * body))
+    limit = max(int(round(max_duration / dt)), boundary(start + 2))
+    first = boundary(start)
+    mujoco.mj_step(m, d, nstep=first)
+    x0 = d.xpos[robot].copy()
+    tally = _Tally(m, d, ids)
+    done, x_prev, speeds = first, float(x0[0]), []
+    p = start
+    while boundary(p + 1) <= limit:
+        for j in range(1, SAMPLES_PER_REVOLUTION + 1):
+            target = boundary(p + j / SAMPLES_PER_REVOLUTION)
+            if target > done:
+                mujoco.mj_step(m, d, nstep=target - done)
+                done = target
+            tally.sample()
+        p += 1
+        x = float(d.xpos[robot][0])
+        speeds.append((x - x_prev) / ((boundary(p) - boundary(p - 1)) * dt))
+        x_prev = x
+        if len(speeds) >= least and _converged(speeds, tolerance, STANDSTILL):
+            break
+    _check(m, d, f"the run at step {dt:g} s")
+    span = (done - first) * dt
+    error = _standard_error(speeds)
+    return tally.measure(
+        model,
+        d.xpos[robot] - x0,
+        span,
+        inclination,
+        standard_error_m_s=float(error),
+        periods=len(speeds),
+        duration_s=float(done * dt),
+        settle_s=float(first * dt),
     )
-    return RunMeasure(
-        timestep_s=dt,
-        contact_time_constant_s=float(m.geom_solref[0, 0]),
-        velocity_m_s=float(moved[0] / span),
-        lateral_velocity_m_s=float(moved[1] / span),
-        yaw_rate_rad_s=float(yaw_turn / span),
-        contact_fraction=float(np.mean(touching) / samples),
-        stick_fraction=float(np.mean(sticking) / samples),
-        airborne_fraction=float(airborne / samples),
-        bounce_m=float(max(heights) - min(heights)) if heights else 0.0,
-        loaded_inclination_rad=inclination,
-        tips=tips,
-    )
+
+
+def _standard_error(speeds: list[float]) -> float:
+    """Standard error of the mean revolution speed, allowing for slow wander.
+
+    Successive revolutions are not independent when the body rocks slowly on its
+    brushes, so beside ``std / sqrt(n)`` of the revolutions the estimate takes the
+    scatter of the means of the halves and of the thirds of the run (batch means,
+    ``std(batch means) / sqrt(batches)``), whichever is largest.
+    """
+    n = len(speeds)
+    values = np.asarray(speeds, dtype=float)
+    errors = [float(np.std(values, ddof=1) / math.sqrt(n))]
+    for batches in (2, 3):
+        size = n // batches
+        if size >= 2:
+            means = values[: size * batches].reshape(batches, size).mean(axis=1)
+            errors.append(float(np.std(means, ddof=1) / math.sqrt(batches)))
+    return max(errors)
+
+
+def _converged(speeds: list[float], tolerance: float, standstill: float) -> bool:
+    """Twice the standard error within the tolerance of the mean speed."""
+    mean, error = float(np.mean(speeds)), _standard_error(speeds)
+    return 2.0 * error <= max(tolerance * abs(mean), standstill)
 
 
 def extrapolate(timesteps: list[float], speeds: list[float]) -> tuple[float, str]:
@@ -428,6 +583,17 @@ def default_settle(duration: float) -> float:
     return duration / 4.0
 
 
+def _study_point(run: RunMeasure, converged: bool) -> dict:
+    point: dict = {"timestep_s": run.timestep_s, "velocity_m_s": run.velocity_m_s}
+    if converged:
+        point.update(
+            standard_error_m_s=run.standard_error_m_s,
+            periods=run.periods,
+            duration_s=run.duration_s,
+        )
+    return point
+
+
 def simulate(
     design: Design,
     duration: float = 2.0,
@@ -438,6 +604,7 @@ def simulate(
     mjcf_path: str = "",
     model: RobotModel | None = None,
     keyframe: Keyframe | None = None,
+    converge: bool = False,
 ) -> SimulationResult:
     """Run a design in MuJoCo with a timestep study and compare with the fast model.
 
@@ -451,6 +618,11 @@ def simulate(
     contact_study : bool          also run at half and twice the contact time constant
     mjcf_path : str               the file simulated (recorded in the result)
     model, keyframe : optional    reuse an already built and settled model
+    converge : bool               measure whole motor revolutions until the mean speed
+        has converged (:func:`run_periods`, ``duration`` the longest run, ``settle_s``
+        not used); each speed of the study then carries its standard error and the
+        revolutions it averages, and the band spans twice those errors too.  Without
+        it, every run lasts ``duration`` and discards ``settle_s``.
 
     Raises
     ------
@@ -472,7 +644,9 @@ def simulate(
     if keyframe is None:
         keyframe = settle(model)
     runs = [
-        run_model(
+        run_periods(model, keyframe, duration, timestep=None if k == 1 else model.timestep / k)
+        if converge
+        else run_model(
             model, keyframe, duration, settle_s, timestep=None if k == 1 else model.timestep / k
         )
         for k in study
@@ -481,7 +655,9 @@ def simulate(
     steps = [r.timestep_s for r in runs]
     speeds = [r.velocity_m_s for r in runs]
     extrapolated, how = extrapolate(steps, speeds)
-    band = (min(speeds + [extrapolated]), max(speeds + [extrapolated]))
+    reach = [r.velocity_m_s - 2.0 * r.standard_error_m_s for r in runs]
+    reach += [r.velocity_m_s + 2.0 * r.standard_error_m_s for r in runs]
+    band = (min(speeds + reach + [extrapolated]), max(speeds + reach + [extrapolated]))
     contact = []
     if contact_study:
         # Half and twice the time constant; the step shrinks with it so that the contact
@@ -489,8 +665,12 @@ def simulate(
         for factor in (0.5, 2.0):
             tc = model.contact_time_constant * factor
             dt = model.timestep * min(factor, 1.0)
-            r = run_model(
-                model, keyframe, duration, settle_s, timestep=dt, contact_time_constant=tc
+            r = (
+                run_periods(model, keyframe, duration, timestep=dt, contact_time_constant=tc)
+                if converge
+                else run_model(
+                    model, keyframe, duration, settle_s, timestep=dt, contact_time_constant=tc
+                )
             )
             contact.append(
                 {"time_constant_s": tc, "timestep_s": dt, "velocity_m_s": r.velocity_m_s}
@@ -500,15 +680,13 @@ def simulate(
     return SimulationResult(
         name=model.name,
         engine_version=engine_version(),
-        duration_s=float(duration),
-        settle_s=float(settle_s),
+        duration_s=float(main.duration_s if converge else duration),
+        settle_s=float(main.settle_s if converge else settle_s),
         timestep_s=main.timestep_s,
         friction=model.friction,
         motor_speed_rad_s=model.motor_speed,
         velocity_m_s=main.velocity_m_s,
-        timestep_study=tuple(
-            {"timestep_s": r.timestep_s, "velocity_m_s": r.velocity_m_s} for r in runs
-        ),
+        timestep_study=tuple(_study_point(r, converge) for r in runs),
         velocity_extrapolated_m_s=float(extrapolated),
         extrapolation=how,
         velocity_range_m_s=(float(band[0]), float(band[1])),
