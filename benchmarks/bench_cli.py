@@ -8,9 +8,16 @@ child (user + system) and of wall time:
 * ``brushdesign optimize specs/toothbrush-diffdrive.yaml --no-cad --no-report`` against
   ``python -c "import casadi, numpy, pint"`` (goal 1.5x).  It writes ``robot.xml``
   (MuJoCo settles the design for its keyframe) and runs the short MuJoCo simulation
-  (``simulation.json``); the same with ``--no-simulate`` is shown beside it;
+  (``simulation.json``); the same with ``--no-simulate`` (robot.xml only) and with
+  ``--no-simulate --no-mjcf`` (no MuJoCo at all) is shown beside it;
 * the size of the self-contained report of that design with its parts (``cad
   --no-slice``, then ``report``; goal under 3.5 MB), and with ``--plotly shared``.
+
+The children run as an installed tool does, with compiled bytecode: Python's bytecode
+cache goes to a temporary folder (``PYTHONPYCACHEPREFIX``, ``PYTHONDONTWRITEBYTECODE``
+dropped from the environment), and each command and its baseline run once untimed
+first, so neither side pays for compiling its modules (the baseline's packages come
+compiled with their installation, the tool's would too).
 
 The ratios are CPU time (wall time is printed too).  The last line is ``RESULT ...``;
 ``met`` needs every goal, with the optimize run as it is by default (simulation on).
@@ -31,6 +38,7 @@ ROOT = Path(__file__).resolve().parents[1]
 REPEATS = 5
 SPEC = "specs/toothbrush-diffdrive.yaml"
 ENV = {**os.environ, "PYTHONPATH": str(ROOT)}
+ENV.pop("PYTHONDONTWRITEBYTECODE", None)
 
 
 def child_cost(argv: list[str]) -> tuple[float, float]:
@@ -44,7 +52,10 @@ def child_cost(argv: list[str]) -> tuple[float, float]:
 
 
 def compare(command: list[str], baseline: list[str]) -> dict[str, float]:
-    """Medians of CPU and wall time, the command and its baseline run in turn."""
+    """Medians of CPU and wall time, the command and its baseline run in turn (after one
+    untimed run of each, which compiles their bytecode)."""
+    child_cost(command)
+    child_cost(baseline)
     ours, base = [], []
     for _ in range(REPEATS):
         ours.append(child_cost(command))
@@ -83,6 +94,12 @@ def report_sizes(cli: list[str], folder: Path) -> tuple[int, int, int]:
 
 
 def main() -> None:
+    with tempfile.TemporaryDirectory() as cache:
+        ENV["PYTHONPYCACHEPREFIX"] = cache
+        measure()
+
+
+def measure() -> None:
     python = sys.executable
     cli = [python, "-c", "import sys; from brushdesign.cli import main; sys.exit(main())"]
     numpy_only = [python, "-c", "import numpy"]
@@ -101,6 +118,12 @@ def main() -> None:
             "optimize --no-cad --no-report --no-simulate",
             "import casadi, numpy, pint",
             compare([*optimize, "--no-simulate"], imports),
+            1.5,
+        )
+        show(  # what is left without MuJoCo (neither robot.xml nor its settling)
+            "optimize --no-cad --no-report --no-simulate --no-mjcf",
+            "import casadi, numpy, pint",
+            compare([*optimize, "--no-simulate", "--no-mjcf"], imports),
             1.5,
         )
         default, shared, library = report_sizes(cli, folder)
