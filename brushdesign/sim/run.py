@@ -14,7 +14,10 @@ The procedure (every step deterministic, one thread):
    times, discard the first ``settle_s`` (the start-up transient) and measure the
    displacement of body ``robot`` over the rest, the yaw, and how often each tip
    touches the floor, sticks (tangential force inside 95 % of the friction cone)
-   or is off the floor.
+   or is off the floor.  Or (:func:`run_periods`, what ``optimize`` runs) whole
+   motor revolutions, measured from one phase of the motor to the same phase, until
+   the mean speed has converged to within its standard error; the error widens the
+   band of the study.
 4. **Study** (:func:`simulate`): the same keyframe at the file's step and at finer
    steps (speed is not converged in the step for stick-slip contact), an
    extrapolated speed, the spread, and the speed at half and twice the contact
@@ -528,7 +531,11 @@ class SimulationResult:
     ``velocity_m_s`` is measured at the file's step ``timestep_s``; the
     ``timestep_study`` runs the same keyframe at finer steps,
     ``velocity_extrapolated_m_s`` is their limit and ``velocity_range_m_s`` the
-    band they span (the uncertainty of the engine's number).
+    band they span (the uncertainty of the engine's number).  A converged run
+    (``simulate(..., converge=True)``, as ``optimize`` makes) measures whole motor
+    revolutions; each study point then also holds ``standard_error_m_s``,
+    ``periods`` and ``duration_s``, the band spans twice each standard error, and
+    ``duration_s`` / ``settle_s`` are the time the file's step simulated and discarded.
     """
 
     name: str
