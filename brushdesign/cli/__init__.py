@@ -144,10 +144,23 @@ def _located(exc: InputError, args: argparse.Namespace) -> InputError:
     return exc
 
 
+def _mujoco_without_rendering() -> None:
+    """Have MuJoCo, if a command imports it, load without its OpenGL context.
+
+    No command renders; with ``MUJOCO_GL=disable`` the import skips GLFW (through cffi
+    and pycparser), about 0.2 s of CPU.  Only the command line does this, and only when
+    the user has not chosen ``MUJOCO_GL``: a program using the package as a library
+    keeps MuJoCo's rendering.
+    """
+    if "mujoco" not in sys.modules:
+        os.environ.setdefault("MUJOCO_GL", "disable")
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status (never raises for user errors)."""
     args_list = list(sys.argv[1:] if argv is None else argv)
     interrupts.install()
+    _mujoco_without_rendering()
     try:
         return _main(args_list)
     except KeyboardInterrupt:  # while parsing or printing an error

@@ -27,23 +27,10 @@ The procedure (every step deterministic, one thread):
 from __future__ import annotations
 
 import math
-import os
-import sys
 from dataclasses import asdict, dataclass
 
+import mujoco
 import numpy as np
-
-# The runs here never render.  Unless MUJOCO_GL says otherwise, mujoco is imported with
-# its OpenGL context off (it would load GLFW through cffi and pycparser: about 0.2 s of
-# CPU, as long as the rest of the import); the variable is removed again right after.
-if "mujoco" not in sys.modules and "MUJOCO_GL" not in os.environ:
-    os.environ["MUJOCO_GL"] = "disable"
-    try:
-        import mujoco
-    finally:
-        os.environ.pop("MUJOCO_GL", None)
-else:
-    import mujoco
 
 from brushdesign.errors import SolverError, SpecError
 from brushdesign.sim.compare import compare
