@@ -15,7 +15,6 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass
-from typing import cast
 
 import casadi
 import numpy as np
@@ -125,7 +124,7 @@ def symbolic_velocity(fixed: Spec, params: tuple[Parameter, ...], q: casadi.SX) 
     mass = brush.brush_mass * factors.get("brush.material.density", one)
     symbolic = fixed
     for path, value in overrides.items():
-        symbolic = cast(Spec, replace_path(symbolic, path, value))
+        symbolic = replace_path(symbolic, path, value)
     terms = design_terms(
         symbolic,
         design.brush_length,

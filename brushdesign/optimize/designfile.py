@@ -17,6 +17,7 @@ import math
 import os
 from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
 
 from brushdesign.errors import DesignFileError, SpecError
 from brushdesign.formats.design import DESIGN_FILE, DesignFile, design_document, read_design
@@ -139,7 +140,7 @@ def design_spec(document: DesignFile, overrides: dict[str, str] | None = None) -
 RECORD_RTOL = 1e-6
 
 
-def recomputed_record(fixed: Spec, original: Spec) -> dict[str, object]:
+def recomputed_record(fixed: Spec, original: Spec) -> dict[str, Any]:
     """What ``optimize`` stores for a fixed design, recomputed by the functions it uses:
     ``predicted`` and ``design``, and the candidate ``margins`` (the exact mount rule,
     or the relaxation the first optimization stage used with the spec's ranges)."""
@@ -219,7 +220,7 @@ def check_record(fixed: Spec, original: Spec, data: Mapping, source: str) -> Non
     fresh = recomputed_record(fixed, original)
     found = _difference(
         stored,
-        fresh["predicted"]["velocity_m_s"],  # type: ignore[index]
+        fresh["predicted"]["velocity_m_s"],
         "predicted.velocity_m_s",
     )
     if found:
@@ -230,7 +231,7 @@ def check_record(fixed: Spec, original: Spec, data: Mapping, source: str) -> Non
             _refuse(found, source)
     margins = data.get("margins")
     found = None
-    for candidate in fresh["margins"]:  # type: ignore[union-attr]
+    for candidate in fresh["margins"]:
         found = _difference(margins, candidate, "margins")
         if found is None:
             break
@@ -238,7 +239,7 @@ def check_record(fixed: Spec, original: Spec, data: Mapping, source: str) -> Non
         _refuse(found, source)
     objective = data.get("objective")
     if isinstance(objective, dict) and "min_margin" in objective and isinstance(margins, dict):
-        name = min(margins, key=margins.get) if margins else None
+        name = min(margins, key=lambda name: margins[name]) if margins else None
         found = _difference(
             objective.get("min_margin"), margins.get(name), "objective.min_margin"
         ) or _difference(objective.get("min_margin_name"), name, "objective.min_margin_name")

@@ -183,7 +183,7 @@ def sensitivities(
 
 def objective_json(met: bool, solution: Solution, margins: dict) -> dict:
     """What was optimized, in words and numbers."""
-    smallest = min(margins, key=margins.get)
+    smallest = min(margins, key=lambda name: margins[name])
     if met:
         return {
             "kind": "max_min_margin",
@@ -220,7 +220,7 @@ def describe_sensitivity(s: Sensitivity, met: bool) -> str:
 
 def summary_lines(met: bool, binding: tuple[Binding, ...], margins: dict) -> list[str]:
     """Plain-words lines on the outcome."""
-    smallest = min(margins, key=margins.get)
+    smallest = min(margins, key=lambda name: margins[name])
     if met:
         names = [b.name for b in binding if b.kind == "margin"]
         lines = [

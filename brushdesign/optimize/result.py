@@ -169,7 +169,8 @@ class OptimizationResult:
     predicted : Performance     ``evaluate(Design.from_spec(fixed_spec))`` (its
                                 ``to_json()`` is ``design.json["predicted"]``)
     margins : dict              every margin, physics and buildability (>= 1 met)
-    velocity : float  [m/s]     predicted velocity (the spec's model)
+    velocity : float or None    predicted velocity [m/s] (the spec's model; None for a
+                                design outside it, as in ``predicted``)
     resonance_ratio : float     ``omega / omega_n``
     objective : dict            what was optimized and its value, in words and numbers
     binding : tuple of Binding
@@ -202,7 +203,7 @@ class OptimizationResult:
     values: dict
     predicted: Performance
     margins: dict
-    velocity: float
+    velocity: float | None
     resonance_ratio: float
     objective: dict
     binding: tuple[Binding, ...]

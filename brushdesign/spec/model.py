@@ -18,7 +18,7 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cache
-from typing import Literal, cast
+from typing import Literal, TypeVar, cast
 
 from brushdesign.errors import SpecError
 from brushdesign.physics import sections
@@ -848,7 +848,7 @@ class Spec:
         for path, value in values.items():
             if path.rpartition(".")[2] == "bristles" and not isinstance(value, Range):
                 value = int(round(float(value)))
-            spec = cast(Spec, replace_path(spec, path, value))
+            spec = replace_path(spec, path, value)
         return spec
 
     @property
@@ -857,7 +857,10 @@ class Spec:
         return not self.free_variables()
 
 
-def replace_path(obj: object, path: str, value: object) -> object:
+_Tree = TypeVar("_Tree")
+
+
+def replace_path(obj: _Tree, path: str, value: object) -> _Tree:
     """A copy of the dataclass tree ``obj`` with the field at dotted ``path`` set to ``value``.
 
     The one way a spec value is replaced by path (:meth:`Spec.with_values`, the
@@ -881,7 +884,7 @@ def replace_path(obj: object, path: str, value: object) -> object:
     ...
     brushdesign.errors.SpecError: mid: is not a field that can be set
     """
-    return _replace_path(obj, path.split("."), value)
+    return cast(_Tree, _replace_path(obj, path.split("."), value))
 
 
 def check_spec(spec: Spec) -> None:

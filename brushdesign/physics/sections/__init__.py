@@ -29,14 +29,14 @@ from brushdesign.physics.sections.rectangle import Rectangle
 from brushdesign.physics.sections.tube import Tube
 
 #: The section shapes by their spec name.
-SHAPES: dict[str, type] = {
+SHAPES: dict[str, type[SectionShape]] = {
     "circle": Circle,
     "rectangle": Rectangle,
     "tube": Tube,
 }
 
 
-def shape_class(name: object) -> type:
+def shape_class(name: object) -> type[SectionShape]:
     """The class of the shape called ``name``.
 
     Raises

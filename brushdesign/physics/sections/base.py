@@ -35,6 +35,8 @@ class SectionShape(Protocol):
     """
 
     round: ClassVar[bool]
+    #: Every shape is a dataclass (its sizes are its fields).
+    __dataclass_fields__: ClassVar[dict[str, Any]]
 
     def area(self) -> Any:
         """Cross-section area [m^2]."""
