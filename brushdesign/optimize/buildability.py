@@ -37,6 +37,10 @@ Each margin is "allowed over actual" like the physics margins: >= 1 when met.
 
 from __future__ import annotations
 
+import dataclasses
+from collections.abc import Mapping
+from typing import Any
+
 import casadi
 import numpy as np
 
@@ -60,6 +64,7 @@ from brushdesign.mechanism.mounts import (
     plate_thickness,
     rows_argument,
 )
+from brushdesign.physics import sections
 from brushdesign.physics.mathns import is_casadi, namespace_for
 from brushdesign.physics.sections import shape_class
 
@@ -77,6 +82,7 @@ __all__ = [
     "WALL_FACTOR",
     "Bundle",
     "HoleGrid",
+    "MountInputs",
     "bristle_outer_diameter",
     "buildability_margins",
     "bundle",
@@ -209,38 +215,70 @@ def _exact_branch(bristles, diameter, inclination, body_length, widths, cad, ns)
     return out
 
 
-def buildability_margins(
-    layout: str,
-    bristles,
-    diameter,
-    inclination,
-    body_length,
-    body_width,
-    track_width,
-    cad,
-    diameter_range=None,
-    bristles_range=None,
-    exact: bool = False,
-) -> dict:
+def buildability_margins(layout: str, *args: Any, **kwargs: Any) -> dict:
     """Relaxed (or exact) mount-packing margins of one brush set.
 
     Same arguments and result as :func:`mount_margins`, restricted to
     :data:`BUILDABILITY_NAMES` ``[layout]``.
     """
-    margins = mount_margins(
-        layout,
-        bristles,
-        diameter,
-        inclination,
-        body_length,
-        body_width,
-        track_width,
-        cad,
-        diameter_range,
-        bristles_range,
-        exact,
-    )
+    margins = mount_margins(layout, *args, **kwargs)
     return {name: margins[name] for name in BUILDABILITY_NAMES[layout]}
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class MountInputs:
+    """The arguments of :func:`mount_margins` for one brush set, named as its parameters
+    (floats, numpy arrays or CasADi symbols); :meth:`of` reads them from a spec.
+
+    >>> import math
+    >>> from brushdesign.spec.model import Cad
+    >>> inputs = MountInputs("single", 600, 0.0002, math.radians(40), 0.03, 0.014, None, Cad())
+    >>> {name: round(float(m), 3) for name, m in inputs.buildability().items()}
+    {'mount_packing': 1.077}
+    """
+
+    layout: str
+    bristles: Any
+    diameter: Any
+    inclination: Any
+    body_length: Any
+    body_width: Any
+    track_width: Any
+    cad: Any
+    diameter_range: tuple | None = None
+    bristles_range: tuple | None = None
+    exact: bool = False
+
+    @classmethod
+    def of(cls, spec: Any, ranges: Mapping | None = None, exact: bool = False) -> MountInputs:
+        """The inputs of ``spec``'s brush set: its values as they stand (floats for a fixed
+        spec, symbols for the optimizer's), the footprint of its section as the diameter;
+        ``ranges`` (the variables' ``(min, max)`` by dotted path) give the diameter and
+        bristle-count ranges."""
+        robot, brush = spec.robot, spec.brush
+        ranges = ranges or {}
+        return cls(
+            layout=robot.layout,
+            bristles=brush.bristles,
+            diameter=sections.of(brush.section).footprint_diameter(),
+            inclination=brush.inclination,
+            body_length=robot.body.length,
+            body_width=robot.body.width,
+            track_width=robot.track_width,
+            cad=spec.cad,
+            diameter_range=ranges.get("brush.section.diameter"),
+            bristles_range=ranges.get("brush.bristles"),
+            exact=exact,
+        )
+
+    def margins(self) -> dict:
+        """:func:`mount_margins` of these inputs."""
+        return mount_margins(**{f.name: getattr(self, f.name) for f in dataclasses.fields(self)})
+
+    def buildability(self) -> dict:
+        """:func:`buildability_margins` of these inputs."""
+        margins = self.margins()
+        return {name: margins[name] for name in BUILDABILITY_NAMES[self.layout]}
 
 
 def mount_margins(

@@ -17,6 +17,7 @@ from brushdesign.errors import GeometryError
 from brushdesign.optimize import get_problem
 from brushdesign.optimize.buildability import (
     ROD_DIAMETER,
+    MountInputs,
     buildability_margins,
     exact_margins,
     mount_footprint,
@@ -58,22 +59,7 @@ def _parts_accept(fixed_spec) -> bool:
 
 
 def _margins(fixed_spec, ranges=None, exact=False) -> dict:
-    design = Design.from_spec(fixed_spec)
-    robot = fixed_spec.robot
-    ranges = ranges or {}
-    return mount_margins(
-        robot.layout,
-        design.bristle_count,
-        design.bristle_diameter,
-        design.inclination,
-        robot.body.length,
-        robot.body.width,
-        design.track_width,
-        fixed_spec.cad,
-        ranges.get("brush.section.diameter"),
-        ranges.get("brush.bristles"),
-        exact=exact,
-    )
+    return MountInputs.of(fixed_spec, ranges, exact).margins()
 
 
 def _ranges(spec) -> dict:
@@ -129,6 +115,36 @@ def test_relaxation_is_not_vacuous_and_rejects_the_old_optimum(head_spec):
     good = _fixed(head_spec, math.radians(40), 0.0002, 600)
     assert _parts_accept(good) and min(_margins(good, _ranges(head_spec)).values()) >= 1.0
     assert exact_margins(good)["mount_packing"] == pytest.approx(16 / 10)
+
+
+def test_mount_inputs_read_the_spec_as_written_out(head_spec, diffdrive_spec):
+    """Reference: mount_margins called with every argument written out from
+    Design.from_spec (the list MountInputs.of builds in one place): the same margins, relaxed
+    and exact, on both footprints, and buildability_margins keeps the packing ones."""
+    for spec, track in ((head_spec, None), (diffdrive_spec, 0.03)):
+        fixed = _fixed(spec, math.radians(40), 0.0002, 600, track)
+        design, robot = Design.from_spec(fixed), fixed.robot
+        ranges = _ranges(spec)
+        for exact in (False, True):
+            written_out = (
+                robot.layout,
+                design.bristle_count,
+                design.bristle_diameter,
+                design.inclination,
+                robot.body.length,
+                robot.body.width,
+                design.track_width,
+                fixed.cad,
+                ranges.get("brush.section.diameter"),
+                ranges.get("brush.bristles"),
+                exact,
+            )
+            inputs = MountInputs.of(fixed, ranges, exact)
+            assert inputs.margins() == mount_margins(*written_out)
+            packing = buildability_margins(*written_out)
+            assert inputs.buildability() == packing
+            assert set(packing) < set(inputs.margins())
+            assert len(packing) >= 1
 
 
 def test_casadi_margins_equal_the_float_ones(head_spec):
