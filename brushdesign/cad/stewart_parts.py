@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -37,6 +38,7 @@ from brushdesign.cad.solids import Hole, Manifold, Part, box, cylinder, on_bed, 
 from brushdesign.errors import GeometryError
 from brushdesign.mechanism.stewart import (
     JOINT_ANGLES,
+    LinkageParts,
     StewartGeometry,
     UnreachablePoseError,
     linkage_parts,
@@ -408,32 +410,36 @@ def platform_part(context: PartContext) -> Part:
     )
 
 
-def link_part(context: PartContext) -> Part:
-    """Registry builder: the three Stewart links."""
+def _linkage_bar(
+    context: PartContext,
+    name: str,
+    centre_distance: Callable[[LinkageParts], float],
+    description: str,
+) -> Part:
+    """The three bars ``name`` of the linkage, a ball-joint pin hole at each end
+    ``centre_distance(linkage)`` apart."""
     design = context.design
     linkage = linkage_parts(_geometry(design))
     pin = JOINT_PIN_DIAMETER + design.spec.cad.clearance
-    return bar(
+    return bar(name, centre_distance(linkage), (pin, pin), design, 3, description)
+
+
+def link_part(context: PartContext) -> Part:
+    """Registry builder: the three Stewart links."""
+    return _linkage_bar(
+        context,
         "link",
-        linkage.link_centre_distance,
-        (pin, pin),
-        design,
-        3,
+        lambda linkage: linkage.link_centre_distance,
         "Stewart link: ball-joint pin holes at the link centre distance",
     )
 
 
 def crank_part(context: PartContext) -> Part:
     """Registry builder: the three servo cranks."""
-    design = context.design
-    linkage = linkage_parts(_geometry(design))
-    pin = JOINT_PIN_DIAMETER + design.spec.cad.clearance
-    return bar(
+    return _linkage_bar(
+        context,
         "crank",
-        linkage.crank_length,
-        (pin, pin),
-        design,
-        3,
+        lambda linkage: linkage.crank_length,
         "servo crank: horn screw hole and crank pin hole at the crank length d",
     )
 
@@ -443,9 +449,11 @@ def main_body_part(context: PartContext) -> Part:
     return main_body(context.design, _geometry(context.design), context.components.servo)
 
 
-def _pivots(context: PartContext) -> np.ndarray:
+def _on_pivots(context: PartContext, z: float) -> list[tuple[float, float, float]]:
+    """One placement at height ``z`` over each servo pivot (on the joint circle)."""
     unit = np.stack([np.cos(JOINT_ANGLES), np.sin(JOINT_ANGLES)], 1)
-    return _geometry(context.design).joint_radius * unit
+    pivots = _geometry(context.design).joint_radius * unit
+    return [(float(p[0]), float(p[1]), z) for p in pivots]
 
 
 def platform_placements(context: PartContext, part: Part) -> list[tuple[float, float, float]]:
@@ -456,14 +464,13 @@ def platform_placements(context: PartContext, part: Part) -> list[tuple[float, f
 
 def crank_placements(context: PartContext, part: Part) -> list[tuple[float, float, float]]:
     """Each crank on its servo's pivot, in the servo-axis plane."""
-    z = context.levels["servo_axis"]
-    return [(float(p[0]), float(p[1]), z) for p in _pivots(context)]
+    return _on_pivots(context, context.levels["servo_axis"])
 
 
 def link_placements(context: PartContext, part: Part) -> list[tuple[float, float, float]]:
     """Each link standing between its crank tip and its platform joint."""
     z = context.levels["servo_axis"] + 0.5 * _geometry(context.design).height
-    return [(float(p[0]), float(p[1]), z) for p in _pivots(context)]
+    return _on_pivots(context, z)
 
 
 def main_body_placements(context: PartContext, part: Part) -> list[tuple[float, float, float]]:
