@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from collections import Counter
+from collections.abc import Callable
 
 import plotly.graph_objects as go
 from plotly.subplots import make_subplots
@@ -49,16 +50,60 @@ def _place(index: int, columns: int) -> dict:
     return {"row": index // columns + 1, "col": index % columns + 1}
 
 
-def tracking_paths_figure(runs: list[dict]) -> go.Figure:
-    """Reference and controller paths in the plane [cm], one panel per reference speed."""
+def _per_speed_panels(runs: list[dict], **options) -> tuple[go.Figure, int, int]:
+    """A figure with one panel per reference speed, and its (rows, columns)."""
     rows, columns = _panels(len(runs))
     fig = make_subplots(
         rows=rows,
         cols=columns,
-        horizontal_spacing=0.08,
-        vertical_spacing=0.14,
+        **options,
         subplot_titles=[f"reference speed {_speed_label(r)}" for r in runs],
     )
+    return fig, rows, columns
+
+
+def _controller_lines(
+    fig: go.Figure,
+    run: dict,
+    panel: int,
+    at: dict,
+    line: Callable[[dict], tuple[list, list]],
+    width: float,
+) -> None:
+    """One line a controller of ``run`` in ``panel``: ``line(controller) = (x, y)``, the
+    controller's registered colour and label (in the legend once, from the first panel)."""
+    for index, (name, ctrl) in enumerate(run["controllers"].items()):
+        x, y = line(ctrl)
+        fig.add_trace(
+            go.Scatter(
+                x=x,
+                y=y,
+                name=_label(name),
+                mode="lines",
+                legendgroup=name,
+                showlegend=panel == 0,
+                line=dict(color=_color(name, index), width=width),
+            ),
+            **at,
+        )
+
+
+def _titled(fig: go.Figure, title: str, height: int, barmode: str | None = None) -> go.Figure:
+    """The runs' figure layout: the report template, room for the panel titles."""
+    bars = {} if barmode is None else {"barmode": barmode}
+    fig.update_layout(
+        template=TEMPLATE,
+        height=height,
+        **bars,
+        margin=dict(t=96),
+        title=dict(text=title, x=0.0),
+    )
+    return fig
+
+
+def tracking_paths_figure(runs: list[dict]) -> go.Figure:
+    """Reference and controller paths in the plane [cm], one panel per reference speed."""
+    fig, rows, columns = _per_speed_panels(runs, horizontal_spacing=0.08, vertical_spacing=0.14)
     for panel, run in enumerate(runs):
         at = _place(panel, columns)
         xs, ys = run["reference"]
@@ -74,69 +119,26 @@ def tracking_paths_figure(runs: list[dict]) -> go.Figure:
             ),
             **at,
         )
-        for index, (name, ctrl) in enumerate(run["controllers"].items()):
-            xs, ys = ctrl["xy"]
-            fig.add_trace(
-                go.Scatter(
-                    x=_cm(xs),
-                    y=_cm(ys),
-                    name=_label(name),
-                    mode="lines",
-                    legendgroup=name,
-                    showlegend=panel == 0,
-                    line=dict(color=_color(name, index), width=2),
-                ),
-                **at,
-            )
+        _controller_lines(fig, run, panel, at, lambda c: (_cm(c["xy"][0]), _cm(c["xy"][1])), 2)
         axis = "" if panel == 0 else str(panel + 1)
         fig.update_yaxes(scaleanchor=f"x{axis}", scaleratio=1.0, **at)
         fig.update_xaxes(title_text="x [cm]", **at)
         fig.update_yaxes(title_text="y [cm]" if at["col"] == 1 else None, **at)
-    fig.update_layout(
-        template=TEMPLATE,
-        height=140 + 360 * rows,
-        margin=dict(t=96),
-        title=dict(text="Tracking: reference and controllers", x=0.0),
-    )
-    return fig
+    return _titled(fig, "Tracking: reference and controllers", 140 + 360 * rows)
 
 
 def tracking_error_figure(runs: list[dict]) -> go.Figure:
     """Distance to the reference against time [mm], one panel per reference speed."""
-    rows, columns = _panels(len(runs))
-    fig = make_subplots(
-        rows=rows,
-        cols=columns,
-        horizontal_spacing=0.06,
-        vertical_spacing=0.14,
-        shared_yaxes=True,
-        subplot_titles=[f"reference speed {_speed_label(r)}" for r in runs],
+    fig, rows, columns = _per_speed_panels(
+        runs, horizontal_spacing=0.06, vertical_spacing=0.14, shared_yaxes=True
     )
     for panel, run in enumerate(runs):
         at = _place(panel, columns)
         t = thin(run["t"], MAX_POINTS // 8)
-        for index, (name, ctrl) in enumerate(run["controllers"].items()):
-            fig.add_trace(
-                go.Scatter(
-                    x=t,
-                    y=_mm(ctrl["error"]),
-                    mode="lines",
-                    name=_label(name),
-                    legendgroup=name,
-                    showlegend=panel == 0,
-                    line=dict(color=_color(name, index), width=1.5),
-                ),
-                **at,
-            )
+        _controller_lines(fig, run, panel, at, lambda c, t=t: (t, _mm(c["error"])), 1.5)
         fig.update_xaxes(title_text="time [s]", **at)
     fig.update_yaxes(title_text="position error [mm]", rangemode="tozero", col=1)
-    fig.update_layout(
-        template=TEMPLATE,
-        height=100 + 320 * rows,
-        margin=dict(t=96),
-        title=dict(text="Tracking error against time", x=0.0),
-    )
-    return fig
+    return _titled(fig, "Tracking error against time", 100 + 320 * rows)
 
 
 def _by_controller(runs: list[dict], key: str) -> dict[str, list[tuple[str, list]]]:
@@ -149,81 +151,86 @@ def _by_controller(runs: list[dict], key: str) -> dict[str, list[tuple[str, list
     return out
 
 
-def iterations_figure(runs: list[dict]) -> go.Figure:
-    """Steps against OSQP iterations per step, one panel per QP controller, a bar per speed."""
-    series = _by_controller(runs, "iterations")
+def _per_controller(
+    runs: list[dict],
+    key: str,
+    panel_title: str,
+    trace: Callable[..., go.Bar | go.Histogram],
+    x_title: str,
+    y_title: str,
+) -> go.Figure:
+    """One panel per controller that saved ``key`` (``panel_title`` formats its name), a
+    ``trace(values, name=, legendgroup=, showlegend=, marker_color=)`` per reference speed."""
+    series = _by_controller(runs, key)
     names = list(series)
     fig = make_subplots(
         rows=1,
         cols=max(len(names), 1),
         horizontal_spacing=0.08,
-        subplot_titles=[f"{name}: OSQP iterations per step" for name in names],
+        subplot_titles=[panel_title.format(name) for name in names],
     )
     for col, name in enumerate(names, start=1):
         for index, (label, values) in enumerate(series[name]):
-            counts = Counter(int(v) for v in values)
-            iterations = sorted(counts)
             fig.add_trace(
-                go.Bar(
-                    x=iterations,
-                    y=[counts[i] for i in iterations],
+                trace(
+                    values,
                     name=label,
                     legendgroup=label,
                     showlegend=col == 1,
                     marker_color=SERIES[(index + 2) % len(SERIES)],
-                    hovertemplate="%{x} iterations: %{y} steps",
                 ),
                 row=1,
                 col=col,
             )
-        fig.update_xaxes(title_text="iterations in the step", row=1, col=col)
-    fig.update_yaxes(title_text="steps (log scale)", col=1)
-    fig.update_yaxes(type="log", dtick=1)
-    fig.update_layout(
-        template=TEMPLATE,
-        height=400,
-        barmode="group",
-        margin=dict(t=96),
-        title=dict(text="Solver effort per step (deterministic)", x=0.0),
-    )
+        fig.update_xaxes(title_text=x_title, row=1, col=col)
+    fig.update_yaxes(title_text=y_title, col=1)
     return fig
+
+
+def _iteration_bars(values: list, **style) -> go.Bar:
+    """Steps against the OSQP iterations they took."""
+    counts = Counter(int(v) for v in values)
+    iterations = sorted(counts)
+    return go.Bar(
+        x=iterations,
+        y=[counts[i] for i in iterations],
+        hovertemplate="%{x} iterations: %{y} steps",
+        **style,
+    )
+
+
+def _time_histogram(values: list, **style) -> go.Histogram:
+    """Wall-clock solve times [s] as a histogram in milliseconds."""
+    return go.Histogram(x=[v * 1e3 for v in values], nbinsx=40, opacity=0.7, **style)
+
+
+def iterations_figure(runs: list[dict]) -> go.Figure:
+    """Steps against OSQP iterations per step, one panel per QP controller, a bar per speed."""
+    fig = _per_controller(
+        runs,
+        "iterations",
+        "{}: OSQP iterations per step",
+        _iteration_bars,
+        "iterations in the step",
+        "steps (log scale)",
+    )
+    fig.update_yaxes(type="log", dtick=1)
+    return _titled(fig, "Solver effort per step (deterministic)", 400, barmode="group")
 
 
 def solve_time_figure(runs: list[dict]) -> go.Figure:
     """Histogram of the saved wall-clock solve times per step [ms], one panel per controller."""
-    series = _by_controller(runs, "solve_times")
-    names = list(series)
-    fig = make_subplots(
-        rows=1,
-        cols=max(len(names), 1),
-        horizontal_spacing=0.08,
-        subplot_titles=[f"{name}: wall-clock time per step" for name in names],
+    fig = _per_controller(
+        runs,
+        "solve_times",
+        "{}: wall-clock time per step",
+        _time_histogram,
+        "solve time [ms]",
+        "steps",
     )
-    for col, name in enumerate(names, start=1):
-        for index, (label, values) in enumerate(series[name]):
-            fig.add_trace(
-                go.Histogram(
-                    x=[v * 1e3 for v in values],
-                    name=label,
-                    nbinsx=40,
-                    legendgroup=label,
-                    showlegend=col == 1,
-                    opacity=0.7,
-                    marker_color=SERIES[(index + 2) % len(SERIES)],
-                ),
-                row=1,
-                col=col,
-            )
-        fig.update_xaxes(title_text="solve time [ms]", row=1, col=col)
-    fig.update_yaxes(title_text="steps", col=1)
-    fig.update_layout(
-        template=TEMPLATE,
-        height=380,
-        barmode="overlay",
-        margin=dict(t=96),
-        title=dict(text="Controller solve time per step (wall clock, this run only)", x=0.0),
+    return _titled(
+        fig, "Controller solve time per step (wall clock, this run only)", 380, barmode="overlay"
     )
-    return fig
 
 
 def has_iterations(runs: list[dict]) -> bool:
