@@ -28,6 +28,7 @@ import numpy as np
 from numba import njit
 
 from brushdesign.physics.regime1 import GRAVITY
+from brushdesign.physics.roots import brent_steps_for
 
 _SAMPLES_PER_REVOLUTION = 48
 _GRID = 256
@@ -50,57 +51,25 @@ def _rate(x, a, b, w, t0, s0, c0):
 
 
 @njit(cache=True)
-def _value(kind, x, a, b, w, t0, s0, c0):
+def _value(x, kind, a, b, w, t0, s0, c0):
     if kind == 0:
         return _angle(x, a, b, w, t0, s0, c0)
     return _rate(x, a, b, w, t0, s0, c0)
 
 
+#: Brent's steps of :mod:`brushdesign.physics.roots` on :func:`_value`, compiled.
+_brent_steps = njit(cache=True)(brent_steps_for(_value))
+
+
 @njit(cache=True)
 def _brentq(kind, xa, xb, fa, fb, xtol, rtol, a, b, w, t0, s0, c0):
-    """scipy's ``brentq`` (Brent 1973, as in scipy/optimize/Zeros/brentq.c).
+    """A root of the angle (``kind`` 0) or the rate (1) in ``[xa, xb]``: scipy's ``brentq``
+    (:func:`brushdesign.physics.roots.brent_steps_for`, 100 steps at most).
 
     ``fa`` and ``fb`` are the function's values at ``xa`` and ``xb`` (evaluated by
     the caller, which needed them to bracket the root).
     """
-    xpre, xcur = xa, xb
-    xblk, fblk, spre, scur = 0.0, 0.0, 0.0, 0.0
-    fpre, fcur = fa, fb
-    if fpre == 0.0:
-        return xpre
-    if fcur == 0.0:
-        return xcur
-    for _ in range(100):
-        if fpre != 0.0 and fcur != 0.0 and (math.copysign(1.0, fpre) != math.copysign(1.0, fcur)):
-            xblk, fblk = xpre, fpre
-            spre = scur = xcur - xpre
-        if abs(fblk) < abs(fcur):
-            xpre, xcur, xblk = xcur, xblk, xcur
-            fpre, fcur, fblk = fcur, fblk, fcur
-        delta = (xtol + rtol * abs(xcur)) / 2.0
-        sbis = (xblk - xcur) / 2.0
-        if fcur == 0.0 or abs(sbis) < delta:
-            return xcur
-        if abs(spre) > delta and abs(fcur) < abs(fpre):
-            if xpre == xblk:
-                stry = -fcur * (xcur - xpre) / (fcur - fpre)
-            else:
-                dpre = (fpre - fcur) / (xpre - xcur)
-                dblk = (fblk - fcur) / (xblk - xcur)
-                stry = -fcur * (fblk * dblk - fpre * dpre) / (dblk * dpre * (fblk - fpre))
-            if 2.0 * abs(stry) < min(abs(spre), 3.0 * abs(sbis) - delta):
-                spre, scur = scur, stry
-            else:
-                spre, scur = sbis, sbis
-        else:
-            spre, scur = sbis, sbis
-        xpre, fpre = xcur, fcur
-        if abs(scur) > delta:
-            xcur += scur
-        else:
-            xcur += delta if sbis > 0 else -delta
-        fcur = _value(kind, xcur, a, b, w, t0, s0, c0)
-    return xcur
+    return _brent_steps((kind, a, b, w, t0, s0, c0), xa, xb, fa, fb, xtol, rtol, 100)[0]
 
 
 @njit(cache=True)

@@ -7,6 +7,8 @@ steps and bisection (R. P. Brent, *Algorithms for Minimization without Derivativ
 1973, ch. 4), in the arrangement of scipy's ``brentq`` (the one regime II used before),
 step for step and with the same floating-point operations, so it returns the same
 float; ``tests/physics/test_roots.py`` checks that against ``scipy.optimize.brentq``.
+The steps (:func:`brent_steps_for`) are written so that numba compiles the same function
+for the compiled regime II kernel (:mod:`brushdesign.physics.hopping_kernel`).
 """
 
 from __future__ import annotations
@@ -68,47 +70,78 @@ def brentq(
     f_previous, f_current = value(previous), value(current)
     if f_previous * f_current > 0:
         raise ValueError("f(a) and f(b) must have different signs")
-    if f_previous == 0:
-        return previous
-    if f_current == 0:
-        return current
-    # ``current`` is the best estimate, ``other`` the far end of the bracket, and
-    # ``step``/``step_before`` the last two steps taken.
-    other = f_other = step = step_before = 0.0
-    for _ in range(maxiter):
-        if f_previous != 0 and f_current != 0 and _negative(f_previous) != _negative(f_current):
-            other, f_other = previous, f_previous
-            step_before = step = current - previous
-        if abs(f_other) < abs(f_current):
-            previous, current, other = current, other, current
-            f_previous, f_current, f_other = f_current, f_other, f_current
-        delta = (xtol + rtol * abs(current)) / 2
-        half = (other - current) / 2
-        if f_current == 0 or abs(half) < delta:
-            return current
-        if abs(step_before) > delta and abs(f_current) < abs(f_previous):
-            if previous == other:  # secant through the two ends
-                trial = -f_current * (current - previous) / (f_current - f_previous)
-            else:  # inverse quadratic through the three points
-                slope_previous = (f_previous - f_current) / (previous - current)
-                slope_other = (f_other - f_current) / (other - current)
-                trial = (
-                    -f_current
-                    * (f_other * slope_other - f_previous * slope_previous)
-                    / (slope_other * slope_previous * (f_other - f_previous))
-                )
-            if 2 * abs(trial) < min(abs(step_before), 3 * abs(half) - delta):
-                step_before, step = step, trial
+    steps = brent_steps_for(value)
+    root, converged = steps((), previous, current, f_previous, f_current, xtol, rtol, maxiter)
+    if not converged:
+        raise RuntimeError(f"Brent's method did not converge in {maxiter} steps")
+    return root
+
+
+def brent_steps_for(func: Callable[..., float]) -> Callable[..., tuple[float, bool]]:
+    """Brent's steps with the function ``func(x, *args)``:
+    ``steps(args, a, b, f_a, f_b, xtol, rtol, maxiter) -> (root, converged)`` on
+    ``[a, b]`` from the values ``f_a``, ``f_b`` at its ends (of opposite signs, or one
+    zero); the last estimate, not converged, when ``maxiter`` steps do not converge.
+
+    The one implementation of the method here: :func:`brentq` runs it in Python, and
+    :mod:`brushdesign.physics.hopping_kernel` compiles the same function with numba for
+    its compiled ``func`` (so it is written in the part of Python numba compiles:
+    floats, a tuple of arguments, no exceptions; ``func`` is a closure variable, not an
+    argument, so the compiled kernel can be cached).
+    """
+
+    def steps(
+        args: tuple,
+        a: float,
+        b: float,
+        f_a: float,
+        f_b: float,
+        xtol: float,
+        rtol: float,
+        maxiter: int,
+    ) -> tuple[float, bool]:
+        previous, current = a, b
+        f_previous, f_current = f_a, f_b
+        if f_previous == 0:
+            return previous, True
+        if f_current == 0:
+            return current, True
+        # ``current`` is the best estimate, ``other`` the far end of the bracket, and
+        # ``step``/``step_before`` the last two steps taken.
+        other = f_other = step = step_before = 0.0
+        for _ in range(maxiter):
+            # the signs by their sign bits (-0.0 counts as negative, as C's ``signbit``)
+            signs_differ = math.copysign(1.0, f_previous) != math.copysign(1.0, f_current)
+            if f_previous != 0 and f_current != 0 and signs_differ:
+                other, f_other = previous, f_previous
+                step_before = step = current - previous
+            if abs(f_other) < abs(f_current):
+                previous, current, other = current, other, current
+                f_previous, f_current, f_other = f_current, f_other, f_current
+            delta = (xtol + rtol * abs(current)) / 2
+            half = (other - current) / 2
+            if f_current == 0 or abs(half) < delta:
+                return current, True
+            if abs(step_before) > delta and abs(f_current) < abs(f_previous):
+                if previous == other:  # secant through the two ends
+                    trial = -f_current * (current - previous) / (f_current - f_previous)
+                else:  # inverse quadratic through the three points
+                    slope_previous = (f_previous - f_current) / (previous - current)
+                    slope_other = (f_other - f_current) / (other - current)
+                    trial = (
+                        -f_current
+                        * (f_other * slope_other - f_previous * slope_previous)
+                        / (slope_other * slope_previous * (f_other - f_previous))
+                    )
+                if 2 * abs(trial) < min(abs(step_before), 3 * abs(half) - delta):
+                    step_before, step = step, trial
+                else:
+                    step_before = step = half
             else:
                 step_before = step = half
-        else:
-            step_before = step = half
-        previous, f_previous = current, f_current
-        current += step if abs(step) > delta else (delta if half > 0 else -delta)
-        f_current = value(current)
-    raise RuntimeError(f"Brent's method did not converge in {maxiter} steps")
+            previous, f_previous = current, f_current
+            current += step if abs(step) > delta else (delta if half > 0 else -delta)
+            f_current = func(current, *args)
+        return current, False
 
-
-def _negative(x: float) -> bool:
-    """The sign bit of ``x`` (so -0.0 counts as negative, as C's ``signbit``)."""
-    return math.copysign(1.0, x) < 0
+    return steps

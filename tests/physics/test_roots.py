@@ -6,6 +6,7 @@ regime II's hopping run once with it swapped in.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import pytest
@@ -72,3 +73,30 @@ def test_hopping_is_unchanged_with_scipys_brentq(monkeypatch):
     ours = regime2.simulate_hopping(**arguments)
     monkeypatch.setattr(regime2, "brentq", scipy_brentq)
     assert regime2.simulate_hopping(**arguments) == ours
+
+
+def test_the_compiled_kernel_steps_give_scipys_float():
+    """Reference: ``scipy.optimize.brentq`` on the kernel's angle and rate (their plain
+    Python functions) in brackets found on a grid: the regime II kernel compiles the same
+    steps as :func:`brentq`, with its own function, and must return the same float."""
+    from brushdesign.physics import hopping_kernel as kernel
+
+    a, b, w, t0 = 6.0e4, 1.0e4, 1000.0, 2.0e-4
+    parameters = (a, b, w, t0, math.sin(w * t0), math.cos(w * t0))
+    cases = ((0, kernel._angle, 1e-14, 1e-12), (1, kernel._rate, 1e-15, 1e-13))
+    checked = 0
+    for kind, compiled, xtol, rtol in cases:
+        func = functools.partial(_in_time, compiled.py_func, parameters)
+        grid = [t0 + 1e-6 + 1e-5 * i for i in range(4000)]
+        values = [func(x) for x in grid]
+        for x0, x1, f0, f1 in zip(grid, grid[1:], values, values[1:], strict=False):
+            if f0 * f1 < 0:
+                expected = scipy_brentq(func, x0, x1, xtol=xtol, rtol=rtol)
+                assert kernel._brentq(kind, x0, x1, f0, f1, xtol, rtol, *parameters) == expected
+                assert brentq(func, x0, x1, xtol=xtol, rtol=rtol) == expected
+                checked += 1
+    assert checked >= 4
+
+
+def _in_time(function, parameters, x):
+    return function(x, *parameters)
