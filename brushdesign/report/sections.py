@@ -6,10 +6,12 @@ inside and converted for display only here.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 from brushdesign.optimize.explain import margin_words
 from brushdesign.physics.evaluate import model_speeds
+from brushdesign.physics.sections import shape_class
 from brushdesign.spec import Range, Spec, display
 
 #: Display unit of each design variable: (label, unit, factor from SI).
@@ -45,6 +47,18 @@ def fmt(value: object, digits: int = 4) -> str:
     return str(value)
 
 
+def variable_label(path: str, spec: Spec) -> str:
+    """The label of a design variable: a section size by what it is for the spec's shape
+    (its field's doc in the shape registry: a circle's "bristle diameter", a tube's
+    "outer diameter of the tube"), any other variable from :data:`VARIABLE_DISPLAY`."""
+    group, _, name = path.rpartition(".")
+    if group == "brush.section":
+        for f in dataclasses.fields(shape_class(spec.brush.section.shape)):
+            if f.name == name:
+                return str(f.metadata["doc"])
+    return VARIABLE_DISPLAY.get(path, (path,))[0]
+
+
 def variable_value(path: str, value: float) -> str:
     """A variable in its display unit, e.g. '12 mm'."""
     _, unit, factor = VARIABLE_DISPLAY.get(path, (path, "", 1.0))
@@ -71,7 +85,7 @@ def variable_rows(original: Spec | None, spec: Spec) -> list[dict]:
         rows.append(
             {
                 "path": path,
-                "label": VARIABLE_DISPLAY.get(path, (path,))[0],
+                "label": variable_label(path, spec),
                 "min": variable_value(path, bounds.min),
                 "value": variable_value(path, value),
                 "max": variable_value(path, bounds.max),
@@ -222,14 +236,14 @@ def flat_rows(value: object, prefix: str = "") -> list[tuple[str, str]]:
 def design_rows(spec: Spec) -> list[tuple[str, str]]:
     """The chosen values of every design quantity (fixed or optimized)."""
     rows = []
-    for path, (label, _, _) in VARIABLE_DISPLAY.items():
+    for path in VARIABLE_DISPLAY:
         try:
             value = spec.get(path)
         except AttributeError:
             continue
         if value is None or isinstance(value, Range):
             continue
-        rows.append((label, variable_value(path, float(value))))  # type: ignore[arg-type]
+        rows.append((variable_label(path, spec), variable_value(path, float(value))))  # type: ignore[arg-type]
     return rows
 
 
