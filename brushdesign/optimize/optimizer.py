@@ -9,7 +9,7 @@ import time
 import numpy as np
 
 from brushdesign.optimize import explain, whatif
-from brushdesign.optimize.buildability import buildability_margins, exact_margins
+from brushdesign.optimize.buildability import MountInputs, exact_margins
 from brushdesign.optimize.problem import LAYOUT_VARIABLES, DesignProblem, get_problem
 from brushdesign.optimize.result import INFEASIBLE, OPTIMAL, OptimizationResult, SolverStats
 from brushdesign.optimize.solve import (
@@ -36,23 +36,7 @@ def fixed_margins(
     the NLP saw them), each lowered to the exact rule's value where that fails
     (see :func:`exact_violations`).
     """
-    design = Design.from_spec(fixed_spec)
-    robot = fixed_spec.robot
-    ranges = ranges or {}
-    diameter = design.section.footprint_diameter()
-    build = buildability_margins(
-        robot.layout,
-        design.bristle_count,
-        diameter,
-        design.inclination,
-        robot.body.length,
-        robot.body.width,
-        design.track_width,
-        fixed_spec.cad,
-        ranges.get("brush.section.diameter"),
-        ranges.get("brush.bristles"),
-        exact=exact,
-    )
+    build = MountInputs.of(fixed_spec, ranges, exact).buildability()
     margins = {**performance.margins.by_name(), **{k: float(v) for k, v in build.items()}}
     for name, value in exact_violations(fixed_spec).items():
         margins[name] = min(margins.get(name, value), value)
@@ -197,7 +181,8 @@ def _optimize(
         points = starting_points(problem.n_free, starts)
         relaxed, met, (count, successful) = solver.pipeline(points, progress=progress)
         final, met, candidates = solve_integer(solver, relaxed, met, progress)
-        fixed = {problem.bristle_index: float(final.u[problem.bristle_index])} if candidates else {}
+        index = problem.bristle_index
+        fixed = {index: float(final.u[index])} if candidates and index is not None else {}
         goal_solution = (
             final
             if met

@@ -27,6 +27,8 @@ bounds).
 
 from __future__ import annotations
 
+from typing import Any
+
 import casadi
 import numpy as np
 
@@ -34,7 +36,7 @@ from brushdesign.errors import SpecError
 from brushdesign.optimize.buildability import (
     BUILDABILITY_NAMES,
     PRINTABILITY_NAMES,
-    mount_margins,
+    MountInputs,
 )
 from brushdesign.physics import sections
 from brushdesign.physics.brush import shape_properties
@@ -75,7 +77,7 @@ WEIGHT_NAMES = ("margin", "velocity_slack", "resonance_slack", "velocity", "regu
 LOG_MARGIN_BOUND = 12.0
 
 #: IPOPT settings: silent, exact Hessian, deterministic.
-IPOPT_OPTIONS = {
+IPOPT_OPTIONS: dict[str, Any] = {
     "ipopt.print_level": 0,
     "ipopt.sb": "yes",
     "ipopt.max_iter": 200,
@@ -205,20 +207,7 @@ class DesignProblem:
         terms = design_terms(
             symbolic, brush.length, brush.inclination, symbolic.motor.speed, stiffness, mass, fiber
         )
-        body = symbolic.robot.body
-        build = mount_margins(
-            self.layout,
-            n,
-            section.footprint_diameter(),
-            brush.inclination,
-            body.length,
-            body.width,
-            symbolic.robot.track_width,
-            symbolic.cad,
-            diameter_range=ranges.get("brush.section.diameter"),
-            bristles_range=ranges.get("brush.bristles"),
-            exact=self.exact_layout,
-        )
+        build = MountInputs.of(symbolic, ranges, exact=self.exact_layout).margins()
         return {
             "velocity": terms.velocity,
             "omega_n": terms.omega_n,
@@ -286,7 +275,7 @@ class DesignProblem:
                 value = getattr(spec.get(path), end)
             else:
                 value = spec.get(name)
-            values.append(float(value))  # type: ignore[arg-type]
+            values.append(float(value))
         return np.array(values)
 
     def parameter(self, p: np.ndarray, name: str) -> float:

@@ -22,6 +22,7 @@ import threading
 import weakref
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import casadi
 import numpy as np
@@ -52,7 +53,7 @@ Progress = Callable[[str, int, int], None]
 #: qrqp.  From a neighbour's primal and dual solution the active set is (nearly) known,
 #: so a few full Newton steps converge, each far cheaper than an interior-point
 #: iteration, and without the barrier's offset from active bounds.
-WARM_OPTIONS = {
+WARM_OPTIONS: dict[str, Any] = {
     "qpsol": "qrqp",
     "qpsol_options": {"print_iter": False, "print_header": False, "error_on_fail": False},
     "print_iteration": False,
@@ -69,7 +70,7 @@ WARM_OPTIONS = {
 
 #: IPOPT settings of the fallback warm start (when the SQP steps fail): start from the
 #: given primal and dual point with a small barrier parameter and small bound pushes.
-WARM_IPOPT_OPTIONS = {
+WARM_IPOPT_OPTIONS: dict[str, Any] = {
     **IPOPT_OPTIONS,
     "ipopt.warm_start_init_point": "yes",
     "ipopt.mu_init": 1e-7,

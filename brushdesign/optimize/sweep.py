@@ -99,8 +99,8 @@ def parse_axis(spec: Spec, text: str) -> Axis:
     ends = []
     for raw in parts[:2]:
         try:
-            value = parse_spec(spec.text, source=f"--vary {path}", overrides={path: raw.strip()})
-            ends.append(float(value.get(path)))  # type: ignore[arg-type]
+            parsed = parse_spec(spec.text, source=f"--vary {path}", overrides={path: raw.strip()})
+            ends.append(float(parsed.get(path)))  # type: ignore[arg-type]
         except SpecError as exc:
             raise InputError(f"--vary {path}: {exc.message}") from None
         except (AttributeError, TypeError, ValueError):
@@ -290,7 +290,7 @@ def _full_point(
             min_margin_name="tip_over",
             binding=(exc.path or "motor.speed",),
         ), []
-    smallest = min(result.margins, key=result.margins.get)
+    smallest = min(result.margins, key=lambda name: result.margins[name])
     return SweepPoint(
         settings=settings,
         status=result.status,
@@ -456,7 +456,7 @@ def _point_from(point_spec: Spec, settings: dict, solver: Solver, solution, warm
         tolerance=solver.tolerance,
         multipliers=solution,
     )
-    smallest = min(margins, key=margins.get)
+    smallest = min(margins, key=lambda name: margins[name])
     return SweepPoint(
         settings=settings,
         status="optimal",
