@@ -36,6 +36,7 @@ from __future__ import annotations
 import numpy as np
 
 from brushdesign.swarm.kernels import kernels
+from brushdesign.swarm.mesh_kernels import REPAIRED, mesh_kernels
 from brushdesign.swarm.voronoi import Cells, Fans, Triangulation, triangulated_cells
 
 #: In-circle determinants below this share of their scale count as co-circular.
@@ -51,8 +52,9 @@ class CellTracker:
     ----------
     width, height : float [m]   the rectangle ``[0, width] x [0, height]``
     max_rounds : int            flip rounds before triangulating afresh
-    fused : bool                orientation check and edge list in the compiled loops of
-                                :mod:`brushdesign.swarm.kernels` (same numbers); False: numpy
+    fused : bool                the repair (orientation check, flips, fans, corners) in one
+                                compiled call of :mod:`brushdesign.swarm.mesh_kernels` (same
+                                numbers); False: numpy
 
     Attributes
     ----------
@@ -64,6 +66,8 @@ class CellTracker:
         self, width: float, height: float, max_rounds: int = 30, fused: bool = True
     ) -> None:
         self.kernels = kernels() if fused else None
+        compiled = mesh_kernels() if fused else None
+        self.repair = compiled[0] if compiled is not None else None
         self.width = width
         self.height = height
         self.max_rounds = max_rounds
@@ -96,6 +100,8 @@ class CellTracker:
         return cells
 
     def _repaired(self, mesh: _Mesh, points: np.ndarray) -> Cells | None:
+        if self.repair is not None:
+            return self._repaired_compiled(mesh, points)
         triangulation = mesh.triangulation
         if self.kernels is None:
             augmented = triangulation.points(points)
@@ -116,6 +122,32 @@ class CellTracker:
         return mesh.fans(augmented, points).cells(
             mesh.simplices, augmented, points, self.width, self.height
         )
+
+    def _repaired_compiled(self, mesh: _Mesh, points: np.ndarray) -> Cells | None:
+        """:meth:`_repaired` in one compiled call (the mesh is repaired in place)."""
+        assert self.repair is not None  # only called with the compiled repair
+        triangulation = mesh.triangulation
+        status, flips, mesh.fan_triangle, mesh.fan_owner, vertices, cell_index, offsets = (
+            self.repair(
+                points,
+                triangulation.source,
+                triangulation.sign,
+                triangulation.shift,
+                mesh.simplices,
+                mesh.neighbors,
+                mesh.fan_triangle,
+                mesh.fan_owner,
+                mesh.flat_area,
+                self.max_rounds,
+                self.width,
+                self.height,
+                INCIRCLE_TOLERANCE,
+            )
+        )
+        self.flips += flips
+        if status != REPAIRED:
+            return None
+        return Cells(points.copy(), vertices, cell_index, offsets)
 
 
 class _Mesh:
@@ -140,9 +172,12 @@ class _Mesh:
         # the hull must be the fixed frame square: its four edges, between frame corners
         self.reusable = len(hull) == 4 and bool(np.isin(hull, frame).sum() == 8)
         self.flat_area = ORIENTATION_TOLERANCE * (width + height) ** 2
-        self._edges()
         self._fans = Fans.build(self.simplices, augmented, points)
         self._changed: list[np.ndarray] = []
+        #: the fans as the compiled repair keeps them (corners' triangles and owners)
+        self.fan_triangle = self._fans.triangle.astype(np.intp)
+        self.fan_owner = self._fans.owner.astype(np.intp)
+        self._edges()
 
     def _edges(self) -> None:
         """Each interior edge once: triangles ``t`` (corners ``a, b, c``) and ``s`` (apex ``d``).

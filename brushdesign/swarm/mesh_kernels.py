@@ -1,0 +1,404 @@
+"""Compiled Voronoi cells of a kept triangulation, and their uniform moments (numba).
+
+:class:`~brushdesign.swarm.cell_tracking.CellTracker` keeps one triangulation from
+step to step and repairs it by edge flips.  Its numpy version makes some thirty
+whole-array passes per step (triangulated points, orientation check, edge list,
+in-circle test, independent flips, fan keys and sorts, circumcentres, repeated
+corners, shoelace sums).  :func:`repair` does the same in one compiled call, with
+the same arithmetic in the same order:
+
+- the flips are made in the same rounds, each round flipping the same set of
+  edges (those not locally Delaunay, in the order of the edge list, that share
+  no triangle or outer neighbour with an earlier one of the round), so the
+  triangulation after the repair is the numpy one, row for row;
+- the fans of the generators around a flipped edge are sorted again by the
+  same keys (generator + barycentre angle), the others keep their order;
+- every corner is the same circumcentre formula over the same triangle rows.
+
+:func:`uniform_moments` sums the shoelace terms of each cell as
+``numpy.add.reduceat`` does (the first term plus the pairwise sum of the rest,
+eight accumulators), so the masses, centroids and costs are those of
+:func:`brushdesign.swarm.coverage.cell_moments` bit for bit.
+
+``tests/swarm/test_mesh_kernels.py`` compares both with the numpy versions.
+:func:`mesh_kernels` returns None when numba is not installed.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+#: Status codes of :func:`_repair`.
+REPAIRED, FLAT, TOO_MANY_ROUNDS, OUTSIDE = 0, 1, 2, 3
+
+_KERNELS = None
+_TRIED = False
+
+#: The divisor of the fan keys of ``voronoi._fan_keys``, computed the same way.
+_TURN = 2.0 * math.pi * (1 + 1e-9)
+
+
+def _augmented(generators, source, sign, shift):
+    """``generators[source] * sign + shift`` (the triangulated points of ``voronoi``)."""
+    out = np.empty((len(source), 2))
+    for i in range(len(source)):
+        g = source[i]
+        out[i, 0] = generators[g, 0] * sign[i, 0] + shift[i, 0]
+        out[i, 1] = generators[g, 1] * sign[i, 1] + shift[i, 1]
+    return out
+
+
+def _in_circle(augmented, a, b, c, d, tolerance):
+    """``cell_tracking._in_circle`` for one quadruple."""
+    origin_x, origin_y = augmented[d, 0], augmented[d, 1]
+    ux, uy = augmented[a, 0] - origin_x, augmented[a, 1] - origin_y
+    vx, vy = augmented[b, 0] - origin_x, augmented[b, 1] - origin_y
+    wx, wy = augmented[c, 0] - origin_x, augmented[c, 1] - origin_y
+    lu, lv, lw = ux * ux + uy * uy, vx * vx + vy * vy, wx * wx + wy * wy
+    determinant = ux * (vy * lw - lv * wy) - uy * (vx * lw - lv * wx) + lu * (vx * wy - vy * wx)
+    scale = lu + lv + lw
+    return determinant > tolerance * scale * scale
+
+
+def _flip_round(augmented, simplices, neighbors, changed, tolerance, work):
+    """One round of ``cell_tracking._Mesh.flip_round`` in place; returns the flips made.
+
+    ``changed`` (bool per triangulated point) marks the corners of flipped edges;
+    ``work`` is int scratch of shape ``(7, 3 * triangles + 1)``.
+    """
+    triangles = len(simplices)
+    bad_t, bad_k, bad_s, bad_j = work[0], work[1], work[2], work[3]
+    claim, owner, chosen = work[4], work[5], work[6]
+    count = 0
+    for t in range(triangles):  # the edge list's order: t, then k
+        for k in range(3):
+            s = neighbors[t, k]
+            if s <= t:
+                continue
+            j = 0
+            for q in range(3):
+                if neighbors[s, q] == t:
+                    j = q
+                    break
+            a, b = simplices[t, k], simplices[t, (k + 1) % 3]
+            c, d = simplices[t, (k + 2) % 3], simplices[s, j]
+            if _in_circle(augmented, a, b, c, d, tolerance):
+                bad_t[count], bad_k[count], bad_s[count], bad_j[count] = t, k, s, j
+                count += 1
+    if count == 0:
+        return 0
+    none = count
+    for t in range(triangles + 1):
+        claim[t] = none
+        owner[t] = none
+    for r in range(count):  # the first (lowest rank) bad edge claims each triangle
+        if claim[bad_t[r]] == none:
+            claim[bad_t[r]] = r
+        if claim[bad_s[r]] == none:
+            claim[bad_s[r]] = r
+    for r in range(count):
+        chosen[r] = 0
+        if claim[bad_t[r]] == r and claim[bad_s[r]] == r:
+            chosen[r] = 1
+            owner[bad_t[r]] = r
+            owner[bad_s[r]] = r
+    flips = 0
+    for r in range(count):  # reject a flip whose outer neighbour an earlier one owns
+        if not chosen[r]:
+            continue
+        t, k, s, j = bad_t[r], bad_k[r], bad_s[r], bad_j[r]
+        outer = (
+            neighbors[t, (k + 1) % 3],
+            neighbors[t, (k + 2) % 3],
+            neighbors[s, (j + 1) % 3],
+            neighbors[s, (j + 2) % 3],
+        )
+        for u in outer:
+            touched = owner[u] if u >= 0 else none
+            if touched < r:
+                chosen[r] = 0
+        if chosen[r]:
+            flips += 1
+    for r in range(count):  # the flips share no row, so one by one is all at once
+        if not chosen[r]:
+            continue
+        t, k, s, j = bad_t[r], bad_k[r], bad_s[r], bad_j[r]
+        a, b = simplices[t, k], simplices[t, (k + 1) % 3]
+        c, d = simplices[t, (k + 2) % 3], simplices[s, j]
+        ca, ab = neighbors[t, (k + 1) % 3], neighbors[t, (k + 2) % 3]
+        bd, dc = neighbors[s, (j + 1) % 3], neighbors[s, (j + 2) % 3]
+        if bd >= 0:  # bd now faces t, ca faces s
+            for q in range(3):
+                if neighbors[bd, q] == s:
+                    neighbors[bd, q] = t
+                    break
+        if ca >= 0:
+            for q in range(3):
+                if neighbors[ca, q] == t:
+                    neighbors[ca, q] = s
+                    break
+        simplices[t, 0], simplices[t, 1], simplices[t, 2] = a, b, d
+        simplices[s, 0], simplices[s, 1], simplices[s, 2] = a, d, c
+        neighbors[t, 0], neighbors[t, 1], neighbors[t, 2] = bd, s, ab
+        neighbors[s, 0], neighbors[s, 1], neighbors[s, 2] = dc, ca, t
+        changed[a] = changed[b] = changed[c] = changed[d] = True
+    return flips
+
+
+def _fan_key(augmented, simplices, generators, t, owner):
+    """``voronoi._fan_keys`` for one corner: owner + share of the barycentre's angle."""
+    a, b, c = simplices[t, 0], simplices[t, 1], simplices[t, 2]
+    rx = augmented[a, 0] + augmented[b, 0] + augmented[c, 0] - 3.0 * generators[owner, 0]
+    ry = augmented[a, 1] + augmented[b, 1] + augmented[c, 1] - 3.0 * generators[owner, 1]
+    return owner + (math.atan2(ry, rx) + math.pi) / _TURN
+
+
+def _updated_fans(augmented, simplices, generators, fan_triangle, fan_owner, changed):
+    """``voronoi.Fans.updated``: changed generators' fans sorted afresh, others kept.
+
+    Returns the corners' triangles and owners, owner after owner.
+    """
+    n = len(generators)
+    counts = np.zeros(n + 1, np.intp)
+    for q in range(len(fan_owner)):
+        if not changed[fan_owner[q]]:
+            counts[fan_owner[q] + 1] += 1
+    for t in range(len(simplices)):
+        for k in range(3):
+            v = simplices[t, k]
+            if v < n and changed[v]:
+                counts[v + 1] += 1
+    for i in range(n):
+        counts[i + 1] += counts[i]
+    size = counts[n]
+    triangle = np.empty(size, np.intp)
+    owner = np.empty(size, np.intp)
+    keys = np.empty(size)
+    fill = counts[:n].copy()
+    for q in range(len(fan_owner)):  # kept fans, in their order
+        o = fan_owner[q]
+        if not changed[o]:
+            triangle[fill[o]] = fan_triangle[q]
+            owner[fill[o]] = o
+            fill[o] += 1
+    for t in range(len(simplices)):  # new fans: by triangle, then by key (stable)
+        for k in range(3):
+            v = simplices[t, k]
+            if v < n and changed[v]:
+                key = _fan_key(augmented, simplices, generators, t, v)
+                q = fill[v]
+                while q > counts[v] and keys[q - 1] > key:
+                    triangle[q], keys[q] = triangle[q - 1], keys[q - 1]
+                    q -= 1
+                triangle[q], keys[q], owner[fill[v]] = t, key, v
+                fill[v] += 1
+    return triangle, owner
+
+
+def _cells(augmented, simplices, generators, fan_triangle, fan_owner, width, height):
+    """``voronoi.Fans.cells`` and ``_drop_repeated_corners``.
+
+    Returns ``(vertices, cell_index, offsets)``, or empty arrays when a corner
+    leaves the rectangle.
+    """
+    n = len(generators)
+    triangles = len(simplices)
+    centres = np.empty((triangles, 2))
+    used = np.zeros(triangles, np.bool_)
+    for t in range(triangles):
+        for k in range(3):
+            if simplices[t, k] < n:
+                used[t] = True
+    tolerance = 1e-9 * max(width, height)
+    low_x = low_y = math.inf
+    high_x = high_y = -math.inf
+    for t in range(triangles):
+        if not used[t]:
+            continue
+        a, b, c = simplices[t, 0], simplices[t, 1], simplices[t, 2]
+        ax, ay = augmented[a, 0], augmented[a, 1]
+        bx, by = augmented[b, 0] - ax, augmented[b, 1] - ay
+        cx, cy = augmented[c, 0] - ax, augmented[c, 1] - ay
+        d = 2.0 * (bx * cy - by * cx)
+        b2 = bx * bx + by * by
+        c2 = cx * cx + cy * cy
+        x = (cy * b2 - by * c2) / d + ax
+        y = (bx * c2 - cx * b2) / d + ay
+        centres[t, 0], centres[t, 1] = x, y
+        low_x, low_y = min(low_x, x), min(low_y, y)
+        high_x, high_y = max(high_x, x), max(high_y, y)
+    if min(low_x, low_y) < -tolerance or high_x > width + tolerance or high_y > height + tolerance:
+        return np.empty((0, 2)), np.empty(0, np.intp), np.empty(0, np.intp)
+    for t in range(triangles):
+        if used[t]:
+            centres[t, 0] = min(max(centres[t, 0], 0.0), width)
+            centres[t, 1] = min(max(centres[t, 1], 0.0), height)
+    size = len(fan_triangle)
+    vertices = np.empty((size, 2))
+    cell_index = np.empty(size, np.intp)
+    offsets = np.zeros(n + 1, np.intp)
+    m = 0
+    start = 0
+    while start < size:  # cell after cell; keep a corner unless equal to its successor
+        stop = start
+        while stop < size and fan_owner[stop] == fan_owner[start]:
+            stop += 1
+        for q in range(start, stop):
+            t, u = fan_triangle[q], fan_triangle[q + 1 if q + 1 < stop else start]
+            gap_x = abs(centres[t, 0] - centres[u, 0])
+            gap_y = abs(centres[t, 1] - centres[u, 1])
+            if gap_x > tolerance or gap_y > tolerance:
+                vertices[m, 0], vertices[m, 1] = centres[t, 0], centres[t, 1]
+                cell_index[m] = fan_owner[q]
+                offsets[fan_owner[q] + 1] += 1
+                m += 1
+        start = stop
+    for i in range(n):
+        offsets[i + 1] += offsets[i]
+    return vertices[:m], cell_index[:m], offsets
+
+
+def _repair(
+    generators,
+    source,
+    sign,
+    shift,
+    simplices,
+    neighbors,
+    fan_triangle,
+    fan_owner,
+    flat_area,
+    max_rounds,
+    width,
+    height,
+    tolerance,
+):
+    """``CellTracker._repaired`` for the compiled mesh (``simplices``, ``neighbors`` in place).
+
+    Returns ``(status, flips, fan_triangle, fan_owner, vertices, cell_index, offsets)``;
+    status :data:`REPAIRED`, or why the triangulation must be made afresh.
+    """
+    augmented = _augmented(generators, source, sign, shift)
+    empty = (np.empty((0, 2)), np.empty(0, np.intp), np.empty(0, np.intp))
+    for t in range(len(simplices)):  # every triangle counter-clockwise, none flat
+        a, b, c = simplices[t, 0], simplices[t, 1], simplices[t, 2]
+        first_x, first_y = augmented[b, 0] - augmented[a, 0], augmented[b, 1] - augmented[a, 1]
+        second_x, second_y = augmented[c, 0] - augmented[a, 0], augmented[c, 1] - augmented[a, 1]
+        if not first_x * second_y - first_y * second_x > flat_area:
+            return FLAT, 0, fan_triangle, fan_owner, empty[0], empty[1], empty[2]
+    changed = np.zeros(len(augmented), np.bool_)
+    work = np.empty((7, 3 * len(simplices) + 1), np.intp)
+    flips = 0
+    repaired = False
+    for _ in range(max_rounds):
+        flipped = _flip_round(augmented, simplices, neighbors, changed, tolerance, work)
+        if flipped == 0:
+            repaired = True
+            break
+        flips += flipped
+    if not repaired:
+        return TOO_MANY_ROUNDS, flips, fan_triangle, fan_owner, empty[0], empty[1], empty[2]
+    n = len(generators)
+    if changed[:n].any():
+        fan_triangle, fan_owner = _updated_fans(
+            augmented, simplices, generators, fan_triangle, fan_owner, changed
+        )
+    vertices, cell_index, offsets = _cells(
+        augmented, simplices, generators, fan_triangle, fan_owner, width, height
+    )
+    status = REPAIRED if len(offsets) else OUTSIDE
+    return status, flips, fan_triangle, fan_owner, vertices, cell_index, offsets
+
+
+def _pairwise_sum(values, start, count, column):
+    """``numpy``'s pairwise sum of ``values[start:start + count, column]``."""
+    if count < 8:
+        total = 0.0
+        for i in range(start, start + count):
+            total += values[i, column]
+        return total
+    if count <= 128:
+        r0, r1 = values[start, column], values[start + 1, column]
+        r2, r3 = values[start + 2, column], values[start + 3, column]
+        r4, r5 = values[start + 4, column], values[start + 5, column]
+        r6, r7 = values[start + 6, column], values[start + 7, column]
+        i = 8
+        while i < count - count % 8:
+            q = start + i
+            r0 += values[q, column]
+            r1 += values[q + 1, column]
+            r2 += values[q + 2, column]
+            r3 += values[q + 3, column]
+            r4 += values[q + 4, column]
+            r5 += values[q + 5, column]
+            r6 += values[q + 6, column]
+            r7 += values[q + 7, column]
+            i += 8
+        total = ((r0 + r1) + (r2 + r3)) + ((r4 + r5) + (r6 + r7))
+        while i < count:
+            total += values[start + i, column]
+            i += 1
+        return total
+    half = count // 2
+    half -= half % 8
+    return _pairwise_sum(values, start, half, column) + _pairwise_sum(
+        values, start + half, count - half, column
+    )
+
+
+def _uniform_moments(generators, vertices, cell_index, offsets):
+    """``coverage._uniform_moments`` and the centroids: ``(masses, centroids, costs)``."""
+    n = len(generators)
+    k = len(vertices)
+    terms = np.empty((k, 4))
+    for i in range(n):
+        low, high = offsets[i], offsets[i + 1]
+        gx, gy = generators[i, 0], generators[i, 1]
+        for q in range(low, high):
+            following = q + 1 if q + 1 < high else low
+            sx, sy = vertices[q, 0] - gx, vertices[q, 1] - gy
+            ex, ey = vertices[following, 0] - gx, vertices[following, 1] - gy
+            cross = sx * ey - sy * ex
+            terms[q, 0] = cross
+            terms[q, 1] = (sx + ex) * cross
+            terms[q, 2] = (sy + ey) * cross
+            terms[q, 3] = ((sx * (sx + ex) + ex * ex) + (sy * (sy + ey) + ey * ey)) * cross
+    masses = np.empty(n)
+    centroids = np.empty((n, 2))
+    costs = np.empty(n)
+    sums = np.empty(4)
+    for i in range(n):
+        low, high = offsets[i], offsets[i + 1]
+        for column in range(4):  # reduceat: the first term, then the pairwise rest
+            sums[column] = terms[low, column] + _pairwise_sum(
+                terms, low + 1, high - low - 1, column
+            )
+        masses[i] = 0.5 * sums[0]
+        centroids[i, 0] = generators[i, 0] + (sums[1] / 6.0) / masses[i]
+        centroids[i, 1] = generators[i, 1] + (sums[2] / 6.0) / masses[i]
+        costs[i] = sums[3] / 12.0
+    return masses, centroids, costs
+
+
+def mesh_kernels():
+    """``(repair, uniform_moments)`` compiled (numba, cached on disk), or None."""
+    global _KERNELS, _TRIED
+    if not _TRIED:
+        _TRIED = True
+        try:
+            import numba
+        except ImportError:  # pragma: no cover - numba is a dependency
+            return None
+        jit = numba.njit(cache=True, nogil=True)
+        global _augmented, _in_circle, _flip_round, _fan_key, _updated_fans, _cells
+        global _pairwise_sum
+        _augmented, _in_circle, _flip_round, _fan_key = (
+            jit(f) for f in (_augmented, _in_circle, _flip_round, _fan_key)
+        )
+        _updated_fans, _cells, _pairwise_sum = (
+            jit(f) for f in (_updated_fans, _cells, _pairwise_sum)
+        )
+        _KERNELS = (jit(_repair), jit(_uniform_moments))
+    return _KERNELS
