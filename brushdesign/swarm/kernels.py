@@ -103,28 +103,52 @@ def _contact_passes(
 
     Returns ``(pass reached, contacts of the first pass or -1, done)``; not done when
     some robot has moved half the neighbour list's skin (the list must be rebuilt).
+
+    After the first pass only the pairs that can be in contact are visited: those
+    in contact in the pass before and those with a robot that moved in it (a pair
+    out of contact whose robots both stayed put is still out of contact).  They are
+    visited in the list's order, so every push sum adds the same terms in the same
+    order as a pass over the whole list.
     """
-    n = len(positions)
-    plus = np.empty((n, 2))
-    minus = np.empty((n, 2))
+    n, m = len(positions), len(pairs)
+    plus = np.zeros((n, 2))
+    minus = np.zeros((n, 2))
+    first = np.zeros(n + 1, np.intp)  # the pairs of each robot, in the list's order
+    for p in range(m):
+        first[pairs[p, 0] + 1] += 1
+        first[pairs[p, 1] + 1] += 1
+    for i in range(n):
+        first[i + 1] += first[i]
+    incident = np.empty(2 * m, np.intp)
+    fill = first[:n].copy()
+    for p in range(m):
+        for i in (pairs[p, 0], pairs[p, 1]):
+            incident[fill[i]] = p
+            fill[i] += 1
+    far = np.empty(n, np.bool_)  # moved half the skin since the list was built
+    far_count = 0
+    for i in range(n):
+        dx, dy = positions[i, 0] - anchor[i, 0], positions[i, 1] - anchor[i, 1]
+        far[i] = not dx * dx + dy * dy < half_skin2
+        far_count += int(far[i])
+    visit = np.arange(m)  # the pairs to visit in this pass, in the list's order
+    visits = m
+    following = np.empty(m, np.intp)  # the next pass's pairs (distinct: at most m)
+    stamp = np.full(m, -1, np.intp)
+    touched = np.empty(n, np.intp)
+    seen = np.zeros(n, np.bool_)
     contacts = -1
     two_r = 2 * radius
     for k in range(start, stop):
-        moved = 0.0
-        for i in range(n):
-            dx, dy = positions[i, 0] - anchor[i, 0], positions[i, 1] - anchor[i, 1]
-            moved = max(moved, dx * dx + dy * dy)
-        if not moved < half_skin2:
+        if far_count:
             return k, contacts, False
-        plus[:] = 0.0
-        minus[:] = 0.0
-        count = 0
-        for p in range(len(pairs)):
+        count = touches = 0
+        for q in range(visits):
+            p = visit[q]
             i, j = pairs[p, 0], pairs[p, 1]
             ox, oy = positions[j, 0] - positions[i, 0], positions[j, 1] - positions[i, 1]
             if not ox * ox + oy * oy <= reach2:
                 continue
-            count += 1
             distance = math.hypot(ox, oy)
             if distance > 0:
                 push = 0.5 * (two_r - distance) * (1 + 1e-9) / distance
@@ -135,13 +159,40 @@ def _contact_passes(
             plus[j, 1] += push_y
             minus[i, 0] += push_x
             minus[i, 1] += push_y
+            for r in (i, j):
+                if not seen[r]:
+                    seen[r] = True
+                    touched[touches] = r
+                    touches += 1
+            following[count] = p  # in contact: visited again in the next pass
+            stamp[p] = k
+            count += 1
         if contacts < 0:
             contacts = count
         if count == 0:
             return k, contacts, True
-        for i in range(n):
-            positions[i, 0] = min(max(positions[i, 0] + (plus[i, 0] - minus[i, 0]), low_x), high_x)
-            positions[i, 1] = min(max(positions[i, 1] + (plus[i, 1] - minus[i, 1]), low_y), high_y)
+        kept = count
+        for t in range(touches):  # only robots in a contact move (0 - 0 = 0 elsewhere)
+            i = touched[t]
+            seen[i] = False
+            x = min(max(positions[i, 0] + (plus[i, 0] - minus[i, 0]), low_x), high_x)
+            y = min(max(positions[i, 1] + (plus[i, 1] - minus[i, 1]), low_y), high_y)
+            plus[i, 0] = plus[i, 1] = minus[i, 0] = minus[i, 1] = 0.0
+            if x == positions[i, 0] and y == positions[i, 1]:
+                continue
+            positions[i, 0], positions[i, 1] = x, y
+            dx, dy = x - anchor[i, 0], y - anchor[i, 1]
+            now_far = not dx * dx + dy * dy < half_skin2
+            far_count += int(now_far) - int(far[i])
+            far[i] = now_far
+            for q in range(first[i], first[i + 1]):  # its pairs may come into contact
+                p = incident[q]
+                if stamp[p] != k:
+                    stamp[p] = k
+                    following[kept] = p
+                    kept += 1
+        visit = np.sort(following[:kept])
+        visits = kept
     return stop, contacts, True
 
 
