@@ -46,6 +46,11 @@ class NeighbourList:
             moved = positions - anchor
             if np.max(moved[:, 0] ** 2 + moved[:, 1] ** 2) < (0.5 * self.skin) ** 2:
                 return self._pairs
+        return self.rebuild(positions)
+
+    def rebuild(self, positions: np.ndarray) -> np.ndarray:
+        """Rebuild the list at ``positions`` (n, 2) [m] now; returns the pairs, as
+        :meth:`candidates`."""
         self._anchor = positions.copy()
         self._pairs = (
             cKDTree(positions)
@@ -53,6 +58,11 @@ class NeighbourList:
             .astype(np.intp)
         )
         self.builds += 1
+        return self._pairs
+
+    @property
+    def pairs(self) -> np.ndarray:
+        """The pairs of the last rebuild (m, 2), without checking who has moved."""
         return self._pairs
 
     def pairs_within(self, positions: np.ndarray, distance: float) -> tuple[np.ndarray, ...]:

@@ -123,21 +123,26 @@ class ContactFilter:
 def _fused_contacts(compiled, neighbours, axles, c: FilterContext) -> tuple[np.ndarray, int, int]:
     """:func:`resolve_contacts` then :func:`count_overlaps` with the compiled passes.
 
-    The passes run in one compiled loop until done or until some robot has moved
-    half the neighbour list's skin; then the list is rebuilt here (KD-tree) and
-    the passes go on from where they stopped, as the numpy loop does.
+    The clip, the passes and the overlap count run in one compiled call until done
+    or until some robot has moved half the neighbour list's skin; then the list is
+    rebuilt here (KD-tree) and the passes go on from where they stopped, as the
+    numpy loop does.
     """
     passes, count_within = compiled[3], compiled[4]
     low, high = np.array([c.radius, c.radius]), np.array([c.width, c.height]) - c.radius
-    positions = np.clip(axles, low, high)
+    positions = np.array(axles, dtype=float)
+    anchor = neighbours.anchor
+    if anchor is None or len(anchor) != len(positions):
+        positions = np.clip(positions, low, high)
+        neighbours.rebuild(positions)
     reach2 = (2 * c.radius * (1 - 1e-12)) ** 2
+    overlap2 = (2 * c.radius - c.contact_tolerance) ** 2
     half_skin2 = (0.5 * neighbours.skin) ** 2
-    start, contacts, done = 0, -1, False
-    while not done:
-        pairs = neighbours.candidates(positions)
-        start, first, done = passes(
+    start, contacts = 0, -1
+    while True:
+        start, first, done, collisions = passes(
             positions,
-            pairs,
+            neighbours.pairs,
             neighbours.anchor,
             half_skin2,
             reach2,
@@ -148,10 +153,14 @@ def _fused_contacts(compiled, neighbours, axles, c: FilterContext) -> tuple[np.n
             high[1],
             start,
             50,
+            overlap2,
         )
         contacts = first if contacts < 0 else contacts
-    pairs = neighbours.candidates(positions)
-    collisions = count_within(positions, pairs, (2 * c.radius - c.contact_tolerance) ** 2)
+        if done:
+            break
+        neighbours.rebuild(positions)
+    if collisions < 0:  # some robot ended half the skin away: count over a new list
+        collisions = count_within(positions, neighbours.rebuild(positions), overlap2)
     return positions, max(contacts, 0), int(collisions)
 
 

@@ -97,12 +97,28 @@ def _advance(axles, headings, sides, commands, gains, decay, mean_factor, track,
 
 
 def _contact_passes(
-    positions, pairs, anchor, half_skin2, reach2, radius, low_x, low_y, high_x, high_y, start, stop
+    positions,
+    pairs,
+    anchor,
+    half_skin2,
+    reach2,
+    radius,
+    low_x,
+    low_y,
+    high_x,
+    high_y,
+    start,
+    stop,
+    overlap2,
 ):
     """Passes ``start``.. of :func:`~brushdesign.swarm.contacts.resolve_contacts` in place.
 
-    Returns ``(pass reached, contacts of the first pass or -1, done)``; not done when
-    some robot has moved half the neighbour list's skin (the list must be rebuilt).
+    The positions are first clipped inside the walls (as ``resolve_contacts`` does
+    before its passes).  Returns ``(pass reached, contacts of the first pass or -1,
+    done, collisions)``; not done when some robot has moved half the neighbour
+    list's skin (the list must be rebuilt).  ``collisions`` counts the pairs at
+    most ``sqrt(overlap2)`` apart at the end (:func:`_count_within`), or is -1 when
+    some robot ends half the skin away (the count needs a rebuilt list).
 
     After the first pass only the pairs that can be in contact are visited: those
     in contact in the pass before and those with a robot that moved in it (a pair
@@ -111,6 +127,9 @@ def _contact_passes(
     order as a pass over the whole list.
     """
     n, m = len(positions), len(pairs)
+    for i in range(n):  # np.clip(positions, low, high)
+        positions[i, 0] = min(max(positions[i, 0], low_x), high_x)
+        positions[i, 1] = min(max(positions[i, 1], low_y), high_y)
     plus = np.zeros((n, 2))
     minus = np.zeros((n, 2))
     first = np.zeros(n + 1, np.intp)  # the pairs of each robot, in the list's order
@@ -139,9 +158,10 @@ def _contact_passes(
     seen = np.zeros(n, np.bool_)
     contacts = -1
     two_r = 2 * radius
+    k, count = start, 0
     for k in range(start, stop):
         if far_count:
-            return k, contacts, False
+            return k, contacts, False, -1
         count = touches = 0
         for q in range(visits):
             p = visit[q]
@@ -170,7 +190,7 @@ def _contact_passes(
         if contacts < 0:
             contacts = count
         if count == 0:
-            return k, contacts, True
+            break
         kept = count
         for t in range(touches):  # only robots in a contact move (0 - 0 = 0 elsewhere)
             i = touched[t]
@@ -193,7 +213,9 @@ def _contact_passes(
                     kept += 1
         visit = np.sort(following[:kept])
         visits = kept
-    return stop, contacts, True
+    if far_count:
+        return k + 1 if count else k, contacts, True, -1
+    return k + 1 if count else k, contacts, True, _count_within(positions, pairs, overlap2)
 
 
 def _count_within(positions, pairs, distance2):
@@ -257,8 +279,10 @@ def kernels():
         except ImportError:  # pragma: no cover - numba is a dependency
             return None
         jit = numba.njit(cache=True, nogil=True)
+        global _count_within  # called by _contact_passes: the compiled one
+        _count_within = jit(_count_within)
         _KERNELS = tuple(
-            jit(f)
+            jit(f) if f is not _count_within else f
             for f in (
                 _points,
                 _commands,
