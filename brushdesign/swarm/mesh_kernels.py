@@ -62,17 +62,39 @@ def _in_circle(augmented, a, b, c, d, tolerance):
     return determinant > tolerance * scale * scale
 
 
-def _flip_round(augmented, simplices, neighbors, changed, tolerance, work):
-    """One round of ``cell_tracking._Mesh.flip_round`` in place; returns the flips made.
+def _edge_test(augmented, simplices, neighbors, t, k, tolerance, work, count):
+    """Append edge ``(t, k)`` to the bad list (rows 0-3 of ``work``) when it is not
+    locally Delaunay; returns the new length of the list."""
+    s = neighbors[t, k]
+    j = 0
+    for q in range(3):
+        if neighbors[s, q] == t:
+            j = q
+            break
+    a, b = simplices[t, k], simplices[t, (k + 1) % 3]
+    c, d = simplices[t, (k + 2) % 3], simplices[s, j]
+    if _in_circle(augmented, a, b, c, d, tolerance):
+        work[0, count], work[1, count], work[2, count], work[3, count] = t, k, s, j
+        count += 1
+    return count
 
-    ``changed`` (bool per triangulated point) marks the corners of flipped edges;
-    ``work`` is int scratch of shape ``(7, 3 * triangles + 1)``.
+
+def _first_scan(augmented, simplices, neighbors, flat_area, tolerance, work):
+    """The orientation check and the bad edges of the whole edge list.
+
+    The edge list's order is ``cell_tracking._Mesh._edges``': each interior edge
+    once, as ``(t, k)`` with ``t`` the lower of its two triangles and ``k`` the
+    corner of ``t`` opposite it, by ``t`` then ``k``.  Returns the number of bad
+    edges (``(t, k, s, j)`` in rows 0-3 of ``work``), or -1 when a triangle is
+    clockwise or flat.  The hottest loop of a step: written out in full.
     """
-    triangles = len(simplices)
-    bad_t, bad_k, bad_s, bad_j = work[0], work[1], work[2], work[3]
-    claim, owner, chosen = work[4], work[5], work[6]
     count = 0
-    for t in range(triangles):  # the edge list's order: t, then k
+    for t in range(len(simplices)):
+        a, b, c = simplices[t, 0], simplices[t, 1], simplices[t, 2]
+        first_x, first_y = augmented[b, 0] - augmented[a, 0], augmented[b, 1] - augmented[a, 1]
+        second_x, second_y = augmented[c, 0] - augmented[a, 0], augmented[c, 1] - augmented[a, 1]
+        if not first_x * second_y - first_y * second_x > flat_area:
+            return -1
         for k in range(3):
             s = neighbors[t, k]
             if s <= t:
@@ -84,11 +106,33 @@ def _flip_round(augmented, simplices, neighbors, changed, tolerance, work):
                     break
             a, b = simplices[t, k], simplices[t, (k + 1) % 3]
             c, d = simplices[t, (k + 2) % 3], simplices[s, j]
-            if _in_circle(augmented, a, b, c, d, tolerance):
-                bad_t[count], bad_k[count], bad_s[count], bad_j[count] = t, k, s, j
+            origin_x, origin_y = augmented[d, 0], augmented[d, 1]
+            ux, uy = augmented[a, 0] - origin_x, augmented[a, 1] - origin_y
+            vx, vy = augmented[b, 0] - origin_x, augmented[b, 1] - origin_y
+            wx, wy = augmented[c, 0] - origin_x, augmented[c, 1] - origin_y
+            lu, lv, lw = ux * ux + uy * uy, vx * vx + vy * vy, wx * wx + wy * wy
+            determinant = (
+                ux * (vy * lw - lv * wy) - uy * (vx * lw - lv * wx) + lu * (vx * wy - vy * wx)
+            )
+            scale = lu + lv + lw
+            if determinant > tolerance * scale * scale:  # _in_circle
+                work[0, count], work[1, count], work[2, count], work[3, count] = t, k, s, j
                 count += 1
-    if count == 0:
-        return 0
+    return count
+
+
+def _flip(simplices, neighbors, changed, count, work):
+    """Flip the bad edges ``work[0:4, :count]`` that ``cell_tracking._independent`` picks.
+
+    As ``cell_tracking._Mesh.flip_round``: in the order of the list, a bad edge
+    is flipped when it is the first to claim both its triangles and no earlier
+    picked edge owns one of its four outer neighbours.  ``changed`` marks the
+    corners of the flipped edges.  Returns the flips made; their triangles are
+    ``work[7, :2 * flips]`` and the bad edges left are flagged 0 in ``work[6]``.
+    """
+    triangles = len(simplices)
+    bad_t, bad_k, bad_s, bad_j = work[0], work[1], work[2], work[3]
+    claim, owner, chosen, modified = work[4], work[5], work[6], work[7]
     none = count
     for t in range(triangles + 1):
         claim[t] = none
@@ -104,7 +148,6 @@ def _flip_round(augmented, simplices, neighbors, changed, tolerance, work):
             chosen[r] = 1
             owner[bad_t[r]] = r
             owner[bad_s[r]] = r
-    flips = 0
     for r in range(count):  # reject a flip whose outer neighbour an earlier one owns
         if not chosen[r]:
             continue
@@ -119,8 +162,7 @@ def _flip_round(augmented, simplices, neighbors, changed, tolerance, work):
             touched = owner[u] if u >= 0 else none
             if touched < r:
                 chosen[r] = 0
-        if chosen[r]:
-            flips += 1
+    flips = 0
     for r in range(count):  # the flips share no row, so one by one is all at once
         if not chosen[r]:
             continue
@@ -144,7 +186,49 @@ def _flip_round(augmented, simplices, neighbors, changed, tolerance, work):
         neighbors[t, 0], neighbors[t, 1], neighbors[t, 2] = bd, s, ab
         neighbors[s, 0], neighbors[s, 1], neighbors[s, 2] = dc, ca, t
         changed[a] = changed[b] = changed[c] = changed[d] = True
+        modified[2 * flips], modified[2 * flips + 1] = t, s
+        flips += 1
     return flips
+
+
+def _rescan(augmented, simplices, neighbors, count, flips, tolerance, work):
+    """The bad edges after a round of flips, in the edge list's order.
+
+    Only edges that may have changed are tested again: those of the flipped
+    triangles and the bad edges left unflipped.  Every other edge joins two
+    triangles no flip touched, over the same four points, and was locally
+    Delaunay in the round before, so it still is.  Returns the new count.
+    """
+    keys = np.empty(count + 6 * flips, np.intp)  # 3 t + k of each candidate edge
+    size = 0
+    for r in range(count):
+        if not work[6, r]:
+            keys[size] = 3 * work[0, r] + work[1, r]
+            size += 1
+    for q in range(2 * flips):
+        t = work[7, q]
+        for k in range(3):
+            s = neighbors[t, k]
+            if s < 0:
+                continue
+            if t < s:
+                keys[size] = 3 * t + k
+            else:
+                for j in range(3):
+                    if neighbors[s, j] == t:
+                        keys[size] = 3 * s + j
+                        break
+            size += 1
+    ordered = np.sort(keys[:size])
+    count = 0
+    for q in range(size):
+        if q and ordered[q] == ordered[q - 1]:
+            continue
+        t, k = ordered[q] // 3, ordered[q] % 3
+        if neighbors[t, k] <= t:  # an unflipped edge whose triangle a flip changed
+            continue
+        count = _edge_test(augmented, simplices, neighbors, t, k, tolerance, work, count)
+    return count
 
 
 def _fan_key(augmented, simplices, generators, t, owner):
@@ -282,24 +366,20 @@ def _repair(
     """
     augmented = _augmented(generators, source, sign, shift)
     empty = (np.empty((0, 2)), np.empty(0, np.intp), np.empty(0, np.intp))
-    for t in range(len(simplices)):  # every triangle counter-clockwise, none flat
-        a, b, c = simplices[t, 0], simplices[t, 1], simplices[t, 2]
-        first_x, first_y = augmented[b, 0] - augmented[a, 0], augmented[b, 1] - augmented[a, 1]
-        second_x, second_y = augmented[c, 0] - augmented[a, 0], augmented[c, 1] - augmented[a, 1]
-        if not first_x * second_y - first_y * second_x > flat_area:
-            return FLAT, 0, fan_triangle, fan_owner, empty[0], empty[1], empty[2]
+    work = np.empty((8, 3 * len(simplices) + 1), np.intp)
+    count = _first_scan(augmented, simplices, neighbors, flat_area, tolerance, work)
+    if count < 0:
+        return FLAT, 0, fan_triangle, fan_owner, empty[0], empty[1], empty[2]
     changed = np.zeros(len(augmented), np.bool_)
-    work = np.empty((7, 3 * len(simplices) + 1), np.intp)
     flips = 0
-    repaired = False
-    for _ in range(max_rounds):
-        flipped = _flip_round(augmented, simplices, neighbors, changed, tolerance, work)
-        if flipped == 0:
-            repaired = True
-            break
+    rounds = 0
+    while count:  # a round with a bad edge flips at least the first one
+        flipped = _flip(simplices, neighbors, changed, count, work)
         flips += flipped
-    if not repaired:
-        return TOO_MANY_ROUNDS, flips, fan_triangle, fan_owner, empty[0], empty[1], empty[2]
+        rounds += 1
+        if rounds == max_rounds:  # flips in the last round allowed: start afresh
+            return TOO_MANY_ROUNDS, flips, fan_triangle, fan_owner, empty[0], empty[1], empty[2]
+        count = _rescan(augmented, simplices, neighbors, count, flipped, tolerance, work)
     n = len(generators)
     if changed[:n].any():
         fan_triangle, fan_owner = _updated_fans(
@@ -372,9 +452,13 @@ def _uniform_moments(generators, vertices, cell_index, offsets):
     for i in range(n):
         low, high = offsets[i], offsets[i + 1]
         for column in range(4):  # reduceat: the first term, then the pairwise rest
-            sums[column] = terms[low, column] + _pairwise_sum(
-                terms, low + 1, high - low - 1, column
-            )
+            rest = 0.0
+            if high - low - 1 < 8:  # numpy's pairwise sum adds fewer than 8 in order
+                for q in range(low + 1, high):
+                    rest += terms[q, column]
+            else:
+                rest = _pairwise_sum(terms, low + 1, high - low - 1, column)
+            sums[column] = terms[low, column] + rest
         masses[i] = 0.5 * sums[0]
         centroids[i, 0] = generators[i, 0] + (sums[1] / 6.0) / masses[i]
         centroids[i, 1] = generators[i, 1] + (sums[2] / 6.0) / masses[i]
@@ -392,13 +476,13 @@ def mesh_kernels():
         except ImportError:  # pragma: no cover - numba is a dependency
             return None
         jit = numba.njit(cache=True, nogil=True)
-        global _augmented, _in_circle, _flip_round, _fan_key, _updated_fans, _cells
-        global _pairwise_sum
-        _augmented, _in_circle, _flip_round, _fan_key = (
-            jit(f) for f in (_augmented, _in_circle, _flip_round, _fan_key)
-        )
-        _updated_fans, _cells, _pairwise_sum = (
-            jit(f) for f in (_updated_fans, _cells, _pairwise_sum)
+        inline = numba.njit(cache=True, nogil=True, inline="always")  # per edge or corner
+        global _augmented, _in_circle, _edge_test, _first_scan, _flip, _rescan
+        global _fan_key, _updated_fans, _cells, _pairwise_sum
+        _in_circle, _edge_test, _fan_key = (inline(f) for f in (_in_circle, _edge_test, _fan_key))
+        _augmented, _first_scan, _flip, _rescan, _updated_fans, _cells, _pairwise_sum = (
+            jit(f)
+            for f in (_augmented, _first_scan, _flip, _rescan, _updated_fans, _cells, _pairwise_sum)
         )
         _KERNELS = (jit(_repair), jit(_uniform_moments))
     return _KERNELS
