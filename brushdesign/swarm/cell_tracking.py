@@ -68,6 +68,8 @@ class CellTracker:
         self.kernels = kernels() if fused else None
         compiled = mesh_kernels() if fused else None
         self.repair = compiled[0] if compiled is not None else None
+        self.moments = compiled[1] if compiled is not None else None
+        self._moments: tuple | None = None
         self.width = width
         self.height = height
         self.max_rounds = max_rounds
@@ -127,7 +129,7 @@ class CellTracker:
         """:meth:`_repaired` in one compiled call (the mesh is repaired in place)."""
         assert self.repair is not None  # only called with the compiled repair
         triangulation = mesh.triangulation
-        status, flips, mesh.fan_triangle, mesh.fan_owner, vertices, cell_index, offsets = (
+        status, flips, mesh.fan_triangle, mesh.fan_offsets, *cells, masses, centroids, costs = (
             self.repair(
                 points,
                 triangulation.source,
@@ -136,7 +138,8 @@ class CellTracker:
                 mesh.simplices,
                 mesh.neighbors,
                 mesh.fan_triangle,
-                mesh.fan_owner,
+                mesh.fan_offsets,
+                mesh.corner_of,
                 mesh.flat_area,
                 self.max_rounds,
                 self.width,
@@ -147,7 +150,18 @@ class CellTracker:
         self.flips += flips
         if status != REPAIRED:
             return None
-        return Cells(points.copy(), vertices, cell_index, offsets)
+        result = Cells(points.copy(), *cells)
+        self._moments = (result, (masses, centroids, costs))
+        return result
+
+    def uniform_moments(self, cells: Cells) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(masses, centroids, costs)`` of ``cells`` with the uniform density, as
+        :func:`brushdesign.swarm.coverage.cell_moments` (compiled; kept from the
+        repair that made these cells).  Needs ``fused``."""
+        if self._moments is not None and self._moments[0] is cells:
+            return self._moments[1]
+        assert self.moments is not None  # only called with the compiled kernels
+        return self.moments(cells.generators, cells.vertices, cells.cell_index, cells.offsets)
 
 
 class _Mesh:
@@ -176,7 +190,11 @@ class _Mesh:
         self._changed: list[np.ndarray] = []
         #: the fans as the compiled repair keeps them (corners' triangles and owners)
         self.fan_triangle = self._fans.triangle.astype(np.intp)
-        self.fan_owner = self._fans.owner.astype(np.intp)
+        self.fan_offsets = np.zeros(self.n + 1, np.intp)
+        np.cumsum(self._fans.counts, out=self.fan_offsets[1:])
+        #: a triangle of each triangulated point (-1: in none), for walks around it
+        self.corner_of = np.full(len(augmented), -1, np.intp)
+        self.corner_of[self.simplices] = np.arange(len(self.simplices))[:, None]
         self._edges()
 
     def _edges(self) -> None:

@@ -31,7 +31,7 @@ import math
 import numpy as np
 
 #: Status codes of :func:`_repair`.
-REPAIRED, FLAT, TOO_MANY_ROUNDS, OUTSIDE = 0, 1, 2, 3
+REPAIRED, FLAT, TOO_MANY_ROUNDS, OUTSIDE, OPEN = 0, 1, 2, 3, 4
 
 _KERNELS = None
 _TRIED = False
@@ -121,14 +121,15 @@ def _first_scan(augmented, simplices, neighbors, flat_area, tolerance, work):
     return count
 
 
-def _flip(simplices, neighbors, changed, count, work):
+def _flip(simplices, neighbors, corner_of, changed, count, work):
     """Flip the bad edges ``work[0:4, :count]`` that ``cell_tracking._independent`` picks.
 
     As ``cell_tracking._Mesh.flip_round``: in the order of the list, a bad edge
     is flipped when it is the first to claim both its triangles and no earlier
     picked edge owns one of its four outer neighbours.  ``changed`` marks the
-    corners of the flipped edges.  Returns the flips made; their triangles are
-    ``work[7, :2 * flips]`` and the bad edges left are flagged 0 in ``work[6]``.
+    corners of the flipped edges; ``corner_of`` keeps a triangle of each point.
+    Returns the flips made; their triangles are ``work[7, :2 * flips]`` and the
+    bad edges left are flagged 0 in ``work[6]``.
     """
     triangles = len(simplices)
     bad_t, bad_k, bad_s, bad_j = work[0], work[1], work[2], work[3]
@@ -186,6 +187,8 @@ def _flip(simplices, neighbors, changed, count, work):
         neighbors[t, 0], neighbors[t, 1], neighbors[t, 2] = bd, s, ab
         neighbors[s, 0], neighbors[s, 1], neighbors[s, 2] = dc, ca, t
         changed[a] = changed[b] = changed[c] = changed[d] = True
+        corner_of[a] = corner_of[b] = corner_of[d] = t
+        corner_of[c] = s
         modified[2 * flips], modified[2 * flips + 1] = t, s
         flips += 1
     return flips
@@ -239,49 +242,63 @@ def _fan_key(augmented, simplices, generators, t, owner):
     return owner + (math.atan2(ry, rx) + math.pi) / _TURN
 
 
-def _updated_fans(augmented, simplices, generators, fan_triangle, fan_owner, changed):
+def _updated_fans(
+    augmented, simplices, neighbors, generators, fan_triangle, fan_offsets, corner_of, changed
+):
     """``voronoi.Fans.updated``: changed generators' fans sorted afresh, others kept.
 
-    Returns the corners' triangles and owners, owner after owner.
+    A changed generator's triangles are found by walking around it from
+    ``corner_of`` (a triangle of each point) across its edges, then sorted by
+    the fan keys, equal keys by triangle as numpy's stable sort leaves them.
+    Returns the new ``(fan_triangle, fan_offsets)``, or empty arrays when a walk
+    does not close (a generator on the hull).
     """
     n = len(generators)
-    counts = np.zeros(n + 1, np.intp)
-    for q in range(len(fan_owner)):
-        if not changed[fan_owner[q]]:
-            counts[fan_owner[q] + 1] += 1
-    for t in range(len(simplices)):
-        for k in range(3):
-            v = simplices[t, k]
-            if v < n and changed[v]:
-                counts[v + 1] += 1
+    triangles = len(simplices)
+    offsets = np.empty(n + 1, np.intp)
+    offsets[0] = 0
+    walked = np.empty(n, np.intp)  # where each changed fan starts in the scratch
+    scratch = np.empty(0, np.intp)
+    keys = np.empty(0)
+    size = 0
     for i in range(n):
-        counts[i + 1] += counts[i]
-    size = counts[n]
-    triangle = np.empty(size, np.intp)
-    owner = np.empty(size, np.intp)
-    keys = np.empty(size)
-    fill = counts[:n].copy()
-    for q in range(len(fan_owner)):  # kept fans, in their order
-        o = fan_owner[q]
-        if not changed[o]:
-            triangle[fill[o]] = fan_triangle[q]
-            owner[fill[o]] = o
-            fill[o] += 1
-    for t in range(len(simplices)):  # new fans: by triangle, then by key (stable)
-        for k in range(3):
-            v = simplices[t, k]
-            if v < n and changed[v]:
-                key = _fan_key(augmented, simplices, generators, t, v)
-                q = fill[v]
-                while q > counts[v] and keys[q - 1] > key:
-                    triangle[q], keys[q] = triangle[q - 1], keys[q - 1]
-                    q -= 1
-                triangle[q], keys[q], owner[fill[v]] = t, key, v
-                fill[v] += 1
-    return triangle, owner
+        if not changed[i]:
+            offsets[i + 1] = offsets[i] + fan_offsets[i + 1] - fan_offsets[i]
+            continue
+        if not len(scratch):
+            scratch = np.empty(3 * triangles, np.intp)
+            keys = np.empty(3 * triangles)
+        walked[i] = size
+        first = t = corner_of[i]
+        while True:
+            c = 0
+            while simplices[t, c] != i:
+                c += 1
+            key = _fan_key(augmented, simplices, generators, t, i)
+            q = size  # insertion: by key, equal keys by triangle
+            while q > walked[i] and (
+                keys[q - 1] > key or (keys[q - 1] == key and scratch[q - 1] > t)
+            ):
+                scratch[q], keys[q] = scratch[q - 1], keys[q - 1]
+                q -= 1
+            scratch[q], keys[q] = t, key
+            size += 1
+            t = neighbors[t, (c + 1) % 3]  # across the edge from i to corner c + 2
+            if t == first:
+                break
+            if t < 0 or size - walked[i] > triangles:
+                return np.empty(0, np.intp), np.empty(0, np.intp)
+        offsets[i + 1] = offsets[i] + size - walked[i]
+    triangle = np.empty(offsets[n], np.intp)
+    for i in range(n):
+        low = fan_offsets[i] if not changed[i] else walked[i]
+        source = fan_triangle if not changed[i] else scratch
+        for q in range(offsets[i + 1] - offsets[i]):
+            triangle[offsets[i] + q] = source[low + q]
+    return triangle, offsets
 
 
-def _cells(augmented, simplices, generators, fan_triangle, fan_owner, width, height):
+def _cells(augmented, simplices, generators, fan_triangle, fan_offsets, width, height):
     """``voronoi.Fans.cells`` and ``_drop_repeated_corners``.
 
     Returns ``(vertices, cell_index, offsets)``, or empty arrays when a corner
@@ -292,9 +309,8 @@ def _cells(augmented, simplices, generators, fan_triangle, fan_owner, width, hei
     centres = np.empty((triangles, 2))
     used = np.zeros(triangles, np.bool_)
     for t in range(triangles):
-        for k in range(3):
-            if simplices[t, k] < n:
-                used[t] = True
+        if simplices[t, 0] < n or simplices[t, 1] < n or simplices[t, 2] < n:
+            used[t] = True
     tolerance = 1e-9 * max(width, height)
     low_x = low_y = math.inf
     high_x = high_y = -math.inf
@@ -322,25 +338,20 @@ def _cells(augmented, simplices, generators, fan_triangle, fan_owner, width, hei
     size = len(fan_triangle)
     vertices = np.empty((size, 2))
     cell_index = np.empty(size, np.intp)
-    offsets = np.zeros(n + 1, np.intp)
+    offsets = np.empty(n + 1, np.intp)
+    offsets[0] = 0
     m = 0
-    start = 0
-    while start < size:  # cell after cell; keep a corner unless equal to its successor
-        stop = start
-        while stop < size and fan_owner[stop] == fan_owner[start]:
-            stop += 1
+    for i in range(n):  # cell after cell; keep a corner unless equal to its successor
+        start, stop = fan_offsets[i], fan_offsets[i + 1]
         for q in range(start, stop):
             t, u = fan_triangle[q], fan_triangle[q + 1 if q + 1 < stop else start]
             gap_x = abs(centres[t, 0] - centres[u, 0])
             gap_y = abs(centres[t, 1] - centres[u, 1])
             if gap_x > tolerance or gap_y > tolerance:
                 vertices[m, 0], vertices[m, 1] = centres[t, 0], centres[t, 1]
-                cell_index[m] = fan_owner[q]
-                offsets[fan_owner[q] + 1] += 1
+                cell_index[m] = i
                 m += 1
-        start = stop
-    for i in range(n):
-        offsets[i + 1] += offsets[i]
+        offsets[i + 1] = m
     return vertices[:m], cell_index[:m], offsets
 
 
@@ -352,44 +363,73 @@ def _repair(
     simplices,
     neighbors,
     fan_triangle,
-    fan_owner,
+    fan_offsets,
+    corner_of,
     flat_area,
     max_rounds,
     width,
     height,
     tolerance,
 ):
-    """``CellTracker._repaired`` for the compiled mesh (``simplices``, ``neighbors`` in place).
+    """``CellTracker._repaired`` for the compiled mesh, and the cells' uniform moments.
 
-    Returns ``(status, flips, fan_triangle, fan_owner, vertices, cell_index, offsets)``;
-    status :data:`REPAIRED`, or why the triangulation must be made afresh.
+    ``simplices``, ``neighbors`` and ``corner_of`` are repaired in place.  Returns
+    ``(status, flips, fan_triangle, fan_offsets, vertices, cell_index, offsets,
+    masses, centroids, costs)``; status :data:`REPAIRED`, or why the cells must be
+    made afresh.
     """
+    n = len(generators)
+    nothing = np.empty(0, np.intp)
+    empty = (np.empty((0, 2)), nothing, nothing, np.empty(0), np.empty((0, 2)), np.empty(0))
+    for i in range(n):  # strictly inside the rectangle
+        if not (0.0 < generators[i, 0] < width and 0.0 < generators[i, 1] < height):
+            return (OUTSIDE, 0, fan_triangle, fan_offsets, *empty)
     augmented = _augmented(generators, source, sign, shift)
-    empty = (np.empty((0, 2)), np.empty(0, np.intp), np.empty(0, np.intp))
     work = np.empty((8, 3 * len(simplices) + 1), np.intp)
     count = _first_scan(augmented, simplices, neighbors, flat_area, tolerance, work)
     if count < 0:
-        return FLAT, 0, fan_triangle, fan_owner, empty[0], empty[1], empty[2]
+        return (FLAT, 0, fan_triangle, fan_offsets, *empty)
     changed = np.zeros(len(augmented), np.bool_)
     flips = 0
     rounds = 0
     while count:  # a round with a bad edge flips at least the first one
-        flipped = _flip(simplices, neighbors, changed, count, work)
+        flipped = _flip(simplices, neighbors, corner_of, changed, count, work)
         flips += flipped
         rounds += 1
         if rounds == max_rounds:  # flips in the last round allowed: start afresh
-            return TOO_MANY_ROUNDS, flips, fan_triangle, fan_owner, empty[0], empty[1], empty[2]
+            return (TOO_MANY_ROUNDS, flips, fan_triangle, fan_offsets, *empty)
         count = _rescan(augmented, simplices, neighbors, count, flipped, tolerance, work)
-    n = len(generators)
     if changed[:n].any():
-        fan_triangle, fan_owner = _updated_fans(
-            augmented, simplices, generators, fan_triangle, fan_owner, changed
+        fan_triangle, fan_offsets = _updated_fans(
+            augmented,
+            simplices,
+            neighbors,
+            generators,
+            fan_triangle,
+            fan_offsets,
+            corner_of,
+            changed,
         )
+        if not len(fan_offsets):
+            return (OPEN, flips, fan_triangle, fan_offsets, *empty)
     vertices, cell_index, offsets = _cells(
-        augmented, simplices, generators, fan_triangle, fan_owner, width, height
+        augmented, simplices, generators, fan_triangle, fan_offsets, width, height
     )
-    status = REPAIRED if len(offsets) else OUTSIDE
-    return status, flips, fan_triangle, fan_owner, vertices, cell_index, offsets
+    if not len(offsets):
+        return (OUTSIDE, flips, fan_triangle, fan_offsets, *empty)
+    masses, centroids, costs = _uniform_moments(generators, vertices, cell_index, offsets)
+    return (
+        REPAIRED,
+        flips,
+        fan_triangle,
+        fan_offsets,
+        vertices,
+        cell_index,
+        offsets,
+        masses,
+        centroids,
+        costs,
+    )
 
 
 def _pairwise_sum(values, start, count, column):
@@ -478,11 +518,13 @@ def mesh_kernels():
         jit = numba.njit(cache=True, nogil=True)
         inline = numba.njit(cache=True, nogil=True, inline="always")  # per edge or corner
         global _augmented, _in_circle, _edge_test, _first_scan, _flip, _rescan
-        global _fan_key, _updated_fans, _cells, _pairwise_sum
+        global _fan_key, _updated_fans, _cells, _pairwise_sum, _uniform_moments
         _in_circle, _edge_test, _fan_key = (inline(f) for f in (_in_circle, _edge_test, _fan_key))
-        _augmented, _first_scan, _flip, _rescan, _updated_fans, _cells, _pairwise_sum = (
-            jit(f)
-            for f in (_augmented, _first_scan, _flip, _rescan, _updated_fans, _cells, _pairwise_sum)
+        _augmented, _first_scan, _flip, _rescan = (
+            jit(f) for f in (_augmented, _first_scan, _flip, _rescan)
         )
-        _KERNELS = (jit(_repair), jit(_uniform_moments))
+        _updated_fans, _cells, _pairwise_sum, _uniform_moments = (
+            jit(f) for f in (_updated_fans, _cells, _pairwise_sum, _uniform_moments)
+        )
+        _KERNELS = (jit(_repair), _uniform_moments)
     return _KERNELS

@@ -68,7 +68,6 @@ from brushdesign.swarm.coverage import (
     split_polygons,
 )
 from brushdesign.swarm.filters import DEFAULT_FILTER, FilterContext, filter_entry
-from brushdesign.swarm.mesh_kernels import mesh_kernels
 
 __all__ = [
     "MAX_PACKING",
@@ -520,8 +519,6 @@ class SwarmStepper:
         )
         self.filter = filter_entry(config.safety_filter).factory(context)
         self.tracker = CellTracker(config.width, config.height, fused=fused)
-        compiled = mesh_kernels() if fused else None
-        self.uniform_moments = compiled[1] if compiled is not None else None
 
     def points(self, axles: np.ndarray, headings: np.ndarray) -> np.ndarray:
         """The coverage points (n, 2) [m]: :func:`points_ahead`."""
@@ -539,11 +536,8 @@ class SwarmStepper:
         """
         cells = self.tracker.cells(points)
         density = self.config.density
-        if self.uniform_moments is not None and isinstance(density, UniformDensity):
-            masses, centroids, costs = self.uniform_moments(
-                cells.generators, cells.vertices, cells.cell_index, cells.offsets
-            )
-            return cells, CellMoments(masses, centroids, costs)
+        if self.tracker.moments is not None and isinstance(density, UniformDensity):
+            return cells, CellMoments(*self.tracker.uniform_moments(cells))
         return cells, cell_moments(cells, density)
 
     def move(self, axles, headings, sides, points, centroids) -> tuple:
