@@ -307,17 +307,13 @@ def _cells(augmented, simplices, generators, fan_triangle, fan_offsets, width, h
     n = len(generators)
     triangles = len(simplices)
     centres = np.empty((triangles, 2))
-    used = np.zeros(triangles, np.bool_)
-    for t in range(triangles):
-        if simplices[t, 0] < n or simplices[t, 1] < n or simplices[t, 2] < n:
-            used[t] = True
     tolerance = 1e-9 * max(width, height)
     low_x = low_y = math.inf
     high_x = high_y = -math.inf
-    for t in range(triangles):
-        if not used[t]:
-            continue
+    for t in range(triangles):  # the triangles with a generator as a corner
         a, b, c = simplices[t, 0], simplices[t, 1], simplices[t, 2]
+        if not (a < n or b < n or c < n):
+            continue
         ax, ay = augmented[a, 0], augmented[a, 1]
         bx, by = augmented[b, 0] - ax, augmented[b, 1] - ay
         cx, cy = augmented[c, 0] - ax, augmented[c, 1] - ay
@@ -331,8 +327,8 @@ def _cells(augmented, simplices, generators, fan_triangle, fan_offsets, width, h
         high_x, high_y = max(high_x, x), max(high_y, y)
     if min(low_x, low_y) < -tolerance or high_x > width + tolerance or high_y > height + tolerance:
         return np.empty((0, 2)), np.empty(0, np.intp), np.empty(0, np.intp)
-    for t in range(triangles):
-        if used[t]:
+    for t in range(triangles):  # np.clip(centres, 0, [width, height])
+        if simplices[t, 0] < n or simplices[t, 1] < n or simplices[t, 2] < n:
             centres[t, 0] = min(max(centres[t, 0], 0.0), width)
             centres[t, 1] = min(max(centres[t, 1], 0.0), height)
     size = len(fan_triangle)
@@ -469,40 +465,51 @@ def _pairwise_sum(values, start, count, column):
 
 
 def _uniform_moments(generators, vertices, cell_index, offsets):
-    """``coverage._uniform_moments`` and the centroids: ``(masses, centroids, costs)``."""
+    """``coverage._uniform_moments`` and the centroids: ``(masses, centroids, costs)``.
+
+    Cell by cell: the shoelace terms of its corners, then each sum as
+    ``numpy.add.reduceat`` makes it (the first term plus the pairwise sum of the
+    rest, which adds fewer than eight terms in order).
+    """
     n = len(generators)
-    k = len(vertices)
-    terms = np.empty((k, 4))
+    longest = 0
     for i in range(n):
-        low, high = offsets[i], offsets[i + 1]
-        gx, gy = generators[i, 0], generators[i, 1]
-        for q in range(low, high):
-            following = q + 1 if q + 1 < high else low
-            sx, sy = vertices[q, 0] - gx, vertices[q, 1] - gy
-            ex, ey = vertices[following, 0] - gx, vertices[following, 1] - gy
-            cross = sx * ey - sy * ex
-            terms[q, 0] = cross
-            terms[q, 1] = (sx + ex) * cross
-            terms[q, 2] = (sy + ey) * cross
-            terms[q, 3] = ((sx * (sx + ex) + ex * ex) + (sy * (sy + ey) + ey * ey)) * cross
+        longest = max(longest, offsets[i + 1] - offsets[i])
+    terms = np.empty((longest, 4))
     masses = np.empty(n)
     centroids = np.empty((n, 2))
     costs = np.empty(n)
-    sums = np.empty(4)
     for i in range(n):
         low, high = offsets[i], offsets[i + 1]
-        for column in range(4):  # reduceat: the first term, then the pairwise rest
-            rest = 0.0
-            if high - low - 1 < 8:  # numpy's pairwise sum adds fewer than 8 in order
-                for q in range(low + 1, high):
-                    rest += terms[q, column]
+        gx, gy = generators[i, 0], generators[i, 1]
+        first_x, first_y = vertices[low, 0] - gx, vertices[low, 1] - gy
+        sx, sy = first_x, first_y
+        s0 = s1 = s2 = s3 = 0.0
+        for q in range(high - low):
+            if q + 1 < high - low:
+                ex, ey = vertices[low + q + 1, 0] - gx, vertices[low + q + 1, 1] - gy
             else:
-                rest = _pairwise_sum(terms, low + 1, high - low - 1, column)
-            sums[column] = terms[low, column] + rest
-        masses[i] = 0.5 * sums[0]
-        centroids[i, 0] = generators[i, 0] + (sums[1] / 6.0) / masses[i]
-        centroids[i, 1] = generators[i, 1] + (sums[2] / 6.0) / masses[i]
-        costs[i] = sums[3] / 12.0
+                ex, ey = first_x, first_y
+            cross = sx * ey - sy * ex
+            t0, t1, t2 = cross, (sx + ex) * cross, (sy + ey) * cross
+            t3 = ((sx * (sx + ex) + ex * ex) + (sy * (sy + ey) + ey * ey)) * cross
+            terms[q, 0], terms[q, 1], terms[q, 2], terms[q, 3] = t0, t1, t2, t3
+            if q:
+                s0 += t0
+                s1 += t1
+                s2 += t2
+                s3 += t3
+            sx, sy = ex, ey
+        if high - low - 1 >= 8:
+            s0 = _pairwise_sum(terms, 1, high - low - 1, 0)
+            s1 = _pairwise_sum(terms, 1, high - low - 1, 1)
+            s2 = _pairwise_sum(terms, 1, high - low - 1, 2)
+            s3 = _pairwise_sum(terms, 1, high - low - 1, 3)
+        mass = 0.5 * (terms[0, 0] + s0)
+        masses[i] = mass
+        centroids[i, 0] = gx + ((terms[0, 1] + s1) / 6.0) / mass
+        centroids[i, 1] = gy + ((terms[0, 2] + s2) / 6.0) / mass
+        costs[i] = (terms[0, 3] + s3) / 12.0
     return masses, centroids, costs
 
 
