@@ -428,40 +428,68 @@ def _repair(
     )
 
 
-def _pairwise_sum(values, start, count, column):
-    """``numpy``'s pairwise sum of ``values[start:start + count, column]``."""
+def _block_sum(values, start, count, column):
+    """``numpy``'s pairwise sum of at most 128 terms ``values[start:start + count, column]``."""
     if count < 8:
         total = 0.0
         for i in range(start, start + count):
             total += values[i, column]
         return total
+    r0, r1 = values[start, column], values[start + 1, column]
+    r2, r3 = values[start + 2, column], values[start + 3, column]
+    r4, r5 = values[start + 4, column], values[start + 5, column]
+    r6, r7 = values[start + 6, column], values[start + 7, column]
+    i = 8
+    while i < count - count % 8:
+        q = start + i
+        r0 += values[q, column]
+        r1 += values[q + 1, column]
+        r2 += values[q + 2, column]
+        r3 += values[q + 3, column]
+        r4 += values[q + 4, column]
+        r5 += values[q + 5, column]
+        r6 += values[q + 6, column]
+        r7 += values[q + 7, column]
+        i += 8
+    total = ((r0 + r1) + (r2 + r3)) + ((r4 + r5) + (r6 + r7))
+    while i < count:
+        total += values[start + i, column]
+        i += 1
+    return total
+
+
+def _pairwise_sum(values, start, count, column):
+    """``numpy``'s pairwise sum of ``values[start:start + count, column]``.
+
+    Blocks of at most 128 terms (eight accumulators); longer runs are split in
+    two halves (the first a multiple of eight) and the halves' sums added, as
+    numpy's recursion does, here with an explicit stack.
+    """
     if count <= 128:
-        r0, r1 = values[start, column], values[start + 1, column]
-        r2, r3 = values[start + 2, column], values[start + 3, column]
-        r4, r5 = values[start + 4, column], values[start + 5, column]
-        r6, r7 = values[start + 6, column], values[start + 7, column]
-        i = 8
-        while i < count - count % 8:
-            q = start + i
-            r0 += values[q, column]
-            r1 += values[q + 1, column]
-            r2 += values[q + 2, column]
-            r3 += values[q + 3, column]
-            r4 += values[q + 4, column]
-            r5 += values[q + 5, column]
-            r6 += values[q + 6, column]
-            r7 += values[q + 7, column]
-            i += 8
-        total = ((r0 + r1) + (r2 + r3)) + ((r4 + r5) + (r6 + r7))
-        while i < count:
-            total += values[start + i, column]
-            i += 1
-        return total
-    half = count // 2
-    half -= half % 8
-    return _pairwise_sum(values, start, half, column) + _pairwise_sum(
-        values, start + half, count - half, column
-    )
+        return _block_sum(values, start, count, column)
+    starts = np.empty(128, np.intp)
+    counts = np.empty(128, np.intp)
+    states = np.empty(128, np.intp)
+    sums = np.empty(128)
+    depth, level = 1, 0
+    starts[0], counts[0], states[0] = start, count, 0
+    while depth:
+        depth -= 1
+        s, c, state = starts[depth], counts[depth], states[depth]
+        if c <= 128:
+            sums[level] = _block_sum(values, s, c, column)
+            level += 1
+        elif state == 0:
+            half = c // 2
+            half -= half % 8
+            starts[depth], counts[depth], states[depth] = s, c, 1  # then add the halves
+            starts[depth + 1], counts[depth + 1], states[depth + 1] = s + half, c - half, 0
+            starts[depth + 2], counts[depth + 2], states[depth + 2] = s, half, 0
+            depth += 3
+        else:
+            level -= 1
+            sums[level - 1] += sums[level]
+    return sums[0]
 
 
 def _uniform_moments(generators, vertices, cell_index, offsets):
@@ -525,11 +553,12 @@ def mesh_kernels():
         jit = numba.njit(cache=True, nogil=True)
         inline = numba.njit(cache=True, nogil=True, inline="always")  # per edge or corner
         global _augmented, _in_circle, _edge_test, _first_scan, _flip, _rescan
-        global _fan_key, _updated_fans, _cells, _pairwise_sum, _uniform_moments
+        global _fan_key, _updated_fans, _cells, _block_sum, _pairwise_sum, _uniform_moments
         _in_circle, _edge_test, _fan_key = (inline(f) for f in (_in_circle, _edge_test, _fan_key))
         _augmented, _first_scan, _flip, _rescan = (
             jit(f) for f in (_augmented, _first_scan, _flip, _rescan)
         )
+        _block_sum = jit(_block_sum)
         _updated_fans, _cells, _pairwise_sum, _uniform_moments = (
             jit(f) for f in (_updated_fans, _cells, _pairwise_sum, _uniform_moments)
         )
