@@ -23,23 +23,36 @@ _KERNELS = None
 _TRIED = False
 
 
-def _points(axles, headings, lookahead, out):
+def _points(axles, headings, lookahead, out, turn):
+    """Points ahead; ``turn`` (n, 2) gets ``(cos, sin)`` of the headings (unless empty)."""
+    keep = len(turn) > 0
     for i in range(len(headings)):
-        out[i, 0] = axles[i, 0] + lookahead * math.cos(headings[i])
-        out[i, 1] = axles[i, 1] + lookahead * math.sin(headings[i])
+        cos, sin = math.cos(headings[i]), math.sin(headings[i])
+        out[i, 0] = axles[i, 0] + lookahead * cos
+        out[i, 1] = axles[i, 1] + lookahead * sin
+        if keep:
+            turn[i, 0], turn[i, 1] = cos, sin
 
 
-def _commands(points, headings, centroids, gain, cap, lookahead, track, turn_distance, out):
-    """:func:`~brushdesign.swarm.stepper.coverage_commands` with its box projection."""
+def _commands(points, headings, centroids, gain, cap, lookahead, track, turn_distance, out, turn):
+    """:func:`~brushdesign.swarm.stepper.coverage_commands` with its box projection.
+
+    ``turn``: ``(cos, sin)`` of the headings from :func:`_points` (the same
+    numbers), or empty to compute them here.
+    """
     k = lookahead / track
     other_norm = 0.25 + k * k
+    known = len(turn) > 0
     for i in range(len(headings)):
         ex = centroids[i, 0] - points[i, 0]
         ey = centroids[i, 1] - points[i, 1]
         distance = math.hypot(ex, ey)
         speed = min(gain * distance, cap)
         scale = speed / max(distance, 1e-300)
-        cos, sin = math.cos(headings[i]), math.sin(headings[i])
+        if known:
+            cos, sin = turn[i, 0], turn[i, 1]
+        else:
+            cos, sin = math.cos(headings[i]), math.sin(headings[i])
         behind = (ex * cos + ey * sin < 0.0) and (distance > turn_distance)
         side = speed if ex * -sin + ey * cos >= 0.0 else -speed
         if behind:

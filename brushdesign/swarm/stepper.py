@@ -87,6 +87,9 @@ __all__ = [
     "run_swarm",
 ]
 
+#: No ``(cos, sin)`` of the headings at hand (the commands kernel computes them).
+_NO_TURN = np.empty((0, 2))
+
 #: Largest share of the domain the robots' discs may cover at the start.
 MAX_PACKING = 0.5
 
@@ -519,13 +522,16 @@ class SwarmStepper:
         )
         self.filter = filter_entry(config.safety_filter).factory(context)
         self.tracker = CellTracker(config.width, config.height, fused=fused)
+        self._turn: tuple[np.ndarray, np.ndarray] | None = None
 
     def points(self, axles: np.ndarray, headings: np.ndarray) -> np.ndarray:
         """The coverage points (n, 2) [m]: :func:`points_ahead`."""
         if self.kernels is None:
             return points_ahead(axles, headings, self.lookahead)
         out = np.empty((len(headings), 2))
-        self.kernels[0](axles, headings, self.lookahead, out)
+        turn = np.empty((len(headings), 2))
+        self.kernels[0](axles, headings, self.lookahead, out, turn)
+        self._turn = (headings, turn)  # (cos, sin) of these headings, for the commands
         return out
 
     def partition(self, points: np.ndarray) -> tuple[Cells, CellMoments]:
@@ -575,6 +581,8 @@ class SwarmStepper:
         commands_kernel, advance_kernel = self.kernels[1], self.kernels[2]
         config, limits = self.config, self.limits
         commands = np.empty((len(headings), 2))
+        known = self._turn
+        turn = known[1] if known is not None and known[0] is headings else _NO_TURN
         commands_kernel(
             np.ascontiguousarray(points, dtype=float),
             headings,
@@ -585,6 +593,7 @@ class SwarmStepper:
             limits.track_width,
             config.centroid_tolerance,
             commands,
+            turn,
         )
         commands = self.filter.commands(axles, headings, commands)
         gains = np.asarray(config.speed_gains if config.speed_gains is not None else (), float)

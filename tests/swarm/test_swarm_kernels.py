@@ -45,6 +45,7 @@ def test_commands_match_the_numpy_coverage_law(limits):
         limits.track_width,
         0.01,
         out,
+        np.empty((0, 2)),
     )
     cap = limits.side_speed_max
     on_edge = np.any((expected == 0.0) | (expected == cap), axis=1)
