@@ -89,7 +89,10 @@ class CellTracker:
         if (
             mesh is not None
             and points.shape == (mesh.n, 2)
-            and ((points > 0) & (points < [self.width, self.height])).all()
+            and (
+                self.repair is not None  # the compiled repair checks this itself
+                or ((points > 0) & (points < [self.width, self.height])).all()
+            )
         ):
             cells = self._repaired(mesh, points)
             if cells is not None:
@@ -145,6 +148,7 @@ class CellTracker:
                 self.width,
                 self.height,
                 INCIRCLE_TOLERANCE,
+                *mesh.scratch,
             )
         )
         self.flips += flips
@@ -195,6 +199,12 @@ class _Mesh:
         #: a triangle of each triangulated point (-1: in none), for walks around it
         self.corner_of = np.full(len(augmented), -1, np.intp)
         self.corner_of[self.simplices] = np.arange(len(self.simplices))[:, None]
+        triangles = len(self.simplices)
+        self.scratch = (  # the compiled repair's work arrays, kept from step to step
+            np.empty((8, 3 * triangles + 1), np.intp),
+            np.zeros(len(augmented), bool),
+            np.empty((triangles, 2)),
+        )
         self._edges()
 
     def _edges(self) -> None:

@@ -298,15 +298,14 @@ def _updated_fans(
     return triangle, offsets
 
 
-def _cells(augmented, simplices, generators, fan_triangle, fan_offsets, width, height):
+def _cells(augmented, simplices, generators, fan_triangle, fan_offsets, width, height, centres):
     """``voronoi.Fans.cells`` and ``_drop_repeated_corners``.
 
     Returns ``(vertices, cell_index, offsets)``, or empty arrays when a corner
-    leaves the rectangle.
+    leaves the rectangle; ``centres`` (triangles, 2) is scratch.
     """
     n = len(generators)
     triangles = len(simplices)
-    centres = np.empty((triangles, 2))
     tolerance = 1e-9 * max(width, height)
     low_x = low_y = math.inf
     high_x = high_y = -math.inf
@@ -366,10 +365,15 @@ def _repair(
     width,
     height,
     tolerance,
+    work,
+    changed,
+    centres,
 ):
     """``CellTracker._repaired`` for the compiled mesh, and the cells' uniform moments.
 
-    ``simplices``, ``neighbors`` and ``corner_of`` are repaired in place.  Returns
+    ``simplices``, ``neighbors`` and ``corner_of`` are repaired in place; ``work``
+    (int, (8, 3 triangles + 1)), ``changed`` (bool, per triangulated point) and
+    ``centres`` (triangles, 2) are scratch kept from call to call.  Returns
     ``(status, flips, fan_triangle, fan_offsets, vertices, cell_index, offsets,
     masses, centroids, costs)``; status :data:`REPAIRED`, or why the cells must be
     made afresh.
@@ -381,11 +385,10 @@ def _repair(
         if not (0.0 < generators[i, 0] < width and 0.0 < generators[i, 1] < height):
             return (OUTSIDE, 0, fan_triangle, fan_offsets, *empty)
     augmented = _augmented(generators, source, sign, shift)
-    work = np.empty((8, 3 * len(simplices) + 1), np.intp)
     count = _first_scan(augmented, simplices, neighbors, flat_area, tolerance, work)
     if count < 0:
         return (FLAT, 0, fan_triangle, fan_offsets, *empty)
-    changed = np.zeros(len(augmented), np.bool_)
+    changed[:] = False
     flips = 0
     rounds = 0
     while count:  # a round with a bad edge flips at least the first one
@@ -409,7 +412,7 @@ def _repair(
         if not len(fan_offsets):
             return (OPEN, flips, fan_triangle, fan_offsets, *empty)
     vertices, cell_index, offsets = _cells(
-        augmented, simplices, generators, fan_triangle, fan_offsets, width, height
+        augmented, simplices, generators, fan_triangle, fan_offsets, width, height, centres
     )
     if not len(offsets):
         return (OUTSIDE, flips, fan_triangle, fan_offsets, *empty)
