@@ -13,20 +13,30 @@ the loop version does everything after the library calls triangle by
 triangle, edge by edge, robot by robot and pair by pair in Python floats.
 The loop is first checked to reproduce the vectorized run over a few steps.
 
-The vectorized step runs twice, side by side on the same start: with the per-robot
-passes compiled (``SwarmStepper(..., fused=True)``, the default: points ahead,
-coverage law and box projection, motor lag and arc, contact passes and overlap
-count in :mod:`brushdesign.swarm.kernels`) and with the numpy passes
-(``fused=False``); the two are first checked to agree.  The cells (triangulation
-kept and flipped, Voronoi polygons, moments) are numpy in both.
+The vectorized step runs twice, side by side on the same start: compiled
+(``SwarmStepper(..., fused=True)``, the default: points ahead, coverage law and box
+projection, motor lag and arc, contact passes and overlap count in
+:mod:`brushdesign.swarm.kernels`; the kept triangulation's repair, the cells'
+corners and their uniform moments in one call of
+:mod:`brushdesign.swarm.mesh_kernels`) and numpy (``fused=False``: the same
+algorithm in whole-array passes); the two are first checked to agree.  qhull, when
+the triangulation must be made afresh, and the KD-tree of the neighbour list are
+shared by both.
 
-Run: ``python benchmarks/bench_swarm.py`` from the repository root (about a minute).
-Prints the median over 5 runs of the CPU time and of the wall time per step,
-robot-steps per second and the speed-ups over the same first steps (CPU and wall
-time), and the real-time factor (simulated seconds per CPU second, and per wall
-second, at the controller step) over a longer run, at 26, 1000 and 5000 robots (no
-loop at 5000), beside Kilombo's ~1000 robots at ~100x real time.  The last line is
-``RESULT ... met=yes|no`` for the 100x goal at 1000 robots (CPU time, fused step).
+The kernels are compiled once and cached on disk by numba.  The timed runs start
+after a first fused step (which loads them); the cost of compiling them from
+nothing is measured once, in a fresh interpreter with an empty numba cache, and
+printed (``compile_s``), as is the first step of this process (``first_step_s``).
+
+Run: ``python benchmarks/bench_swarm.py`` from the repository root (about two
+minutes with the cold compile).  Prints the median over 5 runs of the CPU time and
+of the wall time per step, robot-steps per second and the speed-ups over the same
+first steps (CPU and wall time), and the real-time factor (simulated seconds per CPU
+second, and per wall second, at the controller step) over the first 200 steps (40 at
+5000 robots; every run starts from the same start and triangulates it afresh), at
+26, 1000 and 5000 robots (no loop at 5000), beside Kilombo's ~1000 robots at ~100x
+real time.  The last line is ``RESULT ... met=yes|no`` for the 100x goal at 1000
+robots (CPU time, fused step).
 """
 
 from __future__ import annotations
@@ -34,7 +44,11 @@ from __future__ import annotations
 import math
 import os
 import statistics
+import subprocess
+import sys
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 from scipy.spatial import Delaunay
@@ -472,11 +486,55 @@ def case(the_design, robots, width, height, steps, loop_steps, repeats=5):
     return real_time, steps * run.dt / run_wall, numpy_time / run_time, numpy_wall / run_wall
 
 
+#: The first fused steps of 26 robots (a fresh triangulation, then a repair): every
+#: kernel a run calls, compiled on first use.
+_FIRST_STEPS = """
+import sys
+import time
+sys.path.insert(0, "benchmarks")
+from bench_swarm import Case, design, vector_step
+state, setup = Case(design(), 26, 1.2, 0.8).vector()
+started = time.perf_counter()
+for _ in range(3):
+    state = vector_step(state, setup)
+print(time.perf_counter() - started)
+"""
+
+
+def cold_compile_seconds() -> float:
+    """Wall time of the first fused steps in a fresh interpreter with an empty numba cache."""
+    root = Path(__file__).resolve().parents[1]
+    with tempfile.TemporaryDirectory() as cache:
+        env = {**os.environ, "NUMBA_CACHE_DIR": cache, "PYTHONPATH": str(root)}
+        run = subprocess.run(
+            [sys.executable, "-c", _FIRST_STEPS],
+            capture_output=True,
+            text=True,
+            cwd=root,
+            env=env,
+            check=True,
+        )
+    return float(run.stdout.split()[-1])
+
+
+def first_step_seconds(the_design) -> float:
+    """Wall time of this process's first fused steps (numba loads the cached kernels)."""
+    state, setup = Case(the_design, 26, 1.2, 0.8).vector()
+    started = time.perf_counter()
+    for _ in range(3):
+        state = vector_step(state, setup)
+    return time.perf_counter() - started
+
+
 def main() -> None:
     the_design = design()
+    first_step = first_step_seconds(the_design)
+    compile_time = cold_compile_seconds()
     print(
         f"median CPU and wall time of 5 runs each; {os.cpu_count()} CPUs, load average "
-        f"{os.getloadavg()[0]:.2f}"
+        f"{os.getloadavg()[0]:.2f}; numba kernels: {compile_time:.1f} s to compile from "
+        f"nothing (fresh interpreter, empty cache), first step of this process "
+        f"{first_step:.2f} s (cache load); neither is in the timed runs"
     )
     small, _, _, _ = case(the_design, 26, 1.2, 0.8, steps=2000, loop_steps=200)
     real_time, real_wall, speedup, speedup_wall = case(
@@ -493,6 +551,7 @@ def main() -> None:
         f"swarm_1000_realtime_wall={real_wall:.4g} swarm_1000_fused_over_numpy_cpu={speedup:.3g} "
         f"swarm_1000_fused_over_numpy_wall={speedup_wall:.3g} "
         f"swarm_5000_realtime_cpu={large:.4g} swarm_5000_realtime_wall={large_wall:.4g} "
+        f"compile_s={compile_time:.3g} first_step_s={first_step:.3g} "
         f"goal_1000=100 met={'yes' if real_time >= 100 else 'no'}"
     )
 
