@@ -69,6 +69,7 @@ class CellTracker:
         compiled = mesh_kernels() if fused else None
         self.repair = compiled[0] if compiled is not None else None
         self.moments = compiled[1] if compiled is not None else None
+        self.built_fans = compiled[2] if compiled is not None else None
         self._moments: tuple | None = None
         self.width = width
         self.height = height
@@ -99,7 +100,7 @@ class CellTracker:
                 self.reuses += 1
                 return cells
         cells, triangulation = triangulated_cells(points, self.width, self.height)
-        mesh = _Mesh(triangulation, points, self.width, self.height, self.kernels)
+        mesh = _Mesh(triangulation, points, self.width, self.height, self.kernels, self.built_fans)
         self._mesh = mesh if mesh.reusable else None
         self.rebuilds += 1
         return cells
@@ -178,6 +179,7 @@ class _Mesh:
         width: float,
         height: float,
         compiled: tuple | None = None,
+        built_fans=None,
     ) -> None:
         self.compiled = compiled
         self.n = len(points)
@@ -190,12 +192,6 @@ class _Mesh:
         # the hull must be the fixed frame square: its four edges, between frame corners
         self.reusable = len(hull) == 4 and bool(np.isin(hull, frame).sum() == 8)
         self.flat_area = ORIENTATION_TOLERANCE * (width + height) ** 2
-        self._fans = Fans.build(self.simplices, augmented, points)
-        self._changed: list[np.ndarray] = []
-        #: the fans as the compiled repair keeps them (corners' triangles and owners)
-        self.fan_triangle = self._fans.triangle.astype(np.intp)
-        self.fan_offsets = np.zeros(self.n + 1, np.intp)
-        np.cumsum(self._fans.counts, out=self.fan_offsets[1:])
         #: a triangle of each triangulated point (-1: in none), for walks around it
         self.corner_of = np.full(len(augmented), -1, np.intp)
         self.corner_of[self.simplices] = np.arange(len(self.simplices))[:, None]
@@ -205,6 +201,17 @@ class _Mesh:
             np.zeros(len(augmented), bool),
             np.empty((triangles, 2)),
         )
+        self._changed: list[np.ndarray] = []
+        if built_fans is not None:  # the compiled repair's fans (corners' triangles, offsets)
+            self.fan_triangle, self.fan_offsets = built_fans(
+                augmented, self.simplices, self.neighbors, points, self.corner_of
+            )
+            self.reusable = self.reusable and len(self.fan_offsets) == self.n + 1
+            return
+        self._fans = Fans.build(self.simplices, augmented, points)
+        self.fan_triangle = self._fans.triangle.astype(np.intp)
+        self.fan_offsets = np.zeros(self.n + 1, np.intp)
+        np.cumsum(self._fans.counts, out=self.fan_offsets[1:])
         self._edges()
 
     def _edges(self) -> None:

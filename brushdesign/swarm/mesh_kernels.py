@@ -461,6 +461,19 @@ def _block_sum(values, start, count, column):
     return total
 
 
+def _built_fans(augmented, simplices, neighbors, generators, corner_of):
+    """``voronoi.Fans.build``: every generator's fan sorted by its keys.
+
+    Returns ``(fan_triangle, fan_offsets)`` as :func:`_updated_fans` does.
+    """
+    n = len(generators)
+    changed = np.ones(len(augmented), np.bool_)
+    none = np.zeros(n + 1, np.intp)
+    return _updated_fans(
+        augmented, simplices, neighbors, generators, none[:0], none, corner_of, changed
+    )
+
+
 def _pairwise_sum(values, start, count, column):
     """``numpy``'s pairwise sum of ``values[start:start + count, column]``.
 
@@ -545,7 +558,7 @@ def _uniform_moments(generators, vertices, cell_index, offsets):
 
 
 def mesh_kernels():
-    """``(repair, uniform_moments)`` compiled (numba, cached on disk), or None."""
+    """``(repair, uniform_moments, built_fans)`` compiled (numba, cached on disk), or None."""
     global _KERNELS, _TRIED
     if not _TRIED:
         _TRIED = True
@@ -565,5 +578,5 @@ def mesh_kernels():
         _updated_fans, _cells, _pairwise_sum, _uniform_moments = (
             jit(f) for f in (_updated_fans, _cells, _pairwise_sum, _uniform_moments)
         )
-        _KERNELS = (jit(_repair), _uniform_moments)
+        _KERNELS = (jit(_repair), _uniform_moments, jit(_built_fans))
     return _KERNELS
