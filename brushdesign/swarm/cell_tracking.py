@@ -29,13 +29,16 @@ the in-circle determinant is at most ``1e-12 (|a-d|^2 + |b-d|^2 + |c-d|^2)^2``
 those gives the same corner), which moves a corner by about ``1e-12`` of the
 local spacing.  The corners of a cell may start at another corner of the
 same polygon than the fresh computation's.
+
+With ``fused`` (the default) steps 1-3 and the cells' uniform moments run in one
+compiled call of :mod:`brushdesign.swarm.mesh_kernels`, which gives the numpy
+version's cells and moments bit for bit; the numpy version stays as its reference.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from brushdesign.swarm.kernels import kernels
 from brushdesign.swarm.mesh_kernels import REPAIRED, mesh_kernels
 from brushdesign.swarm.voronoi import Cells, Fans, Triangulation, triangulated_cells
 
@@ -65,7 +68,6 @@ class CellTracker:
     def __init__(
         self, width: float, height: float, max_rounds: int = 30, fused: bool = True
     ) -> None:
-        self.kernels = kernels() if fused else None
         compiled = mesh_kernels() if fused else None
         self.repair = compiled[0] if compiled is not None else None
         self.moments = compiled[1] if compiled is not None else None
@@ -100,7 +102,7 @@ class CellTracker:
                 self.reuses += 1
                 return cells
         cells, triangulation = triangulated_cells(points, self.width, self.height)
-        mesh = _Mesh(triangulation, points, self.width, self.height, self.kernels, self.built_fans)
+        mesh = _Mesh(triangulation, points, self.width, self.height, self.built_fans)
         self._mesh = mesh if mesh.reusable else None
         self.rebuilds += 1
         return cells
@@ -108,14 +110,7 @@ class CellTracker:
     def _repaired(self, mesh: _Mesh, points: np.ndarray) -> Cells | None:
         if self.repair is not None:
             return self._repaired_compiled(mesh, points)
-        triangulation = mesh.triangulation
-        if self.kernels is None:
-            augmented = triangulation.points(points)
-        else:
-            augmented = np.empty((len(triangulation.source), 2))
-            self.kernels[7](
-                points, triangulation.source, triangulation.sign, triangulation.shift, augmented
-            )
+        augmented = mesh.triangulation.points(points)
         if not mesh.positively_oriented(augmented):
             return None
         for _ in range(self.max_rounds):
@@ -178,10 +173,8 @@ class _Mesh:
         points: np.ndarray,
         width: float,
         height: float,
-        compiled: tuple | None = None,
         built_fans=None,
     ) -> None:
-        self.compiled = compiled
         self.n = len(points)
         augmented = triangulation.points(points)
         self.triangulation = triangulation.counter_clockwise(augmented)
@@ -221,15 +214,6 @@ class _Mesh:
         ``j`` of ``s``.
         """
         simplices, neighbors = self.simplices, self.neighbors
-        compiled = self.compiled
-        if compiled is not None:
-            size = 3 * len(neighbors)
-            t, k, j = np.empty(size, np.intp), np.empty(size, np.intp), np.empty(size, np.intp)
-            s = np.empty(size, neighbors.dtype)
-            found = np.empty((4, size), simplices.dtype)
-            m = compiled[6](simplices, neighbors, t, k, s, j, found)
-            self.edge = (t[:m], k[:m], s[:m], j[:m], *found[:, :m])
-            return
         t, k = np.nonzero(neighbors > np.arange(len(neighbors))[:, None])
         s = neighbors[t, k]
         j = np.argmax(neighbors[s] == t[:, None], axis=1)
@@ -246,9 +230,6 @@ class _Mesh:
 
         The hull is the fixed frame square, convex whatever the generators do.
         """
-        compiled = self.compiled
-        if compiled is not None:
-            return bool(compiled[5](augmented, self.simplices) > self.flat_area)
         corners = augmented[self.simplices]
         first, second = corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]
         cross = first[:, 0] * second[:, 1] - first[:, 1] * second[:, 0]

@@ -241,49 +241,10 @@ def _count_within(positions, pairs, distance2):
     return count
 
 
-def _smallest_cross(augmented, simplices):
-    """Smallest ``(b - a) x (c - a)`` over the triangles ``(a, b, c)`` (orientation check)."""
-    smallest = math.inf
-    for t in range(len(simplices)):
-        a, b, c = simplices[t, 0], simplices[t, 1], simplices[t, 2]
-        first_x, first_y = augmented[b, 0] - augmented[a, 0], augmented[b, 1] - augmented[a, 1]
-        second_x, second_y = augmented[c, 0] - augmented[a, 0], augmented[c, 1] - augmented[a, 1]
-        smallest = min(smallest, first_x * second_y - first_y * second_x)
-    return smallest
-
-
-def _edges(simplices, neighbors, t_out, k_out, s_out, j_out, corners):
-    """Interior edges once (see ``cell_tracking._Mesh._edges``); returns their number."""
-    m = 0
-    for t in range(len(neighbors)):
-        for k in range(3):
-            s = neighbors[t, k]
-            if s > t:
-                j = 0
-                for q in range(3):
-                    if neighbors[s, q] == t:
-                        j = q
-                        break
-                t_out[m], k_out[m], s_out[m], j_out[m] = t, k, s, j
-                corners[0, m] = simplices[t, k]
-                corners[1, m] = simplices[t, (k + 1) % 3]
-                corners[2, m] = simplices[t, (k + 2) % 3]
-                corners[3, m] = simplices[s, j]
-                m += 1
-    return m
-
-
-def _augmented(generators, source, sign, shift, out):
-    """``generators[source] * sign + shift`` (the triangulated points of ``voronoi``)."""
-    for i in range(len(source)):
-        g = source[i]
-        out[i, 0] = generators[g, 0] * sign[i, 0] + shift[i, 0]
-        out[i, 1] = generators[g, 1] * sign[i, 1] + shift[i, 1]
-
-
 def kernels():
-    """``(points, commands, advance, contact_passes, count_within, smallest_cross, edges,
-    augmented)`` compiled, or None."""
+    """``(points, commands, advance, contact_passes, count_within)`` compiled, or None.
+
+    The cells' kernels are in :mod:`brushdesign.swarm.mesh_kernels`."""
     global _KERNELS, _TRIED
     if not _TRIED:
         _TRIED = True
@@ -302,9 +263,6 @@ def kernels():
                 _advance,
                 _contact_passes,
                 _count_within,
-                _smallest_cross,
-                _edges,
-                _augmented,
             )
         )
     return _KERNELS
