@@ -4,18 +4,23 @@
 step to step and repairs it by edge flips.  Its numpy version makes some thirty
 whole-array passes per step (triangulated points, orientation check, edge list,
 in-circle test, independent flips, fan keys and sorts, circumcentres, repeated
-corners, shoelace sums).  :func:`repair` does the same in one compiled call, with
-the same arithmetic in the same order:
+corners, shoelace sums).  ``_repair`` does the same in one compiled call, with the
+same arithmetic in the same order, and less work where the result is known:
 
 - the flips are made in the same rounds, each round flipping the same set of
   edges (those not locally Delaunay, in the order of the edge list, that share
   no triangle or outer neighbour with an earlier one of the round), so the
-  triangulation after the repair is the numpy one, row for row;
+  triangulation after the repair is the numpy one, row for row.  After the
+  first round only the edges of flipped triangles and the bad edges left are
+  tested again: every other edge has the same four points as before and was
+  locally Delaunay;
 - the fans of the generators around a flipped edge are sorted again by the
-  same keys (generator + barycentre angle), the others keep their order;
+  same keys (generator + barycentre angle), ties by triangle as numpy's stable
+  sort leaves them; their triangles are found by walking around the generator,
+  not by a search of all triangles; the other fans keep their order;
 - every corner is the same circumcentre formula over the same triangle rows.
 
-:func:`uniform_moments` sums the shoelace terms of each cell as
+``_uniform_moments`` sums the shoelace terms of each cell as
 ``numpy.add.reduceat`` does (the first term plus the pairwise sum of the rest,
 eight accumulators), so the masses, centroids and costs are those of
 :func:`brushdesign.swarm.coverage.cell_moments` bit for bit.
