@@ -29,13 +29,17 @@ the in-circle determinant is at most ``1e-12 (|a-d|^2 + |b-d|^2 + |c-d|^2)^2``
 those gives the same corner), which moves a corner by about ``1e-12`` of the
 local spacing.  The corners of a cell may start at another corner of the
 same polygon than the fresh computation's.
+
+With ``fused`` (the default) steps 1-3 and the cells' uniform moments run in one
+compiled call of :mod:`brushdesign.swarm.mesh_kernels`, which gives the numpy
+version's cells and moments bit for bit; the numpy version stays as its reference.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from brushdesign.swarm.kernels import kernels
+from brushdesign.swarm.mesh_kernels import REPAIRED, mesh_kernels
 from brushdesign.swarm.voronoi import Cells, Fans, Triangulation, triangulated_cells
 
 #: In-circle determinants below this share of their scale count as co-circular.
@@ -51,8 +55,9 @@ class CellTracker:
     ----------
     width, height : float [m]   the rectangle ``[0, width] x [0, height]``
     max_rounds : int            flip rounds before triangulating afresh
-    fused : bool                orientation check and edge list in the compiled loops of
-                                :mod:`brushdesign.swarm.kernels` (same numbers); False: numpy
+    fused : bool                the repair (orientation check, flips, fans, corners) in one
+                                compiled call of :mod:`brushdesign.swarm.mesh_kernels` (same
+                                numbers); False: numpy
 
     Attributes
     ----------
@@ -63,7 +68,11 @@ class CellTracker:
     def __init__(
         self, width: float, height: float, max_rounds: int = 30, fused: bool = True
     ) -> None:
-        self.kernels = kernels() if fused else None
+        compiled = mesh_kernels() if fused else None
+        self.repair = compiled[0] if compiled is not None else None
+        self.moments = compiled[1] if compiled is not None else None
+        self.built_fans = compiled[2] if compiled is not None else None
+        self._moments: tuple | None = None
         self.width = width
         self.height = height
         self.max_rounds = max_rounds
@@ -83,27 +92,25 @@ class CellTracker:
         if (
             mesh is not None
             and points.shape == (mesh.n, 2)
-            and ((points > 0) & (points < [self.width, self.height])).all()
+            and (
+                self.repair is not None  # the compiled repair checks this itself
+                or ((points > 0) & (points < [self.width, self.height])).all()
+            )
         ):
             cells = self._repaired(mesh, points)
             if cells is not None:
                 self.reuses += 1
                 return cells
         cells, triangulation = triangulated_cells(points, self.width, self.height)
-        mesh = _Mesh(triangulation, points, self.width, self.height, self.kernels)
+        mesh = _Mesh(triangulation, points, self.width, self.height, self.built_fans)
         self._mesh = mesh if mesh.reusable else None
         self.rebuilds += 1
         return cells
 
     def _repaired(self, mesh: _Mesh, points: np.ndarray) -> Cells | None:
-        triangulation = mesh.triangulation
-        if self.kernels is None:
-            augmented = triangulation.points(points)
-        else:
-            augmented = np.empty((len(triangulation.source), 2))
-            self.kernels[7](
-                points, triangulation.source, triangulation.sign, triangulation.shift, augmented
-            )
+        if self.repair is not None:
+            return self._repaired_compiled(mesh, points)
+        augmented = mesh.triangulation.points(points)
         if not mesh.positively_oriented(augmented):
             return None
         for _ in range(self.max_rounds):
@@ -117,6 +124,45 @@ class CellTracker:
             mesh.simplices, augmented, points, self.width, self.height
         )
 
+    def _repaired_compiled(self, mesh: _Mesh, points: np.ndarray) -> Cells | None:
+        """:meth:`_repaired` in one compiled call (the mesh is repaired in place)."""
+        assert self.repair is not None  # only called with the compiled repair
+        triangulation = mesh.triangulation
+        status, flips, mesh.fan_triangle, mesh.fan_offsets, *cells, masses, centroids, costs = (
+            self.repair(
+                points,
+                triangulation.source,
+                triangulation.sign,
+                triangulation.shift,
+                mesh.simplices,
+                mesh.neighbors,
+                mesh.fan_triangle,
+                mesh.fan_offsets,
+                mesh.corner_of,
+                mesh.flat_area,
+                self.max_rounds,
+                self.width,
+                self.height,
+                INCIRCLE_TOLERANCE,
+                *mesh.scratch,
+            )
+        )
+        self.flips += flips
+        if status != REPAIRED:
+            return None
+        result = Cells(points.copy(), *cells)
+        self._moments = (result, (masses, centroids, costs))
+        return result
+
+    def uniform_moments(self, cells: Cells) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(masses, centroids, costs)`` of ``cells`` with the uniform density, as
+        :func:`brushdesign.swarm.coverage.cell_moments` (compiled; kept from the
+        repair that made these cells).  Needs ``fused``."""
+        if self._moments is not None and self._moments[0] is cells:
+            return self._moments[1]
+        assert self.moments is not None  # only called with the compiled kernels
+        return self.moments(cells.generators, cells.vertices, cells.cell_index, cells.offsets)
+
 
 class _Mesh:
     """A counter-clockwise triangulation with its interior edges, for flipping."""
@@ -127,9 +173,8 @@ class _Mesh:
         points: np.ndarray,
         width: float,
         height: float,
-        compiled: tuple | None = None,
+        built_fans=None,
     ) -> None:
-        self.compiled = compiled
         self.n = len(points)
         augmented = triangulation.points(points)
         self.triangulation = triangulation.counter_clockwise(augmented)
@@ -140,9 +185,27 @@ class _Mesh:
         # the hull must be the fixed frame square: its four edges, between frame corners
         self.reusable = len(hull) == 4 and bool(np.isin(hull, frame).sum() == 8)
         self.flat_area = ORIENTATION_TOLERANCE * (width + height) ** 2
-        self._edges()
-        self._fans = Fans.build(self.simplices, augmented, points)
+        #: a triangle of each triangulated point (-1: in none), for walks around it
+        self.corner_of = np.full(len(augmented), -1, np.intp)
+        self.corner_of[self.simplices] = np.arange(len(self.simplices))[:, None]
+        triangles = len(self.simplices)
+        self.scratch = (  # the compiled repair's work arrays, kept from step to step
+            np.empty((8, 3 * triangles + 1), np.intp),
+            np.zeros(len(augmented), bool),
+            np.empty((triangles, 2)),
+        )
         self._changed: list[np.ndarray] = []
+        if built_fans is not None:  # the compiled repair's fans (corners' triangles, offsets)
+            self.fan_triangle, self.fan_offsets = built_fans(
+                augmented, self.simplices, self.neighbors, points, self.corner_of
+            )
+            self.reusable = self.reusable and len(self.fan_offsets) == self.n + 1
+            return
+        self._fans = Fans.build(self.simplices, augmented, points)
+        self.fan_triangle = self._fans.triangle.astype(np.intp)
+        self.fan_offsets = np.zeros(self.n + 1, np.intp)
+        np.cumsum(self._fans.counts, out=self.fan_offsets[1:])
+        self._edges()
 
     def _edges(self) -> None:
         """Each interior edge once: triangles ``t`` (corners ``a, b, c``) and ``s`` (apex ``d``).
@@ -151,15 +214,6 @@ class _Mesh:
         ``j`` of ``s``.
         """
         simplices, neighbors = self.simplices, self.neighbors
-        compiled = self.compiled
-        if compiled is not None:
-            size = 3 * len(neighbors)
-            t, k, j = np.empty(size, np.intp), np.empty(size, np.intp), np.empty(size, np.intp)
-            s = np.empty(size, neighbors.dtype)
-            found = np.empty((4, size), simplices.dtype)
-            m = compiled[6](simplices, neighbors, t, k, s, j, found)
-            self.edge = (t[:m], k[:m], s[:m], j[:m], *found[:, :m])
-            return
         t, k = np.nonzero(neighbors > np.arange(len(neighbors))[:, None])
         s = neighbors[t, k]
         j = np.argmax(neighbors[s] == t[:, None], axis=1)
@@ -176,9 +230,6 @@ class _Mesh:
 
         The hull is the fixed frame square, convex whatever the generators do.
         """
-        compiled = self.compiled
-        if compiled is not None:
-            return bool(compiled[5](augmented, self.simplices) > self.flat_area)
         corners = augmented[self.simplices]
         first, second = corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]
         cross = first[:, 0] * second[:, 1] - first[:, 1] * second[:, 0]

@@ -23,23 +23,36 @@ _KERNELS = None
 _TRIED = False
 
 
-def _points(axles, headings, lookahead, out):
+def _points(axles, headings, lookahead, out, turn):
+    """Points ahead; ``turn`` (n, 2) gets ``(cos, sin)`` of the headings (unless empty)."""
+    keep = len(turn) > 0
     for i in range(len(headings)):
-        out[i, 0] = axles[i, 0] + lookahead * math.cos(headings[i])
-        out[i, 1] = axles[i, 1] + lookahead * math.sin(headings[i])
+        cos, sin = math.cos(headings[i]), math.sin(headings[i])
+        out[i, 0] = axles[i, 0] + lookahead * cos
+        out[i, 1] = axles[i, 1] + lookahead * sin
+        if keep:
+            turn[i, 0], turn[i, 1] = cos, sin
 
 
-def _commands(points, headings, centroids, gain, cap, lookahead, track, turn_distance, out):
-    """:func:`~brushdesign.swarm.stepper.coverage_commands` with its box projection."""
+def _commands(points, headings, centroids, gain, cap, lookahead, track, turn_distance, out, turn):
+    """:func:`~brushdesign.swarm.stepper.coverage_commands` with its box projection.
+
+    ``turn``: ``(cos, sin)`` of the headings from :func:`_points` (the same
+    numbers), or empty to compute them here.
+    """
     k = lookahead / track
     other_norm = 0.25 + k * k
+    known = len(turn) > 0
     for i in range(len(headings)):
         ex = centroids[i, 0] - points[i, 0]
         ey = centroids[i, 1] - points[i, 1]
         distance = math.hypot(ex, ey)
         speed = min(gain * distance, cap)
         scale = speed / max(distance, 1e-300)
-        cos, sin = math.cos(headings[i]), math.sin(headings[i])
+        if known:
+            cos, sin = turn[i, 0], turn[i, 1]
+        else:
+            cos, sin = math.cos(headings[i]), math.sin(headings[i])
         behind = (ex * cos + ey * sin < 0.0) and (distance > turn_distance)
         side = speed if ex * -sin + ey * cos >= 0.0 else -speed
         if behind:
@@ -97,34 +110,78 @@ def _advance(axles, headings, sides, commands, gains, decay, mean_factor, track,
 
 
 def _contact_passes(
-    positions, pairs, anchor, half_skin2, reach2, radius, low_x, low_y, high_x, high_y, start, stop
+    positions,
+    pairs,
+    anchor,
+    half_skin2,
+    reach2,
+    radius,
+    low_x,
+    low_y,
+    high_x,
+    high_y,
+    start,
+    stop,
+    overlap2,
 ):
     """Passes ``start``.. of :func:`~brushdesign.swarm.contacts.resolve_contacts` in place.
 
-    Returns ``(pass reached, contacts of the first pass or -1, done)``; not done when
-    some robot has moved half the neighbour list's skin (the list must be rebuilt).
+    The positions are first clipped inside the walls (as ``resolve_contacts`` does
+    before its passes).  Returns ``(pass reached, contacts of the first pass or -1,
+    done, collisions)``; not done when some robot has moved half the neighbour
+    list's skin (the list must be rebuilt).  ``collisions`` counts the pairs at
+    most ``sqrt(overlap2)`` apart at the end (:func:`_count_within`), or is -1 when
+    some robot ends half the skin away (the count needs a rebuilt list).
+
+    After the first pass only the pairs that can be in contact are visited: those
+    in contact in the pass before and those with a robot that moved in it (a pair
+    out of contact whose robots both stayed put is still out of contact).  They are
+    visited in the list's order, so every push sum adds the same terms in the same
+    order as a pass over the whole list.
     """
-    n = len(positions)
-    plus = np.empty((n, 2))
-    minus = np.empty((n, 2))
+    n, m = len(positions), len(pairs)
+    for i in range(n):  # np.clip(positions, low, high)
+        positions[i, 0] = min(max(positions[i, 0], low_x), high_x)
+        positions[i, 1] = min(max(positions[i, 1], low_y), high_y)
+    plus = np.zeros((n, 2))
+    minus = np.zeros((n, 2))
+    first = np.zeros(n + 1, np.intp)  # the pairs of each robot, in the list's order
+    for p in range(m):
+        first[pairs[p, 0] + 1] += 1
+        first[pairs[p, 1] + 1] += 1
+    for i in range(n):
+        first[i + 1] += first[i]
+    incident = np.empty(2 * m, np.intp)
+    fill = first[:n].copy()
+    for p in range(m):
+        for i in (pairs[p, 0], pairs[p, 1]):
+            incident[fill[i]] = p
+            fill[i] += 1
+    far = np.empty(n, np.bool_)  # moved half the skin since the list was built
+    far_count = 0
+    for i in range(n):
+        dx, dy = positions[i, 0] - anchor[i, 0], positions[i, 1] - anchor[i, 1]
+        far[i] = not dx * dx + dy * dy < half_skin2
+        far_count += int(far[i])
+    visit = np.arange(m)  # the pairs to visit in this pass, in the list's order
+    visits = m
+    following = np.empty(m, np.intp)  # the next pass's pairs (distinct: at most m)
+    stamp = np.full(m, -1, np.intp)
+    touched = np.empty(n, np.intp)
+    seen = np.zeros(n, np.bool_)
     contacts = -1
     two_r = 2 * radius
+    k, count = start, 0
     for k in range(start, stop):
-        moved = 0.0
-        for i in range(n):
-            dx, dy = positions[i, 0] - anchor[i, 0], positions[i, 1] - anchor[i, 1]
-            moved = max(moved, dx * dx + dy * dy)
-        if not moved < half_skin2:
-            return k, contacts, False
-        plus[:] = 0.0
-        minus[:] = 0.0
-        count = 0
-        for p in range(len(pairs)):
+        if far_count:
+            return k, contacts, False, -1
+        count = touches = 0
+        for q in range(visits):
+            p = visit[q]
             i, j = pairs[p, 0], pairs[p, 1]
             ox, oy = positions[j, 0] - positions[i, 0], positions[j, 1] - positions[i, 1]
             if not ox * ox + oy * oy <= reach2:
                 continue
-            count += 1
             distance = math.hypot(ox, oy)
             if distance > 0:
                 push = 0.5 * (two_r - distance) * (1 + 1e-9) / distance
@@ -135,14 +192,43 @@ def _contact_passes(
             plus[j, 1] += push_y
             minus[i, 0] += push_x
             minus[i, 1] += push_y
+            for r in (i, j):
+                if not seen[r]:
+                    seen[r] = True
+                    touched[touches] = r
+                    touches += 1
+            following[count] = p  # in contact: visited again in the next pass
+            stamp[p] = k
+            count += 1
         if contacts < 0:
             contacts = count
         if count == 0:
-            return k, contacts, True
-        for i in range(n):
-            positions[i, 0] = min(max(positions[i, 0] + (plus[i, 0] - minus[i, 0]), low_x), high_x)
-            positions[i, 1] = min(max(positions[i, 1] + (plus[i, 1] - minus[i, 1]), low_y), high_y)
-    return stop, contacts, True
+            break
+        kept = count
+        for t in range(touches):  # only robots in a contact move (0 - 0 = 0 elsewhere)
+            i = touched[t]
+            seen[i] = False
+            x = min(max(positions[i, 0] + (plus[i, 0] - minus[i, 0]), low_x), high_x)
+            y = min(max(positions[i, 1] + (plus[i, 1] - minus[i, 1]), low_y), high_y)
+            plus[i, 0] = plus[i, 1] = minus[i, 0] = minus[i, 1] = 0.0
+            if x == positions[i, 0] and y == positions[i, 1]:
+                continue
+            positions[i, 0], positions[i, 1] = x, y
+            dx, dy = x - anchor[i, 0], y - anchor[i, 1]
+            now_far = not dx * dx + dy * dy < half_skin2
+            far_count += int(now_far) - int(far[i])
+            far[i] = now_far
+            for q in range(first[i], first[i + 1]):  # its pairs may come into contact
+                p = incident[q]
+                if stamp[p] != k:
+                    stamp[p] = k
+                    following[kept] = p
+                    kept += 1
+        visit = np.sort(following[:kept])
+        visits = kept
+    if far_count:
+        return k + 1 if count else k, contacts, True, -1
+    return k + 1 if count else k, contacts, True, _count_within(positions, pairs, overlap2)
 
 
 def _count_within(positions, pairs, distance2):
@@ -155,49 +241,10 @@ def _count_within(positions, pairs, distance2):
     return count
 
 
-def _smallest_cross(augmented, simplices):
-    """Smallest ``(b - a) x (c - a)`` over the triangles ``(a, b, c)`` (orientation check)."""
-    smallest = math.inf
-    for t in range(len(simplices)):
-        a, b, c = simplices[t, 0], simplices[t, 1], simplices[t, 2]
-        first_x, first_y = augmented[b, 0] - augmented[a, 0], augmented[b, 1] - augmented[a, 1]
-        second_x, second_y = augmented[c, 0] - augmented[a, 0], augmented[c, 1] - augmented[a, 1]
-        smallest = min(smallest, first_x * second_y - first_y * second_x)
-    return smallest
-
-
-def _edges(simplices, neighbors, t_out, k_out, s_out, j_out, corners):
-    """Interior edges once (see ``cell_tracking._Mesh._edges``); returns their number."""
-    m = 0
-    for t in range(len(neighbors)):
-        for k in range(3):
-            s = neighbors[t, k]
-            if s > t:
-                j = 0
-                for q in range(3):
-                    if neighbors[s, q] == t:
-                        j = q
-                        break
-                t_out[m], k_out[m], s_out[m], j_out[m] = t, k, s, j
-                corners[0, m] = simplices[t, k]
-                corners[1, m] = simplices[t, (k + 1) % 3]
-                corners[2, m] = simplices[t, (k + 2) % 3]
-                corners[3, m] = simplices[s, j]
-                m += 1
-    return m
-
-
-def _augmented(generators, source, sign, shift, out):
-    """``generators[source] * sign + shift`` (the triangulated points of ``voronoi``)."""
-    for i in range(len(source)):
-        g = source[i]
-        out[i, 0] = generators[g, 0] * sign[i, 0] + shift[i, 0]
-        out[i, 1] = generators[g, 1] * sign[i, 1] + shift[i, 1]
-
-
 def kernels():
-    """``(points, commands, advance, contact_passes, count_within, smallest_cross, edges,
-    augmented)`` compiled, or None."""
+    """``(points, commands, advance, contact_passes, count_within)`` compiled, or None.
+
+    The cells' kernels are in :mod:`brushdesign.swarm.mesh_kernels`."""
     global _KERNELS, _TRIED
     if not _TRIED:
         _TRIED = True
@@ -206,17 +253,16 @@ def kernels():
         except ImportError:  # pragma: no cover - numba is a dependency
             return None
         jit = numba.njit(cache=True, nogil=True)
+        global _count_within  # called by _contact_passes: the compiled one
+        _count_within = jit(_count_within)
         _KERNELS = tuple(
-            jit(f)
+            jit(f) if f is not _count_within else f
             for f in (
                 _points,
                 _commands,
                 _advance,
                 _contact_passes,
                 _count_within,
-                _smallest_cross,
-                _edges,
-                _augmented,
             )
         )
     return _KERNELS
