@@ -154,7 +154,8 @@ def main() -> None:
     print(
         f"RESULT sweep_designs_per_s={warm_rate:.4g} independent_designs_per_s="
         f"{cold_rate:.4g} speedup={warm_rate / cold_rate:.3g} same_optima="
-        f"{'yes' if agree else 'no'} goal=500 met={'yes' if met else 'no'}"
+        f"{'yes' if agree else 'no'} checked_points={len(cold)} goal=500 "
+        f"met={'yes' if met else 'no'}"
     )
 
 

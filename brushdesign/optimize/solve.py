@@ -462,6 +462,10 @@ _KKT_FUNCTIONS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 def kkt_function(problem: DesignProblem) -> casadi.Function:
     """``(w, p, lam_g) -> (f, g, grad_w L, hess_ww L, jac_w g, grad_p L)`` of the NLP.
 
+    Not used by the sweep itself (its Newton steps use :func:`newton_functions`, the
+    same terms on in-place buffers); kept for callers who want the KKT terms of a
+    solution, e.g. to check one by hand.
+
     ``L = f + lam_g' g`` is the Lagrangian of the problem's own NLP (the solver's
     oracle, so the same expressions and exact derivatives as IPOPT), built once.
     """

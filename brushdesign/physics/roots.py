@@ -87,7 +87,10 @@ def brent_steps_for(func: Callable[..., float]) -> Callable[..., tuple[float, bo
     :mod:`brushdesign.physics.hopping_kernel` compiles the same function with numba for
     its compiled ``func`` (so it is written in the part of Python numba compiles:
     floats, a tuple of arguments, no exceptions; ``func`` is a closure variable, not an
-    argument, so the compiled kernel can be cached).
+    argument, so the compiled kernel can be cached).  numba's cache follows only the
+    file a compiled function is defined in: after editing this function, delete the
+    ``hopping_kernel`` entries of ``brushdesign/physics/__pycache__`` (``*.nbi``,
+    ``*.nbc``), or the kernel keeps the steps it was compiled with.
     """
 
     def steps(

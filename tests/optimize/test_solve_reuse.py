@@ -1,4 +1,4 @@
-"""Solves the optimizer no longer repeats, and the NLP cache key, against independent runs.
+"""Solves the optimizer shares between its passes, and the NLP cache key, against independent runs.
 
 * A start given twice to the multi-start is solved once: the reference is a fresh
   :class:`Solver` solving each distinct start on its own, and the same multi-start
@@ -80,7 +80,7 @@ def test_the_explanation_pass_reuses_the_solved_stages():
     assert not problem.exact_layout
     result = optimize_spec(spec, explain_infeasible=True)
     assert not result.feasible
-    # reference: the same passes run afresh, nothing reused (the optimizer before reuse)
+    # reference: the same passes run afresh, nothing reused
     first = _optimize(spec, problem, 8, None, False)
     layout_spec = spec.with_values(
         {"brush.section.diameter": first.values["brush.section.diameter"]}
@@ -93,7 +93,7 @@ def test_the_explanation_pass_reuses_the_solved_stages():
         assert result.values[path] == value
     assert result.margins == fresh.margins
     assert result.reachable == fresh.reachable
-    assert result.explanation[: len(fresh.explanation)] == fresh.explanation
+    assert result.explanation == fresh.explanation
     repeated = first.solver.solves + second.solver.solves + fresh.solver.solves
     assert result.solver.solves < repeated
 
