@@ -9,10 +9,11 @@ expressions (objective, its gradient, the constraints and their Jacobian), from
 the same starting points, with the same tolerance (SLSQP's ``ftol`` is IPOPT's
 ``tol``; IPOPT may also stop at its looser ``acceptable_tol``, which SLSQP has no
 equivalent of: that favours IPOPT, the tool, not the baseline), the same iteration
-limit and the same test of a solution (bounds and constraints met to 1e-6).  Prints the cost of building the solver, the median
-time of one multi-start robust solve with the IPOPT iterations and the share of
-its time spent evaluating the NLP's functions, the full ``optimize_spec`` time
-for reference, and sweep throughput, each as a ratio.  The last line is
+limit and the same test of a solution (bounds and constraints met to 1e-6).  Prints
+the cost of building the solver, the median time of one multi-start robust solve
+with the IPOPT iterations and the share of its time spent evaluating the NLP's
+functions, the full ``optimize_spec`` time for reference, and sweep throughput,
+each as a ratio.  The last line is
 ``RESULT ...``.
 """
 
