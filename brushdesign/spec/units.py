@@ -73,9 +73,23 @@ class UnitParseError(ValueError):
 DEFINITIONS = Path(__file__).with_name("units.txt")
 #: What :data:`DEFINITIONS` offers, for the message that refuses any other unit.
 KNOWN_UNITS = (
-    "m, g, s, N, Pa, Hz with SI prefixes (mm, um, kg, mg, ms, GPa, ...), in, ft, yd, thou, "
-    "lb, oz, rad, deg, arcmin, rev (turn), rpm, rps, min, h, bar, psi, kgf, L, cc, percent, ppm"
+    "m, g, s, N, Pa, Hz with SI prefixes (mm, um or µm, kg, mg, ms, GPa, ...), in, ft, yd, "
+    "thou, lb, oz, rad, deg, arcmin, turn, revolution, rpm, rps, min, h, bar, psi, kgf, L, "
+    "cc, percent or %, ppm"
 )
+#: Written forms of the micro prefix (micro sign, Greek mu, at the start of a name) and
+#: of percent, replaced before the unit text is checked to be plain ASCII ('%' as pint's
+#: own preprocessor replaces it, so '%s' stays percent times second).
+_SPELLINGS = ((re.compile("(?<![A-Za-z_])[\u00b5\u03bc]"), "u"), (re.compile("%"), " percent "))
+#: Names that :data:`DEFINITIONS` would read otherwise than pint's full list: units it
+#: lacks that split into a prefix and a unit it has ('kt', the knot, would read as a
+#: kilotonne; 'dpi', the dry pint, as a tenth of pi) or plurals of a unit's other
+#: spelling ('rads', the dose unit, against 'rad').  Each, and each with a prefix, is
+#: refused; a test recomputes the list against pint's full registry.
+_READ_OTHERWISE = frozenset(
+    "Eh Rd Td Tt at cd cmil cmils dat dpi dpis hbar hbars kt mcc ppi ppis pt qt rads rd".split()
+)
+_NAME = re.compile(r"[A-Za-z_]+")
 
 
 @lru_cache(maxsize=1)
@@ -91,17 +105,31 @@ def registry() -> pint.UnitRegistry:
     return pint.UnitRegistry(str(DEFINITIONS), autoconvert_offset_to_baseunit=False)
 
 
+def _read_otherwise(name: str) -> bool:
+    if name in _READ_OTHERWISE:
+        return True
+    prefixes = registry()._prefixes  # pint has no public accessor for this
+    return any(name[len(p) :] in _READ_OTHERWISE for p in prefixes if p and name.startswith(p))
+
+
 def _parse_units(text: str) -> pint.Unit:
+    original = text
+    for spelling, ascii_text in _SPELLINGS:
+        text = spelling.sub(ascii_text, text)
     if len(text) > 60 or not _UNIT_CHARS.match(text):
-        raise UnitParseError(f"cannot read unit {text!r}")
+        raise UnitParseError(f"cannot read unit {original!r}")
     for exponent in _EXPONENT.findall(text):
         if len(exponent) > 2:
-            raise UnitParseError(f"unit exponent too large in {text!r}")
+            raise UnitParseError(f"unit exponent too large in {original!r}")
+    for name in _NAME.findall(text):
+        if _read_otherwise(name):
+            where = "" if name == original.strip() else f" in {original!r}"
+            raise UnitParseError(f"unknown unit {name!r}{where} (units read: {KNOWN_UNITS})")
     try:
         return registry().parse_units(text.replace("^", "**"))
     except Exception as exc:  # noqa: BLE001 - pint fails in many ways (ZeroDivisionError,
         # KeyError, ...) on text it cannot take; every one is a unit the field cannot use
-        raise UnitParseError(f"unknown unit {text!r} (units read: {KNOWN_UNITS})") from exc
+        raise UnitParseError(f"unknown unit {original!r} (units read: {KNOWN_UNITS})") from exc
 
 
 def parse_quantity(value: object, dimension: str) -> float:
@@ -195,9 +223,11 @@ def _convert(number: float, units: pint.Unit, dimension: str, original: str) -> 
         return float(quantity.to("radian").magnitude)
     wanted_power = _RADIAN_POWER.get(dimension, 0)
     if quantity.dimensionality != ureg.get_dimensionality(DIMENSIONS[dimension]):
+        # pint's 'mil' is the angular mil (pi/32000 rad); the thousandth of an inch is 'thou'
+        mil = "; 'mil' is an angle, for 0.001 in write 'thou'" if str(units) == "mil" else ""
         raise UnitParseError(
             f"{original!r} has dimension {quantity.dimensionality}, expected {dimension} "
-            f"(e.g. {SI_UNITS[dimension]})"
+            f"(e.g. {SI_UNITS[dimension]}){mil}"
         )
     if dimension == "angular_velocity" and radians != 1:
         raise UnitParseError(
