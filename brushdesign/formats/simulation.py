@@ -12,6 +12,11 @@ Layout (SI)::
      "airborne_fraction", "bounce_m", "loaded_inclination_rad", "tips",
      "fast_model": {"velocity_m_s", "model", "regime", ...}, "ratio", "agreement", "mjcf"}
 
+A converged run (``optimize``) adds to each ``timestep_study`` point
+``standard_error_m_s``, ``margin_m_s``, ``periods``, ``duration_s`` and
+``converged`` (a boolean: False when the time cap stopped the run before its
+stopping rule was met); a fixed-window run (``simulate``) has none of them.
+
 Format 1 carries no ``format`` key (the layout from before files were
 numbered); a later layout adds ``"format": 2``, which this reader refuses.
 The simulation result writes the object; :func:`read_simulation` reads it back
@@ -40,7 +45,8 @@ class SimulationFile:
     ``timestep_study`` holds ``(timestep, velocity)`` pairs and
     ``contact_study`` ``(time_constant, velocity)`` pairs (a velocity None
     where the run gave none); ``fast_velocity`` is None for a design outside
-    the fast model.
+    the fast model.  ``converged`` is None when no study point carries the key
+    (a fixed-window run), else whether every point that does met its stopping rule.
     """
 
     engine_version: str
@@ -60,6 +66,7 @@ class SimulationFile:
     fast_velocity: float | None
     fast_model: str
     fast_regime: object
+    converged: bool | None = None
 
 
 def _optional(read: StrictReader, obj: dict, key: str, where: str) -> float | None:
@@ -81,6 +88,15 @@ def _study(read: StrictReader, data: dict, key: str, step: str) -> tuple:
             )
         )
     return tuple(out)
+
+
+def _converged(read: StrictReader, data: dict) -> bool | None:
+    flags = []
+    for index, point in enumerate(read.get(data, "timestep_study", "timestep_study", list)):
+        if isinstance(point, dict) and "converged" in point:
+            where = f"timestep_study[{index}].converged"
+            flags.append(read.get(point, "converged", where, bool))
+    return all(flags) if flags else None
 
 
 def read_simulation(data: object) -> SimulationFile:
@@ -117,4 +133,5 @@ def read_simulation(data: object) -> SimulationFile:
         fast_velocity=_optional(read, fast, "velocity_m_s", "fast_model.velocity_m_s"),
         fast_model=read.get(fast, "model", "fast_model.model", str),
         fast_regime=read.get(fast, "regime", "fast_model.regime", (int, str, type(None))),
+        converged=_converged(read, data),
     )

@@ -66,6 +66,18 @@ def simulation_context(design_path: Path) -> dict:
             f"{_mm_s(run.velocity_extrapolated)} ({run.extrapolation})",
         ),
         ("uncertainty (timestep spread)", f"{_mm_s(band[0])} to {_mm_s(band[1])}"),
+        *(
+            [
+                (
+                    "not converged",
+                    "the run reached its time cap before its mean speed settled "
+                    "(its stopping rule); the band is the 95 % interval of the "
+                    "revolutions measured",
+                )
+            ]
+            if run.converged is False
+            else []
+        ),
         (
             "contact time constant",
             ", ".join(

@@ -16,8 +16,8 @@ The procedure (every step deterministic, one thread):
    touches the floor, sticks (tangential force inside 95 % of the friction cone)
    or is off the floor.  Or (:func:`run_periods`, what ``optimize`` runs) whole
    motor revolutions, measured from one phase of the motor to the same phase, until
-   the mean speed has converged to within its standard error; the error widens the
-   band of the study.
+   the 95 % confidence half-width of the mean speed is within 5 % of it; that
+   half-width widens the band of the study.
 4. **Study** (:func:`simulate`): the same keyframe at the file's step and at finer
    steps (speed is not converged in the step for stick-slip contact), an
    extrapolated speed, the spread, and the speed at half and twice the contact
@@ -169,8 +169,12 @@ class RunMeasure:
     tips : tuple[TipContact, ...]
     standard_error_m_s : float  [m/s]  of the mean speed over whole revolutions
                                        (:func:`run_periods`; 0 for :func:`run_model`)
+    margin_m_s : float  [m/s]          95 % confidence half-width of that mean
+                                       (Student t, :func:`_margin`; 0 for :func:`run_model`)
     periods : int                      whole revolutions measured (:func:`run_periods`)
     duration_s, settle_s : float  [s]  time simulated and discarded (:func:`run_periods`)
+    converged : bool                   the stopping rule was met, not the time cap
+                                       (:func:`run_periods`; False for :func:`run_model`)
     """
 
     timestep_s: float
@@ -188,6 +192,8 @@ class RunMeasure:
     periods: int = 0
     duration_s: float = 0.0
     settle_s: float = 0.0
+    margin_m_s: float = 0.0
+    converged: bool = False
 
 
 def _yaw(quat: np.ndarray) -> float:
@@ -341,9 +347,21 @@ MIN_PERIODS = 6
 #: Periods of the body mode (the body on its brushes) a converged run discards and
 #: at least measures: the start excites that mode, and it modulates the gait.
 BODY_PERIODS = 2
-#: A converged run stops once twice the standard error of its mean speed is below
-#: this fraction of the speed (or below :data:`~brushdesign.sim.compare.STANDSTILL`).
+#: A converged run stops once the 95 % confidence half-width of its mean speed is
+#: below this fraction of the speed (or below :data:`~brushdesign.sim.compare.STANDSTILL`).
 SPEED_TOLERANCE = 0.05
+#: Two-sided 95 % quantiles of Student's t (the 97.5 % point) for 1 to 30 degrees of
+#: freedom; beyond, the normal 1.96.  A table, so that no statistics package loads.
+T_975 = (
+    12.7062, 4.3027, 3.1824, 2.7764, 2.5706, 2.4469, 2.3646, 2.3060, 2.2622, 2.2281,
+    2.2010, 2.1788, 2.1604, 2.1448, 2.1314, 2.1199, 2.1098, 2.1009, 2.0930, 2.0860,
+    2.0796, 2.0739, 2.0687, 2.0639, 2.0595, 2.0555, 2.0518, 2.0484, 2.0452, 2.0423,
+)  # fmt: skip
+
+
+def t_quantile(dof: int) -> float:
+    """The 97.5 % quantile of Student's t with ``dof >= 1`` degrees of freedom."""
+    return T_975[dof - 1] if dof <= len(T_975) else 1.96
 
 
 def run_periods(
@@ -364,13 +382,16 @@ def run_periods(
     Those scatter from revolution to revolution (the tips stick and slip a little
     differently each time); their mean has the standard error ``std / sqrt(n)``, or
     more when the speed wanders slowly (the halves and thirds of the run disagree: a
-    drift left from the start-up or a slow rocking; see :func:`_standard_error`).
+    drift left from the start-up or a slow rocking; see :func:`_margin`).
     The run stops once it has measured ``MIN_PERIODS`` revolutions (and
-    ``BODY_PERIODS`` body-mode periods) and twice that standard error is within
-    ``tolerance`` of the mean speed (or below the standstill speed), or when
-    ``max_duration`` is reached; it covers at least two revolutions past the
-    start-up whatever ``max_duration``.  The measure carries the standard error, the
-    revolutions measured and the time simulated and discarded.
+    ``BODY_PERIODS`` body-mode periods) and the 95 % confidence half-width of the
+    mean (each estimate's error times Student's t for its degrees of freedom) is
+    within ``tolerance`` of the mean speed (or below the standstill speed), or at
+    the time cap: ``max_duration``, or the start-up and those fewest revolutions if
+    they take longer (a slow motor), so that the error always comes from at least
+    ``MIN_PERIODS`` revolutions.  The measure carries the standard error, the
+    half-width, the revolutions measured, the time simulated and discarded, and
+    whether the rule was met (``converged``) or the cap stopped the run.
 
     Raises
     ------
@@ -390,12 +411,12 @@ def run_periods(
     body = 2 * math.pi / model.body_mode / period  # body-mode period in revolutions
     start = max(START_PERIODS, math.ceil(BODY_PERIODS * body))
     least = max(MIN_PERIODS, math.ceil(BODY_PERIODS * body))
-    limit = max(int(round(max_duration / dt)), boundary(start + 2))
+    limit = max(int(round(max_duration / dt)), boundary(start + least))
     first = boundary(start)
     mujoco.mj_step(m, d, nstep=first)
     x0 = d.xpos[robot].copy()
     tally = _Tally(m, d, ids)
-    done, x_prev, speeds = first, float(x0[0]), []
+    done, x_prev, speeds, converged = first, float(x0[0]), [], False
     p = start
     while boundary(p + 1) <= limit:
         for j in range(1, SAMPLES_PER_REVOLUTION + 1):
@@ -409,10 +430,11 @@ def run_periods(
         speeds.append((x - x_prev) / ((boundary(p) - boundary(p - 1)) * dt))
         x_prev = x
         if len(speeds) >= least and _converged(speeds, tolerance, STANDSTILL):
+            converged = True
             break
     _check(m, d, f"the run at step {dt:g} s")
     span = (done - first) * dt
-    error = _standard_error(speeds)
+    error, margin = _margin(speeds)
     return tally.measure(
         model,
         d.xpos[robot] - x0,
@@ -422,32 +444,40 @@ def run_periods(
         periods=len(speeds),
         duration_s=float(done * dt),
         settle_s=float(first * dt),
+        margin_m_s=float(margin),
+        converged=converged,
     )
 
 
-def _standard_error(speeds: list[float]) -> float:
-    """Standard error of the mean revolution speed, allowing for slow wander.
+def _margin(speeds: list[float]) -> tuple[float, float]:
+    """Standard error and 95 % confidence half-width of the mean revolution speed.
 
     Successive revolutions are not independent when the body rocks slowly on its
-    brushes, so beside ``std / sqrt(n)`` of the revolutions the estimate takes the
-    scatter of the means of the halves and of the thirds of the run (batch means,
-    ``std(batch means) / sqrt(batches)``), whichever is largest.
+    brushes, so beside ``std / sqrt(n)`` of the revolutions (``n - 1`` degrees of
+    freedom) the estimate takes the scatter of the means of the halves and of the
+    thirds of the run (batch means, ``std(batch means) / sqrt(batches)``, with
+    ``batches - 1`` degrees of freedom).  Each error is scaled by Student's t for its
+    degrees of freedom (:func:`t_quantile`): few batches say little about the
+    scatter.  Returns the largest error and the largest half-width.
     """
     n = len(speeds)
     values = np.asarray(speeds, dtype=float)
-    errors = [float(np.std(values, ddof=1) / math.sqrt(n))]
+    error = float(np.std(values, ddof=1) / math.sqrt(n))
+    errors, margins = [error], [t_quantile(n - 1) * error]
     for batches in (2, 3):
         size = n // batches
         if size >= 2:
             means = values[: size * batches].reshape(batches, size).mean(axis=1)
-            errors.append(float(np.std(means, ddof=1) / math.sqrt(batches)))
-    return max(errors)
+            error = float(np.std(means, ddof=1) / math.sqrt(batches))
+            errors.append(error)
+            margins.append(t_quantile(batches - 1) * error)
+    return max(errors), max(margins)
 
 
 def _converged(speeds: list[float], tolerance: float, standstill: float) -> bool:
-    """Twice the standard error within the tolerance of the mean speed."""
-    mean, error = float(np.mean(speeds)), _standard_error(speeds)
-    return 2.0 * error <= max(tolerance * abs(mean), standstill)
+    """The 95 % half-width within the tolerance of the mean speed."""
+    mean, (_, margin) = float(np.mean(speeds)), _margin(speeds)
+    return margin <= max(tolerance * abs(mean), standstill)
 
 
 def extrapolate(timesteps: list[float], speeds: list[float]) -> tuple[float, str]:
@@ -521,8 +551,10 @@ class SimulationResult:
     band they span (the uncertainty of the engine's number).  A converged run
     (``simulate(..., converge=True)``, as ``optimize`` makes) measures whole motor
     revolutions; each study point then also holds ``standard_error_m_s``,
-    ``periods`` and ``duration_s``, the band spans twice each standard error, and
-    ``duration_s`` / ``settle_s`` are the time the file's step simulated and discarded.
+    ``margin_m_s`` (the 95 % half-width), ``periods``, ``duration_s`` and
+    ``converged`` (False: the time cap stopped the run first), the band spans each
+    half-width, and ``duration_s`` / ``settle_s`` are the time the file's step
+    simulated and discarded.
     """
 
     name: str
@@ -595,8 +627,10 @@ def _study_point(run: RunMeasure, converged: bool) -> dict:
     if converged:
         point.update(
             standard_error_m_s=run.standard_error_m_s,
+            margin_m_s=run.margin_m_s,
             periods=run.periods,
             duration_s=run.duration_s,
+            converged=run.converged,
         )
     return point
 
@@ -626,9 +660,10 @@ def simulate(
     mjcf_path : str               the file simulated (recorded in the result)
     model, keyframe : optional    reuse an already built and settled model
     converge : bool               measure whole motor revolutions until the mean speed
-        has converged (:func:`run_periods`, ``duration`` the longest run, ``settle_s``
-        not used); each speed of the study then carries its standard error and the
-        revolutions it averages, and the band spans twice those errors too.  Without
+        has converged (:func:`run_periods`, ``duration`` the time cap, ``settle_s``
+        not used); each speed of the study then carries its standard error, 95 %
+        half-width, the revolutions it averages and whether it converged, and the
+        band spans those half-widths too.  Without
         it, every run lasts ``duration`` and discards ``settle_s``.
 
     Raises
@@ -662,8 +697,8 @@ def simulate(
     steps = [r.timestep_s for r in runs]
     speeds = [r.velocity_m_s for r in runs]
     extrapolated, how = extrapolate(steps, speeds)
-    reach = [r.velocity_m_s - 2.0 * r.standard_error_m_s for r in runs]
-    reach += [r.velocity_m_s + 2.0 * r.standard_error_m_s for r in runs]
+    reach = [r.velocity_m_s - r.margin_m_s for r in runs]
+    reach += [r.velocity_m_s + r.margin_m_s for r in runs]
     band = (min(speeds + reach + [extrapolated]), max(speeds + reach + [extrapolated]))
     contact = []
     if contact_study:

@@ -72,6 +72,10 @@ def test_round_trip():
         (lambda d: d["timestep_study"][1].pop("timestep_s"), "timestep_study[1].timestep_s"),
         (lambda d: d["fast_model"].__setitem__("model", 3), "fast_model.model: has the wrong"),
         (lambda d: d.__setitem__("format", 2), "format: is 2"),
+        (
+            lambda d: d["timestep_study"][0].__setitem__("converged", "no"),
+            "timestep_study[0].converged: has the wrong type",
+        ),
     ],
 )
 def test_reader_names_what_is_wrong(damage, named):
@@ -79,3 +83,33 @@ def test_reader_names_what_is_wrong(damage, named):
     damage(data)
     with pytest.raises(DesignFileError, match=re.escape(named)):
         read_simulation(data)
+
+
+def _with_converged(*flags: bool) -> dict:
+    data = json.loads(dumps_json(_result().to_json()))
+    for point, flag in zip(data["timestep_study"], flags, strict=True):
+        point.update(standard_error_m_s=1e-5, margin_m_s=3e-5, periods=6, duration_s=0.3)
+        point["converged"] = flag
+    return data
+
+
+@pytest.mark.parametrize(
+    ("flags", "expected"), [((True, True), True), ((True, False), False), ((False, False), False)]
+)
+def test_converged_key_is_read(flags, expected):
+    """A converged run's study points carry ``converged``; the file is converged only
+    when every point is, and a fixed-window run (no key) reads as None."""
+    assert read_simulation(_with_converged(*flags)).converged is expected
+    assert read_simulation(json.loads(dumps_json(_result().to_json()))).converged is None
+
+
+def test_report_notes_a_run_that_did_not_converge(tmp_path):
+    """The report's simulation section says when the time cap stopped the run."""
+    from brushdesign.report.simulation import simulation_context
+
+    rows = {}
+    for flags in ((True, True), (True, False)):
+        (tmp_path / "simulation.json").write_text(dumps_json(_with_converged(*flags)))
+        rows[flags] = dict(simulation_context(tmp_path / "design.json")["rows"])
+    assert "not converged" not in rows[(True, True)]
+    assert "time cap" in rows[(True, False)]["not converged"]

@@ -16,10 +16,17 @@ from brushdesign.sim.run import (
     run_periods,
     settled_mjcf,
     simulate,
+    t_quantile,
 )
+from brushdesign.spec import Design
+from brushdesign.spec.loader import parse_spec
+
+from .conftest import STRONG
 
 #: Revolutions of the long reference run.
 LONG_REVOLUTIONS = 60
+#: Start-up revolutions the long reference run discards (its own choice, fixed here).
+REFERENCE_START = 3
 
 
 def long_run(xml: str, revolutions: int) -> dict[str, float]:
@@ -27,7 +34,7 @@ def long_run(xml: str, revolutions: int) -> dict[str, float]:
     plain MuJoCo on the file.
 
     Reset to key 'run', step to each revolution's nearest step, and average the
-    revolutions' speeds after the first ``START_PERIODS`` (twice the error of batch
+    revolutions' speeds after the first ``REFERENCE_START`` (twice the error of batch
     means of five revolutions, so a slow wander counts); 32 times a revolution, count
     each tip pressed on the floor (normal force > 0), sticking (tangential force
     inside 95 % of the Coulomb cone), and the samples with no tip on the floor.
@@ -45,7 +52,7 @@ def long_run(xml: str, revolutions: int) -> dict[str, float]:
             target = round((p - 1 + j / 32) * period / dt)
             mujoco.mj_step(m, d, nstep=target - done)
             done = target
-            if p <= START_PERIODS:
+            if p <= REFERENCE_START:
                 continue
             pressed = set()
             for i in range(d.ncon):
@@ -60,7 +67,7 @@ def long_run(xml: str, revolutions: int) -> dict[str, float]:
             touch += len(pressed)
             airborne += not pressed
         xs.append(float(d.xpos[1][0]))
-    speeds = np.diff(xs)[START_PERIODS:] / period
+    speeds = np.diff(xs)[REFERENCE_START:] / period
     batches = speeds[: len(speeds) // 5 * 5].reshape(-1, 5).mean(axis=1)
     return {
         "velocity_m_s": float(speeds.mean()),
@@ -102,8 +109,9 @@ def test_a_loose_tolerance_stops_early_and_none_runs_to_the_end(strong):
 
 
 def test_converged_simulation_reports_its_errors(strong_design, strong):
-    """Reference: the band's definition; it spans every study speed and twice its
-    error, and simulation.json keeps its layout (the strict reader takes it)."""
+    """Reference: the band's definition; it spans every study speed and its 95 %
+    half-width (at least twice its error), and simulation.json keeps its layout (the
+    strict reader takes it, with the added ``converged`` flag)."""
     model, keyframe, _ = strong
     result = simulate(
         strong_design,
@@ -117,12 +125,45 @@ def test_converged_simulation_reports_its_errors(strong_design, strong):
     out = result.to_json()
     low, high = out["velocity_range_m_s"]
     for point in out["timestep_study"]:
-        error = point["standard_error_m_s"]
-        assert low <= point["velocity_m_s"] - 2 * error
-        assert point["velocity_m_s"] + 2 * error <= high
-        assert point["periods"] >= 2
+        margin = point["margin_m_s"]
+        assert margin >= 1.96 * point["standard_error_m_s"]
+        assert low <= point["velocity_m_s"] - margin
+        assert point["velocity_m_s"] + margin <= high
+        assert point["periods"] >= MIN_PERIODS
+        assert isinstance(point["converged"], bool)
     assert out["duration_s"] == result.timestep_study[0]["duration_s"]
-    assert read_simulation(out).velocity == out["velocity_m_s"]
+    read = read_simulation(out)
+    assert read.velocity == out["velocity_m_s"]
+    assert read.converged is all(p["converged"] for p in out["timestep_study"])
+
+
+def test_t_quantiles_match_scipy():
+    """Reference: scipy.stats.t.ppf(0.975, dof) (the table is to 4 decimals), and the
+    normal 1.96 beyond 30 degrees of freedom."""
+    from scipy.stats import t
+
+    for dof in range(1, 31):
+        assert t_quantile(dof) == pytest.approx(t.ppf(0.975, dof), abs=6e-5)
+    assert t_quantile(31) == 1.96 and t_quantile(500) == 1.96
+
+
+def test_a_slow_motor_still_measures_the_fewest_revolutions():
+    """Reference: the run's definition against its clock.  At 70 rad/s a revolution
+    lasts 90 ms, so a 0.4 s cap would end before the start-up and the fewest
+    revolutions (9 x 90 ms = 0.81 s): the run goes on to them anyway, and a run the
+    cap stopped (no tolerance can be met) says it did not converge, one that met its
+    rule says it did."""
+    design = Design.from_spec(parse_spec(STRONG.replace("speed: 1000 rad/s", "speed: 70 rad/s")))
+    model, keyframe, _ = settled_mjcf(design)
+    assert model.motor_speed == pytest.approx(70.0)
+    period = 2 * math.pi / model.motor_speed
+    run = run_periods(model, keyframe, 0.4, tolerance=0.0)
+    assert run.periods >= MIN_PERIODS
+    assert run.duration_s >= (START_PERIODS + MIN_PERIODS) * period - run.timestep_s > 0.4
+    assert run.converged is False
+    assert run.margin_m_s >= 1.96 * run.standard_error_m_s > 0.0
+    loose = run_periods(model, keyframe, 0.4, tolerance=1e6)  # any scatter meets it
+    assert loose.converged is True and loose.periods == run.periods == MIN_PERIODS
 
 
 @pytest.mark.slow
