@@ -265,8 +265,8 @@ OPTIMIZE_STUDY = (1, 2)
 def second_opinion_files(spec, mjcf: bool = True, run: bool = True) -> dict[str, tuple[str, str]]:
     """The MJCF and one short simulation of a fixed spec, as file texts by name.
 
-    Used by ``optimize`` (whole motor revolutions until the mean speed has converged,
-    0.4 simulated seconds unless a slow motor needs longer for six revolutions, at the
+    Used by ``optimize`` (whole motor revolutions until the mean speed has converged or
+    0.4 simulated seconds have passed, longer when six revolutions take longer, at the
     file's step and its half, no contact study: about a second of wall time), which
     writes them after ``design.json``.  A run MuJoCo flags as unstable is reported on
     stderr and gives no ``simulation.json``.
