@@ -96,6 +96,9 @@ class ContactFilter:
     Keeps one Verlet neighbour list from step to step; commands pass unchanged.
     """
 
+    #: :meth:`commands` returns its input (the stepper may skip the call)
+    passes_commands = True
+
     def __init__(self, context: FilterContext) -> None:
         from brushdesign.swarm.contacts import contact_neighbours
 

@@ -109,6 +109,35 @@ def _advance(axles, headings, sides, commands, gains, decay, mean_factor, track,
         headings[i] = (headings[i] + turn + math.pi) % two_pi - math.pi
 
 
+def _move(
+    points,
+    headings,
+    centroids,
+    gain,
+    cap,
+    lookahead,
+    track,
+    turn_distance,
+    turn,
+    axles,
+    sides,
+    gains,
+    decay,
+    mean_factor,
+    dt,
+):
+    """:func:`_commands` then :func:`_advance` in one call, for a filter that passes the
+    commands unchanged.  Returns new ``(axles, headings, sides)``; the inputs are kept."""
+    n = len(headings)
+    commands = np.empty((n, 2))
+    _commands(
+        points, headings, centroids, gain, cap, lookahead, track, turn_distance, commands, turn
+    )
+    moved, turned, followed = axles.copy(), headings.copy(), sides.copy()
+    _advance(moved, turned, followed, commands, gains, decay, mean_factor, track, dt)
+    return moved, turned, followed
+
+
 def _contact_passes(
     positions,
     pairs,
@@ -242,7 +271,7 @@ def _count_within(positions, pairs, distance2):
 
 
 def kernels():
-    """``(points, commands, advance, contact_passes, count_within)`` compiled, or None.
+    """``(points, commands, advance, contact_passes, count_within, move)`` compiled, or None.
 
     The cells' kernels are in :mod:`brushdesign.swarm.mesh_kernels`."""
     global _KERNELS, _TRIED
@@ -252,17 +281,15 @@ def kernels():
             import numba
         except ImportError:  # pragma: no cover - numba is a dependency
             return None
-        jit = numba.njit(cache=True, nogil=True)
-        global _count_within  # called by _contact_passes: the compiled one
-        _count_within = jit(_count_within)
-        _KERNELS = tuple(
-            jit(f) if f is not _count_within else f
-            for f in (
-                _points,
-                _commands,
-                _advance,
-                _contact_passes,
-                _count_within,
-            )
+        jit = numba.njit(cache=True, nogil=True, error_model="numpy")
+        global _count_within, _commands, _advance  # called by other kernels: the compiled ones
+        _count_within, _commands, _advance = (jit(f) for f in (_count_within, _commands, _advance))
+        _KERNELS = (
+            jit(_points),
+            _commands,
+            _advance,
+            jit(_contact_passes),
+            _count_within,
+            jit(_move),
         )
     return _KERNELS

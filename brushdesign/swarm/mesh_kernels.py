@@ -571,8 +571,10 @@ def mesh_kernels():
             import numba
         except ImportError:  # pragma: no cover - numba is a dependency
             return None
-        jit = numba.njit(cache=True, nogil=True)
-        inline = numba.njit(cache=True, nogil=True, inline="always")  # per edge or corner
+        jit = numba.njit(cache=True, nogil=True, error_model="numpy")
+        inline = numba.njit(
+            cache=True, nogil=True, error_model="numpy", inline="always"
+        )  # per edge or corner
         global _augmented, _in_circle, _edge_test, _first_scan, _flip, _rescan
         global _fan_key, _updated_fans, _cells, _block_sum, _pairwise_sum, _uniform_moments
         _in_circle, _edge_test, _fan_key = (inline(f) for f in (_in_circle, _edge_test, _fan_key))

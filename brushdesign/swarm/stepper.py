@@ -523,6 +523,13 @@ class SwarmStepper:
         self.filter = filter_entry(config.safety_filter).factory(context)
         self.tracker = CellTracker(config.width, config.height, fused=fused)
         self._turn: tuple[np.ndarray, np.ndarray] | None = None
+        #: the filter hands the coverage law's commands on unchanged (one compiled move call)
+        self._passes_commands = bool(getattr(self.filter, "passes_commands", False))
+        gains = config.speed_gains if config.speed_gains is not None else ()
+        self._gains = np.asarray(gains, float)
+        tau = limits.time_constant
+        self._decay = math.exp(-dt / tau) if tau > 0 else 0.0
+        self._mean_factor = tau / dt * (1.0 - self._decay) if tau > 0 else 0.0
 
     def points(self, axles: np.ndarray, headings: np.ndarray) -> np.ndarray:
         """The coverage points (n, 2) [m]: :func:`points_ahead`."""
@@ -580,6 +587,28 @@ class SwarmStepper:
         assert self.kernels is not None  # only called with the kernels
         commands_kernel, advance_kernel = self.kernels[1], self.kernels[2]
         config, limits = self.config, self.limits
+        known = self._turn
+        if self._passes_commands and known is not None and known[0] is headings:
+            # commands and move in one compiled call: the filter leaves the commands as they are
+            axles, headings, sides = self.kernels[5](
+                points,
+                headings,
+                centroids,
+                config.gain,
+                limits.side_speed_max,
+                self.lookahead,
+                limits.track_width,
+                config.centroid_tolerance,
+                known[1],
+                axles,
+                sides,
+                self._gains,
+                self._decay,
+                self._mean_factor,
+                self.dt,
+            )
+            axles, contacts, collisions = self.filter.positions(axles)
+            return axles, headings, sides, contacts, collisions
         commands = np.empty((len(headings), 2))
         known = self._turn
         turn = known[1] if known is not None and known[0] is headings else _NO_TURN
