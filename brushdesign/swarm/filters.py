@@ -96,8 +96,11 @@ class ContactFilter:
     Keeps one Verlet neighbour list from step to step; commands pass unchanged.
     """
 
-    #: :meth:`commands` returns its input (the stepper may skip the call)
-    passes_commands = True
+    @property
+    def passes_commands(self) -> bool:
+        """Whether :meth:`commands` returns its input (the stepper may then skip the call);
+        False in a subclass that overrides it."""
+        return type(self).commands is ContactFilter.commands
 
     def __init__(self, context: FilterContext) -> None:
         from brushdesign.swarm.contacts import contact_neighbours
