@@ -97,3 +97,42 @@ def test_fused_step_matches_the_numpy_step(diffdrive_design, limits, gains):
             np.testing.assert_allclose(fused, reference, rtol=0.0, atol=1e-12)
     assert touching[0] == touching[1]
     assert np.max(np.abs(states[0][0] - axles)) > 0.01  # the robots did move
+
+
+def test_one_call_move_is_commands_then_advance(limits):
+    """Reference: the commands kernel then the numpy motor lag and arc
+    (:func:`~brushdesign.swarm.stepper.advance`), the two passes the one call replaces."""
+    from brushdesign.swarm.stepper import advance
+
+    rng = np.random.default_rng(8)
+    n = 400
+    axles = rng.uniform(0.0, 1.0, size=(n, 2))
+    headings = rng.uniform(-np.pi, np.pi, size=n)
+    sides = rng.uniform(0.0, limits.side_speed_max, size=(n, 2))
+    centroids = axles + rng.normal(scale=0.05, size=(n, 2))
+    lookahead, dt = 0.3 * limits.track_width, 0.05
+    turn = np.column_stack([np.cos(headings), np.sin(headings)])
+    shape = (1.0, limits.side_speed_max, lookahead, limits.track_width, 0.01)
+    commands = np.empty((n, 2))
+    kernels()[1](axles, headings, centroids, *shape, commands, turn)
+    expected = advance(axles, headings, sides, commands, limits, dt)
+    tau = limits.time_constant
+    decay = np.exp(-dt / tau)
+    kept = axles.copy(), headings.copy(), sides.copy()
+    got = kernels()[5](
+        axles,
+        headings,
+        centroids,
+        *shape,
+        turn,
+        axles,
+        sides,
+        np.empty(0),
+        decay,
+        tau / dt * (1.0 - decay),
+        dt,
+    )
+    for value, reference in zip(got, expected, strict=True):
+        np.testing.assert_allclose(value, reference, rtol=0.0, atol=1e-12)
+    for value, before in zip((axles, headings, sides), kept, strict=True):
+        np.testing.assert_array_equal(value, before)  # the inputs are kept
