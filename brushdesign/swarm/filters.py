@@ -96,6 +96,12 @@ class ContactFilter:
     Keeps one Verlet neighbour list from step to step; commands pass unchanged.
     """
 
+    @property
+    def passes_commands(self) -> bool:
+        """Whether :meth:`commands` returns its input (the stepper may then skip the call);
+        False in a subclass that overrides it."""
+        return type(self).commands is ContactFilter.commands
+
     def __init__(self, context: FilterContext) -> None:
         from brushdesign.swarm.contacts import contact_neighbours
 
