@@ -33,6 +33,9 @@ class NeighbourList:
         self.builds = 0
         self._anchor: np.ndarray | None = None
         self._pairs = np.empty((0, 2), dtype=np.intp)
+        #: Per-list data a user derives from the pairs (the compiled contact passes
+        #: keep each robot's pairs here); cleared at every rebuild.
+        self.derived: tuple[np.ndarray, ...] | None = None
 
     @property
     def anchor(self) -> np.ndarray | None:
@@ -58,6 +61,7 @@ class NeighbourList:
             .astype(np.intp)
         )
         self.builds += 1
+        self.derived = None
         return self._pairs
 
     @property

@@ -134,7 +134,7 @@ def _fused_contacts(compiled, neighbours, axles, c: FilterContext) -> tuple[np.n
     rebuilt here (KD-tree) and the passes go on from where they stopped, as the
     numpy loop does.
     """
-    passes, count_within = compiled[3], compiled[4]
+    count_within, incidence, passes = compiled[4], compiled[6], compiled[7]
     low, high = np.array([c.radius, c.radius]), np.array([c.width, c.height]) - c.radius
     positions = np.array(axles, dtype=float)
     anchor = neighbours.anchor
@@ -146,9 +146,14 @@ def _fused_contacts(compiled, neighbours, axles, c: FilterContext) -> tuple[np.n
     half_skin2 = (0.5 * neighbours.skin) ** 2
     start, contacts = 0, -1
     while True:
+        kept = neighbours.derived  # each robot's pairs, built once per list
+        if kept is None or len(kept[0]) != len(positions) + 1:
+            kept = neighbours.derived = incidence(len(positions), neighbours.pairs)
         start, first, done, collisions = passes(
             positions,
             neighbours.pairs,
+            kept[0],
+            kept[1],
             neighbours.anchor,
             half_skin2,
             reach2,

@@ -138,6 +138,25 @@ def _move(
     return moved, turned, followed
 
 
+def _incidence(n, pairs):
+    """The pairs of each robot, in the list's order: ``(first (n + 1,), incident (2 m,))``;
+    robot ``i``'s pairs are ``incident[first[i]:first[i + 1]]``."""
+    m = len(pairs)
+    first = np.zeros(n + 1, np.intp)
+    for p in range(m):
+        first[pairs[p, 0] + 1] += 1
+        first[pairs[p, 1] + 1] += 1
+    for i in range(n):
+        first[i + 1] += first[i]
+    incident = np.empty(2 * m, np.intp)
+    fill = first[:n].copy()
+    for p in range(m):
+        for i in (pairs[p, 0], pairs[p, 1]):
+            incident[fill[i]] = p
+            fill[i] += 1
+    return first, incident
+
+
 def _contact_passes(
     positions,
     pairs,
@@ -153,7 +172,48 @@ def _contact_passes(
     stop,
     overlap2,
 ):
+    """:func:`_incident_passes` with the pairs of each robot built from ``pairs`` now."""
+    first, incident = _incidence(len(positions), pairs)
+    return _incident_passes(
+        positions,
+        pairs,
+        first,
+        incident,
+        anchor,
+        half_skin2,
+        reach2,
+        radius,
+        low_x,
+        low_y,
+        high_x,
+        high_y,
+        start,
+        stop,
+        overlap2,
+    )
+
+
+def _incident_passes(
+    positions,
+    pairs,
+    first,
+    incident,
+    anchor,
+    half_skin2,
+    reach2,
+    radius,
+    low_x,
+    low_y,
+    high_x,
+    high_y,
+    start,
+    stop,
+    overlap2,
+):
     """Passes ``start``.. of :func:`~brushdesign.swarm.contacts.resolve_contacts` in place.
+
+    ``first`` and ``incident`` are the pairs of each robot (:func:`_incidence` of
+    ``pairs``), kept with the neighbour list and rebuilt only when it is.
 
     The positions are first clipped inside the walls (as ``resolve_contacts`` does
     before its passes).  Returns ``(pass reached, contacts of the first pass or -1,
@@ -174,18 +234,6 @@ def _contact_passes(
         positions[i, 1] = min(max(positions[i, 1], low_y), high_y)
     plus = np.zeros((n, 2))
     minus = np.zeros((n, 2))
-    first = np.zeros(n + 1, np.intp)  # the pairs of each robot, in the list's order
-    for p in range(m):
-        first[pairs[p, 0] + 1] += 1
-        first[pairs[p, 1] + 1] += 1
-    for i in range(n):
-        first[i + 1] += first[i]
-    incident = np.empty(2 * m, np.intp)
-    fill = first[:n].copy()
-    for p in range(m):
-        for i in (pairs[p, 0], pairs[p, 1]):
-            incident[fill[i]] = p
-            fill[i] += 1
     far = np.empty(n, np.bool_)  # moved half the skin since the list was built
     far_count = 0
     for i in range(n):
@@ -271,7 +319,8 @@ def _count_within(positions, pairs, distance2):
 
 
 def kernels():
-    """``(points, commands, advance, contact_passes, count_within, move)`` compiled, or None.
+    """``(points, commands, advance, contact_passes, count_within, move, incidence,
+    incident_passes)`` compiled, or None.
 
     The cells' kernels are in :mod:`brushdesign.swarm.mesh_kernels`."""
     global _KERNELS, _TRIED
@@ -283,7 +332,9 @@ def kernels():
             return None
         jit = numba.njit(cache=True, nogil=True, error_model="numpy")
         global _count_within, _commands, _advance  # called by other kernels: the compiled ones
+        global _incidence, _incident_passes
         _count_within, _commands, _advance = (jit(f) for f in (_count_within, _commands, _advance))
+        _incidence, _incident_passes = jit(_incidence), jit(_incident_passes)
         _KERNELS = (
             jit(_points),
             _commands,
@@ -291,5 +342,7 @@ def kernels():
             jit(_contact_passes),
             _count_within,
             jit(_move),
+            _incidence,
+            _incident_passes,
         )
     return _KERNELS
