@@ -135,11 +135,12 @@ def _fused_contacts(compiled, neighbours, axles, c: FilterContext) -> tuple[np.n
     numpy loop does.
     """
     count_within, incidence, passes = compiled[4], compiled[6], compiled[7]
-    low, high = np.array([c.radius, c.radius]), np.array([c.width, c.height]) - c.radius
+    low_x = low_y = float(c.radius)
+    high_x, high_y = float(c.width) - c.radius, float(c.height) - c.radius
     positions = np.array(axles, dtype=float)
     anchor = neighbours.anchor
     if anchor is None or len(anchor) != len(positions):
-        positions = np.clip(positions, low, high)
+        positions = np.clip(positions, [low_x, low_y], [high_x, high_y])
         neighbours.rebuild(positions)
     reach2 = (2 * c.radius * (1 - 1e-12)) ** 2
     overlap2 = (2 * c.radius - c.contact_tolerance) ** 2
@@ -158,10 +159,10 @@ def _fused_contacts(compiled, neighbours, axles, c: FilterContext) -> tuple[np.n
             half_skin2,
             reach2,
             c.radius,
-            low[0],
-            low[1],
-            high[0],
-            high[1],
+            low_x,
+            low_y,
+            high_x,
+            high_y,
             start,
             50,
             overlap2,
