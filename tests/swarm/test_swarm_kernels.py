@@ -69,6 +69,36 @@ def test_contact_passes_match_the_projection_with_rebuilds():
     np.testing.assert_allclose(moved, expected, rtol=0.0, atol=1e-12)
 
 
+def test_pairs_of_each_robot_kept_with_the_list():
+    """Each robot's pairs against a brute-force scan of the pair list (``np.nonzero``
+    per robot); the kept table is built once per list and cleared by a rebuild, and
+    the filter's moves over two calls match the numpy projection run the same way."""
+    rng = np.random.default_rng(11)
+    context = FilterContext(0.02, 0.5, 0.4, 1e-3, 0.01, 0.04, 0.05, 0.05)
+    axles = rng.uniform([0.05, 0.05], [0.45, 0.35], size=(80, 2))
+    fused = ContactFilter(context)
+    reference = contact_neighbours(0.02)
+    pairs = reference.rebuild(axles)
+    first, incident = kernels()[6](len(axles), pairs)
+    assert len(pairs) > 20
+    for robot in range(len(axles)):
+        expected = np.nonzero((pairs[:, 0] == robot) | (pairs[:, 1] == robot))[0]
+        np.testing.assert_array_equal(incident[first[robot] : first[robot + 1]], expected)
+    for _ in range(2):
+        moved, contacts, _ = fused.positions(axles)
+        kept = fused.neighbours.derived
+        assert kept is not None
+        np.testing.assert_array_equal(kept[1], kernels()[6](len(axles), fused.neighbours.pairs)[1])
+        expected_moved, expected_contacts = resolve_contacts(
+            axles, 0.02, 0.5, 0.4, neighbours=reference
+        )
+        assert contacts == expected_contacts > 0
+        np.testing.assert_allclose(moved, expected_moved, rtol=0.0, atol=1e-12)
+        axles = moved + rng.normal(0.0, 1e-3, moved.shape)
+    fused.neighbours.rebuild(axles)
+    assert fused.neighbours.derived is None
+
+
 @pytest.mark.parametrize("gains", [False, True])
 def test_fused_step_matches_the_numpy_step(diffdrive_design, limits, gains):
     """Forty steps of 300 robots (per-robot speed gains or none), step by step."""
