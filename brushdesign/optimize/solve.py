@@ -459,6 +459,21 @@ NEWTON_TOLERANCE = 1e-11
 _KKT_FUNCTIONS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
+def _lagrangian(problem: DesignProblem) -> tuple:
+    """``(w, p, lam_g, f, g, L, grad_w L)``: the symbols and Lagrangian of the problem's NLP.
+
+    Built from the solver's oracle, so the same expressions and exact derivatives as
+    IPOPT; shared by :func:`kkt_function` and :func:`newton_functions`.
+    """
+    oracle = problem.solver.oracle()
+    w = casadi.SX.sym("w", oracle.size1_in(0))
+    p = casadi.SX.sym("p", oracle.size1_in(1))
+    lam = casadi.SX.sym("lam_g", oracle.size1_out(1))
+    f, g = oracle(w, p)
+    lagrangian = f + casadi.dot(lam, g)
+    return w, p, lam, f, g, lagrangian, casadi.gradient(lagrangian, w)
+
+
 def kkt_function(problem: DesignProblem) -> casadi.Function:
     """``(w, p, lam_g) -> (f, g, grad_w L, hess_ww L, jac_w g, grad_p L)`` of the NLP.
 
@@ -470,13 +485,7 @@ def kkt_function(problem: DesignProblem) -> casadi.Function:
     oracle, so the same expressions and exact derivatives as IPOPT), built once.
     """
     if problem not in _KKT_FUNCTIONS:
-        oracle = problem.solver.oracle()
-        w = casadi.SX.sym("w", oracle.size1_in(0))
-        p = casadi.SX.sym("p", oracle.size1_in(1))
-        lam = casadi.SX.sym("lam_g", oracle.size1_out(1))
-        f, g = oracle(w, p)
-        lagrangian = f + casadi.dot(lam, g)
-        grad = casadi.gradient(lagrangian, w)
+        w, p, lam, f, g, lagrangian, grad = _lagrangian(problem)
         _KKT_FUNCTIONS[problem] = casadi.Function(
             "brushdesign_kkt",
             [w, p, lam],
@@ -533,13 +542,7 @@ def newton_functions(problem: DesignProblem) -> tuple[_Buffered, _Buffered]:
     :func:`kkt_function`, built once per problem.
     """
     if problem not in _NEWTON_FUNCTIONS:
-        oracle = problem.solver.oracle()
-        w = casadi.SX.sym("w", oracle.size1_in(0))
-        p = casadi.SX.sym("p", oracle.size1_in(1))
-        lam = casadi.SX.sym("lam_g", oracle.size1_out(1))
-        f, g = oracle(w, p)
-        lagrangian = f + casadi.dot(lam, g)
-        grad = casadi.gradient(lagrangian, w)
+        w, p, lam, f, g, lagrangian, grad = _lagrangian(problem)
         step = casadi.vertcat(
             f,
             g,

@@ -134,7 +134,7 @@ def _fused_contacts(compiled, neighbours, axles, c: FilterContext) -> tuple[np.n
     rebuilt here (KD-tree) and the passes go on from where they stopped, as the
     numpy loop does.
     """
-    count_within, incidence, passes = compiled[4], compiled[6], compiled[7]
+    count_within, incidence, passes = compiled[3], compiled[5], compiled[6]
     low_x = low_y = float(c.radius)
     high_x, high_y = float(c.width) - c.radius, float(c.height) - c.radius
     positions = np.array(axles, dtype=float)

@@ -157,42 +157,6 @@ def _incidence(n, pairs):
     return first, incident
 
 
-def _contact_passes(
-    positions,
-    pairs,
-    anchor,
-    half_skin2,
-    reach2,
-    radius,
-    low_x,
-    low_y,
-    high_x,
-    high_y,
-    start,
-    stop,
-    overlap2,
-):
-    """:func:`_incident_passes` with the pairs of each robot built from ``pairs`` now."""
-    first, incident = _incidence(len(positions), pairs)
-    return _incident_passes(
-        positions,
-        pairs,
-        first,
-        incident,
-        anchor,
-        half_skin2,
-        reach2,
-        radius,
-        low_x,
-        low_y,
-        high_x,
-        high_y,
-        start,
-        stop,
-        overlap2,
-    )
-
-
 def _incident_passes(
     positions,
     pairs,
@@ -319,8 +283,8 @@ def _count_within(positions, pairs, distance2):
 
 
 def kernels():
-    """``(points, commands, advance, contact_passes, count_within, move, incidence,
-    incident_passes)`` compiled, or None.
+    """``(points, commands, advance, count_within, move, incidence, incident_passes)``
+    compiled, or None.
 
     The cells' kernels are in :mod:`brushdesign.swarm.mesh_kernels`."""
     global _KERNELS, _TRIED
@@ -339,7 +303,6 @@ def kernels():
             jit(_points),
             _commands,
             _advance,
-            jit(_contact_passes),
             _count_within,
             jit(_move),
             _incidence,

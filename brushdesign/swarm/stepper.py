@@ -590,7 +590,7 @@ class SwarmStepper:
         known = self._turn
         if self._passes_commands and known is not None and known[0] is headings:
             # commands and move in one compiled call: the filter leaves the commands as they are
-            axles, headings, sides = self.kernels[5](
+            axles, headings, sides = self.kernels[4](
                 points,
                 headings,
                 centroids,

@@ -79,7 +79,7 @@ def test_pairs_of_each_robot_kept_with_the_list():
     fused = ContactFilter(context)
     reference = contact_neighbours(0.02)
     pairs = reference.rebuild(axles)
-    first, incident = kernels()[6](len(axles), pairs)
+    first, incident = kernels()[5](len(axles), pairs)
     assert len(pairs) > 20
     for robot in range(len(axles)):
         expected = np.nonzero((pairs[:, 0] == robot) | (pairs[:, 1] == robot))[0]
@@ -88,7 +88,7 @@ def test_pairs_of_each_robot_kept_with_the_list():
         moved, contacts, _ = fused.positions(axles)
         kept = fused.neighbours.derived
         assert kept is not None
-        np.testing.assert_array_equal(kept[1], kernels()[6](len(axles), fused.neighbours.pairs)[1])
+        np.testing.assert_array_equal(kept[1], kernels()[5](len(axles), fused.neighbours.pairs)[1])
         expected_moved, expected_contacts = resolve_contacts(
             axles, 0.02, 0.5, 0.4, neighbours=reference
         )
@@ -149,7 +149,7 @@ def test_one_call_move_is_commands_then_advance(limits):
     tau = limits.time_constant
     decay = np.exp(-dt / tau)
     kept = axles.copy(), headings.copy(), sides.copy()
-    got = kernels()[5](
+    got = kernels()[4](
         axles,
         headings,
         centroids,
