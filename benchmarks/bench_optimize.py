@@ -36,6 +36,7 @@ from brushdesign.spec import load_spec
 
 SPEC = Path(__file__).resolve().parents[1] / "specs" / "toothbrush-diffdrive.yaml"
 REPEATS = 7
+SPECS = sorted((Path(__file__).resolve().parents[1] / "specs").glob("*.yaml"))
 SWEEP = np.linspace(0.01, 0.08, 15)
 #: What makes a solve a solution for both solvers (the tool's own test, ``Solver.solve``).
 VIOLATION = 1e-6
@@ -131,6 +132,46 @@ def ipopt_profile(solver: Solver, starts: np.ndarray) -> tuple[list[int], float]
     return iterations, functions / total
 
 
+def bundled_optima(starts_count: int = DEFAULT_STARTS) -> tuple[int, int]:
+    """Both solvers' robust multi-start on every bundled spec: ``(SLSQP worse, compared)``.
+
+    A spec where neither solver reaches a successful solve is printed but not
+    compared.  "Worse" is a best objective higher than IPOPT's by more than 1e-6
+    (or no solution where IPOPT has one).
+    """
+    print("\nrobust multi-start on every bundled spec (same NLP, same starts, exact derivatives):")
+    worse = compared = 0
+    for path in SPECS:
+        spec = load_spec(path)
+        problem = DesignProblem(spec)
+        starts = starting_points(problem.n_free, starts_count)
+        p = problem.parameter_values(spec)
+        solver = Solver(problem, p, spec.target.resonance, float(resonance_tolerance(spec)))
+        ipopt_time, ipopt = timed(solver.best, ROBUST, starts)
+        nlp = SlsqpNlp(problem)
+        slsqp_time, slsqp = timed(nlp.best, solver, starts)
+        ipopt_f = ipopt.objective if ipopt is not None else None
+        slsqp_f = float(slsqp.fun) if slsqp is not None else None
+        verdict = "neither solves it"
+        if ipopt_f is not None or slsqp_f is not None:
+            compared += 1
+            if ipopt_f is None:
+                verdict = "only slsqp solves it"
+            elif slsqp_f is None or slsqp_f > ipopt_f + 1e-6:
+                worse += 1
+                verdict = "slsqp worse"
+            elif slsqp_f < ipopt_f - 1e-6:
+                verdict = "slsqp better"
+            else:
+                verdict = "same optimum"
+        show = lambda f: "none" if f is None else f"{f:.6f}"  # noqa: E731
+        print(
+            f"  {path.stem:22s} ipopt best {show(ipopt_f):>10s} in {ipopt_time * 1e3:7.1f} ms, "
+            f"slsqp best {show(slsqp_f):>10s} in {slsqp_time * 1e3:7.1f} ms: {verdict}"
+        )
+    return worse, compared
+
+
 def timed(function, *args):
     start = time.perf_counter()
     value = function(*args)
@@ -198,9 +239,11 @@ def main() -> None:
         f"designs/s, ratio ipopt/slsqp {ipopt_rate / slsqp_rate:.2f}"
     )
     agree = abs(ipopt_margin - slsqp_margin) <= 1e-4 * ipopt_margin
+    worse, compared = bundled_optima()
     print(
         f"RESULT optimize_slsqp_over_ipopt={ratio:.3g} sweep_ipopt_over_slsqp="
         f"{ipopt_rate / slsqp_rate:.3g} same_optimum={'yes' if agree else 'no'} "
+        f"slsqp_worse_specs={worse}/{compared} "
         f"met={'yes' if ratio >= 1.0 and agree else 'no'}"
     )
 

@@ -43,15 +43,21 @@ class _Clock:
 
     def __init__(self, name: str) -> None:
         self.name, self.function, self.seconds, self.calls = name, getattr(sweep, name), 0.0, 0
+        self.kept: list[float] = []  # CPU seconds of the calls that returned a point
 
     def __enter__(self) -> _Clock:
         def timed(*args, **kwargs):
             start = time.process_time()
+            out = None
             try:
-                return self.function(*args, **kwargs)
+                out = self.function(*args, **kwargs)
+                return out
             finally:
-                self.seconds += time.process_time() - start
+                spent = time.process_time() - start
+                self.seconds += spent
                 self.calls += 1
+                if out is not None and out[0] is not None:
+                    self.kept.append(spent)
 
         setattr(sweep, self.name, timed)
         return self
@@ -142,6 +148,17 @@ def main() -> None:
         f"({share[0]:.0f} %); continuing the branches (every point after the first of a "
         f"chunk, kept or not): {continued_clock.calls}, "
         f"{continued_clock.seconds * 1e3:.0f} ms CPU ({share[1]:.0f} %)"
+    )
+    per_full = full.seconds / max(full.calls, 1)
+    kept = continued_clock.kept
+    per_continued = sum(kept) / max(len(kept), 1)
+    print(
+        f"  budget at the goal: {1e3 / GOAL:.1f} ms CPU a point; a point with the "
+        f"multi-start costs {per_full * 1e3:.0f} ms, a continued point that is kept "
+        f"{per_continued * 1e3:.2f} ms; with the multi-start at the first point "
+        f"only, the rate would be at most "
+        f"{len(axis.values) / (per_full + (len(axis.values) - 1) * per_continued):.0f} "
+        "designs per CPU second"
     )
     print(f"independent 8-start solves on every 4th point: {cold_rate:8.1f} designs per CPU second")
     print(
