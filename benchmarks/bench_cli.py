@@ -9,7 +9,8 @@ child (user + system) and of wall time:
   ``python -c "import casadi, numpy, pint"`` (goal 1.5x).  It writes ``robot.xml``
   (MuJoCo settles the design for its keyframe) and runs the short MuJoCo simulation
   (``simulation.json``); the same with ``--no-simulate`` (robot.xml only) and with
-  ``--no-simulate --no-mjcf`` (no MuJoCo at all) is shown beside it;
+  ``--no-simulate --no-mjcf`` (no MuJoCo at all) is shown beside it (both ratios are
+  in the ``RESULT`` line, neither counts for ``met``);
 * the size of the self-contained report of that design with its parts (``cad
   --no-slice``, then ``report``; goal under 3.5 MB), and with ``--plotly shared``.
 
@@ -120,7 +121,7 @@ def measure() -> None:
             compare([*optimize, "--no-simulate"], imports),
             1.5,
         )
-        show(  # what is left without MuJoCo (neither robot.xml nor its settling)
+        no_mujoco_ratio = show(  # what is left without MuJoCo (neither robot.xml nor settling)
             "optimize --no-cad --no-report --no-simulate --no-mjcf",
             "import casadi, numpy, pint",
             compare([*optimize, "--no-simulate", "--no-mjcf"], imports),
@@ -134,7 +135,8 @@ def measure() -> None:
     met = help_ratio <= 1.3 and opt_ratio <= 1.5 and default < 3.5e6
     print(
         f"RESULT help_over_numpy={help_ratio:.3g} optimize_over_imports={opt_ratio:.3g} "
-        f"optimize_no_simulate_over_imports={nosim_ratio:.3g} report_mb={default / 1e6:.3g} "
+        f"optimize_no_simulate_over_imports={nosim_ratio:.3g} "
+        f"optimize_no_mujoco_over_imports={no_mujoco_ratio:.3g} report_mb={default / 1e6:.3g} "
         f"goal_help=1.3 goal_optimize=1.5 goal_report_mb=3.5 met={'yes' if met else 'no'}"
     )
 
