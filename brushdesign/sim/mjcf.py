@@ -22,9 +22,17 @@ The model
   inertia whose mode matches the first guided-pinned beam mode within 1 %) and a
   viscous damper with the material's damping ratio on that mode.  Only a small
   sphere at the tip touches the floor.
-* Motors: each eccentric rotating mass is a body on a hinge about the body's
-  ``y`` axis (the force turns in the vertical plane of travel), driven by a
-  velocity actuator at the motor speed.
+* Motors: each eccentric rotating mass is a body on a hinge about the motor's
+  axle, driven by a velocity actuator at the motor speed.  The axle lies as the
+  body's motor pocket holds the motor (:mod:`brushdesign.cad.bodies`,
+  :data:`MOTOR_AXES`): a cylinder motor along ``x``, so its force turns in the
+  vertical plane across the direction of travel (the vertical part is the force
+  of the fast model, the horizontal part pushes sideways); a coin motor lies
+  flat, axle vertical, so its force turns in the floor plane.  An axle across
+  the travel (``y``) would add a horizontal force along the travel that drives
+  the body's motion along the brush normal ``tan a`` times harder than the
+  vertical part (3.7 times at 75 deg); at the body-on-brush mode that lifts the
+  tips and the body hops towards the trailing tips, a robot no pocket builds.
 * Floor: a plane with the spec's Coulomb friction (``floor.friction``).
 """
 
@@ -57,6 +65,9 @@ MOTOR_TIME_CONSTANT = 1e-4
 ROTOR_ARMATURE = 1e-6
 #: Smallest tip sphere radius [m].
 MIN_TIP_RADIUS = 3e-4
+#: The motor's axle in the body frame, by ``motor.shape``, as the body's motor pocket
+#: holds it: a cylinder lies along the body (``x``), a coin lies flat (``z``).
+MOTOR_AXES = {"cylinder": (1.0, 0.0, 0.0), "coin": (0.0, 0.0, 1.0)}
 
 
 @dataclass(frozen=True)
@@ -100,7 +111,8 @@ class BrushLink:
 
 @dataclass(frozen=True)
 class Rotor:
-    """One eccentric rotating mass: ``mass`` at ``radius`` on a hinge at ``position``."""
+    """One eccentric rotating mass: ``mass`` at ``radius`` on a hinge at ``position``
+    turning about the unit vector ``axis`` (the motor's axle, body frame)."""
 
     name: str
     position: tuple[float, float, float]
@@ -108,6 +120,17 @@ class Rotor:
     radius: float
     speed: float
     gain: float
+    axis: tuple[float, float, float] = MOTOR_AXES["cylinder"]
+
+    @property
+    def offset(self) -> tuple[float, float, float]:
+        """Unit vector from the axle to the eccentric mass at angle 0 (across the axle)."""
+        ax, ay, az = self.axis
+        ref = (0.0, 0.0, 1.0) if abs(az) < 0.5 else (1.0, 0.0, 0.0)
+        dot = ax * ref[0] + ay * ref[1] + az * ref[2]
+        v = (ref[0] - dot * ax, ref[1] - dot * ay, ref[2] - dot * az)
+        norm = math.sqrt(sum(c * c for c in v))
+        return (v[0] / norm, v[1] / norm, v[2] / norm)
 
 
 @dataclass(frozen=True)
@@ -239,6 +262,16 @@ def robot_model(
     notes = [
         f"brush mode {natural:.4g} rad/s, body mode {body_mode:.4g} rad/s, motor {omega:.4g} rad/s"
     ]
+    axis = MOTOR_AXES[motor.shape]
+    notes.append(
+        f"motor axle along {'xyz'[axis.index(1.0)]} (a {motor.shape} motor as the body's "
+        "pocket holds it): "
+        + (
+            "the force turns in the vertical plane across the travel"
+            if motor.shape == "cylinder"
+            else "the force turns in the floor plane and has no vertical part"
+        )
+    )
     if sets > 1:
         notes.append(
             f"the {sets} motors start in phase and run at one speed, so their forces "
@@ -296,6 +329,7 @@ def robot_model(
                 radius=rotor_radius,
                 speed=omega,
                 gain=inertia / MOTOR_TIME_CONSTANT,
+                axis=axis,
             )
         )
     return RobotModel(
@@ -357,13 +391,15 @@ def _link_xml(link: BrushLink, friction: float, solref: str, solimp: str) -> str
 
 def _rotor_xml(rotor: Rotor) -> str:
     tiny = max(rotor.mass * (rotor.radius / 10.0) ** 2, 1e-15)
+    at = _vec(rotor.radius * c for c in rotor.offset)
     return f"""
       <body name="{rotor.name}" pos="{_vec(rotor.position)}">
-        <!-- eccentric mass m r = {rotor.mass * rotor.radius:.4g} kg m turning about y -->
-        <joint name="{rotor.name}" type="hinge" axis="0 1 0" armature="{_num(ROTOR_ARMATURE)}"/>
-        <inertial pos="{_num(rotor.radius)} 0 0" mass="{_num(rotor.mass)}"
+        <!-- eccentric mass m r = {rotor.mass * rotor.radius:.4g} kg m turning about the axle -->
+        <joint name="{rotor.name}" type="hinge" axis="{_vec(rotor.axis)}"
+               armature="{_num(ROTOR_ARMATURE)}"/>
+        <inertial pos="{at}" mass="{_num(rotor.mass)}"
                   diaginertia="{_vec((tiny, tiny, tiny))}"/>
-        <geom type="sphere" pos="{_num(rotor.radius)} 0 0" size="{_num(rotor.radius / 2)}"
+        <geom type="sphere" pos="{at}" size="{_num(rotor.radius / 2)}"
               contype="0" conaffinity="0" group="1" rgba="0.8 0.2 0.2 1"/>
       </body>"""
 

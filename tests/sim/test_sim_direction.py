@@ -1,27 +1,31 @@
 """Which way the engine's robot travels at the body-on-brush mode, against a second integrator.
 
 A design tuned to the body-on-brush mode (the motor at the first mode of the body
-riding on its brushes, as ``target.resonance`` asks) travels in the MuJoCo model
-towards the trailing tips (-x), while the fast model's stick-slip step (Notomista
-et al. 2019, arXiv 1902.10830, equation "motorrobotspeeds") says +x.  These tests
-show that the backward travel is the physics of the lumped model and not an
-artefact of the engine or of how the file is built.
+riding on its brushes, as ``target.resonance`` asks) travelled in the MuJoCo model
+towards the trailing tips (-x) while the fast model's stick-slip step (Notomista et
+al. 2019, arXiv 1902.10830, equation "motorrobotspeeds") says +x.  The cause was the
+motor's axle: the file turned every eccentric mass about the body's ``y`` axis,
+across the travel, while the body's motor pocket lays a cylinder motor along ``x``
+(and a coin motor flat).  An axle along ``y`` adds a horizontal force along the
+travel, which drives the body along the brush normal ``tan a`` times harder than
+the vertical part (3.7 times at 75 deg).
 
 Independent reference: a planar brute-force integration written here (no MuJoCo):
 one rigid body (x, z, pitch) on rigid rods, each on a root hinge with a torsion
 spring and damper, the tips on a penalty floor (spring-damper normal force) with a
 regularized Coulomb friction ``-mu N v / sqrt(v^2 + eps^2)``, the eccentric masses
-replaced by the force they exert, ``m r w^2 (cos w t, -sin w t)``, integrated by a
-linearly implicit Euler step (the contact and spring derivatives taken implicitly).
-It shares the design's physical numbers with the MuJoCo model, nothing else.
+replaced by the force they exert in the plane of travel, ``m r w^2 (cos w t, -sin w
+t)`` for an axle along ``y`` or its vertical part alone for an axle along ``x``,
+integrated by a linearly implicit Euler step (the contact and spring derivatives
+taken implicitly).  It shares the design's physical numbers with the MuJoCo model,
+nothing else.
 
-Why the robot goes backward there: the rods are rigid along their axis, so with the
-tips pinned the body can only move along the brush normal ``(-sin a, cos a)``, up
-and back or down and forward.  At the mode that motion is amplified until the tips
-unload; a tip leaves the floor while the body swings up and back, and lands behind
-where it took off.  The rotating force's horizontal part drives that normal motion
-``tan a`` times harder than its vertical part (about 3.7 times at 75 deg).  Driven
-by the vertical part alone the tips keep the floor and the robot hardly moves.
+Why an axle along ``y`` sends the robot backward: the rods are rigid along their
+axis, so with the tips pinned the body can only move along the brush normal
+``(-sin a, cos a)``, up and back or down and forward.  At the mode that motion is
+amplified until the tips unload; a tip leaves the floor while the body swings up
+and back, and lands behind where it took off.  With the vertical force alone the
+tips keep the floor and creep forward, the stick-slip step's direction.
 """
 
 from __future__ import annotations
@@ -34,7 +38,8 @@ import numba
 import numpy as np
 import pytest
 
-from brushdesign.sim.mjcf import Keyframe, RobotModel, mjcf_xml, robot_model
+from brushdesign.cad.bodies import motor_pocket_size
+from brushdesign.sim.mjcf import RobotModel, mjcf_xml, robot_model
 from brushdesign.sim.run import run_model, settle
 from brushdesign.spec.loader import parse_spec
 from brushdesign.spec.model import Design
@@ -245,26 +250,6 @@ def planar_run(model: RobotModel, vertical_only: bool = False) -> tuple[float, .
     return tuple(float(x) for x in out)
 
 
-def _restart(model: RobotModel, keyframe: Keyframe, phases: tuple[float, ...]) -> Keyframe:
-    """The keyframe with the rotors started at ``phases`` [rad], no net momentum."""
-    m = mujoco.MjModel.from_xml_string(mjcf_xml(model))
-    d = mujoco.MjData(m)
-    d.qpos[:] = keyframe.qpos
-    d.qvel[:] = 0.0
-    for rotor, phase in zip(model.rotors, phases, strict=True):
-        joint = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, rotor.name)
-        d.qpos[m.jnt_qposadr[joint]] = phase
-        d.qvel[m.jnt_dofadr[joint]] = rotor.speed
-    mujoco.mj_forward(m, d)
-    mujoco.mj_subtreeVel(m, d)
-    d.qvel[0:3] -= d.subtree_linvel[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "robot")]
-    return Keyframe(
-        tuple(float(x) for x in d.qpos),
-        tuple(float(x) for x in d.qvel),
-        tuple(float(r.speed) for r in model.rotors),
-    )
-
-
 @pytest.fixture(scope="module")
 def resonant() -> RobotModel:
     model = robot_model(Design.from_spec(parse_spec(RESONANT, source="<test>")))
@@ -272,54 +257,80 @@ def resonant() -> RobotModel:
     return model
 
 
+def _axle(model: RobotModel, axis: tuple[float, float, float]) -> RobotModel:
+    return replace(model, rotors=tuple(replace(r, axis=axis) for r in model.rotors))
+
+
 @pytest.fixture(scope="module")
 def engine_run(resonant):
     return run_model(resonant, settle(resonant), DURATION, SETTLE)
 
 
+def test_the_axle_lies_as_the_motor_pocket_holds_the_motor(resonant):
+    """Reference: the body's motor pocket (brushdesign.cad.bodies): a cylinder's
+    trough is longest along x, so its axle is x; a coin's pocket is shallowest, so
+    the coin lies flat and its axle is z.  The file's rotor joints follow."""
+    design = Design.from_spec(parse_spec(RESONANT, source="<test>"))
+    coin = Design.from_spec(
+        parse_spec(
+            RESONANT.replace("diameter: 7 mm, length: 20 mm", "shape: coin, diameter: 10 mm"),
+            source="<test>",
+        )
+    )
+    for d, axis in ((design, (1.0, 0.0, 0.0)), (coin, (0.0, 0.0, 1.0))):
+        along_x, across, depth = motor_pocket_size(d)
+        expected = (1.0, 0.0, 0.0) if along_x > max(across, depth) else (0.0, 0.0, 1.0)
+        assert expected == axis
+        model = robot_model(d)
+        m = mujoco.MjModel.from_xml_string(mjcf_xml(model))
+        for rotor in model.rotors:
+            joint = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, rotor.name)
+            assert tuple(m.jnt_axis[joint]) == pytest.approx(axis)
+            body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, rotor.name)
+            assert float(np.dot(m.body_ipos[body], axis)) == pytest.approx(0.0, abs=1e-12)
+            assert float(np.linalg.norm(m.body_ipos[body])) == pytest.approx(rotor.radius)
+
+
 @pytest.mark.slow
-def test_at_the_mode_both_integrators_travel_towards_the_trailing_tips(resonant, engine_run):
-    """Reference: the planar brute-force integration (module doc).  Both travel -x,
-    their speeds within 30 % of each other (a few mm/s), and in both the tips leave
-    the floor part of the time.  In the planar run the tips creep forward while they
-    touch (the stick-slip step's direction) and lose more than that while off the
-    floor, where the backward travel is made."""
+def test_axle_across_the_travel_hops_backward_in_both_integrators(resonant):
+    """Reference: the planar brute-force integration with the whole force turning in
+    the plane of travel (module doc).  With the axle along y both travel -x, their
+    speeds within 30 % of each other (a few mm/s), and in both the tips leave the
+    floor part of the time.  In the planar run the tips creep forward while they
+    touch and lose more than that while off the floor, where the backward travel is
+    made."""
+    across = _axle(resonant, (0.0, 1.0, 0.0))
+    engine = run_model(across, settle(across), DURATION, SETTLE)
     speed, airborne, on_floor, off_floor = planar_run(resonant)
-    assert engine_run.velocity_m_s < -1e-3
+    assert engine.velocity_m_s < -1e-3
     assert speed < -1e-3
-    assert 1 / 1.3 < engine_run.velocity_m_s / speed < 1.3
-    assert engine_run.airborne_fraction > 0.02
+    assert 1 / 1.3 < engine.velocity_m_s / speed < 1.3
+    assert engine.airborne_fraction > 0.02
     assert airborne > 0.02
     assert on_floor > 0.0
     assert off_floor < speed < 0.0
 
 
 @pytest.mark.slow
-def test_vertical_force_alone_keeps_the_tips_down_and_hardly_moves(resonant, engine_run):
-    """Reference: the planar brute-force integration with the vertical part of the
-    force alone.  In the engine two counter-rotating masses on the body's centre line,
-    started opposite, cancel the horizontal part.  Then neither lifts off, and both
-    travel under a tenth of the speed of the rotating force."""
-    rotors = tuple(
-        replace(r, position=(r.position[0], 0.0, r.position[2]), speed=sign * r.speed)
-        for r, sign in zip(resonant.rotors, (1.0, -1.0), strict=True)
-    )
-    vertical = replace(resonant, rotors=rotors)
-    keyframe = _restart(vertical, settle(vertical), (0.0, math.pi))
-    engine = run_model(vertical, keyframe, DURATION, SETTLE)
+def test_axle_along_the_travel_keeps_the_tips_down_and_creeps_forward(engine_run, resonant):
+    """Reference: the planar brute-force integration with the vertical force alone
+    (the part of a force turning about x that lies in the plane of travel).  With the
+    motor along x, as the body holds it, neither lifts off and both travel +x, in the
+    direction of the stick-slip step (before the axle followed the pocket the engine
+    ran -4 mm/s here, 10 % of the time in the air)."""
     speed, airborne, _, _ = planar_run(resonant, vertical_only=True)
-    assert engine.airborne_fraction < 0.01
+    assert engine_run.airborne_fraction < 0.01
     assert airborne < 0.01
-    assert abs(engine.velocity_m_s) < 0.1 * abs(engine_run.velocity_m_s)
-    assert abs(speed) < 0.1 * abs(engine_run.velocity_m_s)
+    assert engine_run.velocity_m_s > 0.0
+    assert speed > 0.0
+    assert resonant.rotors[0].axis == (1.0, 0.0, 0.0)
 
 
 @pytest.mark.slow
 def test_mirrored_brushes_travel_the_other_way(resonant, engine_run):
-    """Reference: mirror symmetry.  The robot mirrored in x (tips leading, the rotors
-    turning the other way from the mirrored phase) travels at minus the speed, within
-    5 % (the hopping gait amplifies round-off).  A hinge or tip placed off its mirror
-    image, or a sign slip in the lean, breaks it."""
+    """Reference: mirror symmetry.  The robot mirrored in x (tips leading; an axle
+    along x is its own mirror image) travels at minus the speed, within 5 %.  A hinge
+    or tip placed off its mirror image, or a sign slip in the lean, breaks it."""
     links = tuple(
         replace(
             link,
@@ -328,9 +339,7 @@ def test_mirrored_brushes_travel_the_other_way(resonant, engine_run):
         )
         for link in resonant.links
     )
-    rotors = tuple(replace(r, speed=-r.speed) for r in resonant.rotors)
-    mirrored = replace(resonant, links=links, rotors=rotors)
-    keyframe = _restart(mirrored, settle(mirrored), tuple(math.pi for _ in rotors))
-    run = run_model(mirrored, keyframe, DURATION, SETTLE)
-    assert run.velocity_m_s > 1e-3
+    mirrored = replace(resonant, links=links)
+    run = run_model(mirrored, settle(mirrored), DURATION, SETTLE)
+    assert run.velocity_m_s < 0.0
     assert run.velocity_m_s == pytest.approx(-engine_run.velocity_m_s, rel=0.05)

@@ -38,10 +38,12 @@ def moving(strong_design, settled):
 
 def test_the_strong_design_travels_forward(moving):
     """Reference: the bristles lean backward, so Coulomb stick-slip pushes the body
-    forward (+x), and the tips slip part of each revolution."""
+    forward (+x), and the tips slip part of each revolution.  The motors lie along x,
+    so their force also shakes the body sideways, turning one way: the robot is not
+    its own mirror image in y and may drift aside, but by far less than it travels."""
     assert moving.velocity_m_s > 1e-3
     assert 0.0 < moving.stick_fraction < moving.contact_fraction
-    assert abs(moving.lateral_velocity_m_s) < 1e-3 * moving.velocity_m_s
+    assert abs(moving.lateral_velocity_m_s) < 0.05 * moving.velocity_m_s
 
 
 def test_no_friction_no_travel(strong_design, moving):
