@@ -180,7 +180,7 @@ def resolve(spec, bay: tuple[float, float] | None = None) -> Components:  # noqa
         cells = catalogue()["batteries"].values()
         if layout == "single":
             wall, gap = body_wall(spec.cad.min_wall), 2.0 * spec.cad.clearance
-            along = motor.size[1] if motor.shape == "coin" else motor.size[0]
+            along = motor.size[0]  # the axle along x: a cylinder's length, a coin's thickness
             beside = (room[0] - along - 3 * wall - 2 * gap, room[1] - 2 * wall - gap)
             candidates = [c for c in cells if c.shape == "coin" and fits(c, *beside)]
             fallback = min((c for c in cells if c.shape == "coin"), key=lambda c: c.mass)

@@ -14,7 +14,9 @@ the set's bristles shared over them (same number in total, same inclination:
 the brush the physics models).  A tilted tuft touches the floor
 ``t / (2 tan a) + l cos a`` behind its hole (:func:`~.mounts.tip_offset`), so
 the mounts sit that far forward of the centre of mass, and two locating pins
-on each mount's top face go into recesses in the body's underside.
+on each mount's top face go into recesses in the body's underside (on the
+one-brush body behind the coin motor's slot where two fit there, so the slot
+keeps its depth).
 
 **Mass.**  The printed parts at the print settings (:mod:`.printmass`), the
 components (:mod:`brushdesign.components`) and the bristles (free length plus
@@ -318,7 +320,14 @@ def assemble(design: Design) -> Assembly:
         -0.5 * body.length + wall + 0.5 * pin_d - shift,
         0.5 * body.length - wall - 0.5 * pin_d - shift,
     )
-    pins = pin_positions(layout, pin_d, body_range)
+    pins = []
+    if layout_name == "single" and chosen.motor is not None and chosen.motor.shape == "coin":
+        # pins behind the coin's slot at the front, so the slot keeps its depth over the
+        # body wall (bodies.slot_floor); where no two fit there, the slot's floor rises
+        slot_rear = 0.5 * body.length - wall - motor_pocket_size(design, chosen.motor)[0]
+        clear = slot_rear - wall - 0.5 * pin_d - cad.clearance - shift - 1e-6
+        pins = pin_positions(layout, pin_d, (body_range[0], min(body_range[1], clear)))
+    pins = pins or pin_positions(layout, pin_d, body_range)
     if not pins:
         raise GeometryError(
             "brush-mount",

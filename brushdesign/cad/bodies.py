@@ -3,9 +3,17 @@
 Both are boxes of the spec's ``robot.body`` size printed bottom-down, with
 pockets open at the top (no overhangs):
 
-* a **motor pocket** per motor, sized from ``spec.motor`` plus clearance: a
-  cylinder motor lies along ``x`` in a U-shaped trough (its axis at
-  ``height - r``), a coin motor sits in a round pocket as deep as it is thick;
+* a **motor pocket** per motor, sized from ``spec.motor`` plus clearance, the
+  motor's axle along ``x`` so the eccentric mass turns in the vertical ``y-z``
+  plane (the vertical part of its force is the force of the fast model): a
+  cylinder motor lies in a U-shaped trough (its axis at ``height - r``); a coin
+  motor stands on edge in a U-shaped slot as thick as the coin along ``x`` and
+  as wide as its diameter across.  The slot is as deep as the coin is across
+  where the body is high enough over its floor wall; in a lower body it is as
+  deep as the floor wall allows and the coin stands proud of the top, so long
+  as the slot still reaches the coin's axle (half its diameter) and holds it.
+  Where a locating pin's recess lies under the slot, the floor wall is kept
+  over the recess (:func:`slot_floor`);
 * the differential body puts its two motors over the brush sets at
   ``y = +-W/2`` and a **cell and board bay** between them, the single body its
   motor at the front and its coin cell at the rear; **wire channels** join the
@@ -53,33 +61,105 @@ def _motor_size(design: Design, motor: Component | None) -> tuple[str, float, fl
     return m.shape, m.diameter, m.length
 
 
-def motor_pocket_size(design: Design, motor: Component | None = None) -> tuple[float, float, float]:
+def motor_pocket_size(
+    design: Design, motor: Component | None = None, floor: float | None = None
+) -> tuple[float, float, float]:
     """``(length along x, width across, depth)`` of one motor pocket [m].
 
     The motor's catalogue size (or the spec's ``motor.diameter``/``length``)
-    plus the spec's clearance on every side.
+    plus the spec's clearance on every side, the axle along ``x``: a cylinder
+    motor's length or a coin motor's thickness along ``x``, the diameter across
+    and down.  A coin's slot is never deeper than the body leaves over its
+    ``floor`` (default: the body wall; the coin then stands proud of the top, and
+    :func:`motor_pocket` checks that the slot still holds it).
     """
     shape, diameter, length = _motor_size(design, motor)
     clearance = design.spec.cad.clearance
     d = diameter + 2.0 * clearance
+    along = length + 2.0 * clearance
     if shape == "coin":
-        return d, d, length + clearance
-    return length + 2.0 * clearance, d, d
+        if floor is None:
+            floor = body_wall(design.spec.cad.min_wall)
+        return along, d, min(d, design.spec.robot.body.height - floor)
+    return along, d, d
+
+
+def slot_floor(
+    design: Design,
+    x: float,
+    y: float,
+    motor: Component | None,
+    pins: list[tuple[float, float]],
+    pin_diameter: float,
+    pin_height: float,
+) -> float:
+    """The floor a coin motor's slot at ``(x, y)`` keeps under it [m].
+
+    The body wall over the underside, or over the top of a locating pin's
+    recess where the recess, grown by the body wall, reaches under the slot
+    (seen from above).  A cylinder's trough is as deep as the motor is across
+    whatever its floor; this is the coin's.
+    """
+    wall = body_wall(design.spec.cad.min_wall)
+    clearance = design.spec.cad.clearance
+    length, width, _ = motor_pocket_size(design, motor)
+    reach = 0.5 * pin_diameter + clearance + wall
+    for px, py in pins:
+        dx = max(abs(px - x) - 0.5 * length, 0.0)
+        dy = max(abs(py - y) - 0.5 * width, 0.0)
+        if dx * dx + dy * dy < reach * reach:
+            return pin_height + clearance + wall  # the recess's depth (pin_recesses) + wall
+    return wall
+
+
+def motor_centre_z(
+    design: Design, motor: Component | None = None, floor: float | None = None
+) -> float:
+    """Height of the motor's centre over the body's underside [m].
+
+    A cylinder motor lies with its top at the body's top; a coin motor stands
+    on the bottom of its slot (over ``floor``, default the body wall), so in a
+    body lower than the coin it stands proud.
+    """
+    shape, diameter, _ = _motor_size(design, motor)
+    top = design.spec.robot.body.height
+    if shape == "coin":
+        return top - motor_pocket_size(design, motor, floor)[2] + 0.5 * diameter
+    return top - 0.5 * diameter
 
 
 def motor_pocket(
-    design: Design, x: float, y: float, part: str, motor: Component | None = None
+    design: Design,
+    x: float,
+    y: float,
+    part: str,
+    motor: Component | None = None,
+    floor: float | None = None,
 ) -> Manifold:
-    """The cutter of one motor pocket centred at ``(x, y)`` on the body top [m]."""
+    """The cutter of one motor pocket centred at ``(x, y)`` on the body top [m].
+
+    ``floor``: what a coin's slot keeps under it (:func:`slot_floor`; default
+    the body wall).
+    """
     body = design.spec.robot.body
-    length, width, depth = motor_pocket_size(design, motor)
+    length, width, depth = motor_pocket_size(design, motor, floor)
     shape = _motor_size(design, motor)[0]
     wall = body_wall(design.spec.cad.min_wall)
-    if depth > body.height - wall:
-        field = "motor.length" if shape == "coin" else "motor.diameter"
+    under = wall if floor is None else floor
+    if shape == "coin" and depth < 0.5 * width:
         raise GeometryError(
             part,
-            field,
+            "motor.diameter",
+            f"a coin motor {width:.3g} m across (with clearance) stands on edge in a slot "
+            f"only {depth:.3g} m deep over a {under:.3g} m floor (the body wall"
+            f"{', over a locating pin' if under > wall else ''}) in a {body.height:.3g} m "
+            f"high body: the slot must reach the coin's axle to hold it (a body "
+            f"{0.5 * width + under:.3g} m high does)",
+        )
+    if depth > body.height - wall:
+        raise GeometryError(
+            part,
+            "motor.diameter",
             f"a {depth:.3g} m deep motor pocket leaves less than "
             f"{wall:.3g} m of floor in a {body.height:.3g} m high body "
             f"(a body {depth + wall:.3g} m high fits it)",
@@ -93,16 +173,8 @@ def motor_pocket(
             f" (needs {length + 2 * wall:.3g} x {width + 2 * wall:.3g} m)",
         )
     top = body.height
-    if shape == "coin":
-        return cylinder(
-            (x, y, top - 0.5 * depth + 0.5 * wall),
-            (0, 0, 1),
-            depth + wall,
-            0.5 * width,
-            CIRCLE_SIDES,
-        )
     radius = 0.5 * width
-    axis_z = top - radius
+    axis_z = top - depth + radius  # a coin's slot may be shallower than the coin is across
     trough = cylinder((x, y, axis_z), (1, 0, 0), length, radius, CIRCLE_SIDES)
     above = box_between(
         (x - 0.5 * length, y - radius, axis_z), (x + 0.5 * length, y + radius, top + wall)
@@ -190,10 +262,11 @@ def single_body(
     motor = components.motor if components else None
     length, width, _ = motor_pocket_size(design, motor)
     x_motor = 0.5 * body.length - wall - 0.5 * length
-    cutters = [motor_pocket(design, x_motor, 0.0, "body", motor)]
+    floor = slot_floor(design, x_motor, 0.0, motor, list(pins), pin_diameter, pin_height)
+    cutters = [motor_pocket(design, x_motor, 0.0, "body", motor, floor)]
     layout: dict[str, object] = {
-        "motor_pocket_m": list(motor_pocket_size(design, motor)),
-        "motor_centre_m": [x_motor, 0.0, body.height - 0.5 * _motor_thickness(design, motor)],
+        "motor_pocket_m": list(motor_pocket_size(design, motor, floor)),
+        "motor_centre_m": [x_motor, 0.0, motor_centre_z(design, motor, floor)],
     }
     battery = components.battery if components else None
     if battery is not None:
@@ -222,11 +295,6 @@ def single_body(
         "recesses for the brush mount's locating pins underneath",
         layout={**layout, "pin_recesses_m": [list(p) for p in pins]},
     )
-
-
-def _motor_thickness(design: Design, motor: Component | None) -> float:
-    shape, diameter, length = _motor_size(design, motor)
-    return length if shape == "coin" else diameter
 
 
 def differential_body(
@@ -277,11 +345,19 @@ def differential_body(
             f"(body at least {smallest + width + 2 * wall:.3g} m wide and "
             f"{need_l + 2 * wall:.3g} m long)",
         )
-    layout: dict[str, object] = {"track_width_m": track, "motor_pocket_m": [length, width, depth]}
-    cutters = [motor_pocket(design, 0.0, side * 0.5 * track, "body", motor) for side in (-1, 1)]
-    layout["motor_centres_m"] = [
-        [0.0, side * 0.5 * track, body.height - 0.5 * _motor_thickness(design, motor)]
+    floors = [
+        slot_floor(design, 0.0, side * 0.5 * track, motor, list(pins), pin_diameter, pin_height)
         for side in (-1, 1)
+    ]
+    depth = min(motor_pocket_size(design, motor, f)[2] for f in floors)
+    layout: dict[str, object] = {"track_width_m": track, "motor_pocket_m": [length, width, depth]}
+    cutters = [
+        motor_pocket(design, 0.0, side * 0.5 * track, "body", motor, f)
+        for side, f in zip((-1, 1), floors, strict=True)
+    ]
+    layout["motor_centres_m"] = [
+        [0.0, side * 0.5 * track, motor_centre_z(design, motor, f)]
+        for side, f in zip((-1, 1), floors, strict=True)
     ]
     top = body.height
     stack = sum(_height(c) + POCKET_SLACK for c in (battery, board) if c is not None)

@@ -25,10 +25,10 @@ The model
 * Motors: each eccentric rotating mass is a body on a hinge about the motor's
   axle, driven by a velocity actuator at the motor speed.  The axle lies as the
   body's motor pocket holds the motor (:mod:`brushdesign.cad.bodies`,
-  :data:`MOTOR_AXES`): a cylinder motor along ``x``, so its force turns in the
-  vertical plane across the direction of travel (the vertical part is the force
-  of the fast model, the horizontal part pushes sideways); a coin motor lies
-  flat, axle vertical, so its force turns in the floor plane.  An axle across
+  :data:`MOTOR_AXES`): along ``x`` for a cylinder motor and for a coin motor
+  standing on edge in its slot, so its force turns in the vertical plane across
+  the direction of travel (the vertical part is the force of the fast model, the
+  horizontal part pushes sideways).  An axle across
   the travel (``y``) would add a horizontal force along the travel that drives
   the body's motion along the brush normal ``tan a`` times harder than the
   vertical part (3.7 times at 75 deg); at the body-on-brush mode that lifts the
@@ -66,8 +66,8 @@ ROTOR_ARMATURE = 1e-6
 #: Smallest tip sphere radius [m].
 MIN_TIP_RADIUS = 3e-4
 #: The motor's axle in the body frame, by ``motor.shape``, as the body's motor pocket
-#: holds it: a cylinder lies along the body (``x``), a coin lies flat (``z``).
-MOTOR_AXES = {"cylinder": (1.0, 0.0, 0.0), "coin": (0.0, 0.0, 1.0)}
+#: holds it: a cylinder lies along the body and a coin stands on edge, both axles ``x``.
+MOTOR_AXES = {"cylinder": (1.0, 0.0, 0.0), "coin": (1.0, 0.0, 0.0)}
 
 
 @dataclass(frozen=True)
@@ -265,11 +265,11 @@ def robot_model(
     axis = MOTOR_AXES[motor.shape]
     notes.append(
         f"motor axle along {'xyz'[axis.index(1.0)]} (a {motor.shape} motor as the body's "
-        "pocket holds it): "
+        f"pocket holds it{', standing on edge' if motor.shape == 'coin' else ''}): "
         + (
-            "the force turns in the vertical plane across the travel"
-            if motor.shape == "cylinder"
-            else "the force turns in the floor plane and has no vertical part"
+            "the force turns in the floor plane and has no vertical part"
+            if axis[2] != 0.0
+            else "the force turns in the vertical plane across the travel"
         )
     )
     if sets > 1:

@@ -163,10 +163,39 @@ def test_robot_stands_with_margin(built, name):
     assert sets >= 1
 
 
+def _coin_on_edge_fits(mesh_mm, centre_mm, part, clearance) -> None:
+    """A coin of the catalogue size, made here, fits the written body standing on edge
+    (axle x) at its centre, touches it moved past the clearance along x or down, and
+    does not fit lying flat (mm)."""
+    import manifold3d
+
+    body = manifold3d.Manifold(
+        manifold3d.Mesh(
+            vert_properties=np.asarray(mesh_mm.vertices, np.float32),
+            tri_verts=np.asarray(mesh_mm.faces, np.uint32),
+        )
+    )
+    t, d, c = part.size[0] * 1e3, part.size[1] * 1e3, clearance * 1e3
+
+    def overlap(dx: float, dz: float, flat: bool = False) -> float:
+        coin = manifold3d.Manifold.cylinder(t, 0.5 * d, 0.5 * d, 256, True)
+        coin = coin if flat else coin.rotate((0.0, 90.0, 0.0))
+        coin = coin.translate(tuple(float(v) for v in centre_mm + [dx, 0.0, dz]))
+        return (body ^ coin).volume() / coin.volume()
+
+    assert overlap(0.0, 0.0) < 1e-4
+    assert overlap(0.0, 0.0, flat=True) > 0.05
+    assert overlap(0.0, -0.2) > 1e-3  # rests on the slot's floor
+    for sign in (-1, 1):
+        assert overlap(sign * (c - 0.05), 0.0) < 1e-4
+        assert overlap(sign * (c + 0.1), 0.0) > 1e-4
+
+
 @pytest.mark.parametrize("name", [n for n in BUNDLED + NEW if n != "paper-fully-actuated"])
 def test_motor_pocket_clearance_against_the_catalogue(built, name):
     """Reference: the catalogue size of the chosen motor plus the spec's clearance, against
-    the pocket outline measured in a section of the body mesh through the motor's centre."""
+    the pocket outline measured in a section of the body mesh through the motor's centre
+    (a coin motor: a coin-sized solid probing the body mesh, standing on edge)."""
     fixed, folder, summary = built[name]
     assembly = summary["assembly"]
     body = next(p for p in assembly["parts"] if p["name"] == "body")
@@ -177,8 +206,9 @@ def test_motor_pocket_clearance_against_the_catalogue(built, name):
     for motor in motors:
         part = catalogue()["motors"][motor["name"].split(" #")[0]]
         centre = (_translation(motor) - _translation(body)) * 1e3
-        if part.shape == "coin":  # below the wire channel, which joins the pocket at the top
-            centre[2] -= 0.35 * part.size[0] * 1e3
+        if part.shape == "coin":
+            _coin_on_edge_fits(mesh_mm, centre, part, clearance)
+            continue
         rings, to_3d = _holes(mesh_mm, centre[2], origin=centre)
         local = trimesh.transform_points(centre[None], np.linalg.inv(to_3d))[0, :2]
         around = [r for r in rings if r.contains(shapely.Point(*local))]
@@ -186,11 +216,7 @@ def test_motor_pocket_clearance_against_the_catalogue(built, name):
         low_x, low_y, high_x, high_y = min(around, key=lambda r: r.area).bounds
         along, across = sorted((high_x - low_x, high_y - low_y), reverse=True)
         d, length = part.size[1], part.size[0]
-        want = (
-            (d + 2 * clearance, d + 2 * clearance)
-            if part.shape == "coin"
-            else (length + 2 * clearance, d + 2 * clearance)
-        )
+        want = (length + 2 * clearance, d + 2 * clearance)
         assert along * 1e-3 >= want[0] * (1 - 1e-6)
         assert across * 1e-3 >= want[1] * (1 - 1e-6) - 2e-5  # polygon sagitta
         assert along * 1e-3 <= want[0] / math.cos(math.pi / 48) + 1e-5

@@ -6,9 +6,9 @@ towards the trailing tips (-x) while the fast model's stick-slip step (Notomista
 al. 2019, arXiv 1902.10830, equation "motorrobotspeeds") says +x.  The cause was the
 motor's axle: the file turned every eccentric mass about the body's ``y`` axis,
 across the travel, while the body's motor pocket lays a cylinder motor along ``x``
-(and a coin motor flat).  An axle along ``y`` adds a horizontal force along the
-travel, which drives the body along the brush normal ``tan a`` times harder than
-the vertical part (3.7 times at 75 deg).
+(and stands a coin motor on edge, its axle along ``x`` too).  An axle along ``y``
+adds a horizontal force along the travel, which drives the body along the brush
+normal ``tan a`` times harder than the vertical part (3.7 times at 75 deg).
 
 Independent reference: a planar brute-force integration written here (no MuJoCo):
 one rigid body (x, z, pitch) on rigid rods, each on a root hinge with a torsion
@@ -267,9 +267,11 @@ def engine_run(resonant):
 
 
 def test_the_axle_lies_as_the_motor_pocket_holds_the_motor(resonant):
-    """Reference: the body's motor pocket (brushdesign.cad.bodies): a cylinder's
-    trough is longest along x, so its axle is x; a coin's pocket is shallowest, so
-    the coin lies flat and its axle is z.  The file's rotor joints follow."""
+    """Reference: the body's motor pocket (brushdesign.cad.bodies) against the motor's
+    catalogue size: the axle lies along the pocket's direction whose extent is the
+    motor's length (a coin's thickness) plus clearance, the diameter across it; the
+    cylinder's trough and the coin's on-edge slot both put that along x.  The file's
+    rotor joints follow."""
     design = Design.from_spec(parse_spec(RESONANT, source="<test>"))
     coin = Design.from_spec(
         parse_spec(
@@ -277,10 +279,15 @@ def test_the_axle_lies_as_the_motor_pocket_holds_the_motor(resonant):
             source="<test>",
         )
     )
-    for d, axis in ((design, (1.0, 0.0, 0.0)), (coin, (0.0, 0.0, 1.0))):
-        along_x, across, depth = motor_pocket_size(d)
-        expected = (1.0, 0.0, 0.0) if along_x > max(across, depth) else (0.0, 0.0, 1.0)
-        assert expected == axis
+    axes = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0))
+    for d in (design, coin):
+        clearance = d.spec.cad.clearance
+        along_x, across, _ = motor_pocket_size(d)
+        extents = (along_x, across)
+        axis = axes[min(range(2), key=lambda i: abs(extents[i] - d.spec.motor.length))]
+        assert extents[axes.index(axis)] == pytest.approx(d.spec.motor.length + 2 * clearance)
+        assert across == pytest.approx(d.spec.motor.diameter + 2 * clearance)
+        assert axis == (1.0, 0.0, 0.0)
         model = robot_model(d)
         m = mujoco.MjModel.from_xml_string(mjcf_xml(model))
         for rotor in model.rotors:
