@@ -103,9 +103,9 @@ def _box(centre: np.ndarray, size: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 def _component_size_mm(component: dict) -> np.ndarray:
     size = [number(v) or 0.0 for v in component.get("size_m") or [0, 0, 0]][:3]
     length, width, height = (1e3 * v for v in (size + [0.0, 0.0, 0.0])[:3])
-    if component.get("shape") == "coin":
-        return np.array([width, width, length])
-    if component.get("shape") == "cylinder":
+    if component.get("shape") == "coin" and component.get("kind") != "motor":
+        return np.array([width, width, length])  # a coin cell lies flat
+    if component.get("shape") in ("cylinder", "coin"):  # motors: axle along x
         return np.array([length, width, width])
     return np.array([length, width, height])
 
