@@ -365,7 +365,7 @@ class Motor:
             "choice",
             choices=("cylinder", "coin"),
             default="cylinder",
-            doc="motor can: a pager cylinder or a flat coin",
+            doc="motor can: a pager cylinder or a coin (held on edge, axle along x)",
         ),
         default="cylinder",
     )
