@@ -12,8 +12,9 @@ def compare(
     """``(ratio simulated / fast, verdict, is_disagreement)``.
 
     A fast prediction inside the band the engine's timestep study spans is never a
-    disagreement; outside it, an opposite sign, an engine robot that does not
-    travel, or a factor of more than 2 is.
+    disagreement; outside it, an opposite sign (the whole band on the other side of
+    zero: a band that straddles zero leaves the engine's direction open), an engine
+    robot that does not travel, or a factor of more than 2 is.
 
     Parameters
     ----------
@@ -29,6 +30,8 @@ def compare(
     ('disagree: opposite direction', True)
     >>> compare(0.012, 0.03, (0.01, 0.04))[1:]
     ("agree: inside the engine's timestep spread", False)
+    >>> compare(0.01, -0.00005, (-0.0005, 0.0004))[1:]
+    ('disagree: more than a factor of 2 apart', True)
     """
     ratio = simulated / fast if fast not in (None, 0.0) else None
     if fast is None:
@@ -37,7 +40,7 @@ def compare(
         return ratio, "agree: inside the engine's timestep spread", False
     if max(abs(band[0]), abs(band[1])) < STANDSTILL <= abs(fast):
         return ratio, "disagree: the engine's robot does not travel", True
-    if fast * simulated < 0.0:
+    if fast * simulated < 0.0 and not band[0] <= 0.0 <= band[1]:
         return ratio, "disagree: opposite direction", True
     if ratio is None or ratio > 2.0 or ratio < 0.5:
         return ratio, "disagree: more than a factor of 2 apart", True

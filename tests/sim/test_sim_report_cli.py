@@ -44,6 +44,7 @@ def _write(tmp_path, fast, speed, band):
         (0.03, 0.012, (0.008, 0.035), False),  # inside the spread: never a disagreement
         (0.03, 0.012, (0.010, 0.014), True),  # 2.5x apart, outside the spread
         (0.03, -0.01, (-0.012, -0.008), True),  # opposite direction
+        (0.03, -0.001, (-0.01, 0.008), True),  # band straddles zero: 30x apart, not opposite
         (0.03, 0.02, (0.019, 0.021), False),  # within 2x
         (None, 0.02, (0.019, 0.021), False),  # outside the fast model: nothing to compare
     ],
