@@ -164,12 +164,15 @@ def bundled_optima(starts_count: int = DEFAULT_STARTS) -> tuple[int, int]:
                 verdict = "slsqp better"
             else:
                 verdict = "same optimum"
-        show = lambda f: "none" if f is None else f"{f:.6f}"  # noqa: E731
         print(
-            f"  {path.stem:22s} ipopt best {show(ipopt_f):>10s} in {ipopt_time * 1e3:7.1f} ms, "
-            f"slsqp best {show(slsqp_f):>10s} in {slsqp_time * 1e3:7.1f} ms: {verdict}"
+            f"  {path.stem:22s} ipopt best {_shown(ipopt_f):>10s} in {ipopt_time * 1e3:7.1f} "
+            f"ms, slsqp best {_shown(slsqp_f):>10s} in {slsqp_time * 1e3:7.1f} ms: {verdict}"
         )
     return worse, compared
+
+
+def _shown(objective: float | None) -> str:
+    return "none" if objective is None else f"{objective:.6f}"
 
 
 def timed(function, *args):

@@ -34,7 +34,7 @@ import numpy as np
 import shapely
 
 from brushdesign.cad import units
-from brushdesign.cad.bodies import motor_pocket_size
+from brushdesign.cad.bodies import motor_pocket_size, single_motor_x
 from brushdesign.cad.mounts import (
     MountLayout,
     hole_centres,
@@ -324,7 +324,7 @@ def assemble(design: Design) -> Assembly:
     if layout_name == "single" and chosen.motor is not None and chosen.motor.shape == "coin":
         # pins behind the coin's slot at the front, so the slot keeps its depth over the
         # body wall (bodies.slot_floor); where no two fit there, the slot's floor rises
-        slot_rear = 0.5 * body.length - wall - motor_pocket_size(design, chosen.motor)[0]
+        slot_rear = single_motor_x(design, chosen.motor)[1]
         clear = slot_rear - wall - 0.5 * pin_d - cad.clearance - shift - 1e-6
         pins = pin_positions(layout, pin_d, (body_range[0], min(body_range[1], clear)))
     pins = pins or pin_positions(layout, pin_d, body_range)

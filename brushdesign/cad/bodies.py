@@ -84,6 +84,16 @@ def motor_pocket_size(
     return along, d, d
 
 
+def single_motor_x(design: Design, motor: Component | None = None) -> tuple[float, float]:
+    """``(centre, rear edge)``: where the one-brush body's motor pocket lies along x [m].
+
+    The pocket sits at the front end (``+x``) behind the body wall.
+    """
+    length = motor_pocket_size(design, motor)[0]
+    front = 0.5 * design.spec.robot.body.length - body_wall(design.spec.cad.min_wall)
+    return front - 0.5 * length, front - length
+
+
 def slot_floor(
     design: Design,
     x: float,
@@ -101,6 +111,8 @@ def slot_floor(
     whatever its floor; this is the coin's.
     """
     wall = body_wall(design.spec.cad.min_wall)
+    if _motor_size(design, motor)[0] != "coin":
+        return wall
     clearance = design.spec.cad.clearance
     length, width, _ = motor_pocket_size(design, motor)
     reach = 0.5 * pin_diameter + clearance + wall
@@ -261,7 +273,7 @@ def single_body(
     wall = body_wall(cad.min_wall)
     motor = components.motor if components else None
     length, width, _ = motor_pocket_size(design, motor)
-    x_motor = 0.5 * body.length - wall - 0.5 * length
+    x_motor = single_motor_x(design, motor)[0]
     floor = slot_floor(design, x_motor, 0.0, motor, list(pins), pin_diameter, pin_height)
     cutters = [motor_pocket(design, x_motor, 0.0, "body", motor, floor)]
     layout: dict[str, object] = {
